@@ -1,0 +1,570 @@
+/*
+ * cmd_criteria.c - `suffsim criteria FILE [--json]`: the internal-stability
+ * assessment of a soil: characteristic diameters, the packing-model
+ * criterion of the thesis (section 6.3) as a table like Tables 6.1/6.2/6.5,
+ * the classic geometric criteria (the columns of Table 1.1), and, when the
+ * job gives SFT heights, the experimental homogeneity coefficient (eq. 5.6).
+ *
+ * The --json object is documented in docs/criteria-json.md; its layout is
+ * versioned by its "format" member and only ever extended.
+ */
+#include "cli.h"
+#include "io.h"
+#include "psd.h"
+#include "suffsim_version.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void help(FILE *out)
+{
+    fprintf(out,
+            "usage: suffsim criteria FILE [--json] [--separation MM]\n\n"
+            "Assess the internal stability (suffusion) of a soil.  FILE is a soil file\n"
+            "(jobs/soils/*.yaml) or a job file with a psd block.\n\n"
+            "  --json           print one JSON object (docs/criteria-json.md) instead of tables\n"
+            "  --separation MM  the separation point D_s (mm) if known; only fractions finer\n"
+            "                   than D_s are then called mobile\n\n"
+            "Criteria: the packing model (Salehi Sadaghiani 2016, sec. 6.3), Kenney & Lau\n"
+            "(1985/86), Kezdi (1979), Burenkova (1993), Wan & Fell (2008), Istomina (1957).\n");
+}
+
+typedef struct assessment {
+    psd p;
+    io_psd_extra extra;
+    psd_pm_options pm_opt;
+    psd_pm_result pm;
+    psd_kl_result kl;
+    psd_kezdi_result kz;
+    psd_burenkova_result bu;
+    psd_wanfell_result wf;
+    psd_istomina_result is;
+    int has_chexp;
+    double h_srt, h_asl, h_field, ch_exp;
+    int srt_at, asl_at;
+    int ch_rc;
+    char ch_msg[256];
+    double counts[PSD_MAX_FRACTIONS];
+} assessment;
+
+static const double kPercents[] = {10, 15, 20, 30, 50, 60, 85, 90};
+
+static int read_ch_exp(const io_doc *doc, const io_node *ch, assessment *a, core_errlist *errs)
+{
+    const io_node *srt = io_map_get(ch, "srt_heights"), *asl = io_map_get(ch, "asl_heights");
+    const io_node *hs = io_map_get(ch, "h_max_srt"), *ha = io_map_get(ch, "h_max_asl");
+    core_error e;
+    core_error_clear(&e);
+    a->srt_at = (int)io_num(io_map_get(ch, "srt_at"), 0);
+    a->asl_at = (int)io_num(io_map_get(ch, "asl_at"), 0);
+    if (hs) {
+        a->h_srt = hs->num;
+    } else if (srt && a->srt_at > 0 && (size_t)a->srt_at <= srt->count) {
+        a->h_srt = srt->items[a->srt_at - 1]->num;
+    } else {
+        core_error_set(&e, CORE_EINVAL,
+                       "give h_max_srt, or srt_heights with srt_at (the step F1..k at which the "
+                       "homogeneous skeleton reaches its height: the separation fraction)");
+        io_error_at(&e, doc, ch, "experimental_homogeneity");
+        core_errlist_push(errs, &e);
+        return CORE_EINVAL;
+    }
+    if (ha) {
+        a->h_asl = ha->num;
+    } else if (asl && a->asl_at > 0 && (size_t)a->asl_at <= asl->count) {
+        a->h_asl = asl->items[a->asl_at - 1]->num;
+    } else {
+        core_error_set(&e, CORE_EINVAL, "give h_max_asl, or asl_heights with asl_at");
+        io_error_at(&e, doc, ch, "experimental_homogeneity");
+        core_errlist_push(errs, &e);
+        return CORE_EINVAL;
+    }
+    const io_node *hf = io_map_get(ch, "h_field"), *vol = io_map_get(ch, "field_volume");
+    if (hf) {
+        a->h_field = hf->num;
+    } else if (vol) {
+        /* eq. 5.7 with V in cm^3 and D_max in cm. */
+        a->h_field = psd_h_eq_field(vol->num, psd_dmax(&a->p) / 10.0);
+    } else {
+        core_error_set(&e, CORE_EINVAL, "give h_field or field_volume");
+        io_error_at(&e, doc, ch, "experimental_homogeneity");
+        core_errlist_push(errs, &e);
+        return CORE_EINVAL;
+    }
+    a->has_chexp = 1;
+    core_error_clear(&e);
+    a->ch_rc = psd_ch_exp(a->h_asl, a->h_srt, a->h_field, &a->ch_exp, &e);
+    snprintf(a->ch_msg, sizeof a->ch_msg, "%s", e.msg);
+    return CORE_OK;
+}
+
+static int assess(const char *file, double separation, assessment *a, core_errlist *errs)
+{
+    io_doc *doc = NULL;
+    io_doc_kind kind;
+    memset(a, 0, sizeof *a);
+    int rc = io_load_document(file, &doc, &kind, errs);
+    if (rc)
+        return rc;
+    io_node *root = io_doc_root(doc);
+    const io_node *psd_node = kind == IO_DOC_JOB ? io_map_get(root, "psd") : root;
+    psd_pm_options opt = PSD_PM_OPTIONS_INIT;
+    if (!psd_node) {
+        core_error e;
+        core_error_clear(&e);
+        core_error_set(&e, CORE_EINVAL, "this job has no psd block: nothing to assess");
+        io_error_at(&e, doc, root, "");
+        core_errlist_push(errs, &e);
+        io_doc_free(doc);
+        return CORE_EINVAL;
+    }
+    rc = io_psd_read(doc, psd_node, kind == IO_DOC_JOB ? "psd" : "", &a->p, &a->extra, errs);
+    if (rc)
+        goto out;
+    if (kind == IO_DOC_JOB) {
+        const io_node *pm = io_path_get(root, "criteria.packing_model");
+        opt.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), opt.rev_width_dmax);
+        opt.rows = io_num(io_map_get(pm, "rows"), opt.rows);
+        opt.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
+        const io_node *ch = io_map_get(root, "experimental_homogeneity");
+        if (ch && (rc = read_ch_exp(doc, ch, a, errs)))
+            goto out;
+    }
+    opt.separation_mm = separation > 0 ? separation : a->extra.separation_mm;
+    a->pm_opt = opt;
+    core_error e;
+    core_error_clear(&e);
+    if ((rc = psd_packing_model(&a->p, &opt, &a->pm, &e))) {
+        core_errlist_push(errs, &e);
+        goto out;
+    }
+    psd_kenney_lau(&a->p, &a->kl);
+    psd_kezdi(&a->p, &a->kz);
+    psd_burenkova(&a->p, &a->bu);
+    psd_wan_fell(&a->p, &a->wf);
+    psd_istomina(&a->p, &a->is);
+    if (a->extra.total_mass_kg > 0)
+        psd_expected_counts(&a->p, a->extra.total_mass_kg, a->counts);
+out:
+    io_doc_free(doc);
+    return rc;
+}
+
+static void list_flags(FILE *out, const psd *p, const int *flags)
+{
+    int any = 0;
+    for (size_t i = 0; i < p->n; i++)
+        if (flags[i]) {
+            fprintf(out, "%s%s", any ? ", " : "", p->f[i].name);
+            any = 1;
+        }
+    if (!any)
+        fprintf(out, "none");
+}
+
+static void print_text(FILE *out, const char *file, const assessment *a)
+{
+    const psd *p = &a->p;
+    const psd_pm_result *r = &a->pm;
+    fprintf(out, "soil: %s (%s), %zu fractions, D_max %g mm, D_min %g mm, density %g kg/m3\n",
+            p->name[0] ? p->name : "(unnamed)",
+            a->extra.source_file[0] ? a->extra.source_file : file, p->n, psd_dmax(p), psd_dmin(p),
+            p->density);
+    if (p->cut_rule != PSD_CUT_NONE)
+        fprintf(out, "truncated below %g mm (%s): %zu fraction(s), %.4g %% of the mass %s\n",
+                p->cut_mm, psd_cut_rule_name(p->cut_rule), p->cut_count, p->cut_mass,
+                p->cut_rule == PSD_CUT_LUMP ? "moved to the finest kept fraction" : "dropped");
+    for (size_t i = 0; i < sizeof kPercents / sizeof *kPercents; i++)
+        fprintf(out, "%sD%g %.4g", i ? "  " : "", kPercents[i], psd_dx(p, kPercents[i]));
+    fprintf(out, " mm\nC_U = D60/D10 = %.4g   C_C = D30^2/(D10 D60) = %.4g\n\n", psd_cu(p),
+            psd_cc(p));
+
+    fprintf(out, "Packing-model criterion (thesis 6.3): W = %g x D_F1 = %g mm, R_A = %g D_Fi W\n",
+            a->pm_opt.rev_width_dmax, r->width, a->pm_opt.rows);
+    fprintf(out, "  %-5s %8s %8s %10s %8s %8s %8s  %s\n", "Fi", "D_Fi", "3xD_Fi", "R_A", "f(R_A)",
+            "PDF", "dR_A", a->extra.total_mass_kg > 0 ? "expected particles" : "");
+    fprintf(out, "  %-5s %8s %8s %10s %8s %8s %8s\n", "[-]", "[mm]", "[mm]", "[mm2]", "[%]", "[%]",
+            "[%]");
+    for (size_t i = 0; i < p->n; i++) {
+        fprintf(out, "  %-5s %8.4g %8.4g %10.6g %8.2f %8.2f %+8.2f", p->f[i].name, p->f[i].d_rep,
+                r->three_d[i], r->ra[i], r->f_ra[i], r->pdf[i], r->dra[i]);
+        if (a->extra.total_mass_kg > 0)
+            fprintf(out, "  %.0f", a->counts[i]);
+        fprintf(out, "%s%s\n", r->suffusive[i] ? "  suffusive" : "", r->mobile[i] ? "  mobile" : "");
+    }
+    double sf = 0, sp = 0, sd = 0;
+    for (size_t i = 0; i < p->n; i++) {
+        sf += r->f_ra[i];
+        sp += r->pdf[i];
+        sd += r->dra[i];
+    }
+    if (fabs(sd) < 5e-9)
+        sd = 0.0;
+    fprintf(out, "  %-5s %8s %8s %10.6g %8.2f %8.2f %+8.2f\n", "sum", "", "", r->sum_ra, sf, sp, sd);
+    fprintf(out, "positive areas:");
+    for (size_t k = 0; k < r->nareas; k++) {
+        size_t f0 = r->area_first[k], f1 = r->area_last[k];
+        if (f0 == f1)
+            fprintf(out, "%s %s", k ? " |" : "", p->f[f0].name);
+        else
+            fprintf(out, "%s %s..%s", k ? " |" : "", p->f[f0].name, p->f[f1].name);
+    }
+    fprintf(out, "%s\n", r->nareas ? "" : " none");
+    for (size_t k = 0; k + 1 < r->nareas; k++)
+        fprintf(out, "  D_%s / D_%s = %g / %g = %.2f %s %.2f: %s\n", p->f[r->area_last[k]].name,
+                p->f[r->area_first[k + 1]].name, p->f[r->area_last[k]].d_rep,
+                p->f[r->area_first[k + 1]].d_rep, r->ratio[k], r->ratio_ok[k] ? "<=" : ">",
+                r->filter_ratio, r->ratio_ok[k] ? "filter stable" : "not filter stable");
+    fprintf(out, "verdict: %s; suffusive: ", psd_verdict_name(r->verdict));
+    list_flags(out, p, r->suffusive);
+    fprintf(out, " (%.4g %% of the mass); mobile: ", r->suffusive_mass);
+    list_flags(out, p, r->mobile);
+    if (r->separation_mm > 0)
+        fprintf(out, " (finer than D_s = %g mm)", r->separation_mm);
+    fprintf(out, "\n\nGeometric criteria (the columns of thesis Table 1.1)\n");
+    fprintf(out, "  %-16s %-3s %s\n", "criterion", "", "numbers behind the verdict");
+    fprintf(out, "  %-16s %-3s min H/F = %.3g at F = %.3g %% (D = %.3g mm), F <= %g %%; S >= 1.3, U < 1.0\n",
+            "Kenney & Lau", psd_verdict_letter(a->kl.verdict), a->kl.min_hf, a->kl.at_f, a->kl.at_d,
+            a->kl.f_max);
+    fprintf(out, "  %-16s %-3s max D15c/D85f = %.3g at split %.3g mm (%.3g %% passing); S <= 4\n",
+            "Kezdi", psd_verdict_letter(a->kz.verdict), a->kz.max_ratio, a->kz.at_d, a->kz.at_p);
+    fprintf(out, "  %-16s %-3s h' = D90/D60 = %.3g, h'' = D90/D15 = %.3g; S for %.3g < h' < %.3g\n",
+            "Burenkova", psd_verdict_letter(a->bu.verdict), a->bu.h1, a->bu.h2, a->bu.lower,
+            a->bu.upper);
+    fprintf(out, "  %-16s %-3s P(unstable) = %.3g (Z = %.3g); S <= 0.25, U >= 0.75\n", "Wan & Fell",
+            psd_verdict_letter(a->wf.verdict), a->wf.probability, a->wf.z);
+    fprintf(out, "  %-16s %-3s C_U = %.3g; S <= 10, U > 20\n", "Istomina",
+            psd_verdict_letter(a->is.verdict), a->is.cu);
+    fprintf(out, "  %-16s %-3s (above)\n", "packing model", psd_verdict_letter(r->verdict));
+    if (a->has_chexp) {
+        fprintf(out, "\nExperimental homogeneity coefficient (eq. 5.6): ");
+        if (a->ch_rc)
+            fprintf(out, "undefined: %s\n", a->ch_msg);
+        else
+            fprintf(out, "C_H,Exp = %.1f %%\n", 100.0 * a->ch_exp);
+        fprintf(out, "  h_max,ASL = %g cm%s, h_max,SRT = %g cm%s, h_field = %.4g cm\n", a->h_asl,
+                a->asl_at ? " (ASL step read)" : "", a->h_srt, a->srt_at ? " (SRT step read)" : "",
+                a->h_field);
+    }
+}
+
+static void json_names(io_json *j, const psd *p, const int *flags)
+{
+    io_json_begin_array(j);
+    for (size_t i = 0; i < p->n; i++)
+        if (flags[i])
+            io_json_string(j, p->f[i].name);
+    io_json_end_array(j);
+}
+
+static void json_verdict(io_json *j, psd_verdict v)
+{
+    io_json_key(j, "verdict");
+    io_json_string(j, psd_verdict_name(v));
+}
+
+static void print_json(FILE *out, const char *file, const assessment *a)
+{
+    core_buf b;
+    io_json j;
+    const psd *p = &a->p;
+    const psd_pm_result *r = &a->pm;
+    core_buf_init(&b);
+    io_json_init(&j, &b, 1);
+    io_json_begin_object(&j);
+    io_json_key(&j, "format");
+    io_json_string(&j, "suffsim.criteria/1");
+    io_json_key(&j, "suffsim_version");
+    io_json_string(&j, SUFFSIM_VERSION);
+    io_json_key(&j, "file");
+    io_json_string(&j, file);
+    io_json_key(&j, "soil_file");
+    io_json_string(&j, a->extra.source_file[0] ? a->extra.source_file : file);
+
+    io_json_key(&j, "psd");
+    io_json_begin_object(&j);
+    io_json_key(&j, "name");
+    io_json_string(&j, p->name);
+    io_json_key(&j, "density_kg_m3");
+    io_json_number(&j, p->density);
+    io_json_key(&j, "d_max_mm");
+    io_json_number(&j, psd_dmax(p));
+    io_json_key(&j, "d_min_mm");
+    io_json_number(&j, psd_dmin(p));
+    io_json_key(&j, "truncation");
+    if (p->cut_rule == PSD_CUT_NONE) {
+        io_json_null(&j);
+    } else {
+        io_json_begin_object(&j);
+        io_json_key(&j, "below_mm");
+        io_json_number(&j, p->cut_mm);
+        io_json_key(&j, "rule");
+        io_json_string(&j, psd_cut_rule_name(p->cut_rule));
+        io_json_key(&j, "fractions_removed");
+        io_json_int(&j, (long long)p->cut_count);
+        io_json_key(&j, "mass_percent");
+        io_json_number(&j, p->cut_mass);
+        io_json_end_object(&j);
+    }
+    io_json_key(&j, "total_mass_kg");
+    if (a->extra.total_mass_kg > 0)
+        io_json_number(&j, a->extra.total_mass_kg);
+    else
+        io_json_null(&j);
+    io_json_key(&j, "fractions");
+    io_json_begin_array(&j);
+    for (size_t i = 0; i < p->n; i++) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "name");
+        io_json_string(&j, p->f[i].name);
+        io_json_key(&j, "d_min_mm");
+        io_json_number(&j, p->f[i].d_min);
+        io_json_key(&j, "d_max_mm");
+        io_json_number(&j, p->f[i].d_max);
+        io_json_key(&j, "d_rep_mm");
+        io_json_number(&j, p->f[i].d_rep);
+        io_json_key(&j, "mass_percent");
+        io_json_number(&j, p->f[i].mass);
+        io_json_key(&j, "expected_count");
+        if (a->extra.total_mass_kg > 0)
+            io_json_number(&j, a->counts[i]);
+        else
+            io_json_null(&j);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "characteristic_diameters_mm");
+    io_json_begin_object(&j);
+    for (size_t i = 0; i < sizeof kPercents / sizeof *kPercents; i++) {
+        char k[8];
+        snprintf(k, sizeof k, "D%g", kPercents[i]);
+        io_json_key(&j, k);
+        io_json_number(&j, psd_dx(p, kPercents[i]));
+    }
+    io_json_end_object(&j);
+    io_json_key(&j, "cu");
+    io_json_number(&j, psd_cu(p));
+    io_json_key(&j, "cc");
+    io_json_number(&j, psd_cc(p));
+    io_json_end_object(&j);
+
+    io_json_key(&j, "packing_model");
+    io_json_begin_object(&j);
+    io_json_key(&j, "rev_width_mm");
+    io_json_number(&j, r->width);
+    io_json_key(&j, "rows");
+    io_json_number(&j, a->pm_opt.rows);
+    io_json_key(&j, "filter_ratio");
+    io_json_number(&j, r->filter_ratio);
+    io_json_key(&j, "sum_ra_mm2");
+    io_json_number(&j, r->sum_ra);
+    io_json_key(&j, "fractions");
+    io_json_begin_array(&j);
+    for (size_t i = 0; i < p->n; i++) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "name");
+        io_json_string(&j, p->f[i].name);
+        io_json_key(&j, "d_rep_mm");
+        io_json_number(&j, p->f[i].d_rep);
+        io_json_key(&j, "three_d_mm");
+        io_json_number(&j, r->three_d[i]);
+        io_json_key(&j, "ra_mm2");
+        io_json_number(&j, r->ra[i]);
+        io_json_key(&j, "f_ra_percent");
+        io_json_number(&j, r->f_ra[i]);
+        io_json_key(&j, "pdf_percent");
+        io_json_number(&j, r->pdf[i]);
+        io_json_key(&j, "delta_ra_percent");
+        io_json_number(&j, r->dra[i]);
+        io_json_key(&j, "suffusive");
+        io_json_bool(&j, r->suffusive[i]);
+        io_json_key(&j, "mobile");
+        io_json_bool(&j, r->mobile[i]);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "positive_areas");
+    io_json_begin_array(&j);
+    for (size_t k = 0; k < r->nareas; k++) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "first");
+        io_json_string(&j, p->f[r->area_first[k]].name);
+        io_json_key(&j, "last");
+        io_json_string(&j, p->f[r->area_last[k]].name);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "area_ratios");
+    io_json_begin_array(&j);
+    for (size_t k = 0; k + 1 < r->nareas; k++) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "coarse");
+        io_json_string(&j, p->f[r->area_last[k]].name);
+        io_json_key(&j, "fine");
+        io_json_string(&j, p->f[r->area_first[k + 1]].name);
+        io_json_key(&j, "ratio");
+        io_json_number(&j, r->ratio[k]);
+        io_json_key(&j, "filter_stable");
+        io_json_bool(&j, r->ratio_ok[k]);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    json_verdict(&j, r->verdict);
+    io_json_key(&j, "suffusive");
+    json_names(&j, p, r->suffusive);
+    io_json_key(&j, "suffusive_mass_percent");
+    io_json_number(&j, r->suffusive_mass);
+    io_json_key(&j, "mobile");
+    json_names(&j, p, r->mobile);
+    io_json_key(&j, "separation_mm");
+    if (r->separation_mm > 0)
+        io_json_number(&j, r->separation_mm);
+    else
+        io_json_null(&j);
+    io_json_end_object(&j);
+
+    io_json_key(&j, "criteria");
+    io_json_begin_object(&j);
+    io_json_key(&j, "kenney_lau");
+    io_json_begin_object(&j);
+    json_verdict(&j, a->kl.verdict);
+    io_json_key(&j, "min_h_over_f");
+    io_json_number(&j, a->kl.min_hf);
+    io_json_key(&j, "at_passing_percent");
+    io_json_number(&j, a->kl.at_f);
+    io_json_key(&j, "at_d_mm");
+    io_json_number(&j, a->kl.at_d);
+    io_json_key(&j, "f_max_percent");
+    io_json_number(&j, a->kl.f_max);
+    io_json_end_object(&j);
+    io_json_key(&j, "kezdi");
+    io_json_begin_object(&j);
+    json_verdict(&j, a->kz.verdict);
+    io_json_key(&j, "max_d15c_over_d85f");
+    io_json_number(&j, a->kz.max_ratio);
+    io_json_key(&j, "at_d_mm");
+    io_json_number(&j, a->kz.at_d);
+    io_json_key(&j, "at_passing_percent");
+    io_json_number(&j, a->kz.at_p);
+    io_json_end_object(&j);
+    io_json_key(&j, "burenkova");
+    io_json_begin_object(&j);
+    json_verdict(&j, a->bu.verdict);
+    io_json_key(&j, "d90_over_d60");
+    io_json_number(&j, a->bu.h1);
+    io_json_key(&j, "d90_over_d15");
+    io_json_number(&j, a->bu.h2);
+    io_json_key(&j, "lower");
+    io_json_number(&j, a->bu.lower);
+    io_json_key(&j, "upper");
+    io_json_number(&j, a->bu.upper);
+    io_json_end_object(&j);
+    io_json_key(&j, "wan_fell");
+    io_json_begin_object(&j);
+    json_verdict(&j, a->wf.verdict);
+    io_json_key(&j, "probability");
+    io_json_number(&j, a->wf.probability);
+    io_json_key(&j, "z");
+    io_json_number(&j, a->wf.z);
+    io_json_end_object(&j);
+    io_json_key(&j, "istomina");
+    io_json_begin_object(&j);
+    json_verdict(&j, a->is.verdict);
+    io_json_key(&j, "cu");
+    io_json_number(&j, a->is.cu);
+    io_json_end_object(&j);
+    io_json_end_object(&j);
+
+    io_json_key(&j, "table_1_1");
+    io_json_begin_object(&j);
+    io_json_key(&j, "kenney_lau");
+    io_json_string(&j, psd_verdict_letter(a->kl.verdict));
+    io_json_key(&j, "kezdi");
+    io_json_string(&j, psd_verdict_letter(a->kz.verdict));
+    io_json_key(&j, "burenkova");
+    io_json_string(&j, psd_verdict_letter(a->bu.verdict));
+    io_json_key(&j, "wan_fell");
+    io_json_string(&j, psd_verdict_letter(a->wf.verdict));
+    io_json_key(&j, "istomina");
+    io_json_string(&j, psd_verdict_letter(a->is.verdict));
+    io_json_key(&j, "packing_model");
+    io_json_string(&j, psd_verdict_letter(r->verdict));
+    io_json_end_object(&j);
+
+    io_json_key(&j, "experimental_homogeneity");
+    if (!a->has_chexp) {
+        io_json_null(&j);
+    } else {
+        io_json_begin_object(&j);
+        io_json_key(&j, "h_max_asl");
+        io_json_number(&j, a->h_asl);
+        io_json_key(&j, "h_max_srt");
+        io_json_number(&j, a->h_srt);
+        io_json_key(&j, "h_field");
+        io_json_number(&j, a->h_field);
+        io_json_key(&j, "ch_exp_percent");
+        if (a->ch_rc)
+            io_json_null(&j);
+        else
+            io_json_number(&j, 100.0 * a->ch_exp);
+        io_json_key(&j, "undefined_reason");
+        io_json_string(&j, a->ch_rc ? a->ch_msg : NULL);
+        io_json_end_object(&j);
+    }
+    io_json_end_object(&j);
+    core_buf_puts(&b, "\n");
+    fputs(b.data, out);
+    core_buf_free(&b);
+}
+
+static int run(int argc, char **argv)
+{
+    const char *file = NULL;
+    int json = 0;
+    double separation = 0.0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--separation") == 0) {
+            char *end;
+            if (i + 1 >= argc)
+                return cli_usage_error("criteria", "--separation needs a diameter in mm");
+            separation = strtod(argv[++i], &end);
+            if (*end || !(separation > 0))
+                return cli_usage_error("criteria", "--separation: expected a positive number "
+                                                   "of mm, found '%s'", argv[i]);
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return cli_usage_error("criteria", "unknown option '%s'", argv[i]);
+        } else if (file) {
+            return cli_usage_error("criteria", "one FILE at a time (found '%s' and '%s')", file,
+                                   argv[i]);
+        } else {
+            file = argv[i];
+        }
+    }
+    if (!file)
+        return cli_usage_error("criteria", "no FILE given");
+    core_errlist errs;
+    core_errlist_init(&errs);
+    assessment *a = core_calloc(1, sizeof *a);
+    if (!a)
+        return CLI_EXIT_FAIL;
+    int rc = assess(file, separation, a, &errs);
+    if (rc) {
+        cli_print_errors(&errs);
+        core_errlist_free(&errs);
+        core_free(a);
+        return cli_exit_code(rc == CORE_EIO ? CORE_EINVAL : rc);
+    }
+    if (json)
+        print_json(stdout, file, a);
+    else
+        print_text(stdout, file, a);
+    core_errlist_free(&errs);
+    core_free(a);
+    return CLI_EXIT_OK;
+}
+
+const cli_command cli_cmd_criteria = {"criteria", "internal-stability assessment of a soil (suffusion criteria)",
+                                      run, help};

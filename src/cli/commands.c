@@ -1,0 +1,21 @@
+/*
+ * commands.c - the table of `suffsim` commands.  Adding a command is one file
+ * (cmd_<name>.c defining `const cli_command cli_cmd_<name>`) and one line in
+ * each of the two lists below.
+ */
+#include "cli.h"
+
+extern const cli_command cli_cmd_validate;
+extern const cli_command cli_cmd_criteria;
+/* run engine (sched): */
+/* dem: */
+/* analysis: */
+
+const cli_command *const cli_commands[] = {
+    &cli_cmd_validate,
+    &cli_cmd_criteria,
+    /* run engine (sched): */
+    /* dem: */
+    /* analysis: */
+    NULL,
+};

@@ -1,0 +1,292 @@
+/*
+ * criteria.c - internal-stability (suffusion) criteria of a PSD.
+ *
+ * The packing-model criterion is the thesis's (Salehi Sadaghiani 2016,
+ * section 6.3, eqs. 6.2-6.4, Tables 6.1, 6.2, 6.5).  The classic geometric
+ * criteria carry their published formulas and sources below; together they
+ * give the columns of the thesis's Table 1.1 for any soil.
+ */
+#include "psd.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *psd_verdict_name(psd_verdict v)
+{
+    switch (v) {
+    case PSD_STABLE: return "stable";
+    case PSD_MARGINAL: return "marginal";
+    case PSD_UNSTABLE: return "unstable";
+    default: return "undefined";
+    }
+}
+
+const char *psd_verdict_letter(psd_verdict v)
+{
+    switch (v) {
+    case PSD_STABLE: return "S";
+    case PSD_MARGINAL: return "M";
+    case PSD_UNSTABLE: return "U";
+    default: return "-";
+    }
+}
+
+double psd_filter_ratio(void)
+{
+    /* Thesis eq. 6.3 and Fig. 6.7: three touching circles of diameter D leave
+     * a constriction that passes a circle of (2/sqrt(3) - 1) D = 0.1547 D.
+     * The thesis prints eq. 6.3 as D_Fj/D_Fi >= 6.46 (fine over coarse); the
+     * text and eq. 6.4 use coarse/fine <= 6.46 for stability, as done here. */
+    return 1.0 / (2.0 / sqrt(3.0) - 1.0);
+}
+
+int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
+                      core_error *err)
+{
+    psd_pm_options o = PSD_PM_OPTIONS_INIT;
+    if (opt)
+        o = *opt;
+    if (!(o.filter_ratio > 0.0))
+        o.filter_ratio = psd_filter_ratio();
+    memset(r, 0, sizeof *r);
+    if (p->n == 0)
+        return core_error_set(err, CORE_EINVAL, "the PSD has no fractions");
+    if (!(o.rev_width_dmax > 0.0) || !(o.rows > 0.0))
+        return core_error_set(err, CORE_EINVAL, "REV width and rows must be positive");
+    r->n = p->n;
+    /* D_max is D_F1, the representative diameter of the coarsest fraction
+     * ("D_max ~ D_F1", section 6.3): W = 5 x 20 = 100 mm in Table 6.1. */
+    r->d_max = p->f[0].d_rep;
+    r->width = o.rev_width_dmax * r->d_max;
+    r->filter_ratio = o.filter_ratio;
+    r->separation_mm = o.separation_mm;
+    double sum_d = 0.0;
+    for (size_t i = 0; i < p->n; i++)
+        sum_d += p->f[i].d_rep;
+    for (size_t i = 0; i < p->n; i++) {
+        r->three_d[i] = o.rows * p->f[i].d_rep;
+        r->ra[i] = r->three_d[i] * r->width;       /* R_A,i = 3 D_Fi W */
+        r->sum_ra += r->ra[i];
+        r->f_ra[i] = 100.0 * p->f[i].d_rep / sum_d; /* eq. 6.2 */
+        r->pdf[i] = p->f[i].mass;
+        r->dra[i] = r->pdf[i] - r->f_ra[i];         /* Delta R_A = PDF - f(R_A) */
+    }
+    /* Positive areas: maximal runs of fractions with Delta R_A > 0. */
+    for (size_t i = 0; i < p->n;) {
+        if (r->dra[i] > 0.0) {
+            size_t j = i;
+            while (j + 1 < p->n && r->dra[j + 1] > 0.0)
+                j++;
+            if (r->nareas < PSD_PM_MAX_AREAS) {
+                r->area_first[r->nareas] = i;
+                r->area_last[r->nareas] = j;
+                r->nareas++;
+            }
+            i = j + 1;
+        } else {
+            i++;
+        }
+    }
+    /* Filter stability between neighbouring positive areas (eq. 6.4): the
+     * finest fraction of the coarser area against the coarsest of the finer.
+     * PSD1: D_F1 / D_F6 = 20 / 0.75 = 26.7 > 6.46. */
+    int unstable = 0;
+    for (size_t k = 0; k + 1 < r->nareas; k++) {
+        r->ratio[k] = p->f[r->area_last[k]].d_rep / p->f[r->area_first[k + 1]].d_rep;
+        r->ratio_ok[k] = r->ratio[k] <= o.filter_ratio;
+        if (!r->ratio_ok[k]) {
+            unstable = 1;
+            /* The finer area is not filtered by the coarser one: it can be
+             * washed out through it (suffusive). */
+            for (size_t i = r->area_first[k + 1]; i <= r->area_last[k + 1]; i++)
+                r->suffusive[i] = 1;
+        }
+    }
+    r->verdict = unstable ? PSD_UNSTABLE : PSD_STABLE;
+    for (size_t i = 0; i < p->n; i++)
+        if (r->suffusive[i])
+            r->suffusive_mass += r->pdf[i];
+    /* Mobile: finer than the skeleton (the coarsest positive area), unable to
+     * fill their reserved areas (Delta R_A < 0), and not suffusive; when D_s
+     * is known, only fractions finer than D_s ("the particles which are
+     * smaller than D_s and cannot fill their reserved areas", section 6.3). */
+    if (r->nareas > 0) {
+        for (size_t i = r->area_last[0] + 1; i < p->n; i++) {
+            if (r->suffusive[i] || !(r->dra[i] < 0.0))
+                continue;
+            if (o.separation_mm > 0.0 && !(p->f[i].d_rep < o.separation_mm))
+                continue;
+            r->mobile[i] = 1;
+        }
+    }
+    return CORE_OK;
+}
+
+/* ---- curve sampling shared by the geometric criteria --------------------------- */
+
+/* Sample diameters: every curve point and a log-spaced grid between the
+ * smallest and largest diameter. */
+static size_t sample_diameters(const psd *p, double *out, size_t max)
+{
+    double d[2 * PSD_MAX_FRACTIONS], q[2 * PSD_MAX_FRACTIONS];
+    size_t k = psd_curve(p, d, q, 2 * PSD_MAX_FRACTIONS), n = 0;
+    if (k == 0)
+        return 0;
+    double lo = d[0], hi = d[k - 1];
+    for (size_t i = 0; i < k && n < max; i++)
+        out[n++] = d[i];
+    const size_t grid = 4000;
+    for (size_t i = 0; i <= grid && n < max; i++)
+        out[n++] = lo * pow(hi / lo, (double)i / (double)grid);
+    return n;
+}
+
+#define NSAMPLES (4001 + 2 * PSD_MAX_FRACTIONS)
+
+int psd_kenney_lau(const psd *p, psd_kl_result *r)
+{
+    /* Kenney & Lau (1985), "Internal stability of granular filters", Can.
+     * Geotech. J. 22:215-225, and the closure (1986) 23:420-423: at a point
+     * of the curve with F % passing diameter D, H is the % between D and 4D.
+     * Evaluated for F <= 20 % (widely graded, C_U > 3) or 30 % (narrowly
+     * graded).  Boundary H/F = 1.3 (1985), revised to 1.0 (1986). */
+    static double ds[NSAMPLES];
+    memset(r, 0, sizeof *r);
+    r->verdict = PSD_UNDEFINED;
+    if (p->n == 0)
+        return CORE_EINVAL;
+    double cu = psd_cu(p);
+    r->f_max = cu > 3.0 ? 20.0 : 30.0;
+    size_t n = sample_diameters(p, ds, NSAMPLES);
+    r->min_hf = INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double f = psd_passing(p, ds[i]);
+        if (!(f > 1e-9) || f > r->f_max + 1e-9)
+            continue;
+        double h = psd_passing(p, 4.0 * ds[i]) - f;
+        double hf = h / f;
+        if (hf < r->min_hf) {
+            r->min_hf = hf;
+            r->at_f = f;
+            r->at_d = ds[i];
+        }
+    }
+    if (!isfinite(r->min_hf))
+        return CORE_OK; /* no part of the curve below F_max */
+    r->verdict = r->min_hf >= 1.3 ? PSD_STABLE : r->min_hf >= 1.0 ? PSD_MARGINAL : PSD_UNSTABLE;
+    return CORE_OK;
+}
+
+int psd_kezdi(const psd *p, psd_kezdi_result *r)
+{
+    /* Kezdi (1979), "Soil Physics", Elsevier: split the gradation at a
+     * diameter into a coarse part (the filter) and a fine part (the base) and
+     * apply Terzaghi's retention rule D15c/D85f <= 4 to the two parts; the
+     * soil is internally stable when it holds at every split. */
+    static double ds[NSAMPLES];
+    memset(r, 0, sizeof *r);
+    r->verdict = PSD_UNDEFINED;
+    if (p->n == 0)
+        return CORE_EINVAL;
+    size_t n = sample_diameters(p, ds, NSAMPLES);
+    r->max_ratio = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double pp = psd_passing(p, ds[i]);
+        if (!(pp > 1e-6) || !(pp < 100.0 - 1e-6))
+            continue;
+        double d85f = psd_dx(p, 0.85 * pp);
+        double d15c = psd_dx(p, pp + 0.15 * (100.0 - pp));
+        double ratio = d15c / d85f;
+        if (ratio > r->max_ratio) {
+            r->max_ratio = ratio;
+            r->at_d = ds[i];
+            r->at_p = pp;
+        }
+    }
+    if (!isfinite(r->max_ratio))
+        return CORE_OK;
+    r->verdict = r->max_ratio <= 4.0 ? PSD_STABLE : PSD_UNSTABLE;
+    return CORE_OK;
+}
+
+int psd_burenkova(const psd *p, psd_burenkova_result *r)
+{
+    /* Burenkova (1993), "Assessment of suffusion in non-cohesive and graded
+     * soils", Filters in Geotechnical and Hydraulic Engineering, Balkema,
+     * pp. 357-360, as given by Wan & Fell (2008): h' = D90/D60,
+     * h'' = D90/D15; internally stable for
+     *   0.76 log(h'') + 1 < h' < 1.86 log(h'') + 1.
+     * The thesis's Table 1.5 prints the bounds without the logarithm; that
+     * reading cannot be met by any soil (h' < h'' always), so the published
+     * form is used. */
+    memset(r, 0, sizeof *r);
+    double d90 = psd_dx(p, 90.0), d60 = psd_dx(p, 60.0), d15 = psd_dx(p, 15.0);
+    r->h1 = d90 / d60;
+    r->h2 = d90 / d15;
+    r->lower = 0.76 * log10(r->h2) + 1.0;
+    r->upper = 1.86 * log10(r->h2) + 1.0;
+    if (!isfinite(r->h1) || !isfinite(r->h2)) {
+        r->verdict = PSD_UNDEFINED;
+        return CORE_OK;
+    }
+    r->verdict = (r->h1 > r->lower && r->h1 < r->upper) ? PSD_STABLE : PSD_UNSTABLE;
+    return CORE_OK;
+}
+
+int psd_wan_fell(const psd *p, psd_wanfell_result *r)
+{
+    /* Wan & Fell (2008), "Assessing the potential of internal instability and
+     * suffusion in embankment dams and their foundations", J. Geotech.
+     * Geoenviron. Eng. 134(3):401-407, for silt-sand-gravel soils:
+     *   P = e^Z / (1 + e^Z),  Z = 2.378 log(h'') - 3.648 h' + 3.701,
+     * with h' = D90/D60 and h'' = D90/D15, P the probability of internal
+     * instability.  The paper draws contours of P; suffsim's verdict reads
+     * P <= 0.25 as stable, P >= 0.75 as unstable and between as marginal. */
+    memset(r, 0, sizeof *r);
+    double d90 = psd_dx(p, 90.0), d60 = psd_dx(p, 60.0), d15 = psd_dx(p, 15.0);
+    r->h1 = d90 / d60;
+    r->h2 = d90 / d15;
+    if (!isfinite(r->h1) || !isfinite(r->h2)) {
+        r->verdict = PSD_UNDEFINED;
+        return CORE_OK;
+    }
+    r->z = 2.378 * log10(r->h2) - 3.648 * r->h1 + 3.701;
+    r->probability = 1.0 / (1.0 + exp(-r->z));
+    r->verdict = r->probability <= 0.25   ? PSD_STABLE
+                 : r->probability >= 0.75 ? PSD_UNSTABLE
+                                          : PSD_MARGINAL;
+    return CORE_OK;
+}
+
+int psd_istomina(const psd *p, psd_istomina_result *r)
+{
+    /* Istomina (1957), "Filtration stability of soils", Gostroizdat, Moscow,
+     * as cited by Kenney & Lau (1985) and Wan & Fell (2008): C_U <= 10
+     * internally stable, 10 < C_U <= 20 transitional, C_U > 20 unstable. */
+    memset(r, 0, sizeof *r);
+    r->cu = psd_cu(p);
+    if (!isfinite(r->cu)) {
+        r->verdict = PSD_UNDEFINED;
+        return CORE_OK;
+    }
+    r->verdict = r->cu <= 10.0 ? PSD_STABLE : r->cu <= 20.0 ? PSD_MARGINAL : PSD_UNSTABLE;
+    return CORE_OK;
+}
+
+int psd_ch_exp(double h_max_asl, double h_max_srt, double h_field, double *ch, core_error *err)
+{
+    /* Thesis eq. 5.6; Table 5.3: (25.10 - 22.70) / (25.10 - 21.70) = 70.6 %. */
+    double den = h_max_asl - h_max_srt;
+    if (!(fabs(den) > 0.0) || !isfinite(den))
+        return core_error_set(err, CORE_EUNDEF,
+                              "C_H,Exp is undefined: h_max,ASL equals h_max,SRT (%g)", h_max_asl);
+    *ch = (h_max_asl - h_field) / den;
+    return CORE_OK;
+}
+
+double psd_h_eq_field(double volume, double d_max)
+{
+    /* Thesis eq. 5.7: h_eq,field = 4 / (pi 5^2) * V_SFT / D_max^2. */
+    return 4.0 / (M_PI * 25.0) * volume / (d_max * d_max);
+}
