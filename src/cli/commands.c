@@ -7,15 +7,15 @@
 
 extern const cli_command cli_cmd_validate;
 extern const cli_command cli_cmd_criteria;
-/* run engine (sched): */
-/* dem: */
-/* analysis: */
+/* run engine (sched), issue 3: */
+/* dem, issue 4: */
+/* analysis, issue 5: */
 
 const cli_command *const cli_commands[] = {
     &cli_cmd_validate,
     &cli_cmd_criteria,
-    /* run engine (sched): */
-    /* dem: */
-    /* analysis: */
+    /* run engine (sched), issue 3: */
+    /* dem, issue 4: */
+    /* analysis, issue 5: */
     NULL,
 };

@@ -192,4 +192,8 @@ int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *o
  * size and the limit).  *data is NUL-terminated; free with core_free. */
 int io_read_file(const char *path, size_t max, char **data, size_t *len, core_error *err);
 
+/* ---- PNG images (owned by the analysis work, issue 5) ------------------------ */
+
+/* ---- SQLite results store and HDF5 run files (owned by the run engine, issue 3) */
+
 #endif /* SUFFSIM_IO_H */
