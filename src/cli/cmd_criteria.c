@@ -27,7 +27,8 @@ static void help(FILE *out)
             "  --separation MM  the separation point D_s (mm) if known; only fractions finer\n"
             "                   than D_s are then called mobile\n\n"
             "Criteria: the packing model (Salehi Sadaghiani 2016, sec. 6.3), Kenney & Lau\n"
-            "(1985/86), Kezdi (1979), Burenkova (1993), Wan & Fell (2008), Istomina (1957).\n");
+            "(1985/86), Kezdi (1979), Sherard (1979), Burenkova (1993), Wan & Fell (2008),\n"
+            "Istomina (1957).\n");
 }
 
 typedef struct assessment {
@@ -37,6 +38,7 @@ typedef struct assessment {
     psd_pm_result pm;
     psd_kl_result kl;
     psd_kezdi_result kz;
+    psd_sherard_result sh;
     psd_burenkova_result bu;
     psd_wanfell_result wf;
     psd_istomina_result is;
@@ -141,6 +143,7 @@ static int assess(const char *file, double separation, assessment *a, core_errli
     }
     psd_kenney_lau(&a->p, &a->kl);
     psd_kezdi(&a->p, &a->kz);
+    psd_sherard(&a->p, 1.0, &a->sh);
     psd_burenkova(&a->p, &a->bu);
     psd_wan_fell(&a->p, &a->wf);
     psd_istomina(&a->p, &a->is);
@@ -229,6 +232,9 @@ static void print_text(FILE *out, const char *file, const assessment *a)
             a->kl.f_max);
     fprintf(out, "  %-16s %-3s max D15c/D85f = %.3g at split %.3g mm (%.3g %% passing); S <= 4\n",
             "Kezdi", psd_verdict_letter(a->kz.verdict), a->kz.max_ratio, a->kz.at_d, a->kz.at_p);
+    fprintf(out, "  %-16s %-3s D15c/D85f = %.3g split at %g mm (%.3g %% passing); S <= 4, U > 5\n",
+            "Sherard", psd_verdict_letter(a->sh.verdict), a->sh.ratio, a->sh.split_mm,
+            a->sh.passing);
     fprintf(out, "  %-16s %-3s h' = D90/D60 = %.3g, h'' = D90/D15 = %.3g; S for %.3g < h' < %.3g\n",
             "Burenkova", psd_verdict_letter(a->bu.verdict), a->bu.h1, a->bu.h2, a->bu.lower,
             a->bu.upper);
@@ -448,6 +454,16 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_key(&j, "at_passing_percent");
     io_json_number(&j, a->kz.at_p);
     io_json_end_object(&j);
+    io_json_key(&j, "sherard");
+    io_json_begin_object(&j);
+    json_verdict(&j, a->sh.verdict);
+    io_json_key(&j, "split_mm");
+    io_json_number(&j, a->sh.split_mm);
+    io_json_key(&j, "passing_percent");
+    io_json_number(&j, a->sh.passing);
+    io_json_key(&j, "d15c_over_d85f");
+    io_json_number(&j, a->sh.ratio);
+    io_json_end_object(&j);
     io_json_key(&j, "burenkova");
     io_json_begin_object(&j);
     json_verdict(&j, a->bu.verdict);
@@ -478,6 +494,8 @@ static void print_json(FILE *out, const char *file, const assessment *a)
 
     io_json_key(&j, "table_1_1");
     io_json_begin_object(&j);
+    io_json_key(&j, "sherard");
+    io_json_string(&j, psd_verdict_letter(a->sh.verdict));
     io_json_key(&j, "kenney_lau");
     io_json_string(&j, psd_verdict_letter(a->kl.verdict));
     io_json_key(&j, "kezdi");

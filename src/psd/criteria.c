@@ -210,6 +210,27 @@ int psd_kezdi(const psd *p, psd_kezdi_result *r)
     return CORE_OK;
 }
 
+int psd_sherard(const psd *p, double split_mm, psd_sherard_result *r)
+{
+    /* Sherard (1979), "Sinkholes in dams of coarse, broadly graded soils",
+     * 13th ICOLD, New Delhi, vol. 2, pp. 25-35: broadly graded soils are split
+     * at a separation point (1 mm in the thesis's summary, Table 1.3) and the
+     * base-filter rule D15F/D85B <= 4..5 (Terzaghi; Sherard et al. 1984)
+     * applied to the coarse (filter) and fine (base) parts. */
+    memset(r, 0, sizeof *r);
+    r->split_mm = split_mm > 0 ? split_mm : 1.0;
+    r->passing = psd_passing(p, r->split_mm);
+    if (!(r->passing > 1e-9) || !(r->passing < 100.0 - 1e-9)) {
+        r->verdict = PSD_UNDEFINED; /* nothing on one side of the split */
+        return CORE_OK;
+    }
+    double d85f = psd_dx(p, 0.85 * r->passing);
+    double d15c = psd_dx(p, r->passing + 0.15 * (100.0 - r->passing));
+    r->ratio = d15c / d85f;
+    r->verdict = r->ratio <= 4.0 ? PSD_STABLE : r->ratio <= 5.0 ? PSD_MARGINAL : PSD_UNSTABLE;
+    return CORE_OK;
+}
+
 int psd_burenkova(const psd *p, psd_burenkova_result *r)
 {
     /* Burenkova (1993), "Assessment of suffusion in non-cohesive and graded

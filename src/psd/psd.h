@@ -179,6 +179,18 @@ typedef struct psd_kezdi_result {
 } psd_kezdi_result;
 int psd_kezdi(const psd *p, psd_kezdi_result *r);
 
+/* Sherard (1979): the soil is split at a separation diameter (1 mm, as the
+ * thesis's Table 1.3 describes his method for broadly graded soils) and the
+ * coarse part is checked as a filter for the fine part: D15c/D85f <= 4
+ * stable, 4..5 marginal, > 5 unstable. */
+typedef struct psd_sherard_result {
+    double split_mm;
+    double passing;   /* % passing the split */
+    double ratio;     /* D15c / D85f */
+    psd_verdict verdict;
+} psd_sherard_result;
+int psd_sherard(const psd *p, double split_mm, psd_sherard_result *r);
+
 /* Burenkova (1993): h' = D90/D60, h'' = D90/D15; stable when
  * 0.76 log10(h'') + 1 < h' < 1.86 log10(h'') + 1. */
 typedef struct psd_burenkova_result {

@@ -6,7 +6,7 @@ run "$S" criteria "$SRC/jobs/soils/psd1.yaml"
 expect_rc 0 "criteria psd1"
 grep -q 'verdict: unstable; suffusive: F6, F7, F8' "$T/out" || fail "psd1 verdict line"
 grep -q 'D_F1 / D_F6 = 20 / 0.75 = 26.67 > 6.46' "$T/out" || fail "psd1 ratio line"
-for k in 'Kenney & Lau' Kezdi Burenkova 'Wan & Fell' Istomina; do
+for k in 'Kenney & Lau' Kezdi Sherard Burenkova 'Wan & Fell' Istomina; do
     grep -q "$k" "$T/out" || fail "criterion $k missing"
 done
 PY=/usr/bin/python3
@@ -32,7 +32,7 @@ assert fr == [42.7, 34.2, 10.7, 6.4, 2.8, 1.6, 1.1, 0.5], fr
 d = [round(f["delta_ra_percent"], 1) for f in pm["fractions"]]
 assert d == [9.7, -12.8, -5.6, -2.4, -0.8, 0.4, 6.0, 5.5], d
 assert pm["area_ratios"][0]["coarse"] == "F1" and pm["area_ratios"][0]["fine"] == "F6"
-assert set(j["table_1_1"]) == {"kenney_lau", "kezdi", "burenkova", "wan_fell", "istomina", "packing_model"}
+assert set(j["table_1_1"]) == {"sherard", "kenney_lau", "kezdi", "burenkova", "wan_fell", "istomina", "packing_model"}
 assert j["experimental_homogeneity"] is None
 '
 check_json "$SRC/jobs/soils/fuller.yaml" '

@@ -409,3 +409,25 @@ TEST(check_reports_mass_sum_order_and_overlap)
     CHECK(saw_sum);
     CHECK(saw_overlap);
 }
+
+TEST(sherard_splits_at_one_mm_and_applies_the_filter_rule)
+{
+    /* 80 % gravel 20-10 mm over 20 % sand 0.5-0.25 mm: the split at 1 mm
+     * has 20 % passing; D85f = D17 is in the sand, D15c = D32 in the gravel. */
+    psd g;
+    psd_init(&g);
+    g.n = 2;
+    g.f[0] = (psd_fraction){"F1", 10, 20, 10, 80};
+    g.f[1] = (psd_fraction){"F2", 0.25, 0.5, 0.25, 20};
+    psd_sherard_result r;
+    CHECK(psd_sherard(&g, 1.0, &r) == CORE_OK);
+    CHECK_NEAR(r.passing, 20.0, 1e-9);
+    CHECK_NEAR(r.ratio, psd_dx(&g, 32.0) / psd_dx(&g, 17.0), 1e-12);
+    CHECK(r.verdict == PSD_UNSTABLE);
+    psd u;
+    psd_init(&u);
+    u.n = 1;
+    u.f[0] = (psd_fraction){"F1", 2, 4, 2, 100};
+    CHECK(psd_sherard(&u, 1.0, &r) == CORE_OK);
+    CHECK(r.verdict == PSD_UNDEFINED); /* nothing finer than 1 mm */
+}
