@@ -1,0 +1,41 @@
+/*
+ * an_internal.h - private to src/analysis: run-length encoded images and the
+ * run-based labeller shared by label.c (whole images) and ch.c (sub-images).
+ */
+#ifndef SUFFSIM_AN_INTERNAL_H
+#define SUFFSIM_AN_INTERNAL_H
+
+#include "analysis.h"
+
+/* The solid runs of every row of an image: row y holds runs
+ * [row_start[y], row_start[y+1]), run i covering columns [s[i], e[i]). */
+typedef struct an_runs {
+    int w, h;
+    int32_t *row_start;  /* h + 1 entries */
+    int32_t *s, *e;
+    size_t n, cap;
+} an_runs;
+
+int an_runs_build(const an_image *img, an_runs *runs, core_error *err);
+void an_runs_free(an_runs *runs);
+
+/* Work space of the labeller, reused between windows. */
+typedef struct an_labeller {
+    size_t cap;
+    int32_t *s, *e, *row, *parent, *lab;
+    int32_t *wrow;       /* window row -> first local run, h + 1 entries */
+    int wrow_cap;
+    /* per-region integer moment sums (exact) */
+    int64_t *acc;        /* 6 per region: A, Sx, Sy, Sxx, Syy, Sxy */
+    size_t acc_cap;
+} an_labeller;
+
+void an_labeller_init(an_labeller *lb);
+void an_labeller_free(an_labeller *lb);
+/* Label the solid runs inside the window (x0, y0, w, h) of the image the runs
+ * come from; components are cut at the window's border.  Moments are in the
+ * window's 1-based coordinates.  out is reset and filled. */
+int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn, an_labeller *lb,
+                    an_regions *out, core_error *err);
+
+#endif

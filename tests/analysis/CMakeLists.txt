@@ -1,0 +1,2 @@
+# Tests of the homogeneity analysis (issue 5).
+suffsim_add_test_file(test_analysis test_analysis.c LIBS suffsim_analysis suffsim_io suffsim_core TIMEOUT 120)
