@@ -1,0 +1,67 @@
+/*
+ * sft.c - the rules of the sequential fill test, the REV rule and the MFBA
+ * growth factor (thesis sections 3.2-3.5, 4.3-4.4, appendix B).
+ */
+#include "pack.h"
+
+#include <math.h>
+
+int pack_sft_step_masses(const psd *p, double total_mass_kg, size_t k, double *mass_kg,
+                         double *step_total_kg, core_error *err)
+{
+    if (k == 0 || k > p->n)
+        return core_error_set(err, CORE_EINVAL, "SFT step F1..F%zu: the PSD has %zu fractions", k,
+                              p->n);
+    if (!(total_mass_kg > 0))
+        return core_error_set(err, CORE_EINVAL, "the sample mass must be positive, found %g kg",
+                              total_mass_kg);
+    double sum = 0;
+    for (size_t i = 0; i < k; i++) {
+        mass_kg[i] = total_mass_kg * p->f[i].mass / 100.0;
+        sum += mass_kg[i];
+    }
+    *step_total_kg = sum;
+    return CORE_OK;
+}
+
+size_t pack_sft_separation_plateau(const double *h, size_t n, double tol)
+{
+    double hmax = 0;
+    for (size_t i = 0; i < n; i++)
+        if (h[i] > hmax)
+            hmax = h[i];
+    for (size_t i = 0; i < n; i++)
+        if (h[i] >= (1.0 - tol) * hmax)
+            return i + 1;
+    return 0;
+}
+
+size_t pack_sft_separation_annp(const double *annp, size_t n)
+{
+    size_t best = 0;
+    double rise = 0;
+    for (size_t i = 0; i + 1 < n; i++)
+        if (annp[i + 1] - annp[i] > rise) {
+            rise = annp[i + 1] - annp[i];
+            best = i + 1;
+        }
+    return best;
+}
+
+void pack_rev_rule_eval(double mass_kg, double ratio, pack_rev_rule *out)
+{
+    /* eq. 4.3: M_REV > 3.2 kg; eq. 4.4: M_REV > 1.01 (D_cyl/D_max) - 1.66 kg
+     * and D_cyl/D_max >= 5. */
+    double lim = 1.01 * ratio - 1.66;
+    out->mass_limit_kg = lim > 3.2 ? lim : 3.2;
+    out->mass_ok = mass_kg > out->mass_limit_kg;
+    out->diameter_ok = ratio >= 5.0;
+    out->satisfied = out->mass_ok && out->diameter_ok;
+}
+
+double pack_mfba_growrate(double pressure, double target)
+{
+    /* Appendix B.2: growrate = 1.01^((growpress + growpressdelta - cpress) /
+     * growpress), growpressdelta = growpress / 1e4. */
+    return pow(1.01, (target + target / 1e4 - pressure) / target);
+}

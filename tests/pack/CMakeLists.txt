@@ -1,0 +1,1 @@
+suffsim_add_test_file(test_pack test_pack.c LIBS suffsim_pack suffsim_io suffsim_psd suffsim_core)

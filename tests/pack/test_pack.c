@@ -1,0 +1,178 @@
+/*
+ * test_pack.c - lattices, overlap-corrected porosity, the SFT rules, the REV
+ * rule and the MFBA growth factor.
+ */
+#include "harness.h"
+#include "io.h"
+#include "pack.h"
+
+#include <stdlib.h>
+
+TEST(simple_cubic_lattice_has_porosity_one_minus_pi_over_six)
+{
+    static const pack_lattice_kind kinds[] = {PACK_LATTICE_SC, PACK_LATTICE_BCC, PACK_LATTICE_FCC};
+    static const double exact[] = {1.0 - M_PI / 6.0, 1.0 - M_PI * sqrt(3.0) / 8.0,
+                                   1.0 - M_PI / (3.0 * sqrt(2.0))};
+    for (int k = 0; k < 3; k++) {
+        pack_spheres s;
+        pack_porosity p;
+        core_error e;
+        pack_spheres_init(&s);
+        CHECK(pack_lattice_generate(kinds[k], 0.002, 5, 4, 3, &s, &e) == CORE_OK);
+        CHECK(pack_porosity_compute(&s, &p, &e) == CORE_OK);
+        CHECK_NEAR(p.apparent, exact[k], 1e-12);
+        CHECK_NEAR(p.corrected, exact[k], 1e-12); /* touching spheres do not overlap */
+        CHECK_NEAR(1.0 - pack_lattice_solid_fraction(kinds[k]), exact[k], 1e-15);
+        pack_spheres_free(&s);
+    }
+    /* Touching neighbours: SC has 6, BCC 8, FCC 12 per sphere. */
+}
+
+/* A spherical cap of height h of a sphere of radius r: pi h^2 (3r - h) / 3. */
+static double cap(double r, double h)
+{
+    return M_PI * h * h * (3 * r - h) / 3.0;
+}
+
+TEST(overlap_corrected_porosity_is_exact_for_two_overlapping_spheres)
+{
+    double r1 = 0.01, r2 = 0.006, d = 0.013;
+    /* Independent route: the lens is two caps; the plane of intersection is
+     * at distance a = (d^2 + r1^2 - r2^2) / (2d) from centre 1. */
+    double a = (d * d + r1 * r1 - r2 * r2) / (2 * d);
+    double lens = cap(r1, r1 - a) + cap(r2, r2 - (d - a));
+    CHECK_NEAR(pack_lens_volume(r1, r2, d), lens, 1e-18);
+    pack_spheres s;
+    pack_porosity p;
+    core_error e;
+    pack_spheres_init(&s);
+    pack_spheres_push(&s, 0.05, 0.05, 0.05, r1, 0);
+    pack_spheres_push(&s, 0.05 + d, 0.05, 0.05, r2, 1);
+    s.box_hi[0] = s.box_hi[1] = s.box_hi[2] = 0.1;
+    CHECK(pack_porosity_compute(&s, &p, &e) == CORE_OK);
+    double vs = 4.0 / 3.0 * M_PI * (r1 * r1 * r1 + r2 * r2 * r2);
+    CHECK_NEAR(p.apparent, 1 - vs / 1e-3, 1e-15);
+    CHECK_NEAR(p.corrected, 1 - (vs - lens) / 1e-3, 1e-15);
+    CHECK_EQ_INT(p.overlapping_pairs, 1);
+    /* The same pair across a periodic boundary. */
+    s.x[0] = 0.004;
+    s.x[1] = 0.004 - d + 0.1;
+    s.periodic[0] = 1;
+    CHECK(pack_porosity_compute(&s, &p, &e) == CORE_OK);
+    CHECK_NEAR(p.overlap_volume, lens, 1e-18);
+    /* Contained and apart. */
+    CHECK_NEAR(pack_lens_volume(0.01, 0.002, 0.005), 4.0 / 3.0 * M_PI * 8e-9, 1e-21);
+    CHECK(pack_lens_volume(0.01, 0.002, 0.0121) == 0.0);
+    pack_spheres_free(&s);
+}
+
+TEST(multilevel_pair_search_finds_every_overlap_of_a_wide_psd)
+{
+    /* 1500 spheres, radii 0.05..5 mm (100:1), random positions: the overlap
+     * sum equals the brute-force O(N^2) sum, periodic and not. */
+    for (int periodic = 0; periodic < 2; periodic++) {
+        core_rng rng;
+        core_rng_init(&rng, 11, (uint64_t)periodic);
+        pack_spheres s;
+        pack_spheres_init(&s);
+        const double L = 0.04;
+        for (int i = 0; i < 1500; i++) {
+            double r = 5e-5 * pow(100.0, core_rng_uniform(&rng) * core_rng_uniform(&rng));
+            pack_spheres_push(&s, L * core_rng_uniform(&rng), L * core_rng_uniform(&rng),
+                              L * core_rng_uniform(&rng), r, 0);
+        }
+        s.box_hi[0] = s.box_hi[1] = s.box_hi[2] = L;
+        s.periodic[0] = s.periodic[1] = s.periodic[2] = periodic;
+        pack_porosity p;
+        core_error e;
+        CHECK(pack_porosity_compute(&s, &p, &e) == CORE_OK);
+        double brute = 0;
+        size_t pairs = 0;
+        for (size_t i = 0; i < s.n; i++)
+            for (size_t j = i + 1; j < s.n; j++) {
+                double d3[3] = {s.x[j] - s.x[i], s.y[j] - s.y[i], s.z[j] - s.z[i]};
+                for (int a = 0; a < 3 && periodic; a++)
+                    d3[a] -= L * nearbyint(d3[a] / L);
+                double d = sqrt(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
+                double v = pack_lens_volume(s.r[i], s.r[j], d);
+                if (v > 0) {
+                    brute += v;
+                    pairs++;
+                }
+            }
+        CHECK(pairs > 50);
+        CHECK_EQ_INT(p.overlapping_pairs, pairs);
+        CHECK_NEAR(p.overlap_volume, brute, 1e-12 * brute);
+        pack_spheres_free(&s);
+    }
+}
+
+/* Thesis Table 5.3 (SRT column) and Tables A.2-A.5 (SFT1..4 of PSD1): the
+ * skeleton F1..F4 (D_s = F4) under the 2 % plateau rule. */
+TEST(plateau_rule_finds_the_thesis_separation_point)
+{
+    static const double t53[] = {15.20, 19.70, 20.55, 21.70, 21.50, 21.90, 21.70};
+    static const double a2[] = {15.2, 19.7, 20.5, 21.7, 21.5, 21.9, 20.9, 21.4};
+    static const double a3[] = {15.5, 19.6, 20.6, 21.1, 21.2, 21.3, 20.6, 21.4};
+    static const double a4[] = {15.3, 20.1, 20.6, 21.1, 21.2, 21.3, 20.6, 21.4};
+    CHECK_EQ_INT(pack_sft_separation_plateau(t53, 7, 0.02), 4);
+    CHECK_EQ_INT(pack_sft_separation_plateau(a2, 8, 0.02), 4);
+    CHECK_EQ_INT(pack_sft_separation_plateau(a3, 8, 0.02), 4);
+    CHECK_EQ_INT(pack_sft_separation_plateau(a4, 8, 0.02), 4);
+    CHECK_EQ_INT(pack_sft_separation_plateau(t53, 0, 0.02), 0);
+}
+
+TEST(annp_rule_takes_the_largest_jump)
+{
+    static const double annp[] = {3.1, 3.6, 4.0, 4.3, 7.9, 8.2};
+    CHECK_EQ_INT(pack_sft_separation_annp(annp, 6), 4);
+    static const double flat[] = {5, 4, 3};
+    CHECK_EQ_INT(pack_sft_separation_annp(flat, 3), 0);
+}
+
+TEST(sft_step_masses_keep_each_fraction_mass)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/jobs/soils/psd2.yaml", th_source_dir());
+    core_errlist errs;
+    io_doc *doc;
+    io_doc_kind kind;
+    psd p;
+    core_errlist_init(&errs);
+    CHECK(io_load_document(path, &doc, &kind, &errs) == CORE_OK);
+    CHECK(io_psd_read(doc, io_doc_root(doc), "", &p, NULL, &errs) == CORE_OK);
+    io_doc_free(doc);
+    core_errlist_free(&errs);
+    /* Appendix B.1: M = 5.405 kg; F1 = 3.472 kg in every step; frakmass. */
+    static const double frakmass[6] = {3.472, 4.435, 4.641, 5.048, 5.202, 5.405};
+    for (size_t k = 1; k <= 6; k++) {
+        double m[6], tot;
+        core_error e;
+        CHECK(pack_sft_step_masses(&p, 5.405, k, m, &tot, &e) == CORE_OK);
+        CHECK_NEAR(m[0], 3.472, 5e-4);
+        CHECK_NEAR(tot, frakmass[k - 1], 3e-3);
+    }
+}
+
+TEST(rev_rule_is_eqs_4_3_and_4_4)
+{
+    pack_rev_rule r;
+    pack_rev_rule_eval(3.5, 5.0, &r);
+    CHECK_NEAR(r.mass_limit_kg, 3.39, 1e-12); /* 1.01 x 5 - 1.66 */
+    CHECK(r.satisfied);
+    pack_rev_rule_eval(3.3, 4.0, &r);
+    CHECK_NEAR(r.mass_limit_kg, 3.2, 0); /* eq. 4.3 dominates below ratio 4.8 */
+    CHECK(r.mass_ok && !r.diameter_ok && !r.satisfied);
+    pack_rev_rule_eval(5.0, 7.0, &r);
+    CHECK_NEAR(r.mass_limit_kg, 5.41, 1e-12);
+    CHECK(!r.mass_ok);
+}
+
+TEST(mfba_growrate_slows_near_the_target_pressure)
+{
+    double p0 = pack_mfba_growrate(0, 10e6), pt = pack_mfba_growrate(10e6, 10e6);
+    CHECK_NEAR(p0, pow(1.01, 1.0001), 1e-15);
+    CHECK_NEAR(pt, pow(1.01, 1e-4), 1e-15);
+    CHECK(pack_mfba_growrate(20e6, 10e6) < 1.0);
+    CHECK(p0 > pt && pt > 1.0);
+}
