@@ -194,6 +194,29 @@ int io_read_file(const char *path, size_t max, char **data, size_t *len, core_er
 
 /* ---- PNG images (owned by the analysis work, issue 5) ------------------------ */
 
+/* Largest PNG accepted: each side at most this many pixels, and at most
+ * IO_PNG_MAX_PIXELS pixels in all (a hostile header cannot make us allocate
+ * gigabytes). */
+#define IO_PNG_MAX_SIDE 65536u
+#define IO_PNG_MAX_PIXELS (1u << 28)
+
+/* Read a PNG of any colour type and bit depth as one grey channel, row-major:
+ * grey stays grey (1/2/4-bit expanded to 8), palette and RGB images are
+ * converted with MATLAB rgb2gray's weights (0.2989 R + 0.5870 G + 0.1140 B,
+ * rounded), alpha and tRNS are ignored.  *maxval is 255 for sources of up to
+ * 8 bits per sample and 65535 for 16-bit ones (kept at full depth).  *px is
+ * freed with core_free.  A truncated or corrupt file is CORE_EINVAL with
+ * libpng's message; an unreadable one CORE_EIO. */
+int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *maxval,
+                     core_error *err);
+
+/* Write a grey PNG of w x h bytes: bits = 1 writes nonzero as white (1) and
+ * zero as black, bits = 8 writes the bytes as they are.  zlevel is the zlib
+ * level (0..9, -1 the default). */
+int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bits, int zlevel,
+                      core_error *err);
+
+
 /* ---- SQLite results store and HDF5 run files (owned by the run engine, issue 3) */
 
 #endif /* SUFFSIM_IO_H */

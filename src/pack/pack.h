@@ -70,6 +70,18 @@ typedef struct pack_porosity {
 } pack_porosity;
 int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error *err);
 
+/* Every pair (i < j in no particular order) whose surfaces are closer than
+ * gap (d < r_i + r_j + gap, minimum image on periodic axes): fn(ctx, i, j, d).
+ * A multilevel grid keeps the cost per sphere independent of the size
+ * ratio. */
+typedef void (*pack_pair_fn)(void *ctx, size_t i, size_t j, double d);
+int pack_pairs(const pack_spheres *s, double gap, pack_pair_fn fn, void *ctx, core_error *err);
+/* Per sphere: contacts (overlapping neighbours) and neighbours with a
+ * surface gap below gap (the thesis's ANNP counts the latter). Either array
+ * may be NULL. */
+int pack_neighbours(const pack_spheres *s, double gap, int *contacts, int *neighbours,
+                    core_error *err);
+
 /* ---- the sequential fill test (thesis 3.2-3.5, 4.3, appendix B.1) ---------- */
 
 /* The SFT's cumulative mixtures: step k (1-based) holds F1..Fk with the mass

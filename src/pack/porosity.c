@@ -2,7 +2,7 @@
  * porosity.c - apparent and overlap-corrected porosity of a sphere packing.
  *
  * The overlap volume is the sum over overlapping pairs of the lens volume
- * (two spherical caps).  Pairs are found with a multilevel grid: each sphere
+ * (two spherical caps).  Pairs (pack_pairs, also used for neighbour counts) are found with a multilevel grid: each sphere
  * sits in the level of its size (level L holds radii in (r_max/2^(L+1),
  * r_max/2^L], cells of edge >= 2 r_max/2^L), and each sphere searches its
  * own and every coarser level over the cells within reach, so the cost per
@@ -87,7 +87,7 @@ static void grid_free(grid *g)
     core_free(g->lev_of);
 }
 
-static int grid_build(grid *g, const pack_spheres *s)
+static int grid_build(grid *g, const pack_spheres *s, double gap)
 {
     memset(g, 0, sizeof *g);
     g->s = s;
@@ -115,7 +115,7 @@ static int grid_build(grid *g, const pack_spheres *s)
     }
     for (int l = 0; l < g->nlev; l++) {
         level *L = &g->lv[l];
-        double c = 2.0 * (L->rmax > 0 ? L->rmax : rmax / ldexp(1.0, l));
+        double c = 2.0 * (L->rmax > 0 ? L->rmax : rmax / ldexp(1.0, l)) + gap;
         for (int a = 0; a < 3; a++) {
             L->cell[a] = c;
             if (s->periodic[a]) {
@@ -168,39 +168,24 @@ static double min_image(const grid *g, int a, double d)
     return d;
 }
 
-int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error *err)
+int pack_pairs(const pack_spheres *s, double gap, pack_pair_fn fn, void *ctx, core_error *err)
 {
     grid g;
-    memset(out, 0, sizeof *out);
-    double vbox = 1.0;
-    for (int a = 0; a < 3; a++)
-        vbox *= s->box_hi[a] - s->box_lo[a];
-    if (!(vbox > 0))
-        return core_error_set(err, CORE_EINVAL, "the box has no volume");
-    double vs = 0;
-    for (size_t i = 0; i < s->n; i++) {
-        if (!(s->r[i] > 0) || !isfinite(s->x[i] + s->y[i] + s->z[i]))
-            return core_error_set(err, CORE_EINVAL, "sphere %zu has radius %g or a bad position",
-                                  i, s->r[i]);
-        vs += 4.0 / 3.0 * M_PI * s->r[i] * s->r[i] * s->r[i];
-    }
-    if (s->n == 0) {
-        out->apparent = out->corrected = 1.0;
+    if (s->n == 0)
         return CORE_OK;
-    }
-    if (grid_build(&g, s)) {
+    if (!(gap >= 0))
+        return core_error_set(err, CORE_EINVAL, "the pair gap must be >= 0, found %g", gap);
+    if (grid_build(&g, s, gap)) {
         grid_free(&g);
         return core_error_set(err, CORE_ENOMEM, "out of memory for the pair grid");
     }
-    double vov = 0;
-    size_t pairs = 0;
     for (size_t i = 0; i < s->n; i++) {
         int li = g.lev_of[i];
         for (int l = 0; l <= li; l++) {
             const level *L = &g.lv[l];
             if (L->n == 0)
                 continue;
-            double reach = s->r[i] + L->rmax;
+            double reach = s->r[i] + L->rmax + gap;
             long c0[3], span[3];
             for (int a = 0; a < 3; a++) {
                 double p = a == 0 ? s->x[i] : a == 1 ? s->y[i] : s->z[i];
@@ -226,21 +211,85 @@ int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error 
                             double ddy = min_image(&g, 1, s->y[j] - s->y[i]);
                             double ddz = min_image(&g, 2, s->z[j] - s->z[i]);
                             double d = sqrt(ddx * ddx + ddy * ddy + ddz * ddz);
-                            if (d < s->r[i] + s->r[j]) {
-                                double v = pack_lens_volume(s->r[i], s->r[j], d);
-                                if (v > 0) {
-                                    vov += v;
-                                    pairs++;
-                                }
-                            }
+                            if (d < s->r[i] + s->r[j] + gap)
+                                fn(ctx, i, j, d);
                         }
                     }
         }
     }
     grid_free(&g);
-    out->apparent = 1.0 - vs / vbox;
-    out->corrected = 1.0 - (vs - vov) / vbox;
-    out->overlap_volume = vov;
-    out->overlapping_pairs = pairs;
     return CORE_OK;
+}
+
+typedef struct overlap_acc {
+    const pack_spheres *s;
+    double volume;
+    size_t pairs;
+} overlap_acc;
+
+static void add_overlap(void *ctx, size_t i, size_t j, double d)
+{
+    overlap_acc *a = ctx;
+    double v = pack_lens_volume(a->s->r[i], a->s->r[j], d);
+    if (v > 0) {
+        a->volume += v;
+        a->pairs++;
+    }
+}
+
+int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error *err)
+{
+    memset(out, 0, sizeof *out);
+    double vbox = 1.0;
+    for (int a = 0; a < 3; a++)
+        vbox *= s->box_hi[a] - s->box_lo[a];
+    if (!(vbox > 0))
+        return core_error_set(err, CORE_EINVAL, "the box has no volume");
+    double vs = 0;
+    for (size_t i = 0; i < s->n; i++) {
+        if (!(s->r[i] > 0) || !isfinite(s->x[i] + s->y[i] + s->z[i]))
+            return core_error_set(err, CORE_EINVAL, "sphere %zu has radius %g or a bad position",
+                                  i, s->r[i]);
+        vs += 4.0 / 3.0 * M_PI * s->r[i] * s->r[i] * s->r[i];
+    }
+    overlap_acc acc = {s, 0.0, 0};
+    int rc = pack_pairs(s, 0.0, add_overlap, &acc, err);
+    if (rc)
+        return rc;
+    out->apparent = 1.0 - vs / vbox;
+    out->corrected = 1.0 - (vs - acc.volume) / vbox;
+    out->overlap_volume = acc.volume;
+    out->overlapping_pairs = acc.pairs;
+    return CORE_OK;
+}
+
+typedef struct neigh_acc {
+    const pack_spheres *s;
+    double gap;
+    int *contacts, *neighbours;
+} neigh_acc;
+
+static void add_neighbour(void *ctx, size_t i, size_t j, double d)
+{
+    neigh_acc *a = ctx;
+    double surf = d - a->s->r[i] - a->s->r[j];
+    if (a->neighbours) {
+        a->neighbours[i]++;
+        a->neighbours[j]++;
+    }
+    if (surf < 0 && a->contacts) {
+        a->contacts[i]++;
+        a->contacts[j]++;
+    }
+}
+
+int pack_neighbours(const pack_spheres *s, double gap, int *contacts, int *neighbours,
+                    core_error *err)
+{
+    if (contacts)
+        memset(contacts, 0, s->n * sizeof *contacts);
+    if (neighbours)
+        memset(neighbours, 0, s->n * sizeof *neighbours);
+    neigh_acc acc = {s, gap, contacts, neighbours};
+    return pack_pairs(s, gap, add_neighbour, &acc, err);
 }

@@ -176,3 +176,23 @@ TEST(mfba_growrate_slows_near_the_target_pressure)
     CHECK(pack_mfba_growrate(20e6, 10e6) < 1.0);
     CHECK(p0 > pt && pt > 1.0);
 }
+
+TEST(lattice_neighbour_counts_are_the_coordination_numbers)
+{
+    static const pack_lattice_kind kinds[] = {PACK_LATTICE_SC, PACK_LATTICE_BCC, PACK_LATTICE_FCC};
+    static const int coord[] = {6, 8, 12};
+    for (int k = 0; k < 3; k++) {
+        pack_spheres s;
+        core_error e;
+        pack_spheres_init(&s);
+        CHECK(pack_lattice_generate(kinds[k], 0.001, 4, 4, 4, &s, &e) == CORE_OK);
+        int *nb = calloc(s.n, sizeof *nb);
+        /* A gap of 1 % of r: touching neighbours only (the next shell of SC is
+         * at 2 sqrt(2) r, of BCC at 2.31 r, of FCC at 2.83 r). */
+        CHECK(pack_neighbours(&s, 1e-5, NULL, nb, &e) == CORE_OK);
+        for (size_t i = 0; i < s.n; i++)
+            CHECK_EQ_INT(nb[i], coord[k]);
+        free(nb);
+        pack_spheres_free(&s);
+    }
+}

@@ -1,0 +1,300 @@
+/*
+ * test_analysis_png.c - PNG reading and writing (io/png.c) and `suffsim ch`
+ * on awkward images: blank, all solid, 1 x 1, non-square, 16-bit, palette,
+ * grey+alpha, 1-bit, truncated, not a PNG; under valgrind when present.
+ */
+#include "analysis.h"
+#include "harness.h"
+#include "io.h"
+
+#include <png.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#ifndef SUFFSIM_BINARY
+#define SUFFSIM_BINARY "suffsim"
+#endif
+
+/* Write a PNG of any type with libpng directly; samples are given as 16-bit
+ * values per channel (scaled down for 8-bit). */
+static int write_png(const char *path, int w, int h, int type, int depth, const uint16_t *s,
+                     int channels)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return -1;
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png_create_info_struct(png);
+    if (setjmp(png_jmpbuf(png))) {
+        fclose(f);
+        return -1;
+    }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, w, h, depth, type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    if (type == PNG_COLOR_TYPE_PALETTE) {
+        png_color pal[2] = {{10, 20, 30}, {250, 240, 230}};
+        png_set_PLTE(png, info, pal, 2);
+    }
+    png_write_info(png, info);
+    png_bytep row = malloc((size_t)w * channels * 2 + 8);
+    for (int y = 0; y < h; y++) {
+        for (int x = 0; x < w * channels; x++) {
+            uint16_t v = s[(size_t)y * w * channels + x];
+            if (depth == 16) {
+                row[2 * x] = v >> 8;
+                row[2 * x + 1] = v & 0xff;
+            } else {
+                row[x] = (png_byte)v;
+            }
+        }
+        png_write_row(png, row);
+    }
+    png_write_end(png, NULL);
+    png_destroy_write_struct(&png, &info);
+    free(row);
+    return fclose(f);
+}
+
+static void disks(uint16_t *s, int w, int h, int channels, uint16_t on, uint16_t off)
+{
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            int in = 0;
+            for (int cy = 6; cy < h + 6; cy += 14)
+                for (int cx = 6 + (cy / 14 % 2) * 5; cx < w + 6; cx += 13)
+                    in |= (x - cx) * (x - cx) + (y - cy) * (y - cy) <= 20;
+            for (int c = 0; c < channels; c++)
+                s[((size_t)y * w + x) * channels + c] = in ? on : off;
+        }
+}
+
+static char g_path[16][1200];
+
+/* Build the test images; returns how many. */
+static int make_images(void)
+{
+    const char *d = th_tmp_dir();
+    uint16_t *s = malloc(sizeof *s * 120 * 80 * 4);
+    int k = 0;
+    snprintf(g_path[k], sizeof g_path[k], "%s/blank.png", d);
+    disks(s, 50, 50, 1, 0, 0);
+    CHECK(write_png(g_path[k++], 50, 50, PNG_COLOR_TYPE_GRAY, 8, s, 1) == 0);
+    snprintf(g_path[k], sizeof g_path[k], "%s/solid.png", d);
+    disks(s, 50, 50, 1, 255, 255);
+    CHECK(write_png(g_path[k++], 50, 50, PNG_COLOR_TYPE_GRAY, 8, s, 1) == 0);
+    snprintf(g_path[k], sizeof g_path[k], "%s/one.png", d);
+    s[0] = 255;
+    CHECK(write_png(g_path[k++], 1, 1, PNG_COLOR_TYPE_GRAY, 8, s, 1) == 0);
+    snprintf(g_path[k], sizeof g_path[k], "%s/rgb_120x80.png", d);
+    disks(s, 120, 80, 3, 230, 20);
+    CHECK(write_png(g_path[k++], 120, 80, PNG_COLOR_TYPE_RGB, 8, s, 3) == 0);
+    snprintf(g_path[k], sizeof g_path[k], "%s/gray16.png", d);
+    disks(s, 120, 80, 1, 40000, 30000);   /* both sides of 0.5 * 65535 */
+    CHECK(write_png(g_path[k++], 120, 80, PNG_COLOR_TYPE_GRAY, 16, s, 1) == 0);
+    snprintf(g_path[k], sizeof g_path[k], "%s/palette.png", d);
+    disks(s, 120, 80, 1, 1, 0);
+    CHECK(write_png(g_path[k++], 120, 80, PNG_COLOR_TYPE_PALETTE, 8, s, 1) == 0);
+    snprintf(g_path[k], sizeof g_path[k], "%s/gray_alpha.png", d);
+    disks(s, 120, 80, 2, 200, 60);
+    CHECK(write_png(g_path[k++], 120, 80, PNG_COLOR_TYPE_GRAY_ALPHA, 8, s, 2) == 0);
+    /* truncated: the RGB file cut in the middle of its IDAT */
+    snprintf(g_path[k], sizeof g_path[k], "%s/truncated.png", d);
+    {
+        char *data;
+        size_t len;
+        core_error err;
+        CHECK(io_read_file(g_path[3], 1 << 20, &data, &len, &err) == 0);
+        FILE *f = fopen(g_path[k], "wb");
+        fwrite(data, 1, len / 2, f);
+        fclose(f);
+        core_free(data);
+    }
+    k++;
+    snprintf(g_path[k], sizeof g_path[k], "%s/not_a_png.png", d);
+    FILE *f = fopen(g_path[k++], "w");
+    fputs("P1\n1 1\n1\n", f);
+    fclose(f);
+    free(s);
+    return k;
+}
+
+TEST(png_read_converts_every_colour_type_to_the_same_binary_image)
+{
+    make_images();
+    core_error err;
+    an_image ref = {0, 0, NULL};
+    for (int i = 3; i <= 6; i++) {
+        an_gray g = {0, 0, NULL, 0};
+        CHECK_MSG(io_png_read_gray(g_path[i], &g.w, &g.h, &g.px, &g.maxval, &err) == 0, "%s", err.msg);
+        CHECK_EQ_INT(g.w, 120);
+        CHECK_EQ_INT(g.h, 80);
+        CHECK_EQ_INT(g.maxval, i == 4 ? 65535 : 255);
+        an_binarize_options bo = AN_BINARIZE_OPTIONS_INIT;
+        an_image img;
+        CHECK(an_binarize(&g, &bo, &img, &err) == 0);
+        if (i == 3) {
+            ref = img;
+            CHECK(an_image_solid_fraction(&ref) > 0.05);
+        } else {
+            CHECK_MSG(memcmp(ref.px, img.px, 120 * 80) == 0, "%s differs from the RGB image", g_path[i]);
+            an_image_destroy(&img);
+        }
+        an_gray_destroy(&g);
+    }
+    an_image_destroy(&ref);
+}
+
+TEST(png_rgb2gray_uses_matlab_weights)
+{
+    const char *path = "rgb1.png";
+    char full[1200];
+    snprintf(full, sizeof full, "%s/%s", th_tmp_dir(), path);
+    uint16_t s[3] = {200, 100, 50};
+    CHECK(write_png(full, 1, 1, PNG_COLOR_TYPE_RGB, 8, s, 3) == 0);
+    an_gray g;
+    core_error err;
+    CHECK(io_png_read_gray(full, &g.w, &g.h, &g.px, &g.maxval, &err) == 0);
+    /* round(0.298936*200 + 0.587043*100 + 0.114021*50) = round(124.19) */
+    CHECK_EQ_INT(g.px[0], 124);
+    an_gray_destroy(&g);
+}
+
+TEST(png_write_1_and_8_bit_round_trip)
+{
+    an_image img;
+    core_error err;
+    CHECK(an_image_create(&img, 13, 7, &err) == 0);
+    for (int i = 0; i < 13 * 7; i++)
+        img.px[i] = (i * 7 % 5) == 0;
+    char p1[1200], p8[1200];
+    snprintf(p1, sizeof p1, "%s/b1.png", th_tmp_dir());
+    snprintf(p8, sizeof p8, "%s/b8.png", th_tmp_dir());
+    CHECK(io_png_write_gray(p1, 13, 7, img.px, 1, 1, &err) == 0);
+    uint8_t *v8 = malloc(13 * 7);
+    for (int i = 0; i < 13 * 7; i++)
+        v8[i] = img.px[i] ? 255 : 0;
+    CHECK(io_png_write_gray(p8, 13, 7, v8, 8, -1, &err) == 0);
+    for (int k = 0; k < 2; k++) {
+        an_gray g;
+        CHECK(io_png_read_gray(k ? p8 : p1, &g.w, &g.h, &g.px, &g.maxval, &err) == 0);
+        for (int i = 0; i < 13 * 7; i++)
+            CHECK_EQ_INT(g.px[i] != 0, img.px[i]);
+        an_gray_destroy(&g);
+    }
+    CHECK(io_png_write_gray(p1, 13, 7, img.px, 4, 1, &err) == CORE_EINVAL);
+    free(v8);
+    an_image_destroy(&img);
+}
+
+TEST(png_truncated_and_foreign_files_are_clear_errors)
+{
+    int n = make_images();
+    core_error err;
+    an_gray g;
+    CHECK(io_png_read_gray(g_path[n - 2], &g.w, &g.h, &g.px, &g.maxval, &err) == CORE_EINVAL);
+    CHECK_CONTAINS(err.msg, "truncated");
+    CHECK(g.px == NULL);
+    CHECK(io_png_read_gray(g_path[n - 1], &g.w, &g.h, &g.px, &g.maxval, &err) == CORE_EINVAL);
+    CHECK_CONTAINS(err.msg, "not a PNG");
+    CHECK(io_png_read_gray("/nonexistent/x.png", &g.w, &g.h, &g.px, &g.maxval, &err) == CORE_EIO);
+}
+
+/* Run `suffsim ch FILE --json` (under valgrind when asked); returns the exit
+ * status, stdout in out. */
+static int run_ch(const char *file, const char *extra, int valgrind, char *out, size_t cap)
+{
+    char cmd[4000], outp[1300];
+    snprintf(outp, sizeof outp, "%s/ch_out.txt", th_tmp_dir());
+    const char *bin = getenv("SUFFSIM_BINARY") ? getenv("SUFFSIM_BINARY") : SUFFSIM_BINARY;
+    snprintf(cmd, sizeof cmd, "%s '%s' ch '%s' --json %s > '%s' 2>&1",
+             valgrind ? "valgrind -q --error-exitcode=99 --leak-check=full "
+                        "--errors-for-leak-kinds=definite,indirect"
+                      : "",
+             bin, file, extra, outp);
+    int st = system(cmd);
+    FILE *f = fopen(outp, "r");
+    size_t len = f ? fread(out, 1, cap - 1, f) : 0;
+    out[len] = 0;
+    if (f)
+        fclose(f);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void check_cli_on_images(int valgrind)
+{
+    int n = make_images();
+    static char out[20000];
+    /* expected exit codes: blank/solid run (undefined divisions), 1 x 1 is
+     * too small, the others run, truncated / foreign are input errors */
+    const int want[9] = {0, 0, 2, 0, 0, 0, 0, 2, 2};
+    for (int i = 0; i < n; i++) {
+        int rc = run_ch(g_path[i], "", valgrind, out, sizeof out);
+        CHECK_MSG(rc == want[i], "%s: exit %d, wanted %d:\n%s", g_path[i], rc, want[i], out);
+        if (i == 0 || i == 1) {
+            CHECK_CONTAINS(out, "\"defined\": false");
+            CHECK_CONTAINS(out, i == 0 ? "\"undefined_because\": \"number\""
+                                       : "\"undefined_because\": \"porosity\"");
+            CHECK(strstr(out, "nan") == NULL);
+        }
+        if (i == 2)
+            CHECK_CONTAINS(out, "too small");
+        if (i >= 3 && i <= 6) {
+            CHECK_CONTAINS(out, "\"side_px\": 16");   /* 80 px / 5 */
+            CHECK_CONTAINS(out, "\"mode\": \"corrected\"");
+        }
+        if (i == 7)
+            CHECK_CONTAINS(out, "truncated");
+    }
+}
+
+TEST(cli_ch_handles_awkward_pngs)
+{
+    check_cli_on_images(0);
+    static char out[20000];
+    CHECK(run_ch(g_path[3], "--compat matlab --params number,porosity,fractal --threshold otsu",
+                 0, out, sizeof out) == 0);
+    CHECK_CONTAINS(out, "\"mode\": \"matlab\"");
+    CHECK_CONTAINS(out, "\"threshold_method\": \"otsu\"");
+    CHECK_CONTAINS(out, "\"fractal\"");
+    CHECK(run_ch(g_path[3], "--params numbr", 0, out, sizeof out) == 2);
+    CHECK_CONTAINS(out, "unknown C_H parameter");
+    CHECK(run_ch(g_path[3], "--threshold 1.5", 0, out, sizeof out) == 2);
+}
+
+TEST(cli_ch_json_matches_the_library)
+{
+    make_images();
+    static char out[20000];
+    CHECK(run_ch(g_path[3], "--max-div 4", 0, out, sizeof out) == 0);
+    core_error err;
+    an_gray g;
+    CHECK(io_png_read_gray(g_path[3], &g.w, &g.h, &g.px, &g.maxval, &err) == 0);
+    an_image img;
+    CHECK(an_binarize(&g, NULL, &img, &err) == 0);
+    an_ch_options opt = AN_CH_OPTIONS_INIT;
+    opt.max_div = 4;
+    an_ch_result res;
+    CHECK(an_ch_compute(&img, &opt, &res, &err) == 0);
+    const char *p = out;
+    for (int k = 0; k < 4; k++) {
+        p = strstr(p, "\"ch_percent\": ");
+        CHECK(p != NULL);
+        if (!p)
+            break;
+        p += strlen("\"ch_percent\": ");
+        CHECK_NEAR(strtod(p, NULL), res.div[k].ch, 1e-12 * fabs(res.div[k].ch) + 1e-12);
+    }
+    an_image_destroy(&img);
+    an_gray_destroy(&g);
+}
+
+TEST(cli_ch_awkward_pngs_under_valgrind)
+{
+    if (system("valgrind --version >/dev/null 2>&1") != 0) {
+        fprintf(stderr, "SKIPPED: valgrind is not installed\n");
+        return;
+    }
+    check_cli_on_images(1);
+}
