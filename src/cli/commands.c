@@ -8,6 +8,7 @@
 extern const cli_command cli_cmd_validate;
 extern const cli_command cli_cmd_criteria;
 /* run engine (sched), issue 3: */
+extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query;
 /* dem, issue 4: */
 /* analysis, issue 5: */
 extern const cli_command cli_cmd_ch;
@@ -16,6 +17,7 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_validate,
     &cli_cmd_criteria,
     /* run engine (sched), issue 3: */
+    &cli_cmd_run, &cli_cmd_status, &cli_cmd_query,
     /* dem, issue 4: */
     /* analysis, issue 5: */
     &cli_cmd_ch,

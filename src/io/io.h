@@ -219,4 +219,122 @@ int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bit
 
 /* ---- SQLite results store and HDF5 run files (owned by the run engine, issue 3) */
 
+/* The results database (store.c; schema and views in docs/database.md).
+ * Opened read-write it is created when absent and migrated forward to
+ * IO_STORE_SCHEMA_VERSION (PRAGMA user_version); WAL mode, foreign keys on,
+ * a busy timeout.  Opened read-only nothing is created or migrated and every
+ * statement that could write is refused. */
+#define IO_STORE_SCHEMA_VERSION 1
+typedef struct io_store io_store;
+int io_store_open(const char *path, int readonly, io_store **out, core_error *err);
+void io_store_close(io_store *st);
+int io_store_begin(io_store *st, core_error *err);
+int io_store_commit(io_store *st, core_error *err);
+void io_store_rollback(io_store *st);
+
+/* A study: created or its job text and hash updated. */
+int io_store_study_put(io_store *st, const char *name, const char *job_path,
+                       const char *job_text, const char *job_hash, core_error *err);
+/* A planned run: inserted as pending unless the id is already there. */
+typedef struct io_store_run {
+    const char *id, *study, *job_type, *cell, *params_json;
+    long long seed;
+    long idx;   /* position in the sweep */
+} io_store_run;
+int io_store_run_put(io_store *st, const io_store_run *run, core_error *err);
+/* The state of a run: status ("" when absent), version and commit. */
+int io_store_run_state(io_store *st, const char *id, char status[16], char version[64],
+                       char commit[64], core_error *err);
+/* Mark a run running (attempts + 1), with host, version, commit, start time
+ * and the log path. */
+int io_store_run_start(io_store *st, const char *id, const char *host, const char *version,
+                       const char *commit, double start_epoch, const char *log_path,
+                       core_error *err);
+/* Set a run's status (and error text, NULL to keep none) without results. */
+int io_store_run_mark(io_store *st, const char *id, const char *status, const char *error,
+                      core_error *err);
+
+/* A finished run, merged in one transaction: its earlier metrics and cells
+ * replaced, status and times set, the HDF5 path recorded. */
+typedef struct io_store_metric {
+    const char *name, *unit;
+    double value, rel_tol;
+} io_store_metric;
+typedef struct io_store_cell {
+    const char *table, *column, *text;   /* text NULL: a number */
+    long row;
+    double value;
+} io_store_cell;
+typedef struct io_store_finish {
+    const char *status;   /* done, failed or interrupted */
+    const char *error;    /* NULL when none */
+    double start_epoch, end_epoch, wall_s, cpu_s;
+    long long particles, steps;
+    const char *h5_path, *result_path;
+    size_t nmetrics;
+    const io_store_metric *metrics;
+    size_t ncells;
+    const io_store_cell *cells;
+} io_store_finish;
+int io_store_run_finish(io_store *st, const char *id, const io_store_finish *fin,
+                        core_error *err);
+
+/* One value of a result row. */
+typedef enum io_value_type { IO_VAL_NULL = 0, IO_VAL_INT, IO_VAL_REAL, IO_VAL_TEXT } io_value_type;
+typedef struct io_value {
+    io_value_type type;
+    long long i;
+    double d;
+    const char *s;   /* IO_VAL_TEXT (also set for numbers: their text) */
+} io_value;
+/* Called once per row; a non-zero return stops the query and is returned. */
+typedef int (*io_store_row_fn)(void *ctx, int ncol, const char *const *names,
+                               const io_value *values);
+/* Run one SQL statement that only reads (sqlite3_stmt_readonly), with text
+ * parameters ?1..?n bound to params.  A statement that would write, or more
+ * than one statement, is refused with CORE_EINVAL. */
+int io_store_query(io_store *st, const char *sql, int nparams, const char *const *params,
+                   io_store_row_fn fn, void *ctx, core_error *err);
+/* Copy one study (its row, runs, metrics and cells) into a new database
+ * file at dst_path (which must not exist). */
+int io_store_export_study(io_store *st, const char *study, const char *dst_path,
+                          core_error *err);
+/* PRAGMA integrity_check: CORE_OK when "ok", else CORE_EFAIL with its text. */
+int io_store_check(io_store *st, core_error *err);
+
+/* HDF5 run files (h5run.c; layout in docs/run-engine.md).  The file is
+ * written as <final>.tmp.<pid> and renamed to final_path by commit, which
+ * also writes the XDMF file (<final without .h5>.xdmf) listing the frames. */
+typedef struct io_h5run io_h5run;
+typedef enum io_h5_type { IO_H5_F64 = 0, IO_H5_I32, IO_H5_U8 } io_h5_type;
+int io_h5run_create(const char *final_path, io_h5run **out, core_error *err);
+/* A string attribute of the root group ("parameters", "suffsim_version"). */
+int io_h5run_attr(io_h5run *h, const char *name, const char *value, core_error *err);
+/* A dataset at an absolute path; groups on the way are created. */
+int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims,
+                     io_h5_type type, const void *data, core_error *err);
+/* The next frame /frames/<k>: position (n x 3), radius, fraction,
+ * velocity (n x 3, may be NULL), contacts (may be NULL); attribute time. */
+int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position,
+                   const double *radius, const int *fraction, const double *velocity,
+                   const int *contacts, core_error *err);
+/* Close, rename into place and write the XDMF file; frees h either way. */
+int io_h5run_commit(io_h5run *h, core_error *err);
+/* Close and delete the temporary file; frees h. */
+void io_h5run_abort(io_h5run *h);
+
+/* Study archives (archive.c): a gzip-compressed POSIX ustar file.  The
+ * writer adds regular files under their archive names; the reader extracts
+ * into a directory and refuses absolute names, `..` components, links and
+ * anything but regular files and directories, and never writes outside dir. */
+typedef struct io_tar io_tar;
+int io_tar_create(const char *path, io_tar **out, core_error *err);
+int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_error *err);
+int io_tar_add_data(io_tar *t, const char *name, const void *data, size_t len, core_error *err);
+int io_tar_close(io_tar *t, core_error *err);   /* finishes the archive; frees t */
+/* Extract every member into dir (created when absent); the names extracted
+ * are passed to fn when non-NULL. */
+int io_tar_extract(const char *path, const char *dir,
+                   int (*fn)(void *ctx, const char *name), void *ctx, core_error *err);
+
 #endif /* SUFFSIM_IO_H */

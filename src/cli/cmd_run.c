@@ -1,0 +1,209 @@
+/*
+ * cmd_run.c - `suffsim run JOB`: expand a job's sweep into runs and run them
+ * (src/sched), or list them with --dry-run.
+ */
+#include "cli.h"
+#include "io.h"
+#include "sched.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static void help(FILE *out)
+{
+    fprintf(out,
+            "usage: suffsim run JOB [-j N] [--db PATH] [--results DIR] [--retry-failed]\n"
+            "                   [--rerun-stale] [--progress auto|live|plain|off] [--json]\n"
+            "       suffsim run JOB --dry-run [--json]\n\n"
+            "Run every run of the study JOB describes (its sweep: docs/run-engine.md), each in\n"
+            "its own worker process, and record them in the results database.  Runs already\n"
+            "done are skipped; interrupted ones are run again; failed ones only with\n"
+            "--retry-failed; runs done by another suffsim version or commit only with\n"
+            "--rerun-stale.  Ctrl-C stops cleanly (running runs are recorded interrupted).\n\n"
+            "  -j N             worker processes (default: all cores)\n"
+            "  --db PATH        results database (default results/suffsim.db)\n"
+            "  --results DIR    run files: DIR/<study>/<run-id>.{h5,xdmf,log,result}\n"
+            "                   (default results)\n"
+            "  --dry-run        list the runs (id and parameters) without running anything\n"
+            "  --json           with --dry-run: a JSON array of {\"id\", \"parameters\"};\n"
+            "                   otherwise the summary as one JSON object\n"
+            "  --progress MODE  live line (terminal), plain periodic lines, or off\n"
+            "                   (default auto: live on a terminal, plain otherwise)\n\n"
+            "Exit status: 0 every run done, 1 a run failed or was interrupted, 2 bad input.\n");
+}
+
+typedef struct progress_ctx {
+    int live;
+    double interval;
+    double last;
+    int printed_live;
+} progress_ctx;
+
+static void fmt_time(double s, char *buf, size_t n)
+{
+    if (s < 0)
+        snprintf(buf, n, "?");
+    else if (s < 100)
+        snprintf(buf, n, "%.1f s", s);
+    else if (s < 6000)
+        snprintf(buf, n, "%d min %02d s", (int)(s / 60), (int)s % 60);
+    else
+        snprintf(buf, n, "%.1f h", s / 3600);
+}
+
+static void on_progress(const sched_progress *p, void *vctx)
+{
+    progress_ctx *c = vctx;
+    char el[32], eta[32];
+    if (!c->live && !p->final && p->elapsed_s - c->last < c->interval)
+        return;
+    c->last = p->elapsed_s;
+    fmt_time(p->elapsed_s, el, sizeof el);
+    fmt_time(p->eta_s, eta, sizeof eta);
+    if (c->live) {
+        fprintf(stderr, "\r\033[K[%zu/%zu] done %zu, running %zu, failed %zu, interrupted %zu | %s, ETA %s",
+                p->finished, p->queued, p->done, p->running, p->failed, p->interrupted, el, eta);
+        if (p->long_id && p->long_elapsed_s > 2.0) {
+            if (p->long_fraction >= 0)
+                fprintf(stderr, " | %.8s %.0f%%", p->long_id, 100 * p->long_fraction);
+            else
+                fprintf(stderr, " | %.8s %.0f s", p->long_id, p->long_elapsed_s);
+        }
+        if (p->final)
+            fputc('\n', stderr);
+        c->printed_live = 1;
+    } else {
+        fprintf(stderr, "suffsim run: %zu/%zu finished (done %zu, failed %zu, interrupted %zu), "
+                        "%zu running, %s elapsed, ETA %s\n",
+                p->finished, p->queued, p->done, p->failed, p->interrupted, p->running, el, eta);
+    }
+    fflush(stderr);
+}
+
+static void dry_run(const sched_plan *plan, int json)
+{
+    size_t n = sched_plan_count(plan);
+    if (json) {
+        fputs("[", stdout);
+        for (size_t i = 0; i < n; i++) {
+            core_buf b;
+            core_buf_init(&b);
+            io_json j;
+            io_json_init(&j, &b, 0);
+            io_json_string(&j, sched_plan_run_id(plan, i));
+            printf("%s\n  {\"id\": %s, \"parameters\": %s}", i ? "," : "", b.data,
+                   sched_plan_run_json(plan, i));
+            core_buf_free(&b);
+        }
+        fputs(n ? "\n]\n" : "]\n", stdout);
+        return;
+    }
+    printf("study %s: %zu run(s)\n", sched_plan_study(plan), n);
+    for (size_t i = 0; i < n; i++)
+        printf("%s  %s\n", sched_plan_run_id(plan, i), sched_plan_run_json(plan, i));
+}
+
+static void print_summary(const sched_plan *plan, const sched_summary *s, double wall, int json)
+{
+    if (json) {
+        printf("{\"study\": \"%s\", \"runs\": %zu, \"skipped\": %zu, \"done\": %zu, \"failed\": %zu, "
+               "\"interrupted\": %zu, \"merged\": %zu, \"stale\": %zu, \"stopped\": %s, "
+               "\"wall_s\": %.3f}\n",
+               sched_plan_study(plan), s->total, s->skipped, s->done, s->failed, s->interrupted,
+               s->merged, s->stale, s->stopped ? "true" : "false", wall);
+        return;
+    }
+    printf("study %s: %zu run(s): %zu already done, %zu done now, %zu failed, %zu interrupted",
+           sched_plan_study(plan), s->total, s->skipped, s->done, s->failed, s->interrupted);
+    if (s->merged)
+        printf(", %zu merged from an earlier session", s->merged);
+    if (s->stale)
+        printf(", %zu by another suffsim version (--rerun-stale)", s->stale);
+    printf(" (%.1f s)\n", wall);
+}
+
+static int run(int argc, char **argv)
+{
+    const char *job = NULL, *mode = "auto";
+    int dry = 0, json = 0;
+    sched_options opt = SCHED_OPTIONS_INIT;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--dry-run") == 0) {
+            dry = 1;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "--retry-failed") == 0) {
+            opt.retry_failed = 1;
+        } else if (strcmp(a, "--rerun-stale") == 0) {
+            opt.rerun_stale = 1;
+        } else if ((strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0) && i + 1 < argc) {
+            char *end;
+            long n = strtol(argv[++i], &end, 10);
+            if (*end || n < 1 || n > 256)
+                return cli_usage_error("run", "-j: expected 1..256 workers, found '%s'", argv[i]);
+            opt.jobs = (int)n;
+        } else if (strcmp(a, "--db") == 0 && i + 1 < argc) {
+            opt.db_path = argv[++i];
+        } else if (strcmp(a, "--results") == 0 && i + 1 < argc) {
+            opt.results_dir = argv[++i];
+        } else if (strcmp(a, "--progress") == 0 && i + 1 < argc) {
+            mode = argv[++i];
+            if (strcmp(mode, "auto") && strcmp(mode, "live") && strcmp(mode, "plain") &&
+                strcmp(mode, "off"))
+                return cli_usage_error("run", "--progress: auto, live, plain or off, not '%s'",
+                                       mode);
+        } else if (a[0] == '-' && a[1]) {
+            return cli_usage_error("run", "unknown option '%s' (or its value is missing)", a);
+        } else if (job) {
+            return cli_usage_error("run", "one JOB at a time (found '%s' and '%s')", job, a);
+        } else {
+            job = a;
+        }
+    }
+    if (!job)
+        return cli_usage_error("run", "no JOB given");
+    core_errlist errs;
+    core_errlist_init(&errs);
+    sched_plan *plan = NULL;
+    int rc = sched_plan_load(job, &plan, &errs);
+    if (rc) {
+        cli_print_errors(&errs);
+        core_errlist_free(&errs);
+        return cli_exit_code(rc == CORE_EIO ? CORE_EINVAL : rc);
+    }
+    core_errlist_free(&errs);
+    if (dry) {
+        dry_run(plan, json);
+        sched_plan_free(plan);
+        return CLI_EXIT_OK;
+    }
+    progress_ctx pc = {0, 10.0, -1e9, 0};
+    if (strcmp(mode, "off") != 0) {
+        pc.live = strcmp(mode, "live") == 0 || (strcmp(mode, "auto") == 0 && isatty(2));
+        opt.progress = on_progress;
+        opt.progress_ctx = &pc;
+    }
+    sched_summary sum;
+    core_error err;
+    core_error_clear(&err);
+    double t0 = core_time_wall();
+    rc = sched_run(plan, &opt, &sum, &err);
+    if (rc && rc != CORE_EINTR) {
+        cli_print_error(&err);
+        sched_plan_free(plan);
+        return rc == CORE_EEXIST ? CLI_EXIT_FAIL : cli_exit_code(rc);
+    }
+    print_summary(plan, &sum, core_time_wall() - t0, json);
+    if (sum.failed)
+        fprintf(stderr, "suffsim run: %zu run(s) failed: `suffsim status %s` shows why; "
+                        "--retry-failed runs them again\n", sum.failed, sched_plan_study(plan));
+    if (rc == CORE_EINTR)
+        fprintf(stderr, "suffsim run: stopped; run the same command again to continue\n");
+    sched_plan_free(plan);
+    return rc || sum.failed || sum.interrupted ? CLI_EXIT_FAIL : CLI_EXIT_OK;
+}
+
+const cli_command cli_cmd_run = {"run", "run a study: every run of a job's sweep, in parallel, recorded",
+                                 run, help};

@@ -1,0 +1,214 @@
+/*
+ * cmd_status.c - `suffsim status [STUDY]`: what the results database holds
+ * about a study (or every study): runs by status, time spent, runs made by
+ * another suffsim version or commit (stale), and failures with the first
+ * line of their error.
+ */
+#include "cli.h"
+#include "io.h"
+#include "suffsim_version.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static void help(FILE *out)
+{
+    fprintf(out,
+            "usage: suffsim status [STUDY] [--db PATH] [--json] [--failures N]\n\n"
+            "Summarise a study (default: every study in the database): runs by status\n"
+            "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
+            "by another suffsim version or commit than this one (stale: re-run them with\n"
+            "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
+            "their error (at most N, default 10).\n\n"
+            "  --db PATH   results database (default results/suffsim.db)\n"
+            "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
+            "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}]}]}\n");
+}
+
+typedef struct study_info {
+    char name[128];
+    long counts[5];
+    double wall, cpu;
+    long stale;
+} study_info;
+
+static const char *const kStatus[5] = {"pending", "running", "done", "failed", "interrupted"};
+
+typedef struct sctx {
+    study_info *studies;
+    size_t n, cap;
+} sctx;
+
+static int on_study(void *vctx, int ncol, const char *const *names, const io_value *v)
+{
+    sctx *c = vctx;
+    (void)names;
+    (void)ncol;
+    if (core_grow((void **)&c->studies, &c->cap, c->n + 1, sizeof *c->studies))
+        return CORE_ENOMEM;
+    study_info *s = &c->studies[c->n++];
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "%s", v[0].s ? v[0].s : "");
+    return 0;
+}
+
+static int on_count(void *vctx, int ncol, const char *const *names, const io_value *v)
+{
+    study_info *s = vctx;
+    (void)names;
+    (void)ncol;
+    for (int k = 0; k < 5; k++)
+        if (v[0].s && strcmp(v[0].s, kStatus[k]) == 0)
+            s->counts[k] = (long)v[1].i;
+    s->wall += v[2].d;
+    s->cpu += v[3].d;
+    s->stale += (long)v[4].i;
+    return 0;
+}
+
+typedef struct fctx {
+    io_json *j;   /* NULL: text */
+} fctx;
+
+static int on_failure(void *vctx, int ncol, const char *const *names, const io_value *v)
+{
+    fctx *f = vctx;
+    (void)names;
+    (void)ncol;
+    const char *id = v[0].s ? v[0].s : "", *e = v[1].s ? v[1].s : "";
+    if (f->j) {
+        io_json_begin_object(f->j);
+        io_json_key(f->j, "id");
+        io_json_string(f->j, id);
+        io_json_key(f->j, "error");
+        io_json_string(f->j, e);
+        io_json_key(f->j, "log");
+        io_json_string(f->j, v[2].s);
+        io_json_end_object(f->j);
+    } else {
+        printf("  failed %s: %s\n", id, e);
+    }
+    return 0;
+}
+
+static int run(int argc, char **argv)
+{
+    const char *db = "results/suffsim.db", *study = NULL;
+    int json = 0;
+    long nfail = 10;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else if (strcmp(argv[i], "--db") == 0 && i + 1 < argc)
+            db = argv[++i];
+        else if (strcmp(argv[i], "--failures") == 0 && i + 1 < argc)
+            nfail = strtol(argv[++i], NULL, 10);
+        else if (argv[i][0] == '-' && argv[i][1])
+            return cli_usage_error("status", "unknown option '%s' (or its value is missing)",
+                                   argv[i]);
+        else if (study)
+            return cli_usage_error("status", "one STUDY at a time");
+        else
+            study = argv[i];
+    }
+    io_store *st = NULL;
+    core_error err;
+    core_error_clear(&err);
+    int rc = io_store_open(db, 1, &st, &err);
+    if (rc) {
+        cli_print_error(&err);
+        return CLI_EXIT_USAGE;
+    }
+    sctx c = {NULL, 0, 0};
+    const char *p1[1] = {study};
+    rc = study ? io_store_query(st, "SELECT name FROM studies WHERE name = ?1", 1, p1, on_study,
+                                &c, &err)
+               : io_store_query(st, "SELECT name FROM studies ORDER BY name", 0, NULL, on_study, &c,
+                                &err);
+    if (!rc && study && c.n == 0)
+        rc = core_error_set(&err, CORE_EINVAL, "no study '%s' in %s", study, db);
+    char lim[32];
+    snprintf(lim, sizeof lim, "%ld", nfail < 0 ? 0 : nfail);
+    for (size_t k = 0; !rc && k < c.n; k++) {
+        const char *p[3] = {c.studies[k].name, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT};
+        rc = io_store_query(st,
+                            "SELECT status, count(*), total(wall_s), total(cpu_s),"
+                            " sum(status = 'done' AND (version IS NOT ?2 OR git_commit IS NOT ?3))"
+                            " FROM runs WHERE study = ?1 GROUP BY status",
+                            3, p, on_count, &c.studies[k], &err);
+    }
+    core_buf out;
+    core_buf_init(&out);
+    io_json j;
+    io_json_init(&j, &out, 1);
+    if (!rc && json) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "studies");
+        io_json_begin_array(&j);
+    }
+    for (size_t k = 0; !rc && k < c.n; k++) {
+        study_info *s = &c.studies[k];
+        long total = 0;
+        for (int q = 0; q < 5; q++)
+            total += s->counts[q];
+        const char *p[2] = {s->name, lim};
+        if (json) {
+            io_json_begin_object(&j);
+            io_json_key(&j, "study");
+            io_json_string(&j, s->name);
+            io_json_key(&j, "runs");
+            io_json_int(&j, total);
+            io_json_key(&j, "counts");
+            io_json_begin_object(&j);
+            for (int q = 0; q < 5; q++) {
+                io_json_key(&j, kStatus[q]);
+                io_json_int(&j, s->counts[q]);
+            }
+            io_json_end_object(&j);
+            io_json_key(&j, "wall_s");
+            io_json_number(&j, s->wall);
+            io_json_key(&j, "cpu_s");
+            io_json_number(&j, s->cpu);
+            io_json_key(&j, "stale");
+            io_json_int(&j, s->stale);
+            io_json_key(&j, "failures");
+            io_json_begin_array(&j);
+        } else {
+            printf("study %s: %ld run(s): %ld done, %ld failed, %ld interrupted, %ld running, "
+                   "%ld pending; %.1f s wall, %.1f s CPU\n",
+                   s->name, total, s->counts[2], s->counts[3], s->counts[4], s->counts[1],
+                   s->counts[0], s->wall, s->cpu);
+            if (s->stale)
+                printf("  %ld done run(s) are stale (made by another suffsim version or commit "
+                       "than %s %s); `suffsim run JOB --rerun-stale` re-runs them\n",
+                       s->stale, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT);
+        }
+        fctx f = {json ? &j : NULL};
+        rc = io_store_query(st,
+                            "SELECT id, substr(error, 1, instr(error || char(10), char(10)) - 1),"
+                            " log_path FROM runs WHERE study = ?1 AND status = 'failed'"
+                            " ORDER BY idx LIMIT CAST(?2 AS INTEGER)",
+                            2, p, on_failure, &f, &err);
+        if (json) {
+            io_json_end_array(&j);
+            io_json_end_object(&j);
+        }
+    }
+    if (!rc && json) {
+        io_json_end_array(&j);
+        io_json_end_object(&j);
+        core_buf_puts(&out, "\n");
+        fputs(out.data, stdout);
+    }
+    core_buf_free(&out);
+    core_free(c.studies);
+    io_store_close(st);
+    if (rc) {
+        cli_print_error(&err);
+        return cli_exit_code(rc);
+    }
+    return CLI_EXIT_OK;
+}
+
+const cli_command cli_cmd_status = {"status", "summarise a study's runs in the results database",
+                                    run, help};

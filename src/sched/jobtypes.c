@@ -1,0 +1,25 @@
+/*
+ * jobtypes.c - the registry of job types: the job file's `type` names one
+ * of these.  Adding a job type is one file defining a sched_job_type and one
+ * line in each list below (see docs/run-engine.md).
+ */
+#include "sched.h"
+
+#include <string.h>
+
+extern const sched_job_type sched_job_synthetic;
+extern const sched_job_type sched_job_criteria;
+
+const sched_job_type *const sched_job_types[] = {
+    &sched_job_synthetic,
+    &sched_job_criteria,
+    NULL,
+};
+
+const sched_job_type *sched_job_type_find(const char *name)
+{
+    for (size_t i = 0; name && sched_job_types[i]; i++)
+        if (strcmp(sched_job_types[i]->name, name) == 0)
+            return sched_job_types[i];
+    return NULL;
+}

@@ -1,0 +1,201 @@
+/*
+ * sched.h - the public interface of suffsim's run engine.
+ *
+ * A job file describes a study; sched expands its `sweep` block into runs
+ * (a plan), gives every run a deterministic id (the shortened SHA-256 of the
+ * canonical JSON of its fully resolved parameters), runs each one in its own
+ * worker process and records the outcome in the SQLite results store and the
+ * run's HDF5 file (both in io).
+ *
+ * Two sides:
+ *   - job types (synthetic, criteria; later pa, sft, mfba, lattice) are
+ *     entries of a registry, found by the job file's `type`.  A job type is a
+ *     run function that gets the resolved parameters, the seed and an RNG,
+ *     and a result sink.  It never opens files or prints: what it computes
+ *     goes to the sink, what it says goes to core_log (the worker sends the
+ *     log to the run's log file).
+ *   - the scheduler: sched_plan_load, sched_run, sched_run_one.
+ *
+ * Crash safety: a worker never touches the database.  It writes the run's
+ * HDF5 file (temporary name, renamed when complete) and then a small result
+ * file <results>/<study>/<run-id>.result (also renamed into place); the
+ * scheduler merges that file into the database in one transaction.  So a
+ * `kill -9` of anything at any moment leaves either the old state or the new
+ * one, and a result file that was written but not merged is merged by the
+ * next `suffsim run` (or by `suffsim run-task`'s caller, for cluster back
+ * ends).
+ */
+#ifndef SUFFSIM_SCHED_H
+#define SUFFSIM_SCHED_H
+
+#include "core.h"
+#include "io.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* ---- the result sink (what a job type writes to) -------------------------- */
+
+typedef struct sched_sink sched_sink;
+
+/* A scalar result (SI unit or "verdict", "%", "1" ...).  rel_tol is the
+ * relative difference `suffsim replay` accepts (0: bit for bit).  A metric
+ * name may be given once per run (CORE_EEXIST otherwise). */
+int sched_sink_metric(sched_sink *s, const char *name, double value, const char *unit);
+int sched_sink_metric_tol(sched_sink *s, const char *name, double value, const char *unit,
+                          double rel_tol);
+
+/* One cell of a structured result: row `row` of table `table`, column
+ * `column`, a number (text NULL) or a text (value ignored).  The tables the
+ * database knows by name (docs/database.md: sft_steps, ch_sections, ...) get
+ * views over them; any other name is stored the same way. */
+int sched_sink_cell(sched_sink *s, const char *table, long row, const char *column, double value,
+                    const char *text);
+
+/* Bulk data for the run's HDF5 file (created on the first call).  path is an
+ * HDF5 path below the root ("/series/energy"); dims[ndims] row-major. */
+int sched_sink_dataset(sched_sink *s, const char *path, int ndims, const size_t *dims,
+                       const double *data);
+int sched_sink_dataset_u8(sched_sink *s, const char *path, int ndims, const size_t *dims,
+                          const uint8_t *data);
+
+/* One saved frame of particles: /frames/<index>/{position (n x 3), radius,
+ * fraction, velocity (n x 3), contacts}; velocity and contacts may be NULL.
+ * Frames are listed in the XDMF file beside the HDF5 file. */
+typedef struct sched_frame {
+    double time;             /* s */
+    size_t n;                /* particles */
+    const double *position;  /* 3n, m */
+    const double *radius;    /* n, m */
+    const int *fraction;     /* n, 0-based fraction index */
+    const double *velocity;  /* 3n, m/s, or NULL */
+    const int *contacts;     /* n, or NULL */
+} sched_frame;
+int sched_sink_frame(sched_sink *s, const sched_frame *frame);
+
+/* Particle count and steps of the run (runs.particles, runs.steps). */
+void sched_sink_counts(sched_sink *s, long long particles, long long steps);
+/* Progress of the run in [0, 1], shown by the scheduler for long runs. */
+void sched_sink_progress(sched_sink *s, double fraction);
+/* Non-zero once the run should stop (Ctrl-C, time limit): the job type then
+ * returns CORE_EINTR as soon as it can, and the run is recorded interrupted. */
+int sched_sink_should_stop(const sched_sink *s);
+
+/* ---- job types ---------------------------------------------------------------- */
+
+/* What a run function is given.  params is the whole resolved job (sweep
+ * values set, every default filled in), owned by doc; the seed is
+ * params.seed; rng is stream 0 of that seed (derive more streams with
+ * core_rng_init(&r, ctx->seed, core_rng_substream(0, label))). */
+typedef struct sched_run_ctx {
+    const io_doc *doc;
+    const io_node *params;
+    uint64_t seed;
+    core_rng *rng;
+    const char *run_id;
+    const char *study;
+} sched_run_ctx;
+
+/* Returns CORE_OK (the run is done), CORE_EINTR (stopped on request) or
+ * another CORE_E* code with err filled (the run failed). */
+typedef int (*sched_run_fn)(const sched_run_ctx *ctx, sched_sink *sink, core_error *err);
+
+typedef struct sched_job_type {
+    const char *name;          /* the job file's `type` */
+    const char *summary;       /* one line */
+    const char *schema_block;  /* the job property holding its parameters, or NULL */
+    sched_run_fn run;
+} sched_job_type;
+
+/* The registry (jobtypes.c): NULL-terminated, and lookup by name. */
+extern const sched_job_type *const sched_job_types[];
+const sched_job_type *sched_job_type_find(const char *name);
+
+/* ---- plans: a study's runs ------------------------------------------------------- */
+
+typedef struct sched_plan sched_plan;
+
+/* Load a job file, validate it, expand its sweep, resolve and hash every run.
+ * A psd `file:` include is inlined into the parameters, so a run is
+ * self-contained (and its id changes when the soil file does). */
+int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs);
+/* A plan from stored runs (replay): ids and canonical parameter JSON texts.
+ * Fails if a text does not hash to its id. */
+int sched_plan_from_params(const char *study, size_t n, const char *const *ids,
+                           const char *const *params_json, sched_plan **out, core_error *err);
+void sched_plan_free(sched_plan *plan);
+
+const char *sched_plan_study(const sched_plan *plan);
+const char *sched_plan_job_path(const sched_plan *plan);   /* "" for a replay plan */
+const char *sched_plan_job_text(const sched_plan *plan);   /* "" for a replay plan */
+size_t sched_plan_count(const sched_plan *plan);
+const char *sched_plan_run_id(const sched_plan *plan, size_t i);
+const io_node *sched_plan_run_params(const sched_plan *plan, size_t i);
+/* Canonical JSON of run i's parameters (owned by the plan). */
+const char *sched_plan_run_json(const sched_plan *plan, size_t i);
+/* Index of a run id (a unique prefix of at least 6 characters is enough),
+ * or -1. */
+long sched_plan_find(const sched_plan *plan, const char *id);
+
+#define SCHED_ID_LEN 16   /* hex characters of a run id */
+
+/* ---- running ---------------------------------------------------------------------- */
+
+/* The scheduler's state, passed to the progress callback whenever a run
+ * starts or ends and about every 0.2 s while runs go on; the CLI renders it
+ * (a live line on a terminal, periodic plain lines otherwise). */
+typedef struct sched_progress {
+    size_t total;        /* runs considered */
+    size_t skipped;      /* already done */
+    size_t queued;       /* to be run in this session */
+    size_t finished;     /* of the queued ones: done + failed + interrupted */
+    size_t done, failed, interrupted, running;
+    double elapsed_s;
+    double eta_s;        /* < 0: not known yet */
+    const char *long_id; /* the longest-running run now (NULL: none) */
+    double long_fraction;   /* its progress in [0, 1], < 0 when it reports none */
+    double long_elapsed_s;
+    int final;           /* the last call */
+} sched_progress;
+typedef void (*sched_progress_fn)(const sched_progress *p, void *ctx);
+
+typedef struct sched_options {
+    int jobs;                   /* worker processes; 0 = all cores */
+    const char *db_path;        /* results/suffsim.db */
+    const char *results_dir;    /* results */
+    int retry_failed;           /* re-run failed runs too */
+    int rerun_stale;            /* re-run done runs made by another version/commit */
+    sched_progress_fn progress; /* NULL: none */
+    void *progress_ctx;
+    const size_t *only;         /* run only these plan indices (NULL: all) */
+    size_t nonly;
+} sched_options;
+#define SCHED_OPTIONS_INIT {0, "results/suffsim.db", "results", 0, 0, NULL, NULL, NULL, 0}
+
+typedef struct sched_summary {
+    size_t total;        /* runs in the plan (or in `only`) */
+    size_t skipped;      /* already done */
+    size_t done, failed, interrupted;   /* of the runs started now */
+    size_t merged;       /* result files of an earlier session merged */
+    size_t stale;        /* done runs of another version (skipped or re-run) */
+    int stopped;         /* a stop was requested (SIGINT/SIGTERM) */
+} sched_summary;
+
+/* Run the plan: record the study and its runs, skip finished ones, run the
+ * rest on opt->jobs workers.  Returns CORE_OK when the scheduling itself
+ * worked (runs may have failed: see sum), CORE_EINTR when stopped,
+ * CORE_EEXIST when another scheduler holds the database. */
+int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *sum,
+              core_error *err);
+
+/* Run plan index i in this process (the worker body, and `suffsim run-task`):
+ * writes <results>/<study>/<id>.h5 (+ .xdmf) when the job writes bulk data,
+ * the log <id>.log and the result file <id>.result.  Returns the run's own
+ * outcome code (CORE_OK: done). */
+int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, core_error *err);
+
+/* Paths of a run's files (buffers of size >= 1024). */
+void sched_run_path(const char *results_dir, const char *study, const char *id, const char *ext,
+                    char *buf, size_t size);
+
+#endif /* SUFFSIM_SCHED_H */

@@ -1,0 +1,523 @@
+/*
+ * scheduler.c - `suffsim run`: the study's runs on N worker processes.
+ *
+ * The scheduler is the database's only writer (a lock file beside the
+ * database keeps a second scheduler out).  Per run:
+ *   1. delete a stale result file, mark the run running (one commit);
+ *   2. fork a worker, which runs it (worker.c) and writes its result file;
+ *   3. when the worker ends, merge the result file, or, when there is none,
+ *      record the crash, in one transaction.
+ * A scheduler killed between 1 and 3 leaves runs marked running: the next
+ * scheduler (holding the lock, so nobody else can be running them) merges
+ * their result files if the workers got that far, and otherwise marks them
+ * interrupted and runs them again.
+ *
+ * Signals: SIGINT/SIGTERM stop the scheduler cleanly (no new runs, SIGTERM
+ * to the workers, which stop and report interrupted; a second signal kills
+ * them).  Workers ignore SIGINT (a terminal's Ctrl-C reaches the whole
+ * process group; the scheduler decides) and die with the scheduler
+ * (PR_SET_PDEATHSIG on Linux).
+ */
+#include "sched_int.h"
+#include "suffsim_version.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+
+extern volatile int sched_worker_stop;
+extern int sched_worker_progress_fd;
+
+static volatile sig_atomic_t g_stop_requests;
+
+static void on_stop_signal(int sig)
+{
+    (void)sig;
+    g_stop_requests++;
+}
+
+static void on_worker_term(int sig)
+{
+    (void)sig;
+    sched_worker_stop = 1;
+}
+
+typedef struct slot {
+    pid_t pid;      /* 0: free */
+    size_t run;     /* plan index */
+    int fd;         /* progress pipe, read end */
+    double t0;
+    double fraction;   /* last progress reported, < 0 none */
+    char buf[128];
+    size_t blen;
+} slot;
+
+typedef struct sched_state {
+    const sched_plan *plan;
+    const sched_options *opt;
+    io_store *st;
+    char host[256];
+    sched_summary *sum;
+    sched_progress prog;
+    double t0;
+    double last_report;
+} sched_state;
+
+static int ncores(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}
+
+/* Last lines of a log file, for a crashed run's error text. */
+static void log_tail(const char *path, core_buf *out)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return;
+    char buf[2048];
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f);
+    fseek(f, size > (long)sizeof buf - 1 ? size - (long)sizeof buf + 1 : 0, SEEK_SET);
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    if (n)
+        core_buf_printf(out, "\nlog tail (%s):\n%s", path, buf);
+}
+
+/* Merge a run's result file into the database. */
+static int merge_result(sched_state *s, size_t i, const sched_result *r, const char *res_path,
+                        core_error *err)
+{
+    io_store_metric *m = core_calloc(r->nmetrics + 1, sizeof *m);
+    io_store_cell *c = core_calloc(r->ncells + 1, sizeof *c);
+    int rc = CORE_ENOMEM;
+    if (!m || !c) {
+        core_error_set(err, rc, "out of memory");
+        goto out_free;
+    }
+    for (size_t k = 0; k < r->nmetrics; k++)
+        m[k] = (io_store_metric){r->metrics[k].name, r->metrics[k].unit, r->metrics[k].value,
+                                 r->metrics[k].rel_tol};
+    for (size_t k = 0; k < r->ncells; k++)
+        c[k] = (io_store_cell){r->cells[k].table, r->cells[k].column, r->cells[k].text,
+                               r->cells[k].row, r->cells[k].value};
+    io_store_finish f = {r->status, r->error, r->start_epoch, r->end_epoch, r->wall_s, r->cpu_s,
+                         r->particles, r->steps, r->h5_path, res_path, r->nmetrics, m,
+                         r->ncells, c};
+    rc = io_store_run_finish(s->st, s->plan->runs[i].id, &f, err);
+out_free:
+    core_free(m);
+    core_free(c);
+    return rc;
+}
+
+static void count_status(sched_state *s, const char *status)
+{
+    if (strcmp(status, "done") == 0) {
+        s->sum->done++;
+        s->prog.done++;
+    } else if (strcmp(status, "interrupted") == 0) {
+        s->sum->interrupted++;
+        s->prog.interrupted++;
+    } else {
+        s->sum->failed++;
+        s->prog.failed++;
+    }
+    s->prog.finished++;
+}
+
+/* A worker ended: merge its result file or record what happened to it. */
+static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
+{
+    const plan_run *run = &s->plan->runs[sl->run];
+    char res[1024], logp[1024];
+    sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".result", res, sizeof res);
+    sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".log", logp, sizeof logp);
+    sched_result r;
+    core_error e;
+    core_error_clear(&e);
+    int rc;
+    if (sched_result_read(res, &r, &e) == CORE_OK) {
+        rc = merge_result(s, sl->run, &r, res, err);
+        if (!rc)
+            count_status(s, r.status);
+        sched_result_free(&r);
+        return rc;
+    }
+    /* No result: the worker crashed or was killed. */
+    core_buf msg;
+    core_buf_init(&msg);
+    const char *status = "failed";
+    if (WIFSIGNALED(wstatus)) {
+        int sig = WTERMSIG(wstatus);
+        int outside = sig == SIGKILL || sig == SIGTERM || sig == SIGINT || sig == SIGHUP;
+        if (outside)
+            status = "interrupted";
+        core_buf_printf(&msg, "%s: worker %s by signal %d (%s)", outside ? "CORE_EINTR" : "CORE_EFAIL",
+                        outside ? "killed" : "crashed", sig, strsignal(sig));
+    } else {
+        core_buf_printf(&msg, "CORE_EFAIL: worker exited with status %d and left no result",
+                        WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
+    }
+    log_tail(logp, &msg);
+    double now = core_time_epoch();
+    io_store_finish f = {status, msg.data, now - (core_time_wall() - sl->t0), now,
+                         core_time_wall() - sl->t0, 0.0, 0, 0, NULL, NULL, 0, NULL, 0, NULL};
+    rc = io_store_run_finish(s->st, run->id, &f, err);
+    core_buf_free(&msg);
+    if (!rc)
+        count_status(s, status);
+    return rc;
+}
+
+static void report(sched_state *s, slot *slots, int nslots, int final)
+{
+    double now = core_time_wall();
+    if (!s->opt->progress || (!final && now - s->last_report < 0.2))
+        return;
+    s->last_report = now;
+    sched_progress *p = &s->prog;
+    p->elapsed_s = now - s->t0;
+    p->running = 0;
+    p->long_id = NULL;
+    p->long_fraction = -1;
+    p->long_elapsed_s = 0;
+    for (int k = 0; k < nslots; k++) {
+        if (!slots[k].pid)
+            continue;
+        p->running++;
+        double el = now - slots[k].t0;
+        if (el > p->long_elapsed_s) {
+            p->long_elapsed_s = el;
+            p->long_id = s->plan->runs[slots[k].run].id;
+            p->long_fraction = slots[k].fraction;
+        }
+    }
+    p->eta_s = p->finished ? p->elapsed_s / (double)p->finished * (double)(p->queued - p->finished)
+                           : -1.0;
+    p->final = final;
+    s->opt->progress(p, s->opt->progress_ctx);
+}
+
+static void read_progress(slot *sl)
+{
+    ssize_t n = read(sl->fd, sl->buf + sl->blen, sizeof sl->buf - 1 - sl->blen);
+    if (n <= 0)
+        return;
+    sl->blen += (size_t)n;
+    sl->buf[sl->blen] = '\0';
+    char *last = NULL;
+    for (char *p = sl->buf; (p = strchr(p, '\n')); p++)
+        last = p;
+    if (!last)
+        return;
+    *last = '\0';
+    char *start = strrchr(sl->buf, '\n');
+    sl->fraction = strtod(start ? start + 1 : sl->buf, NULL);
+    sl->blen = 0;
+}
+
+/* The child side of a fork: never returns. */
+static void worker_main(const sched_state *s, size_t i, int fd, pid_t parent)
+{
+    signal(SIGINT, SIG_IGN);
+    signal(SIGPIPE, SIG_IGN);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_worker_term;
+    sigaction(SIGTERM, &sa, NULL);
+#ifdef __linux__
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+#endif
+    if (getppid() != parent)
+        _exit(3);
+    char logp[1024];
+    sched_run_path(s->opt->results_dir, s->plan->study, s->plan->runs[i].id, ".log", logp,
+                   sizeof logp);
+    int lfd = open(logp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (lfd >= 0) {
+        dup2(lfd, 1);
+        dup2(lfd, 2);
+        close(lfd);
+    }
+    int nul = open("/dev/null", O_RDONLY);
+    if (nul >= 0) {
+        dup2(nul, 0);
+        close(nul);
+    }
+    sched_worker_progress_fd = fd;
+    core_error e;
+    core_error_clear(&e);
+    int rc = sched_run_one(s->plan, i, s->opt->results_dir, &e);
+    fflush(NULL);
+    _exit(rc == CORE_OK ? 0 : rc == CORE_EINTR ? 4 : 1);
+}
+
+static int launch(sched_state *s, slot *sl, size_t i, core_error *err)
+{
+    const plan_run *run = &s->plan->runs[i];
+    char res[1024], logp[1024];
+    sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".result", res, sizeof res);
+    sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".log", logp, sizeof logp);
+    if (unlink(res) != 0 && errno != ENOENT)
+        return core_error_set(err, CORE_EIO, "cannot remove the old %s: %s", res, strerror(errno));
+    double now = core_time_epoch();
+    int rc = io_store_run_start(s->st, run->id, s->host, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT, now,
+                                logp, err);
+    if (rc)
+        return rc;
+    int p[2];
+    if (pipe(p) != 0)
+        return core_error_set(err, CORE_EIO, "pipe: %s", strerror(errno));
+    fflush(NULL);
+    pid_t parent = getpid();
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(p[0]);
+        close(p[1]);
+        return core_error_set(err, CORE_EIO, "fork: %s", strerror(errno));
+    }
+    if (pid == 0) {
+        close(p[0]);
+        worker_main(s, i, p[1], parent);
+    }
+    close(p[1]);
+    fcntl(p[0], F_SETFL, O_NONBLOCK);
+    *sl = (slot){pid, i, p[0], core_time_wall(), -1.0, {0}, 0};
+    return CORE_OK;
+}
+
+/* Decide for each run of the plan whether it runs now; merge leftovers. */
+static int triage(sched_state *s, size_t *queue, size_t *nqueue, core_error *err)
+{
+    const sched_plan *plan = s->plan;
+    size_t n = s->opt->only ? s->opt->nonly : plan->n;
+    *nqueue = 0;
+    for (size_t k = 0; k < n; k++) {
+        size_t i = s->opt->only ? s->opt->only[k] : k;
+        const plan_run *run = &plan->runs[i];
+        char status[16], version[64], commit[64];
+        int rc = io_store_run_state(s->st, run->id, status, version, commit, err);
+        if (rc)
+            return rc;
+        if (strcmp(status, "running") == 0) {
+            /* Left by a scheduler that died: nobody runs it now (we hold the lock). */
+            char res[1024];
+            sched_result r;
+            core_error e;
+            sched_run_path(s->opt->results_dir, plan->study, run->id, ".result", res, sizeof res);
+            if (sched_result_read(res, &r, &e) == CORE_OK) {
+                rc = merge_result(s, i, &r, res, err);
+                snprintf(status, sizeof status, "%s", r.status);
+                sched_result_free(&r);
+                if (rc)
+                    return rc;
+                s->sum->merged++;
+            } else {
+                if ((rc = io_store_run_mark(s->st, run->id, "interrupted",
+                                            "CORE_EINTR: the scheduler stopped while the run was "
+                                            "running", err)))
+                    return rc;
+                snprintf(status, sizeof status, "interrupted");
+            }
+        }
+        int go;
+        if (strcmp(status, "done") == 0) {
+            int stale = strcmp(version, SUFFSIM_VERSION) != 0 ||
+                        strcmp(commit, SUFFSIM_GIT_COMMIT) != 0;
+            s->sum->stale += (size_t)stale;
+            go = stale && s->opt->rerun_stale;
+        } else if (strcmp(status, "failed") == 0) {
+            go = s->opt->retry_failed;
+        } else {
+            go = 1;   /* pending, interrupted */
+        }
+        if (go)
+            queue[(*nqueue)++] = i;
+        else
+            s->sum->skipped++;
+    }
+    return CORE_OK;
+}
+
+static int record_plan(sched_state *s, core_error *err)
+{
+    const sched_plan *plan = s->plan;
+    int rc = io_store_begin(s->st, err);
+    if (rc)
+        return rc;
+    rc = io_store_study_put(s->st, plan->study, plan->job_path ? plan->job_path : "",
+                            plan->job_text ? plan->job_text : "", plan->job_hash, err);
+    for (size_t i = 0; !rc && i < plan->n; i++) {
+        const plan_run *r = &plan->runs[i];
+        io_store_run run = {r->id, plan->study, r->type->name, r->cell, r->json,
+                            (long long)r->seed, (long)i};
+        rc = io_store_run_put(s->st, &run, err);
+    }
+    if (rc) {
+        io_store_rollback(s->st);
+        return rc;
+    }
+    return io_store_commit(s->st, err);
+}
+
+static int lock_db(const char *db_path, int *fd, core_error *err)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s.lock", db_path);
+    *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (*fd < 0)
+        return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
+    if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+        close(*fd);
+        *fd = -1;
+        return core_error_set(err, CORE_EEXIST,
+                              "another `suffsim run` is using %s (lock %s held); wait for it or "
+                              "use another --db", db_path, path);
+    }
+    return CORE_OK;
+}
+
+/* The main loop: keep `nslots` workers busy until the queue is empty. */
+static int loop(sched_state *s, const size_t *queue, size_t nqueue, int nslots, core_error *err)
+{
+    slot slots[256];
+    struct pollfd pfd[256];
+    memset(slots, 0, sizeof slots);
+    size_t next = 0;
+    int running = 0, rc = CORE_OK, signalled = 0;
+    while (next < nqueue || running > 0) {
+        if (g_stop_requests && !s->sum->stopped) {
+            s->sum->stopped = 1;
+            for (int k = 0; k < nslots; k++)
+                if (slots[k].pid)
+                    kill(slots[k].pid, SIGTERM);
+            signalled = 1;
+        }
+        if (g_stop_requests > 1 && signalled == 1) {
+            for (int k = 0; k < nslots; k++)
+                if (slots[k].pid)
+                    kill(slots[k].pid, SIGKILL);
+            signalled = 2;
+        }
+        while (!s->sum->stopped && !rc && next < nqueue && running < nslots) {
+            int k = 0;
+            while (slots[k].pid)
+                k++;
+            if ((rc = launch(s, &slots[k], queue[next], err)))
+                break;
+            next++;
+            running++;
+            report(s, slots, nslots, 0);
+        }
+        if (rc && running == 0)
+            break;
+        if (s->sum->stopped && running == 0)
+            break;
+        int np = 0, map[256];
+        for (int k = 0; k < nslots; k++)
+            if (slots[k].pid) {
+                pfd[np] = (struct pollfd){slots[k].fd, POLLIN, 0};
+                map[np++] = k;
+            }
+        int pr = poll(pfd, (nfds_t)np, 200);
+        if (pr < 0 && errno != EINTR) {
+            rc = core_error_set(err, CORE_EIO, "poll: %s", strerror(errno));
+            break;
+        }
+        for (int q = 0; pr > 0 && q < np; q++) {
+            slot *sl = &slots[map[q]];
+            if (pfd[q].revents & POLLIN)
+                read_progress(sl);
+            if (pfd[q].revents & (POLLHUP | POLLERR | POLLNVAL)) {
+                int wstatus = 0;
+                while (waitpid(sl->pid, &wstatus, 0) < 0 && errno == EINTR)
+                    ;
+                close(sl->fd);
+                int r2 = reap(s, sl, wstatus, err);
+                if (r2 && !rc)
+                    rc = r2;
+                sl->pid = 0;
+                running--;
+            }
+        }
+        report(s, slots, nslots, 0);
+    }
+    return rc;
+}
+
+int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *sum,
+              core_error *err)
+{
+    int lock_fd = -1, rc;
+    size_t *queue = NULL;
+    memset(sum, 0, sizeof *sum);
+    sched_state s;
+    memset(&s, 0, sizeof s);
+    s.plan = plan;
+    s.opt = opt;
+    s.sum = sum;
+    s.t0 = core_time_wall();
+    if (gethostname(s.host, sizeof s.host) != 0)
+        snprintf(s.host, sizeof s.host, "unknown");
+    if ((rc = sched_mkdirs(opt->db_path, 1, err)) || (rc = sched_mkdirs(opt->results_dir, 0, err)))
+        return rc;
+    char study_dir[1024];
+    snprintf(study_dir, sizeof study_dir, "%s/%s", opt->results_dir, plan->study);
+    if ((rc = sched_mkdirs(study_dir, 0, err)))
+        return rc;
+    if ((rc = lock_db(opt->db_path, &lock_fd, err)))
+        return rc;
+    if ((rc = io_store_open(opt->db_path, 0, &s.st, err)))
+        goto out_unlock;
+    if ((rc = record_plan(&s, err)))
+        goto out_close;
+    sum->total = opt->only ? opt->nonly : plan->n;
+    queue = core_malloc((plan->n + 1) * sizeof *queue);
+    if (!queue) {
+        rc = core_error_set(err, CORE_ENOMEM, "out of memory");
+        goto out_close;
+    }
+    size_t nqueue;
+    if ((rc = triage(&s, queue, &nqueue, err)))
+        goto out_close;
+    s.prog.total = sum->total;
+    s.prog.skipped = sum->skipped;
+    s.prog.queued = nqueue;
+
+    int nslots = opt->jobs > 0 ? opt->jobs : ncores();
+    if (nslots > 256)
+        nslots = 256;
+    struct sigaction sa, old_int, old_term;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;   /* no SA_RESTART: poll() returns at once */
+    g_stop_requests = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    rc = loop(&s, queue, nqueue, nslots, err);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    report(&s, NULL, 0, 1);
+    if (!rc && sum->stopped)
+        rc = core_error_set(err, CORE_EINTR, "stopped on request: %zu run(s) interrupted",
+                            sum->interrupted);
+out_close:
+    core_free(queue);
+    io_store_close(s.st);
+out_unlock:
+    if (lock_fd >= 0)
+        close(lock_fd);
+    return rc;
+}

@@ -1,0 +1,105 @@
+/*
+ * worker.c - one run, start to end, in the calling process: the body of a
+ * worker process and of `suffsim run-task`.
+ *
+ * Order of writes (what makes a kill at any moment harmless): the HDF5 file
+ * under a temporary name, renamed; then the result file, renamed.  The
+ * scheduler merges only a complete result file, and points the database to
+ * the HDF5 file only then.
+ */
+#include "sched_int.h"
+
+#include <stdio.h>
+#include <string.h>
+
+void sched_run_path(const char *results_dir, const char *study, const char *id, const char *ext,
+                    char *buf, size_t size)
+{
+    snprintf(buf, size, "%s/%s/%s%s", results_dir, study, id, ext);
+}
+
+/* The worker's stop flag, set by its SIGTERM handler (scheduler.c). */
+volatile int sched_worker_stop;
+/* The write end of the worker's progress pipe, -1 in run-task. */
+int sched_worker_progress_fd = -1;
+
+int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, core_error *err)
+{
+    const plan_run *run = &plan->runs[i];
+    char h5[1024], res[1024];
+    sched_run_path(results_dir, plan->study, run->id, ".h5", h5, sizeof h5);
+    sched_run_path(results_dir, plan->study, run->id, ".result", res, sizeof res);
+    int rc = sched_mkdirs(res, 1, err);
+    if (rc)
+        return rc;
+
+    sched_result r;
+    sched_result_init(&r);
+    sched_sink sink;
+    memset(&sink, 0, sizeof sink);
+    sink.result = &r;
+    sink.h5_path = h5;
+    sink.run_id = run->id;
+    sink.study = plan->study;
+    sink.params_json = run->json;
+    sink.progress_fd = sched_worker_progress_fd;
+    sink.stop = &sched_worker_stop;
+    core_error_clear(&sink.h5err);
+
+    core_rng rng;
+    core_rng_init(&rng, run->seed, 0);
+    sched_run_ctx ctx = {run->own_doc ? run->own_doc : plan->doc, run->params, run->seed, &rng,
+                         run->id, plan->study};
+    core_error e;
+    core_error_clear(&e);
+    r.start_epoch = core_time_epoch();
+    double w0 = core_time_wall(), c0 = core_time_cpu();
+    int run_rc = run->type->run(&ctx, &sink, &e);
+    if (!run_rc && sink.error) {
+        run_rc = sink.error;
+        e = sink.h5err;
+    }
+    if (!run_rc && sink.h5) {
+        run_rc = io_h5run_commit(sink.h5, &e);
+        sink.h5 = NULL;
+        if (!run_rc && !(r.h5_path = core_strdup(h5)))
+            run_rc = core_error_set(&e, CORE_ENOMEM, "out of memory");
+    }
+    if (sink.h5)
+        io_h5run_abort(sink.h5);
+    r.wall_s = core_time_wall() - w0;
+    r.cpu_s = core_time_cpu() - c0;
+    r.end_epoch = core_time_epoch();
+    if (run_rc == CORE_OK) {
+        snprintf(r.status, sizeof r.status, "done");
+    } else {
+        snprintf(r.status, sizeof r.status, "%s", run_rc == CORE_EINTR ? "interrupted" : "failed");
+        char msg[1400];
+        if (!e.msg[0])
+            snprintf(e.msg, sizeof e.msg, "%s", run_rc == CORE_EINTR ? "stopped on request"
+                                                                     : "failed without a message");
+        snprintf(msg, sizeof msg, "%s: %s", core_strerror(run_rc), e.msg);
+        r.error = core_strdup(msg);
+        core_log(run_rc == CORE_EINTR ? CORE_LOG_WARN : CORE_LOG_ERROR, "run %s %s: %s", run->id,
+                 r.status, msg);
+        /* Results of a run that did not finish are not kept. */
+        for (size_t k = 0; k < r.nmetrics; k++) {
+            core_free(r.metrics[k].name);
+            core_free(r.metrics[k].unit);
+        }
+        r.nmetrics = 0;
+        for (size_t k = 0; k < r.ncells; k++) {
+            core_free(r.cells[k].table);
+            core_free(r.cells[k].column);
+            core_free(r.cells[k].text);
+        }
+        r.ncells = 0;
+    }
+    rc = sched_result_write(&r, res, err);
+    sched_result_free(&r);
+    if (rc)
+        return rc;
+    if (run_rc)
+        core_error_set(err, run_rc, "%s", e.msg);
+    return run_rc;
+}
