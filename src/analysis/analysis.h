@@ -256,7 +256,8 @@ typedef struct an_slicer an_slicer;
 typedef struct an_slice_options {
     int axis;                 /* 0, 1, 2: sections perpendicular to x, y or z */
     uint64_t fractions;       /* bit f set = fraction f included; 0 = all */
-    int supersample;          /* s x s samples per pixel, solid iff >= half; 1 = centres */
+    int supersample;          /* s x s samples per pixel: binary solid iff >= half of them
+                               * (majority), coverage images count them; 1 = centres */
 } an_slice_options;
 #define AN_SLICE_OPTIONS_INIT {2, 0, 1}
 
@@ -273,6 +274,10 @@ void an_slicer_size(const an_slicer *s, int *w, int *h);
  * must be created with an_slicer_size).  Pixel centres are solid iff inside
  * (<=) a sphere. */
 int an_slicer_render(an_slicer *s, int k, an_image *img, core_error *err);
+/* The same layer as a coverage image: w*h bytes, 0..255 = the share of the
+ * pixel's s x s sample points inside a sphere (an 8-bit section whose mean
+ * is the area fraction to within the sampling error; 0/255 when s = 1). */
+int an_slicer_render_coverage(an_slicer *s, int k, uint8_t *cov, core_error *err);
 /* Render the section at coordinate c (metres) along the axis. */
 int an_slicer_render_at(an_slicer *s, double c, an_image *img, core_error *err);
 /* Layers at spacing (metres; <= 0 means D_max/2, the thesis's maximum,
