@@ -138,11 +138,13 @@ static int run(int argc, char **argv)
             opt.retry_failed = 1;
         } else if (strcmp(a, "--rerun-stale") == 0) {
             opt.rerun_stale = 1;
-        } else if ((strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0) && i + 1 < argc) {
+        } else if (((strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0) && i + 1 < argc) ||
+                   (strncmp(a, "-j", 2) == 0 && a[2])) {
+            const char *v = a[2] && a[1] == 'j' ? a + 2 : argv[++i];
             char *end;
-            long n = strtol(argv[++i], &end, 10);
+            long n = strtol(v, &end, 10);
             if (*end || n < 1 || n > 256)
-                return cli_usage_error("run", "-j: expected 1..256 workers, found '%s'", argv[i]);
+                return cli_usage_error("run", "-j: expected 1..256 workers, found '%s'", v);
             opt.jobs = (int)n;
         } else if (strcmp(a, "--db") == 0 && i + 1 < argc) {
             opt.db_path = argv[++i];

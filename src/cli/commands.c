@@ -8,7 +8,8 @@
 extern const cli_command cli_cmd_validate;
 extern const cli_command cli_cmd_criteria;
 /* run engine (sched), issue 3: */
-extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query;
+extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query, cli_cmd_archive, cli_cmd_replay,
+    cli_cmd_run_task;
 /* dem, issue 4: */
 /* analysis, issue 5: */
 extern const cli_command cli_cmd_ch;
@@ -17,7 +18,7 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_validate,
     &cli_cmd_criteria,
     /* run engine (sched), issue 3: */
-    &cli_cmd_run, &cli_cmd_status, &cli_cmd_query,
+    &cli_cmd_run, &cli_cmd_status, &cli_cmd_query, &cli_cmd_archive, &cli_cmd_replay, &cli_cmd_run_task,
     /* dem, issue 4: */
     /* analysis, issue 5: */
     &cli_cmd_ch,

@@ -198,4 +198,53 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
 void sched_run_path(const char *results_dir, const char *study, const char *id, const char *ext,
                     char *buf, size_t size);
 
+/* ---- study archives and replay (archive_study.c) ------------------------------------ */
+
+/* Write a study archive: <study>/manifest.json (SHA-256 and size of every
+ * other member, suffsim version, git commit, compiler and flags, machine),
+ * <study>/job.yaml (the job text recorded), <study>/study.db (the study's rows
+ * of the database, as a SQLite file) and <study>/runs/<id>.{h5,xdmf} from
+ * results_dir.  out_path is written under a temporary name and renamed. */
+int sched_archive(const char *db_path, const char *results_dir, const char *study,
+                  const char *out_path, size_t *nmembers, core_error *err);
+
+typedef struct sched_replay_options {
+    const char *archive;
+    const char *into;        /* NULL: a new ./suffsim-replay-XXXXXX */
+    long runs;               /* < 0: all done runs; else a random sample of this many */
+    uint64_t sample_seed;    /* of the sample */
+    int jobs;                /* workers, 0 = all cores */
+    sched_progress_fn progress;
+    void *progress_ctx;
+} sched_replay_options;
+#define SCHED_REPLAY_OPTIONS_INIT {NULL, NULL, -1, 1, 0, NULL, NULL}
+
+typedef enum sched_replay_verdict {
+    SCHED_REPLAY_EQUAL = 0,      /* bit for bit */
+    SCHED_REPLAY_WITHIN_TOL,     /* within the metric's declared rel_tol */
+    SCHED_REPLAY_DIFFERENT,
+    SCHED_REPLAY_MISSING         /* in one of the two only */
+} sched_replay_verdict;
+
+typedef struct sched_replay_metric {
+    const char *run_id, *name, *unit;
+    int has_old, has_new;
+    double old_value, new_value, rel_tol;
+    sched_replay_verdict verdict;
+} sched_replay_metric;
+typedef void (*sched_replay_fn)(const sched_replay_metric *m, void *ctx);
+
+typedef struct sched_replay_summary {
+    char dir[1024];          /* where it was extracted and re-run */
+    char study[128];
+    size_t runs, metrics;
+    size_t count[4];         /* by verdict */
+} sched_replay_summary;
+
+/* Extract (refusing unsafe members), check the manifest, re-run the runs
+ * into <dir>/replay.db and <dir>/results, and compare every metric; fn is
+ * called for each.  CORE_OK when the replay ran (see the counts). */
+int sched_replay(const sched_replay_options *opt, sched_replay_fn fn, void *ctx,
+                 sched_replay_summary *sum, core_error *err);
+
 #endif /* SUFFSIM_SCHED_H */

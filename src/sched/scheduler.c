@@ -23,6 +23,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <glob.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -273,6 +274,15 @@ static int launch(sched_state *s, slot *sl, size_t i, core_error *err)
     sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".log", logp, sizeof logp);
     if (unlink(res) != 0 && errno != ENOENT)
         return core_error_set(err, CORE_EIO, "cannot remove the old %s: %s", res, strerror(errno));
+    /* Temporary files of an earlier attempt that was killed (its worker is
+     * dead: workers die with their scheduler, and we hold the lock). */
+    char pat[1100];
+    glob_t g;
+    sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".*.tmp.*", pat, sizeof pat);
+    if (glob(pat, 0, NULL, &g) == 0)
+        for (size_t k = 0; k < g.gl_pathc; k++)
+            unlink(g.gl_pathv[k]);
+    globfree(&g);
     double now = core_time_epoch();
     int rc = io_store_run_start(s->st, run->id, s->host, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT, now,
                                 logp, err);

@@ -1,3 +1,7 @@
 # The run engine: unit tests (C) and end-to-end tests of the CLI (shell).
 suffsim_add_test_file(test_sched test_sched.c LIBS suffsim_sched suffsim_io suffsim_psd suffsim_core
                       LABELS sched)
+suffsim_add_script_test(sched.kill_resume ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh LABELS sched TIMEOUT 180)
+suffsim_add_script_test(sched.crash ${CMAKE_CURRENT_SOURCE_DIR}/crash.sh LABELS sched TIMEOUT 120)
+suffsim_add_script_test(sched.archive_replay ${CMAKE_CURRENT_SOURCE_DIR}/archive_replay.sh LABELS sched TIMEOUT 120)
+suffsim_add_script_test(sched.query ${CMAKE_CURRENT_SOURCE_DIR}/query.sh LABELS sched TIMEOUT 60)

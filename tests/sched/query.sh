@@ -1,0 +1,57 @@
+# Acceptance 5: `suffsim query --json` on the documented views returns what
+# docs/database.md says; writes through `query` are refused.
+. "$(dirname "$0")/common.sh"
+cat > job.yaml <<'YAML'
+study: views
+type: synthetic
+synthetic: {duration: 0.01, crash_rate: 0.25}
+sweep:
+  parameters:
+    synthetic.a: [1, 2]
+    seed: [1, 2, 3, 4, 5, 6]
+YAML
+"$S" run job.yaml -j 2 --progress off >/dev/null 2>&1
+failed=$(q "SELECT count(*) FROM runs WHERE status = 'failed'")
+[ "$failed" -ge 1 ] || fail "expected a crashed run in this study"
+"$S" query --json "SELECT * FROM study_status ORDER BY status" >ss.json || fail "study_status"
+"$S" query --json "SELECT * FROM run_summary" >rs.json || fail "run_summary"
+"$S" query --json "SELECT * FROM latest_metrics" >lm.json || fail "latest_metrics"
+"$S" query --json "SELECT * FROM cell_stats WHERE name = 'abc'" >cs.json || fail "cell_stats"
+"$S" query --json "SELECT * FROM sft_curve" >sft.json || fail "sft_curve"
+"$S" query --csv "SELECT id, status FROM runs ORDER BY id" >runs.csv || fail "csv"
+$PY - "$failed" <<'PY' || fail "views do not say what docs/database.md says"
+import json, sys
+failed = int(sys.argv[1])
+ss = json.load(open('ss.json'))
+assert set(ss[0]) == {'study', 'status', 'runs', 'wall_s', 'cpu_s'}, ss[0]
+assert sum(r['runs'] for r in ss) == 12
+assert {r['status']: r['runs'] for r in ss}.get('failed') == failed
+rs = json.load(open('rs.json'))
+assert len(rs) == 12
+need = {'id', 'study', 'job_type', 'status', 'seed', 'cell', 'version', 'git_commit', 'host',
+        'attempts', 'start_time', 'end_time', 'wall_s', 'cpu_s', 'particles', 'steps', 'h5_path',
+        'first_error'}
+assert need <= set(rs[0]), set(rs[0]) ^ need
+assert all('signal 11' in r['first_error'] and '\n' not in r['first_error'] for r in rs if r['status'] == 'failed')
+lm = json.load(open('lm.json'))
+assert {'study', 'cell', 'seed', 'run_id', 'name', 'value', 'unit', 'version', 'git_commit', 'end_time'} <= set(lm[0])
+assert len({r['run_id'] for r in lm}) == 12 - failed
+cs = json.load(open('cs.json'))
+# abc = a*b + c with b = c = 0: every run of a cell has 0, so sd = 0 and cov is null (mean 0)
+assert len(cs) == 2 and all(r['mean'] == 0 and r['cov'] is None for r in cs), cs
+assert {r['n'] for r in cs} <= set(range(1, 7)) and sum(r['n'] for r in cs) == 12 - failed
+assert json.load(open('sft.json')) == []
+PY
+expect_eq "$(wc -l < runs.csv)" 13 "csv lines (header + 12)"
+# Writes are refused, whatever the statement.
+before=$(q "SELECT count(*) FROM runs")
+for sql in "DELETE FROM runs" "UPDATE runs SET status = 'done'" "DROP TABLE metrics" \
+           "INSERT INTO studies(name, job_text, job_hash, created, updated) VALUES ('x','','','','')" \
+           "CREATE TABLE t(x)" "PRAGMA user_version = 7" "SELECT 1; DELETE FROM runs"; do
+    "$S" query "$sql" >out.txt 2>err.txt
+    expect_eq "$?" 2 "exit status of '$sql'"
+    grep -qi "refused\|one statement\|readonly\|read-only" err.txt || { cat err.txt; fail "'$sql': no clear refusal"; }
+done
+expect_eq "$(q "SELECT count(*) FROM runs")" "$before" "runs after refused writes"
+expect_eq "$(q "PRAGMA user_version")" 1 "schema version"
+echo ok
