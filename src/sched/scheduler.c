@@ -72,6 +72,7 @@ typedef struct sched_state {
     sched_progress prog;
     double t0;
     double last_report;
+    unsigned char *tried;   /* per plan index: started before (may have left files) */
 } sched_state;
 
 static int ncores(void)
@@ -140,7 +141,11 @@ static void count_status(sched_state *s, const char *status)
 }
 
 /* A worker ended: merge its result file or record what happened to it. */
-static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
+/* A worker closed its end of the pipe (it is exiting).  With a complete
+ * result file the run is merged at once and the process is reaped later
+ * (*reaped = 0: its teardown need not hold up the next launch); without one
+ * its exit status tells what happened. */
+static int reap(sched_state *s, slot *sl, int *reaped, core_error *err)
 {
     const plan_run *run = &s->plan->runs[sl->run];
     char res[1024], logp[1024];
@@ -149,7 +154,19 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
     sched_result r;
     core_error e;
     core_error_clear(&e);
-    int rc;
+    int rc, wstatus = 0;
+    *reaped = 0;
+    if (sched_result_read(res, &r, &e) == CORE_OK) {
+        rc = merge_result(s, sl->run, &r, res, err);
+        if (!rc)
+            count_status(s, r.status);
+        sched_result_free(&r);
+        return rc;
+    }
+    while (waitpid(sl->pid, &wstatus, 0) < 0 && errno == EINTR)
+        ;
+    *reaped = 1;
+    /* The result file may have been renamed into place just before exit. */
     if (sched_result_read(res, &r, &e) == CORE_OK) {
         rc = merge_result(s, sl->run, &r, res, err);
         if (!rc)
@@ -276,13 +293,15 @@ static int launch(sched_state *s, slot *sl, size_t i, core_error *err)
         return core_error_set(err, CORE_EIO, "cannot remove the old %s: %s", res, strerror(errno));
     /* Temporary files of an earlier attempt that was killed (its worker is
      * dead: workers die with their scheduler, and we hold the lock). */
-    char pat[1100];
-    glob_t g;
-    sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".*.tmp.*", pat, sizeof pat);
-    if (glob(pat, 0, NULL, &g) == 0)
-        for (size_t k = 0; k < g.gl_pathc; k++)
-            unlink(g.gl_pathv[k]);
-    globfree(&g);
+    if (s->tried[i]) {
+        char pat[1100];
+        glob_t g;
+        sched_run_path(s->opt->results_dir, s->plan->study, run->id, ".*.tmp.*", pat, sizeof pat);
+        if (glob(pat, 0, NULL, &g) == 0)
+            for (size_t k = 0; k < g.gl_pathc; k++)
+                unlink(g.gl_pathv[k]);
+        globfree(&g);
+    }
     double now = core_time_epoch();
     int rc = io_store_run_start(s->st, run->id, s->host, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT, now,
                                 logp, err);
@@ -354,6 +373,7 @@ static int triage(sched_state *s, size_t *queue, size_t *nqueue, core_error *err
         } else {
             go = 1;   /* pending, interrupted */
         }
+        s->tried[i] = strcmp(status, "pending") != 0;
         if (go)
             queue[(*nqueue)++] = i;
         else
@@ -408,6 +428,8 @@ static int loop(sched_state *s, const size_t *queue, size_t nqueue, int nslots, 
     memset(slots, 0, sizeof slots);
     size_t next = 0;
     int running = 0, rc = CORE_OK, signalled = 0;
+    pid_t exiting[1024];
+    int nexiting = 0;
     while (next < nqueue || running > 0) {
         if (g_stop_requests && !s->sum->stopped) {
             s->sum->stopped = 1;
@@ -452,19 +474,30 @@ static int loop(sched_state *s, const size_t *queue, size_t nqueue, int nslots, 
             if (pfd[q].revents & POLLIN)
                 read_progress(sl);
             if (pfd[q].revents & (POLLHUP | POLLERR | POLLNVAL)) {
-                int wstatus = 0;
-                while (waitpid(sl->pid, &wstatus, 0) < 0 && errno == EINTR)
-                    ;
+                int reaped;
                 close(sl->fd);
-                int r2 = reap(s, sl, wstatus, err);
+                int r2 = reap(s, sl, &reaped, err);
                 if (r2 && !rc)
                     rc = r2;
+                if (!reaped && nexiting < (int)(sizeof exiting / sizeof *exiting))
+                    exiting[nexiting++] = sl->pid;
+                else if (!reaped)
+                    waitpid(sl->pid, NULL, 0);
                 sl->pid = 0;
                 running--;
             }
         }
+        for (int k = 0; k < nexiting;) {   /* reap exited workers without waiting */
+            if (waitpid(exiting[k], NULL, WNOHANG) != 0)
+                exiting[k] = exiting[--nexiting];
+            else
+                k++;
+        }
         report(s, slots, nslots, 0);
     }
+    for (int k = 0; k < nexiting; k++)
+        while (waitpid(exiting[k], NULL, 0) < 0 && errno == EINTR)
+            ;
     return rc;
 }
 
@@ -496,7 +529,8 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
         goto out_close;
     sum->total = opt->only ? opt->nonly : plan->n;
     queue = core_malloc((plan->n + 1) * sizeof *queue);
-    if (!queue) {
+    s.tried = core_calloc(plan->n + 1, 1);
+    if (!queue || !s.tried) {
         rc = core_error_set(err, CORE_ENOMEM, "out of memory");
         goto out_close;
     }
@@ -525,6 +559,7 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
                             sum->interrupted);
 out_close:
     core_free(queue);
+    core_free(s.tried);
     io_store_close(s.st);
 out_unlock:
     if (lock_fd >= 0)

@@ -5,3 +5,8 @@ suffsim_add_script_test(sched.kill_resume ${CMAKE_CURRENT_SOURCE_DIR}/kill_resum
 suffsim_add_script_test(sched.crash ${CMAKE_CURRENT_SOURCE_DIR}/crash.sh LABELS sched TIMEOUT 120)
 suffsim_add_script_test(sched.archive_replay ${CMAKE_CURRENT_SOURCE_DIR}/archive_replay.sh LABELS sched TIMEOUT 120)
 suffsim_add_script_test(sched.query ${CMAKE_CURRENT_SOURCE_DIR}/query.sh LABELS sched TIMEOUT 60)
+# The scheduler benchmark's smoke mode (100 no-op runs, no timing asserted);
+# the full benchmark is bench/sched/scheduler_bench.sh (not a timed test).
+add_test(NAME bench.scheduler_smoke COMMAND bash ${CMAKE_SOURCE_DIR}/bench/sched/scheduler_bench.sh --smoke)
+set_tests_properties(bench.scheduler_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
+  ENVIRONMENT "SUFFSIM_BINARY=$<TARGET_FILE:suffsim>")
