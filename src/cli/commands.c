@@ -11,6 +11,7 @@ extern const cli_command cli_cmd_criteria;
 extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query, cli_cmd_archive, cli_cmd_replay,
     cli_cmd_run_task;
 /* dem, issue 4: */
+extern const cli_command cli_cmd_verify;
 /* analysis, issue 5: */
 extern const cli_command cli_cmd_ch;
 
@@ -20,6 +21,7 @@ const cli_command *const cli_commands[] = {
     /* run engine (sched), issue 3: */
     &cli_cmd_run, &cli_cmd_status, &cli_cmd_query, &cli_cmd_archive, &cli_cmd_replay, &cli_cmd_run_task,
     /* dem, issue 4: */
+    &cli_cmd_verify,
     /* analysis, issue 5: */
     &cli_cmd_ch,
     NULL,

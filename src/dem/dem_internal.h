@@ -1,0 +1,234 @@
+/*
+ * dem_internal.h - the world structure and the seams between the files of
+ * src/dem (world.c lifecycle, grid.c contact detection, contact_*.c laws,
+ * wall.c walls, step.c integration, observe.c observables, insert.c
+ * placement, verify*.c the verification suite).  Not installed.
+ *
+ * Layout: structure of arrays, one array per quantity, indexed by the
+ * current (spatially sorted) particle index.  Pairs live in a half list
+ * (each pair once, owner = the particle whose grid search found it), stored
+ * row by row (CSR) by owner; rev lists, per particle, the pairs where it is
+ * the partner.  Forces are computed per pair into pair-owned slots and
+ * summed per particle in list order: no atomics, so the sums do not depend
+ * on the number of threads.
+ */
+#ifndef SUFFSIM_DEM_INTERNAL_H
+#define SUFFSIM_DEM_INTERNAL_H
+
+#include "dem.h"
+
+#include <math.h>
+#include <stdint.h>
+
+#define DEM_MAX_MATERIALS 16
+#define DEM_MAX_WALLS 16
+#define DEM_MAX_LEVELS 16
+#define DEM_MAX_THREADS 64
+#define DEM_BLOCK 2048
+#define DEM_PAR_MIN 2048 /* loops shorter than this run on one thread */ /* particles per block of the fixed-order reductions */
+
+/* Properties of a material pair (LIGGGHTS normal_model_hertz.h,
+ * mixing rules of its property/global peratomtype). */
+typedef struct dem_pair_props {
+    double Y;      /* Y* = 1 / ((1-nu_i^2)/E_i + (1-nu_j^2)/E_j) */
+    double G;      /* G* = 1 / (2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j) */
+    double beta;   /* ln e / sqrt(ln^2 e + pi^2) */
+    double mu;     /* Coulomb friction */
+    double mu_r;   /* epsd2 rolling friction */
+    double e;      /* restitution */
+} dem_pair_props;
+
+typedef struct dem_wall {
+    int type;            /* index in the wall registry */
+    dem_wall_spec spec;
+    double p[3], n[3];   /* current point and unit normal / axis */
+    double v[3];         /* current velocity */
+    double force[3];     /* force of the particles on the wall, last step */
+    double work;         /* cumulative work of the wall on the particles, J */
+} dem_wall;
+
+/* A contact law: a loop over a pair range and a particle-wall evaluation. */
+typedef struct dem_contact_in {
+    double delta;        /* overlap > 0 */
+    double n[3];         /* unit normal, from partner to i */
+    double vr[3];        /* relative velocity of i's centre to partner's */
+    double wr[3];        /* r_i w_i + r_j w_j (wall: r_i w_i) */
+    double wroll[3];     /* w_i - w_j (wall: w_i) */
+    double reff, meff;
+    const dem_pair_props *pp;
+    double dt;
+} dem_contact_in;
+
+typedef struct dem_contact_out {
+    double f[3];         /* force on i */
+    double t_arm[3];     /* n x F_t: torque on i is -r_i t_arm, on j -r_j t_arm */
+    double t_roll[3];    /* rolling torque on i (on j: minus) */
+    double fn;           /* normal force (signed) */
+    double energy;       /* elastic energy stored in the contact */
+} dem_contact_out;
+
+typedef void (*dem_contact_eval_fn)(const dem_contact_in *in, double hist[3], double rhist[3],
+                                    dem_contact_out *out);
+typedef struct dem_contact_law {
+    const char *name;
+    dem_contact_eval_fn eval;
+} dem_contact_law;
+const dem_contact_law *dem_contact_law_find(const char *name);
+
+/* A wall type: gap and normal of a sphere against the wall. */
+typedef struct dem_wall_type {
+    const char *name;
+    int (*check)(const dem_wall_spec *spec, core_error *err);
+    /* overlap (negative: gap) of sphere (x, r) and the unit normal from the
+     * wall to the sphere; returns 0 when the sphere cannot touch it (disc edge). */
+    int (*overlap)(const dem_wall *wl, const double x[3], double r, double *delta, double n[3]);
+} dem_wall_type;
+const dem_wall_type *dem_wall_type_find(const char *name, int *index);
+const dem_wall_type *dem_wall_type_get(int index);
+
+/* The multilevel grid (grid.c). */
+typedef struct dem_grid {
+    int nlevels;
+    double cell[DEM_MAX_LEVELS][3];   /* cell side per level and axis */
+    int ncell[DEM_MAX_LEVELS][3];     /* periodic axes: cells across the box */
+    double rmax[DEM_MAX_LEVELS];      /* largest enlarged radius in the level */
+    int *level;                       /* per particle */
+    int32_t *next;                    /* linked list within a cell */
+    uint64_t *keys;                   /* hash table keys (UINT64_MAX = empty) */
+    int32_t *heads;                   /* first particle of the cell */
+    size_t hcap;                      /* power of two */
+    size_t cap;                       /* particles allocated */
+    int32_t *tbuf[DEM_MAX_THREADS];   /* per-thread partner buffers of the build */
+    size_t tcap[DEM_MAX_THREADS];
+    uint64_t *sort_key;               /* spatial sort scratch */
+    size_t *perm;
+    void *scratch;                    /* permutation scratch, 3 doubles per particle */
+    size_t *at;                       /* id -> index */
+    size_t atcap;
+} dem_grid;
+
+struct dem_world {
+    dem_options opt;
+    const dem_contact_law *law;
+    int nthreads;
+
+    /* materials and pairs */
+    int nmat;
+    dem_material mat[DEM_MAX_MATERIALS];
+    dem_pair_props pp[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
+    int pair_set[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
+    int rolling;   /* any mu_r > 0 */
+
+    /* walls */
+    int nwalls;
+    dem_wall walls[DEM_MAX_WALLS];
+
+    /* particles (SoA) */
+    size_t n, cap;
+    double (*x)[3], (*v)[3], (*w)[3], (*f)[3], (*t)[3];
+    double (*xref)[3];     /* positions at the last list build */
+    double *r, *m, *inv_m, *inv_I;
+    int *mat_of, *group;
+    uint64_t *id;
+    uint64_t next_id;
+    double (*whist)[3];    /* wall tangential history, n * DEM_MAX_WALLS */
+    double (*wrhist)[3];   /* wall rolling history */
+
+    /* pairs (half list, CSR by owner) */
+    size_t npairs, pcap;
+    int32_t *pi, *pj;
+    double (*hist)[3], (*rhist)[3];
+    double (*pf)[3], (*pta)[3], (*ptr)[3];  /* per-pair outputs */
+    double *pfn, *pen;                     /* normal force, elastic energy */
+    unsigned char *pcontact;               /* in contact this step */
+    size_t *row;                           /* n + 1 */
+    size_t *rev_start;                     /* n + 1 */
+    size_t *rev;                           /* pair indices by partner */
+    size_t rcap;
+
+    dem_grid grid;
+    double *wblk;          /* per block x wall: force, power, elastic energy */
+    size_t wblk_cap;
+    double wall_elastic;   /* elastic energy in wall contacts, last force evaluation */
+    int forces_valid;
+    int need_rebuild;
+    double skin;
+    uint64_t rebuilds;
+
+    /* time */
+    double dt;
+    double dt_user;        /* the dt asked for, 0 = default */
+    int ts_dirty;          /* particles changed: recompute t_R, t_H */
+    double t_rayleigh, t_hertz, dt_limit;
+    uint64_t step;
+    double time;
+    double box_lo[3], box_hi[3], box_len[3];
+
+    /* instability */
+    double e_ref;          /* total energy at the last reference */
+    double e_scale;        /* largest kinetic + elastic seen */
+    int e_ref_set;
+
+    dem_observer obs;
+    int has_obs;
+};
+
+/* world.c */
+int dem_world_reserve(dem_world *w, size_t n, core_error *err);
+void dem_pair_props_update(dem_world *w);
+int dem_world_ensure_timestep(dem_world *w, core_error *err);
+
+/* grid.c */
+void dem_grid_free(dem_grid *g);
+int dem_neighbours_build(dem_world *w, core_error *err);
+int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err);
+/* Rebuild row / rev from pi, pj (pairs grouped by owner in owner order). */
+int dem_neighbours_index(dem_world *w);
+
+/* Threads for a parallel region. */
+#ifdef _OPENMP
+#include <omp.h>
+#define DEM_NT(w) ((w)->nthreads > 0 ? (w)->nthreads : omp_get_max_threads())
+#else
+#define DEM_NT(w) 1
+#endif
+/* Minimum image of a separation vector on the periodic axes. */
+static inline void dem_min_image(const dem_world *w, double d[3])
+{
+    for (int k = 0; k < 3; k++)
+        if (w->opt.periodic[k]) {
+            double L = w->box_len[k];
+            d[k] -= L * nearbyint(d[k] / L);
+        }
+}
+
+/* step.c */
+int dem_forces(dem_world *w, core_error *err);
+
+/* wall.c */
+void dem_walls_move(dem_world *w, double dt);
+
+/* Pair properties of two materials (mixing rules above). */
+static inline const dem_pair_props *dem_pp(const dem_world *w, int a, int b)
+{
+    return &w->pp[a][b];
+}
+
+/* Hertz energy of an overlap d: integral of (4/3) Y* sqrt(R*) d^(3/2) */
+static inline double dem_hertz_energy(double Y, double reff, double d)
+{
+    return d > 0 ? (8.0 / 15.0) * Y * sqrt(reff) * d * d * sqrt(d) : 0.0;
+}
+
+static inline double dem_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void dem_cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+#endif

@@ -1,0 +1,551 @@
+/*
+ * grid.c - contact detection: a multilevel hash grid and Verlet lists.
+ *
+ * Which scheme and why: the hierarchical grid of Ogarko & Luding (2012,
+ * Comput. Phys. Commun. 183, "A fast multilevel algorithm for contact
+ * detection of arbitrarily polydisperse objects"), as in MercuryDPM's
+ * HGrid.  Particles are put in levels by size (the enlarged radius
+ * r + skin/2 doubles from one level to the next), each level has cells of
+ * twice its largest enlarged radius, and a particle searches its own level
+ * over the 27 neighbouring cells and the coarser levels over the cells that
+ * overlap its box enlarged by the coarser level's largest radius; finer
+ * levels are never searched from a coarse particle (the fine one finds the
+ * pair).  A fine particle thus visits O(levels) cells, each holding O(1)
+ * particles, whatever the size ratio - unlike one grid sized by the largest
+ * particle (LIGGGHTS `neighbor bin`), where it scans (r_max/r_min)^3 of them.
+ * Cells are hashed (key = level and the three cell coordinates), so memory
+ * is O(N) for any domain.
+ *
+ * The list is a Verlet list: all pairs closer than r_i + r_j + skin; it is
+ * rebuilt when some particle has moved more than skin/2 since the last build
+ * (step.c checks).  On each rebuild the particles are re-sorted along a
+ * Morton curve of the finest cells, for cache locality, and the tangential
+ * history of the contacts is carried over by particle id.
+ */
+#include "dem_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define EMPTY_KEY UINT64_MAX
+
+void dem_grid_free(dem_grid *g)
+{
+    core_free(g->level);
+    core_free(g->next);
+    core_free(g->keys);
+    core_free(g->heads);
+    core_free(g->sort_key);
+    core_free(g->perm);
+    core_free(g->scratch);
+    core_free(g->at);
+    for (int t = 0; t < DEM_MAX_THREADS; t++)
+        core_free(g->tbuf[t]);
+    memset(g, 0, sizeof *g);
+}
+
+static inline uint64_t cell_key(int level, int64_t ix, int64_t iy, int64_t iz)
+{
+    /* 20 bits per coordinate: cells 2^20 apart alias, which costs only
+     * candidate pairs (the distance test rejects them), never a miss. */
+    return ((uint64_t)level << 60) | (((uint64_t)ix & 0xFFFFF) << 40) |
+           (((uint64_t)iy & 0xFFFFF) << 20) | ((uint64_t)iz & 0xFFFFF);
+}
+
+static inline size_t hash_slot(uint64_t key, size_t mask)
+{
+    return (size_t)((key * 0x9E3779B97F4A7C15ULL) >> 21) & mask;
+}
+
+static inline int32_t cell_head(const dem_grid *g, uint64_t key)
+{
+    size_t mask = g->hcap - 1, s = hash_slot(key, mask);
+    for (;;) {
+        uint64_t k = g->keys[s];
+        if (k == key)
+            return g->heads[s];
+        if (k == EMPTY_KEY)
+            return -1;
+        s = (s + 1) & mask;
+    }
+}
+
+int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err)
+{
+    if (np <= w->pcap && w->pi)
+        return CORE_OK;
+    size_t cap = w->pcap ? w->pcap : 1024;
+    while (cap < np)
+        cap *= 2;
+#define GROWP(field)                                                                               \
+    do {                                                                                           \
+        void *p_ = core_realloc(w->field, cap * sizeof *w->field);                                \
+        if (!p_)                                                                                   \
+            return core_error_set(err, CORE_ENOMEM, "out of memory for %zu neighbour pairs", np); \
+        w->field = p_;                                                                             \
+    } while (0)
+    GROWP(pi);
+    GROWP(pj);
+    GROWP(hist);
+    GROWP(rhist);
+    GROWP(pf);
+    GROWP(pta);
+    GROWP(ptr);
+    GROWP(pfn);
+    GROWP(pen);
+    GROWP(pcontact);
+    GROWP(rev);
+#undef GROWP
+    memset(w->pen, 0, cap * sizeof *w->pen);
+    w->pcap = cap;
+    return CORE_OK;
+}
+
+int dem_neighbours_index(dem_world *w)
+{
+    size_t n = w->n, np = w->npairs;
+    for (size_t i = 0; i <= n; i++)
+        w->row[i] = w->rev_start[i] = 0;
+    for (size_t p = 0; p < np; p++) {
+        w->row[w->pi[p] + 1]++;
+        w->rev_start[w->pj[p] + 1]++;
+    }
+    for (size_t i = 0; i < n; i++) {
+        w->row[i + 1] += w->row[i];
+        w->rev_start[i + 1] += w->rev_start[i];
+    }
+    /* counting sort of the pairs by partner, in pair order (stable) */
+    size_t *fill = core_malloc((n + 1) * sizeof *fill);
+    if (!fill)
+        return CORE_ENOMEM;
+    memcpy(fill, w->rev_start, (n + 1) * sizeof *fill);
+    for (size_t p = 0; p < np; p++)
+        w->rev[fill[w->pj[p]]++] = p;
+    core_free(fill);
+    return CORE_OK;
+}
+
+/* ---- spatial sort ------------------------------------------------------- */
+
+static uint64_t spread3(uint64_t v)
+{
+    v &= 0x1FFFFF;
+    v = (v | v << 32) & 0x1F00000000FFFFULL;
+    v = (v | v << 16) & 0x1F0000FF0000FFULL;
+    v = (v | v << 8) & 0x100F00F00F00F00FULL;
+    v = (v | v << 4) & 0x10C30C30C30C30C3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+}
+
+typedef struct sort_item {
+    uint64_t key;
+    size_t idx;
+} sort_item;
+
+static int cmp_item(const void *a, const void *b)
+{
+    const sort_item *x = a, *y = b;
+    if (x->key != y->key)
+        return x->key < y->key ? -1 : 1;
+    return x->idx < y->idx ? -1 : (x->idx > y->idx);
+}
+
+#define PERMUTE(field, T, width)                                                                   \
+    do {                                                                                           \
+        T *tmp_ = (T *)g->scratch;                                                                 \
+        for (size_t k_ = 0; k_ < n; k_++)                                                          \
+            memcpy(&tmp_[k_ * (width)], &((T *)w->field)[perm[k_] * (width)], (width) * sizeof(T)); \
+        memcpy(w->field, tmp_, n * (width) * sizeof(T));                                           \
+    } while (0)
+
+static int spatial_sort(dem_world *w, double cell, core_error *err)
+{
+    dem_grid *g = &w->grid;
+    size_t n = w->n;
+    double lo[3] = {INFINITY, INFINITY, INFINITY};
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++)
+            if (w->x[i][k] < lo[k])
+                lo[k] = w->x[i][k];
+    sort_item *items = core_malloc(n * sizeof *items);
+    if (!items)
+        return core_error_set(err, CORE_ENOMEM, "out of memory sorting particles");
+    for (size_t i = 0; i < n; i++) {
+        uint64_t c[3];
+        for (int k = 0; k < 3; k++) {
+            double q = floor((w->x[i][k] - lo[k]) / cell);
+            c[k] = q < 0 ? 0 : q > 2097151.0 ? 2097151 : (uint64_t)q;
+        }
+        items[i].key = spread3(c[0]) | spread3(c[1]) << 1 | spread3(c[2]) << 2;
+        items[i].idx = i;
+    }
+    qsort(items, n, sizeof *items, cmp_item);
+    size_t *perm = g->perm;
+    int identity = 1;
+    for (size_t i = 0; i < n; i++) {
+        perm[i] = items[i].idx;
+        if (perm[i] != i)
+            identity = 0;
+    }
+    core_free(items);
+    if (identity)
+        return CORE_OK;
+    PERMUTE(x, double, 3);
+    PERMUTE(v, double, 3);
+    PERMUTE(w, double, 3);
+    PERMUTE(f, double, 3);
+    PERMUTE(t, double, 3);
+    PERMUTE(r, double, 1);
+    PERMUTE(m, double, 1);
+    PERMUTE(inv_m, double, 1);
+    PERMUTE(inv_I, double, 1);
+    PERMUTE(mat_of, int, 1);
+    PERMUTE(group, int, 1);
+    PERMUTE(id, uint64_t, 1);
+    PERMUTE(whist, double, 3 * DEM_MAX_WALLS);
+    PERMUTE(wrhist, double, 3 * DEM_MAX_WALLS);
+    return CORE_OK;
+}
+
+/* ---- build -------------------------------------------------------------- */
+
+typedef struct old_contact {
+    uint64_t a, b;
+    double h[3], rh[3];
+} old_contact;
+
+static int grid_alloc(dem_world *w, core_error *err)
+{
+    dem_grid *g = &w->grid;
+    size_t n = w->n;
+    if (n > g->cap) {
+        size_t cap = n + n / 2 + 16;
+        core_free(g->level);
+        core_free(g->next);
+        core_free(g->sort_key);
+        core_free(g->perm);
+        core_free(g->scratch);
+        g->level = core_malloc(cap * sizeof *g->level);
+        g->next = core_malloc(cap * sizeof *g->next);
+        g->sort_key = core_malloc(cap * sizeof *g->sort_key);
+        g->perm = core_malloc(cap * sizeof *g->perm);
+        g->scratch = core_malloc(cap * 3 * DEM_MAX_WALLS * sizeof(double));
+        if (!g->level || !g->next || !g->sort_key || !g->perm || !g->scratch) {
+            g->cap = 0;
+            return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");
+        }
+        g->cap = cap;
+    }
+    size_t hcap = 64;
+    while (hcap < 2 * n)
+        hcap *= 2;
+    if (hcap != g->hcap) {
+        core_free(g->keys);
+        core_free(g->heads);
+        g->keys = core_malloc(hcap * sizeof *g->keys);
+        g->heads = core_malloc(hcap * sizeof *g->heads);
+        if (!g->keys || !g->heads) {
+            g->hcap = 0;
+            return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");
+        }
+        g->hcap = hcap;
+    }
+    if (w->next_id + 1 > g->atcap) {
+        core_free(g->at);
+        g->atcap = w->next_id + 1 + w->next_id / 2;
+        g->at = core_malloc(g->atcap * sizeof *g->at);
+        if (!g->at)
+            return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");
+    }
+    return CORE_OK;
+}
+
+static inline int64_t cell_coord(const dem_world *w, int level, int k, double x)
+{
+    const dem_grid *g = &w->grid;
+    double c = g->cell[level][k];
+    if (w->opt.periodic[k]) {
+        int64_t q = (int64_t)floor((x - w->box_lo[k]) / c);
+        int64_t nc = g->ncell[level][k];
+        q %= nc;
+        if (q < 0)
+            q += nc;
+        return q;
+    }
+    return (int64_t)floor(x / c);
+}
+
+static void levels_assign(dem_world *w)
+{
+    dem_grid *g = &w->grid;
+    size_t n = w->n;
+    double half = 0.5 * w->skin;
+    double remin = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        if (w->r[i] + half < remin)
+            remin = w->r[i] + half;
+    g->nlevels = 1;
+    for (int l = 0; l < DEM_MAX_LEVELS; l++)
+        g->rmax[l] = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double re = w->r[i] + half;
+        int l = (int)floor(log2(re / remin));
+        if (l < 0)
+            l = 0;
+        if (l >= DEM_MAX_LEVELS)
+            l = DEM_MAX_LEVELS - 1;
+        g->level[i] = l;
+        if (l + 1 > g->nlevels)
+            g->nlevels = l + 1;
+        if (re > g->rmax[l])
+            g->rmax[l] = re;
+    }
+    for (int l = 0; l < g->nlevels; l++) {
+        if (g->rmax[l] == 0.0)
+            g->rmax[l] = remin * pow(2.0, l + 1); /* empty level: any size works */
+        double s = 2.0 * g->rmax[l];
+        for (int k = 0; k < 3; k++) {
+            if (w->opt.periodic[k]) {
+                int nc = (int)floor(w->box_len[k] / s);
+                if (nc < 1)
+                    nc = 1;
+                g->ncell[l][k] = nc;
+                g->cell[l][k] = w->box_len[k] / nc;
+            } else {
+                g->ncell[l][k] = 0;
+                g->cell[l][k] = s;
+            }
+        }
+    }
+}
+
+static void grid_fill(dem_world *w)
+{
+    dem_grid *g = &w->grid;
+    size_t mask = g->hcap - 1;
+    for (size_t s = 0; s < g->hcap; s++)
+        g->keys[s] = EMPTY_KEY;
+    /* push in reverse index order so each cell lists its particles ascending */
+    for (size_t ii = w->n; ii-- > 0;) {
+        int l = g->level[ii];
+        uint64_t key = cell_key(l, cell_coord(w, l, 0, w->x[ii][0]),
+                                cell_coord(w, l, 1, w->x[ii][1]), cell_coord(w, l, 2, w->x[ii][2]));
+        size_t s = hash_slot(key, mask);
+        while (g->keys[s] != EMPTY_KEY && g->keys[s] != key)
+            s = (s + 1) & mask;
+        if (g->keys[s] == EMPTY_KEY) {
+            g->keys[s] = key;
+            g->next[ii] = -1;
+        } else {
+            g->next[ii] = g->heads[s];
+        }
+        g->heads[s] = (int32_t)ii;
+    }
+}
+
+/* The cell range of level m along axis k for a box [x - h, x + h]; for a
+ * periodic axis the range is wrapped and never longer than the cell count. */
+static inline void cell_range(const dem_world *w, int m, int k, double x, double h, int64_t *a,
+                              int64_t *b)
+{
+    const dem_grid *g = &w->grid;
+    double c = g->cell[m][k];
+    if (w->opt.periodic[k]) {
+        double o = w->box_lo[k];
+        *a = (int64_t)floor((x - h - o) / c);
+        *b = (int64_t)floor((x + h - o) / c);
+        if (*b - *a + 1 >= g->ncell[m][k]) {
+            *a = 0;
+            *b = g->ncell[m][k] - 1;
+        }
+    } else {
+        *a = (int64_t)floor((x - h) / c);
+        *b = (int64_t)floor((x + h) / c);
+    }
+}
+
+static inline int64_t wrap(const dem_world *w, int m, int k, int64_t q)
+{
+    if (!w->opt.periodic[k])
+        return q;
+    int64_t nc = w->grid.ncell[m][k];
+    q %= nc;
+    return q < 0 ? q + nc : q;
+}
+
+/* Partners of particle i (the pairs it owns) appended to buf. */
+static size_t search_one(const dem_world *w, size_t i, int32_t **buf, size_t *len, size_t *cap,
+                         int *oom)
+{
+    const dem_grid *g = &w->grid;
+    const double *xi = w->x[i];
+    const double half = 0.5 * w->skin;
+    const double rei = w->r[i] + half;
+    const int li = g->level[i];
+    size_t start = *len;
+    for (int m = li; m < g->nlevels; m++) {
+        double h = rei + g->rmax[m];
+        int64_t a[3], b[3];
+        for (int k = 0; k < 3; k++)
+            cell_range(w, m, k, xi[k], h, &a[k], &b[k]);
+        for (int64_t cx = a[0]; cx <= b[0]; cx++)
+            for (int64_t cy = a[1]; cy <= b[1]; cy++)
+                for (int64_t cz = a[2]; cz <= b[2]; cz++) {
+                    uint64_t key = cell_key(m, wrap(w, m, 0, cx), wrap(w, m, 1, cy), wrap(w, m, 2, cz));
+                    for (int32_t j = cell_head(g, key); j >= 0; j = g->next[j]) {
+                        if (m == li && (size_t)j <= i)
+                            continue;
+                        double d[3] = {xi[0] - w->x[j][0], xi[1] - w->x[j][1], xi[2] - w->x[j][2]};
+                        dem_min_image(w, d);
+                        double cut = rei + w->r[j] + half;
+                        if (dem_dot(d, d) >= cut * cut)
+                            continue;
+                        if (*len == *cap) {
+                            size_t nc = *cap ? 2 * *cap : 4096;
+                            int32_t *q = core_realloc(*buf, nc * sizeof *q);
+                            if (!q) {
+                                *oom = 1;
+                                return 0;
+                            }
+                            *buf = q;
+                            *cap = nc;
+                        }
+                        (*buf)[(*len)++] = j;
+                    }
+                }
+    }
+    return *len - start;
+}
+
+int dem_neighbours_build(dem_world *w, core_error *err)
+{
+    size_t n = w->n;
+    int rc = grid_alloc(w, err);
+    if (rc)
+        return rc;
+    dem_grid *g = &w->grid;
+
+    /* 1. keep the contacts' history by id */
+    size_t nold = 0;
+    for (size_t p = 0; p < w->npairs; p++)
+        if (w->pcontact[p])
+            nold++;
+    old_contact *old = nold ? core_malloc(nold * sizeof *old) : NULL;
+    if (nold && !old)
+        return core_error_set(err, CORE_ENOMEM, "out of memory rebuilding the neighbour list");
+    nold = 0;
+    for (size_t p = 0; p < w->npairs; p++)
+        if (w->pcontact[p]) {
+            old_contact *o = &old[nold++];
+            o->a = w->id[w->pi[p]];
+            o->b = w->id[w->pj[p]];
+            memcpy(o->h, w->hist[p], sizeof o->h);
+            memcpy(o->rh, w->rhist[p], sizeof o->rh);
+        }
+
+    /* 2. levels, spatial sort, cells */
+    levels_assign(w);
+    rc = spatial_sort(w, 2.0 * g->rmax[0], err);
+    if (rc)
+        goto out;
+    levels_assign(w); /* the level array follows the new order */
+    grid_fill(w);
+
+    /* 3. search, each thread over a contiguous range of owners */
+    int nt = DEM_NT(w);
+    if (nt > DEM_MAX_THREADS)
+        nt = DEM_MAX_THREADS;
+    size_t tlen[DEM_MAX_THREADS] = {0};
+    int oom = 0;
+#pragma omp parallel num_threads(n > DEM_PAR_MIN ? nt : 1)
+    {
+#ifdef _OPENMP
+        int tid = omp_get_thread_num(), tn = omp_get_num_threads();
+#else
+        int tid = 0, tn = 1;
+#endif
+        size_t lo = n * (size_t)tid / (size_t)tn, hi = n * (size_t)(tid + 1) / (size_t)tn;
+        size_t len = 0;
+        int my_oom = 0;
+        for (size_t i = lo; i < hi && !my_oom; i++)
+            w->row[i + 1] = search_one(w, i, &g->tbuf[tid], &len, &g->tcap[tid], &my_oom);
+        tlen[tid] = len;
+        if (my_oom) {
+#pragma omp atomic write
+            oom = 1;
+        }
+    }
+    if (oom) {
+        rc = core_error_set(err, CORE_ENOMEM, "out of memory building the neighbour list");
+        goto out;
+    }
+    w->row[0] = 0;
+    for (size_t i = 0; i < n; i++)
+        w->row[i + 1] += w->row[i];
+    size_t np = w->row[n];
+    rc = dem_neighbours_alloc_pairs(w, np, err);
+    if (rc)
+        goto out;
+    {
+        size_t at = 0;
+        for (int t = 0; t < nt; t++) {
+            if (tlen[t])
+                memcpy(w->pj + at, g->tbuf[t], tlen[t] * sizeof *w->pj);
+            at += tlen[t];
+        }
+    }
+    w->npairs = np;
+#pragma omp parallel for num_threads(nt) schedule(static) if (n > DEM_PAR_MIN)
+    for (size_t i = 0; i < n; i++)
+        for (size_t p = w->row[i]; p < w->row[i + 1]; p++) {
+            w->pi[p] = (int32_t)i;
+            w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
+            w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
+            w->pcontact[p] = 0;
+            w->pen[p] = 0.0;
+            w->pfn[p] = 0.0;
+        }
+    if (dem_neighbours_index(w)) {
+        rc = core_error_set(err, CORE_ENOMEM, "out of memory indexing the neighbour list");
+        goto out;
+    }
+
+    /* 4. carry the history over: xi is the displacement of i relative to j,
+     * so it changes sign when the pair's roles swap */
+    for (size_t i = 0; i < n; i++)
+        g->at[w->id[i]] = i;
+    for (size_t c = 0; c < nold; c++) {
+        size_t a = g->at[old[c].a], b = g->at[old[c].b];
+        double s = 1.0;
+        size_t p = SIZE_MAX;
+        for (size_t q = w->row[a]; q < w->row[a + 1]; q++)
+            if ((size_t)w->pj[q] == b) {
+                p = q;
+                break;
+            }
+        if (p == SIZE_MAX) {
+            s = -1.0;
+            for (size_t q = w->row[b]; q < w->row[b + 1]; q++)
+                if ((size_t)w->pj[q] == a) {
+                    p = q;
+                    break;
+                }
+        }
+        if (p == SIZE_MAX)
+            continue; /* cannot happen for a pair in contact: it is within the cut-off */
+        for (int k = 0; k < 3; k++) {
+            w->hist[p][k] = s * old[c].h[k];
+            w->rhist[p][k] = s * old[c].rh[k];
+        }
+        w->pcontact[p] = 1;
+    }
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++)
+            w->xref[i][k] = w->x[i][k];
+    w->need_rebuild = 0;
+    w->rebuilds++;
+out:
+    core_free(old);
+    return rc;
+}

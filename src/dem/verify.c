@@ -1,0 +1,360 @@
+/*
+ * verify.c - the verification suite, part 1: its registry and the
+ * particle-impact benchmarks (normal impact after Chung & Ooi 2011 tests 1
+ * and 2, oblique impact after their tests 4 and 5).
+ *
+ * Theory.  The elastic (e = 1) Hertz contact lasts
+ * t_c = 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (Johnson 1985, sec. 11.4).  With
+ * damping the law of LIGGGHTS (F = k_n d + gamma_n d', gamma_n ~ d^(1/4))
+ * is a nonlinear oscillator whose duration and restitution have no closed
+ * form; restitution is independent of speed but is not exactly the e put
+ * into beta (Antypov & Elliott 2011, EPL 94, 50004).  The reference is
+ * therefore the oscillator m* d'' = -(4/3) Y* sqrt(R*) d^(3/2) - gamma_n(d) d'
+ * integrated with RK4 at 20,000 steps per contact: the suite reports the
+ * DEM result against that, and the nominal e beside it.
+ *
+ * Oblique impacts are checked in the gross-sliding regime, where theory is
+ * exact (Maw, Barber & Fawcett 1976; Chung & Ooi 2011 eqs. 16-18): the
+ * tangential impulse is mu times the integral of |F_n|, so
+ * v_t' = v_t - J_t/m, w' = 5 J_t / (2 m r), tan(rebound) = v_t'/v_n'.
+ * They use e = 1 and E = 7e10 Pa (Chung & Ooi's aluminium alloy): LIGGGHTS's
+ * Coulomb test looks at the spring force only and adds the tangential
+ * dashpot on top (tangential_model_history.h), so with e < 1 the force early
+ * in the contact exceeds mu |F_n| and no rigid-body theory applies; a stiff
+ * contact keeps the spheres' tangential travel during contact far below r.
+ */
+#include "dem_internal.h"
+#include "verify_internal.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* ---- the reference oscillator -------------------------------------------- */
+
+typedef struct osc {
+    double Y, reff, meff, beta;
+} osc;
+
+static void osc_rhs(const osc *o, double d, double dd, double *acc, double *force)
+{
+    double dp = d > 0 ? d : 0.0;
+    double a = sqrt(o->reff * dp);
+    double kn = (4.0 / 3.0) * o->Y * a;
+    double gn = -2.0 * 0.91287092917527685576 * o->beta * sqrt(2.0 * o->Y * a * o->meff);
+    /* F_n = k_n d - gamma_n v_n with v_n = -d' */
+    double F = kn * dp + gn * dd;
+    *force = F;
+    *acc = -F / o->meff;
+}
+
+void dem_verify_oscillator(double Y, double reff, double meff, double e, double v0,
+                           double *duration, double *e_out, double *int_abs_fn, double *max_overlap)
+{
+    osc o = {Y, reff, meff, 0.0};
+    double le = log(e);
+    o.beta = le / sqrt(le * le + M_PI * M_PI);
+    double tc = 2.868 * pow(meff * meff / (reff * Y * Y * v0), 0.2);
+    double h = tc / 20000.0;
+    double d = 0.0, dd = v0, t = 0.0, J = 0.0, dmax = 0.0;
+    *duration = NAN;
+    *e_out = NAN;
+    for (long s = 0; s < 10000000; s++) {
+        double a1, a2, a3, a4, f1, f2, f3, f4;
+        osc_rhs(&o, d, dd, &a1, &f1);
+        osc_rhs(&o, d + 0.5 * h * dd, dd + 0.5 * h * a1, &a2, &f2);
+        osc_rhs(&o, d + 0.5 * h * (dd + 0.5 * h * a1), dd + 0.5 * h * a2, &a3, &f3);
+        osc_rhs(&o, d + h * (dd + 0.5 * h * a2), dd + h * a3, &a4, &f4);
+        double nd = d + h * (dd + h * (a1 + a2 + a3) / 6.0);
+        double ndd = dd + h * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0;
+        J += h * (fabs(f1) + 2 * fabs(f2) + 2 * fabs(f3) + fabs(f4)) / 6.0;
+        if (nd > dmax)
+            dmax = nd;
+        if (nd <= 0.0 && s > 10) {
+            /* linear interpolation of the crossing */
+            double frac = d / (d - nd);
+            *duration = t + frac * h;
+            *e_out = -(dd + frac * (ndd - dd)) / v0;
+            break;
+        }
+        d = nd;
+        dd = ndd;
+        t += h;
+    }
+    if (int_abs_fn)
+        *int_abs_fn = J;
+    if (max_overlap)
+        *max_overlap = dmax;
+}
+
+/* ---- helpers -------------------------------------------------------------- */
+
+int dem_verify_emit(dem_verify_ctx *c, const char *name, const char *quantity, double measured,
+                    double theory, double tol, const char *note)
+{
+    dem_verify_result r;
+    memset(&r, 0, sizeof r);
+    snprintf(r.name, sizeof r.name, "%s", name);
+    snprintf(r.quantity, sizeof r.quantity, "%s", quantity);
+    r.measured = measured;
+    r.theory = theory;
+    r.rel_err = theory != 0.0 ? fabs(measured - theory) / fabs(theory) : fabs(measured);
+    r.tolerance = tol;
+    r.pass = isfinite(measured) && r.rel_err <= tol;
+    snprintf(r.note, sizeof r.note, "%s", note ? note : "");
+    return dem_verify_emit_result(c, &r);
+}
+
+int dem_verify_emit_result(dem_verify_ctx *c, dem_verify_result *r)
+{
+    if (!r->pass)
+        c->failed++;
+    return c->sink ? c->sink(c->ctx, r) : 0;
+}
+
+/* A world with one material, no gravity, a small fraction of t_R. */
+static int impact_world(dem_world **w, double E, double e, double mu, double frac, core_error *err)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0.0;
+    o.dt_fraction = frac;
+    o.energy_check = 0;
+    int rc = dem_world_create(w, &o, err);
+    if (rc)
+        return rc;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.youngs = E;
+    m.restitution = e;
+    m.friction = mu;
+    return dem_world_add_material(*w, &m, NULL, err);
+}
+
+typedef struct impact_out {
+    double duration, e, vt, omega, vn_after;
+} impact_out;
+
+/* Run until the contact has ended; overlap found from the positions. */
+static int impact_run(dem_world *w, int wall, double r, impact_out *out, core_error *err)
+{
+    double prev = -1.0, t_start = -1.0, t_end = -1.0;
+    int rc = CORE_OK;
+    for (int s = 0; s < 200000; s++) {
+        dem_particles p;
+        dem_world_get_particles(w, &p);
+        double d;
+        if (wall)
+            d = r - p.x[0][2];
+        else {
+            double dx[3] = {p.x[0][0] - p.x[1][0], p.x[0][1] - p.x[1][1], p.x[0][2] - p.x[1][2]};
+            d = p.radius[0] + p.radius[1] - sqrt(dem_dot(dx, dx));
+        }
+        double t = dem_world_get_time(w);
+        if (s > 0 && prev <= 0.0 && d > 0.0 && t_start < 0)
+            t_start = t - dem_world_get_dt(w) * d / (d - prev);
+        if (s > 0 && prev > 0.0 && d <= 0.0 && t_start >= 0) {
+            t_end = t - dem_world_get_dt(w) * d / (d - prev);
+            break;
+        }
+        prev = d;
+        if ((rc = dem_world_step(w, 1, err)))
+            return rc;
+    }
+    if (t_end < 0)
+        return core_error_set(err, CORE_EFAIL, "impact did not end");
+    /* a few steps more: no force acts once apart */
+    if ((rc = dem_world_step(w, 3, err)))
+        return rc;
+    out->duration = t_end - t_start;
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    size_t i0 = p.id[0] == 0 ? 0 : 1;
+    out->vt = p.v[i0][0];
+    out->omega = p.omega[i0][1];
+    out->vn_after = p.v[i0][2];
+    return CORE_OK;
+}
+
+/* ---- normal impact -------------------------------------------------------- */
+
+static int verify_impact(dem_verify_ctx *c, core_error *err)
+{
+    static const double es[] = {1.0, 0.1, 0.3, 0.5, 0.9};
+    const double r = 0.002, v0 = 0.5;
+    int rc = CORE_OK;
+    for (int wall = 0; wall <= 1; wall++)
+        for (size_t k = 0; k < sizeof es / sizeof *es; k++) {
+            dem_world *w = NULL;
+            if ((rc = impact_world(&w, 5e6, es[k], 0.0, 0.002, err)))
+                goto out_one;
+            double vrel;
+            if (wall) {
+                dem_wall_spec ws = DEM_WALL_SPEC_INIT;
+                if ((rc = dem_world_add_wall(w, &ws, NULL, err)))
+                    goto out_one;
+                double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
+                if ((rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
+                    goto out_one;
+                vrel = v0;
+            } else {
+                double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
+                double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
+                if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
+                    goto out_one;
+                vrel = 2 * v0;
+            }
+            impact_out io;
+            if ((rc = impact_run(w, wall, r, &io, err)))
+                goto out_one;
+            const dem_pair_props *pp = &w->pp[0][0];
+            double m = w->m[0];
+            double meff = wall ? m : 0.5 * m, reff = wall ? r : 0.5 * r;
+            double t_th, e_th;
+            dem_verify_oscillator(pp->Y, reff, meff, es[k], vrel, &t_th, &e_th, NULL, NULL);
+            double e_meas = wall ? io.vn_after / v0 : io.vn_after / v0;
+            char name[64], note[160];
+            const char *kind = wall ? "wall" : "sphere";
+            snprintf(name, sizeof name, "impact.%s.duration.e%g", kind, es[k]);
+            if (es[k] == 1.0) {
+                double tc = 2.868 * pow(meff * meff / (reff * pp->Y * pp->Y * vrel), 0.2);
+                snprintf(note, sizeof note, "Hertz: t_c = 2.868 (m*^2/(R* Y*^2 v))^(1/5); dt = %.3g s",
+                         dem_world_get_dt(w));
+                rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note);
+            } else {
+                snprintf(note, sizeof note,
+                         "theory: LIGGGHTS damped Hertz oscillator integrated numerically (RK4); "
+                         "dt = %.3g s",
+                         dem_world_get_dt(w));
+                rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, t_th, 0.01, note);
+            }
+            if (rc)
+                goto out_one;
+            snprintf(name, sizeof name, "impact.%s.restitution.e%g", kind, es[k]);
+            snprintf(note, sizeof note,
+                     "theory: the damped oscillator's restitution (nominal e = %g; law's e = %.4f)",
+                     es[k], e_th);
+            rc = dem_verify_emit(c, name, "restitution", e_meas, e_th, 0.01, note);
+        out_one:
+            dem_world_destroy(w);
+            if (rc)
+                return rc;
+        }
+    return CORE_OK;
+}
+
+/* ---- oblique impact (gross sliding) --------------------------------------- */
+
+static int verify_oblique(dem_verify_ctx *c, core_error *err)
+{
+    static const double angles[] = {45.0, 60.0, 75.0};
+    const double r = 0.002, vn = 0.5, mu = 0.1, e = 1.0;
+    int rc = CORE_OK;
+    for (int wall = 1; wall >= 0; wall--)
+        for (size_t k = 0; k < sizeof angles / sizeof *angles; k++) {
+            dem_world *w = NULL;
+            double vt = vn * tan(angles[k] * M_PI / 180.0);
+            if ((rc = impact_world(&w, 7e10, e, mu, 0.01, err)))
+                goto out_one;
+            if (wall) {
+                dem_wall_spec ws = DEM_WALL_SPEC_INIT;
+                double x[3] = {0, 0, r + 1e-5}, v[3] = {vt, 0, -vn};
+                if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
+                    (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
+                    goto out_one;
+            } else {
+                /* centres aligned at mid-contact, so that the rotation of the
+                 * normal while the spheres slide past each other cancels */
+                double tc0, e0;
+                dem_verify_oscillator(w->pp[0][0].Y, 0.5 * r,
+                                      0.5 * (4.0 / 3.0) * M_PI * r * r * r * w->mat[0].density, e,
+                                      2 * vn, &tc0, &e0, NULL, NULL);
+                double sx = vt * (1e-5 / vn + 0.5 * tc0);
+                double x0[3] = {-sx, 0, r + 1e-5}, x1[3] = {sx, 0, -r - 1e-5};
+                double va[3] = {vt, 0, -vn}, vb[3] = {-vt, 0, vn};
+                if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
+                    goto out_one;
+            }
+            impact_out io;
+            if ((rc = impact_run(w, wall, r, &io, err)))
+                goto out_one;
+            const dem_pair_props *pp = &w->pp[0][0];
+            double m = w->m[0];
+            double meff = wall ? m : 0.5 * m, reff = wall ? r : 0.5 * r;
+            double vrel = wall ? vn : 2 * vn;
+            double t_th, e_th, Jabs;
+            dem_verify_oscillator(pp->Y, reff, meff, e, vrel, &t_th, &e_th, &Jabs, NULL);
+            double Jt = mu * Jabs;
+            double vt_th = vt - Jt / m;
+            double vn_th = e_th * vn;
+            double w_th = 2.5 * Jt / (m * r);
+            double ang_th = atan2(vt_th, vn_th) * 180.0 / M_PI;
+            double ang = atan2(io.vt, io.vn_after) * 180.0 / M_PI;
+            /* sliding throughout: the contact point never sticks */
+            int sliding = vt - 3.5 * Jt / m > 0.0;
+            char name[64], note[160];
+            const char *kind = wall ? "wall" : "sphere";
+            snprintf(name, sizeof name, "oblique.%s.rebound_angle.%g", kind, angles[k]);
+            snprintf(note, sizeof note,
+                     "Chung & Ooi 2011 test %d, gross sliding%s (mu = %g, e = %g): rigid-body "
+                     "impulse theory",
+                     wall ? 4 : 5, sliding ? "" : " NOT reached", mu, e);
+            if ((rc = dem_verify_emit(c, name, "rebound angle (deg)", ang, ang_th, 0.02, note)))
+                goto out_one;
+            snprintf(name, sizeof name, "oblique.%s.omega.%g", kind, angles[k]);
+            rc = dem_verify_emit(c, name, "angular velocity (rad/s)", fabs(io.omega), w_th, 0.02,
+                                 note);
+        out_one:
+            dem_world_destroy(w);
+            if (rc)
+                return rc;
+        }
+    return CORE_OK;
+}
+
+/* ---- registry ------------------------------------------------------------- */
+
+typedef struct verify_group {
+    const char *name;
+    int (*run)(dem_verify_ctx *c, core_error *err);
+} verify_group;
+
+static const verify_group kGroups[] = {
+    {"impact", verify_impact},     {"oblique", verify_oblique}, {"energy", dem_verify_energy},
+    {"column", dem_verify_column}, {"pour", dem_verify_pour},   {"extremes", dem_verify_extremes},
+};
+
+static const char *const kGroupNames[] = {"impact", "oblique", "energy", "column",
+                                          "pour",   "extremes", NULL};
+
+const char *const *dem_verify_groups(void)
+{
+    return kGroupNames;
+}
+
+int dem_verify_run(const char *group, int full, dem_verify_sink sink, void *ctx, int *failed,
+                   core_error *err)
+{
+    dem_verify_ctx c = {sink, ctx, full, 0};
+    int found = 0, rc = CORE_OK;
+    for (size_t i = 0; i < sizeof kGroups / sizeof *kGroups; i++) {
+        if (group && strcmp(group, kGroups[i].name) != 0)
+            continue;
+        found = 1;
+        if ((rc = kGroups[i].run(&c, err)))
+            break;
+    }
+    if (!found && !rc)
+        rc = core_error_set(err, CORE_EINVAL,
+                            "unknown verification group '%s' (known: impact, oblique, energy, "
+                            "column, pour, extremes)",
+                            group);
+    if (failed)
+        *failed = c.failed;
+    return rc;
+}

@@ -1,0 +1,159 @@
+/*
+ * wall.c - wall types, found by name (adding one is a check/overlap pair of
+ * functions and one line of kWallTypes), and the motion of walls: fixed,
+ * constant velocity, or a servo that moves a plate along its normal to hold
+ * a target force (a proportional controller, as LIGGGHTS fix
+ * mesh/surface/stress/servo without its integral term).
+ */
+#include "dem_internal.h"
+
+#include <string.h>
+
+static int plane_check(const dem_wall_spec *s, core_error *err)
+{
+    double nn = dem_dot(s->normal, s->normal);
+    if (!(nn > 0.0) || !isfinite(nn))
+        return core_error_set(err, CORE_EINVAL, "plane wall: the normal must be a non-zero vector");
+    if (s->radius < 0.0)
+        return core_error_set(err, CORE_EINVAL, "plane wall: disc radius must be >= 0");
+    return CORE_OK;
+}
+
+/* Signed distance from the plane along n; a disc (radius > 0) touches only
+ * spheres whose centre projects inside it. */
+static int plane_overlap(const dem_wall *wl, const double x[3], double r, double *delta, double n[3])
+{
+    double d[3] = {x[0] - wl->p[0], x[1] - wl->p[1], x[2] - wl->p[2]};
+    double h = dem_dot(d, wl->n);
+    if (wl->spec.radius > 0.0) {
+        double q[3] = {d[0] - h * wl->n[0], d[1] - h * wl->n[1], d[2] - h * wl->n[2]};
+        if (dem_dot(q, q) > wl->spec.radius * wl->spec.radius)
+            return 0;
+    }
+    *delta = r - h;
+    n[0] = wl->n[0];
+    n[1] = wl->n[1];
+    n[2] = wl->n[2];
+    return 1;
+}
+
+static int cylinder_check(const dem_wall_spec *s, core_error *err)
+{
+    if (!(s->radius > 0.0))
+        return core_error_set(err, CORE_EINVAL, "cylinder wall: radius must be > 0 (found %g)",
+                              s->radius);
+    if (s->normal[0] != 0.0 || s->normal[1] != 0.0 || !(s->normal[2] != 0.0))
+        return core_error_set(err, CORE_EINVAL,
+                              "cylinder wall: only a vertical axis (0, 0, 1) is supported");
+    if (s->motion == DEM_WALL_SERVO)
+        return core_error_set(err, CORE_EINVAL, "cylinder wall: servo motion is for plates");
+    return CORE_OK;
+}
+
+/* Inside of a vertical cylinder: overlap r - (R - rho), normal towards the axis. */
+static int cylinder_overlap(const dem_wall *wl, const double x[3], double r, double *delta,
+                            double n[3])
+{
+    double dx = x[0] - wl->p[0], dy = x[1] - wl->p[1];
+    double rho = sqrt(dx * dx + dy * dy);
+    *delta = r - (wl->spec.radius - rho);
+    if (rho > 0.0) {
+        n[0] = -dx / rho;
+        n[1] = -dy / rho;
+    } else {
+        n[0] = 1.0;
+        n[1] = 0.0;
+    }
+    n[2] = 0.0;
+    return 1;
+}
+
+static const dem_wall_type kWallTypes[] = {
+    {"plane", plane_check, plane_overlap},
+    {"cylinder", cylinder_check, cylinder_overlap},
+};
+
+const dem_wall_type *dem_wall_type_find(const char *name, int *index)
+{
+    for (size_t i = 0; i < sizeof kWallTypes / sizeof *kWallTypes; i++)
+        if (name && strcmp(kWallTypes[i].name, name) == 0) {
+            if (index)
+                *index = (int)i;
+            return &kWallTypes[i];
+        }
+    return NULL;
+}
+
+const dem_wall_type *dem_wall_type_get(int index)
+{
+    return &kWallTypes[index];
+}
+
+int dem_world_add_wall(dem_world *w, const dem_wall_spec *spec, int *id, core_error *err)
+{
+    int type;
+    if (!dem_wall_type_find(spec->type, &type))
+        return core_error_set(err, CORE_EINVAL, "unknown wall type '%s' (known: plane, cylinder)",
+                              spec->type ? spec->type : "(null)");
+    if (w->nwalls >= DEM_MAX_WALLS)
+        return core_error_set(err, CORE_ERANGE, "at most %d walls", DEM_MAX_WALLS);
+    if (spec->material < 0 || spec->material >= w->nmat)
+        return core_error_set(err, CORE_EINVAL, "wall material %d is not defined", spec->material);
+    int rc = kWallTypes[type].check(spec, err);
+    if (rc)
+        return rc;
+    if (spec->motion == DEM_WALL_SERVO && !(spec->servo_gain > 0.0 && spec->servo_vmax > 0.0))
+        return core_error_set(err, CORE_EINVAL, "servo plate: servo_gain and servo_vmax must be > 0");
+    dem_wall *wl = &w->walls[w->nwalls];
+    memset(wl, 0, sizeof *wl);
+    wl->type = type;
+    wl->spec = *spec;
+    wl->spec.type = kWallTypes[type].name;
+    double nn = sqrt(dem_dot(spec->normal, spec->normal));
+    for (int k = 0; k < 3; k++) {
+        wl->p[k] = spec->point[k];
+        wl->n[k] = spec->normal[k] / nn;
+        wl->v[k] = spec->motion == DEM_WALL_VELOCITY ? spec->velocity[k] : 0.0;
+    }
+    if (id)
+        *id = w->nwalls;
+    w->nwalls++;
+    return CORE_OK;
+}
+
+/* Move every wall by one step.  The servo reads last step's force: the
+ * compressive force on the plate is -F.n (particles push it against n). */
+void dem_walls_move(dem_world *w, double dt)
+{
+    for (int i = 0; i < w->nwalls; i++) {
+        dem_wall *wl = &w->walls[i];
+        if (wl->spec.motion == DEM_WALL_SERVO) {
+            double fc = -dem_dot(wl->force, wl->n);
+            double vs = wl->spec.servo_gain * (wl->spec.target_force - fc);
+            if (vs > wl->spec.servo_vmax)
+                vs = wl->spec.servo_vmax;
+            if (vs < -wl->spec.servo_vmax)
+                vs = -wl->spec.servo_vmax;
+            /* too little force: move into the particles (along +n) */
+            for (int k = 0; k < 3; k++)
+                wl->v[k] = vs * wl->n[k];
+        }
+        if (wl->spec.motion != DEM_WALL_FIXED)
+            for (int k = 0; k < 3; k++)
+                wl->p[k] += wl->v[k] * dt;
+    }
+}
+
+int dem_world_get_wall(const dem_world *w, int id, double force[3], double *position,
+                       core_error *err)
+{
+    if (id < 0 || id >= w->nwalls)
+        return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
+    const dem_wall *wl = &w->walls[id];
+    if (force)
+        for (int k = 0; k < 3; k++)
+            force[k] = wl->force[k];
+    if (position)
+        *position = dem_dot(wl->p, wl->n);
+    return CORE_OK;
+}

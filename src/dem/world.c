@@ -1,0 +1,623 @@
+/*
+ * world.c - the life of a dem_world: creation, materials and their pair
+ * properties, particles, the time step (Rayleigh and Hertz times and the
+ * safe limit), accessors, the state hash, and save/load to a memory buffer.
+ */
+#include "dem_internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+
+int dem_world_create(dem_world **out, const dem_options *opt, core_error *err)
+{
+    dem_options def = DEM_OPTIONS_INIT;
+    *out = NULL;
+    if (!opt)
+        opt = &def;
+    const dem_contact_law *law = dem_contact_law_find(opt->contact_law);
+    if (!law)
+        return core_error_set(err, CORE_EINVAL, "unknown contact law '%s' (known: hertz_history)",
+                              opt->contact_law);
+    if (!(opt->dt_fraction > 0.0 && opt->dt_fraction <= 1.0))
+        return core_error_set(err, CORE_EINVAL, "dt_fraction must be in (0, 1] (found %g)",
+                              opt->dt_fraction);
+    if (!(opt->overlap_limit > 0.0 && opt->overlap_limit <= 1.0))
+        return core_error_set(err, CORE_EINVAL, "overlap_limit must be in (0, 1] (found %g)",
+                              opt->overlap_limit);
+    if (opt->skin < 0.0 || opt->dt < 0.0 || !(opt->v_impact > 0.0))
+        return core_error_set(err, CORE_EINVAL, "skin and dt must be >= 0 and v_impact > 0");
+    for (int k = 0; k < 3; k++)
+        if (opt->periodic[k] && !(opt->box_hi[k] > opt->box_lo[k]))
+            return core_error_set(err, CORE_EINVAL, "periodic axis %c needs box_hi > box_lo",
+                                  "xyz"[k]);
+    dem_world *w = core_calloc(1, sizeof *w);
+    if (!w)
+        return core_error_set(err, CORE_ENOMEM, "out of memory creating the DEM world");
+    w->opt = *opt;
+    w->opt.contact_law = law->name;
+    w->law = law;
+    w->nthreads = opt->threads;
+    for (int k = 0; k < 3; k++) {
+        w->box_lo[k] = opt->box_lo[k];
+        w->box_hi[k] = opt->box_hi[k];
+        w->box_len[k] = opt->box_hi[k] - opt->box_lo[k];
+    }
+    w->dt_user = opt->dt;
+    w->ts_dirty = 1;
+    w->need_rebuild = 1;
+    *out = w;
+    return CORE_OK;
+}
+
+static void free_arrays(dem_world *w)
+{
+    void *arrays[] = {w->x,  w->v,    w->w,     w->f,      w->t,   w->xref, w->r,    w->m,
+                      w->inv_m, w->inv_I, w->mat_of, w->group, w->id, w->whist, w->wrhist,
+                      w->pi, w->pj,   w->hist,  w->rhist,  w->pf,  w->pta,  w->ptr,  w->pfn,
+                      w->pen, w->pcontact, w->row, w->rev_start, w->rev, w->wblk};
+    for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
+        core_free(arrays[i]);
+}
+
+void dem_world_destroy(dem_world *w)
+{
+    if (!w)
+        return;
+    free_arrays(w);
+    dem_grid_free(&w->grid);
+    core_free(w);
+}
+
+/* ---- materials ---------------------------------------------------------- */
+
+static double beta_of(double e)
+{
+    /* beta = ln e / sqrt(ln^2 e + pi^2) (normal_model_hertz.h); e = 1 -> 0 */
+    double le = log(e);
+    return le / sqrt(le * le + M_PI * M_PI);
+}
+
+void dem_pair_props_update(dem_world *w)
+{
+    w->rolling = 0;
+    for (int a = 0; a < w->nmat; a++)
+        for (int b = 0; b < w->nmat; b++) {
+            const dem_material *A = &w->mat[a], *B = &w->mat[b];
+            dem_pair_props *p = &w->pp[a][b];
+            /* LIGGGHTS mixing (normal_model_hertz.h, Di Renzo & Di Maio 2004 eq. 3, 14) */
+            p->Y = 1.0 / ((1.0 - A->poisson * A->poisson) / A->youngs +
+                          (1.0 - B->poisson * B->poisson) / B->youngs);
+            p->G = 1.0 / (2.0 * (2.0 - A->poisson) * (1.0 + A->poisson) / A->youngs +
+                          2.0 * (2.0 - B->poisson) * (1.0 + B->poisson) / B->youngs);
+            if (!w->pair_set[a][b]) {
+                p->e = 0.5 * (A->restitution + B->restitution);
+                p->mu = 0.5 * (A->friction + B->friction);
+                p->mu_r = 0.5 * (A->rolling_friction + B->rolling_friction);
+            }
+            p->beta = beta_of(p->e);
+            if (p->mu_r > 0.0)
+                w->rolling = 1;
+        }
+}
+
+static int material_check(const dem_material *m, core_error *err)
+{
+    if (!(m->youngs > 0.0 && isfinite(m->youngs)))
+        return core_error_set(err, CORE_EINVAL, "material: Young's modulus must be > 0 (found %g)",
+                              m->youngs);
+    if (!(m->poisson > -1.0 && m->poisson < 0.5))
+        return core_error_set(err, CORE_EINVAL, "material: Poisson's ratio must be in (-1, 0.5)");
+    if (!(m->density > 0.0))
+        return core_error_set(err, CORE_EINVAL, "material: density must be > 0");
+    if (!(m->restitution > 0.0 && m->restitution <= 1.0))
+        return core_error_set(err, CORE_EINVAL, "material: restitution must be in (0, 1] (found %g)",
+                              m->restitution);
+    if (!(m->friction >= 0.0 && m->rolling_friction >= 0.0))
+        return core_error_set(err, CORE_EINVAL, "material: friction coefficients must be >= 0");
+    return CORE_OK;
+}
+
+int dem_world_add_material(dem_world *w, const dem_material *m, int *id, core_error *err)
+{
+    int rc = material_check(m, err);
+    if (rc)
+        return rc;
+    if (w->nmat >= DEM_MAX_MATERIALS)
+        return core_error_set(err, CORE_ERANGE, "at most %d materials", DEM_MAX_MATERIALS);
+    w->mat[w->nmat] = *m;
+    if (id)
+        *id = w->nmat;
+    w->nmat++;
+    dem_pair_props_update(w);
+    w->ts_dirty = 1;
+    return CORE_OK;
+}
+
+int dem_world_set_pair(dem_world *w, int a, int b, double e, double mu, double mu_r, core_error *err)
+{
+    if (a < 0 || b < 0 || a >= w->nmat || b >= w->nmat)
+        return core_error_set(err, CORE_EINVAL, "no material pair (%d, %d)", a, b);
+    if (!(e > 0.0 && e <= 1.0) || !(mu >= 0.0) || !(mu_r >= 0.0))
+        return core_error_set(err, CORE_EINVAL, "pair (%d, %d): need 0 < e <= 1, mu >= 0, mu_r >= 0",
+                              a, b);
+    for (int s = 0; s < 2; s++) {
+        int p = s ? b : a, q = s ? a : b;
+        w->pair_set[p][q] = 1;
+        w->pp[p][q].e = e;
+        w->pp[p][q].mu = mu;
+        w->pp[p][q].mu_r = mu_r;
+    }
+    dem_pair_props_update(w);
+    return CORE_OK;
+}
+
+/* ---- particles ---------------------------------------------------------- */
+
+int dem_world_reserve(dem_world *w, size_t n, core_error *err)
+{
+    if (n <= w->cap)
+        return CORE_OK;
+    size_t cap = w->cap ? w->cap : 64;
+    while (cap < n)
+        cap *= 2;
+#define GROW(field, count)                                                                         \
+    do {                                                                                           \
+        void *p_ = core_realloc(w->field, (count) * sizeof *w->field);                            \
+        if (!p_)                                                                                   \
+            return core_error_set(err, CORE_ENOMEM, "out of memory for %zu particles", n);        \
+        w->field = p_;                                                                             \
+    } while (0)
+    GROW(x, cap);
+    GROW(v, cap);
+    GROW(w, cap);
+    GROW(f, cap);
+    GROW(t, cap);
+    GROW(xref, cap);
+    GROW(r, cap);
+    GROW(m, cap);
+    GROW(inv_m, cap);
+    GROW(inv_I, cap);
+    GROW(mat_of, cap);
+    GROW(group, cap);
+    GROW(id, cap);
+    GROW(whist, cap * DEM_MAX_WALLS);
+    GROW(wrhist, cap * DEM_MAX_WALLS);
+    GROW(row, cap + 1);
+    GROW(rev_start, cap + 1);
+#undef GROW
+    w->cap = cap;
+    return CORE_OK;
+}
+
+static void set_mass(dem_world *w, size_t i)
+{
+    double r = w->r[i];
+    double m = (4.0 / 3.0) * M_PI * r * r * r * w->mat[w->mat_of[i]].density;
+    w->m[i] = m;
+    w->inv_m[i] = 1.0 / m;
+    w->inv_I[i] = 1.0 / (0.4 * m * r * r); /* solid sphere I = 2/5 m r^2 */
+}
+
+int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int material,
+                           int group, uint64_t *id, core_error *err)
+{
+    if (!(radius > 0.0 && isfinite(radius)))
+        return core_error_set(err, CORE_EINVAL, "particle radius must be > 0 (found %g)", radius);
+    if (material < 0 || material >= w->nmat)
+        return core_error_set(err, CORE_EINVAL, "particle material %d is not defined", material);
+    if (!isfinite(pos[0]) || !isfinite(pos[1]) || !isfinite(pos[2]))
+        return core_error_set(err, CORE_EINVAL, "particle position is not finite");
+    int rc = dem_world_reserve(w, w->n + 1, err);
+    if (rc)
+        return rc;
+    size_t i = w->n++;
+    for (int k = 0; k < 3; k++) {
+        double x = pos[k];
+        if (w->opt.periodic[k]) {
+            x = w->box_lo[k] + fmod(x - w->box_lo[k], w->box_len[k]);
+            if (x < w->box_lo[k])
+                x += w->box_len[k];
+        }
+        w->x[i][k] = x;
+        w->xref[i][k] = x;
+        w->v[i][k] = w->w[i][k] = w->f[i][k] = w->t[i][k] = 0.0;
+    }
+    w->r[i] = radius;
+    w->mat_of[i] = material;
+    w->group[i] = group;
+    w->id[i] = w->next_id++;
+    set_mass(w, i);
+    memset(&w->whist[i * DEM_MAX_WALLS], 0, DEM_MAX_WALLS * sizeof *w->whist);
+    memset(&w->wrhist[i * DEM_MAX_WALLS], 0, DEM_MAX_WALLS * sizeof *w->wrhist);
+    if (id)
+        *id = w->id[i];
+    w->need_rebuild = 1;
+    w->ts_dirty = 1;
+    w->e_ref_set = 0;
+    return CORE_OK;
+}
+
+int dem_world_set_velocity(dem_world *w, uint64_t id, const double v[3], const double omega[3],
+                           core_error *err)
+{
+    for (size_t i = 0; i < w->n; i++)
+        if (w->id[i] == id) {
+            for (int k = 0; k < 3; k++) {
+                if (v)
+                    w->v[i][k] = v[k];
+                if (omega)
+                    w->w[i][k] = omega[k];
+            }
+            w->forces_valid = 0;
+            w->e_ref_set = 0;
+            return CORE_OK;
+        }
+    return core_error_set(err, CORE_EINVAL, "no particle with id %llu", (unsigned long long)id);
+}
+
+int dem_world_scale_radii(dem_world *w, double factor, core_error *err)
+{
+    if (!(factor > 0.0 && isfinite(factor)))
+        return core_error_set(err, CORE_EINVAL, "radius factor must be > 0");
+    for (size_t i = 0; i < w->n; i++) {
+        w->r[i] *= factor;
+        set_mass(w, i);
+    }
+    w->need_rebuild = 1;
+    w->ts_dirty = 1;
+    w->e_ref_set = 0;
+    w->skin = 0.0;
+    return CORE_OK;
+}
+
+int dem_world_scale_box(dem_world *w, const double factor[3], core_error *err)
+{
+    for (int k = 0; k < 3; k++)
+        if (w->opt.periodic[k] && !(factor[k] > 0.0 && isfinite(factor[k])))
+            return core_error_set(err, CORE_EINVAL, "box factor must be > 0");
+    for (int k = 0; k < 3; k++) {
+        if (!w->opt.periodic[k])
+            continue;
+        double lo = w->box_lo[k], s = factor[k];
+        for (size_t i = 0; i < w->n; i++) {
+            w->x[i][k] = lo + (w->x[i][k] - lo) * s;
+            w->xref[i][k] = lo + (w->xref[i][k] - lo) * s;
+        }
+        w->box_len[k] *= s;
+        w->box_hi[k] = lo + w->box_len[k];
+    }
+    w->need_rebuild = 1;
+    w->e_ref_set = 0;
+    return CORE_OK;
+}
+
+/* ---- time step ---------------------------------------------------------- */
+
+/* Rayleigh time t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2(1+nu))
+ * (LIGGGHTS fix check/timestep/gran; Li et al. 2005). */
+static double rayleigh_time(double r, const dem_material *m)
+{
+    double G = m->youngs / (2.0 * (1.0 + m->poisson));
+    return M_PI * r * sqrt(m->density / G) / (0.1631 * m->poisson + 0.8766);
+}
+
+/* Hertz contact time t_c = 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (Johnson 1985,
+ * sec. 11.4: t_c = 2.94 d_max / v with d_max = (15 m* v^2 / (16 Y* sqrt R*))^(2/5)). */
+static double hertz_time(double meff, double reff, double Y, double v)
+{
+    return 2.868 * pow(meff * meff / (reff * Y * Y * v), 0.2);
+}
+
+int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err)
+{
+    if (w->ts_dirty) {
+        double tr = INFINITY, th = INFINITY;
+        double Ymax[DEM_MAX_MATERIALS];
+        int present[DEM_MAX_MATERIALS] = {0};
+        for (size_t i = 0; i < w->n; i++)
+            present[w->mat_of[i]] = 1;
+        for (int a = 0; a < w->nmat; a++) {
+            Ymax[a] = 0.0;
+            for (int b = 0; b < w->nmat; b++)
+                if (present[b] && w->pp[a][b].Y > Ymax[a])
+                    Ymax[a] = w->pp[a][b].Y;
+            for (int k = 0; k < w->nwalls; k++) {
+                double Yw = w->pp[a][w->walls[k].spec.material].Y;
+                if (Yw > Ymax[a])
+                    Ymax[a] = Yw;
+            }
+        }
+        for (size_t i = 0; i < w->n; i++) {
+            const dem_material *m = &w->mat[w->mat_of[i]];
+            double t = rayleigh_time(w->r[i], m);
+            if (t < tr)
+                tr = t;
+            /* the pair of two equal smallest spheres has the shortest contact */
+            double h = hertz_time(0.5 * w->m[i], 0.5 * w->r[i], Ymax[w->mat_of[i]], w->opt.v_impact);
+            if (h < th)
+                th = h;
+        }
+        w->t_rayleigh = tr;
+        w->t_hertz = th;
+        /* safe limit: 0.5 t_R and 8 steps per fastest Hertz contact */
+        w->dt_limit = fmin(0.5 * tr, th / 8.0);
+        w->ts_dirty = 0;
+        if (w->n > 0) {
+            if (w->dt_user > 0.0) {
+                if (w->dt_user > w->dt_limit && !w->opt.allow_unsafe_dt)
+                    return core_error_set(err, CORE_ERANGE,
+                                          "time step %.4g s is above the safe limit %.4g s "
+                                          "(= min(0.5 t_R, t_H/8) with Rayleigh time t_R = %.4g s "
+                                          "and Hertz time t_H = %.4g s of the smallest particle "
+                                          "at %g m/s); use dt <= %.4g s",
+                                          w->dt_user, w->dt_limit, tr, th, w->opt.v_impact,
+                                          w->dt_limit);
+                w->dt = w->dt_user;
+            } else {
+                w->dt = fmin(w->opt.dt_fraction * tr, w->dt_limit);
+            }
+        }
+    }
+    if (info) {
+        info->rayleigh = w->t_rayleigh;
+        info->hertz = w->t_hertz;
+        info->limit = w->dt_limit;
+        info->dt = w->dt;
+    }
+    return CORE_OK;
+}
+
+int dem_world_ensure_timestep(dem_world *w, core_error *err)
+{
+    return dem_world_timestep(w, NULL, err);
+}
+
+int dem_world_set_dt(dem_world *w, double dt, core_error *err)
+{
+    if (!(dt > 0.0 && isfinite(dt)))
+        return core_error_set(err, CORE_EINVAL, "time step must be > 0 (found %g)", dt);
+    double old = w->dt_user;
+    w->dt_user = dt;
+    w->ts_dirty = 1;
+    int rc = dem_world_timestep(w, NULL, err);
+    if (rc) {
+        w->dt_user = old;
+        w->ts_dirty = 1;
+        core_error tmp;
+        dem_world_timestep(w, NULL, &tmp);
+    }
+    return rc;
+}
+
+/* ---- accessors ---------------------------------------------------------- */
+
+void dem_world_set_observer(dem_world *w, const dem_observer *obs)
+{
+    if (obs && obs->on_step && obs->interval > 0) {
+        w->obs = *obs;
+        w->has_obs = 1;
+    } else {
+        w->has_obs = 0;
+    }
+}
+
+void dem_world_get_particles(const dem_world *w, dem_particles *p)
+{
+    p->n = w->n;
+    p->x = (const double(*)[3])w->x;
+    p->v = (const double(*)[3])w->v;
+    p->omega = (const double(*)[3])w->w;
+    p->force = (const double(*)[3])w->f;
+    p->radius = w->r;
+    p->mass = w->m;
+    p->material = w->mat_of;
+    p->group = w->group;
+    p->id = w->id;
+}
+
+uint64_t dem_world_get_step(const dem_world *w) { return w->step; }
+double dem_world_get_time(const dem_world *w) { return w->time; }
+double dem_world_get_dt(const dem_world *w) { return w->dt; }
+
+void dem_world_state_hash(const dem_world *w, char hex[65])
+{
+    core_sha256_ctx c;
+    core_sha256_init(&c);
+    size_t *at = core_malloc((w->next_id + 1) * sizeof *at);
+    if (!at) {
+        strcpy(hex, "out-of-memory");
+        return;
+    }
+    for (size_t i = 0; i < w->n; i++)
+        at[w->id[i]] = i;
+    for (uint64_t id = 0; id < w->next_id; id++) {
+        size_t i = at[id];
+        core_sha256_update(&c, w->x[i], sizeof w->x[i]);
+        core_sha256_update(&c, w->v[i], sizeof w->v[i]);
+        core_sha256_update(&c, w->w[i], sizeof w->w[i]);
+        core_sha256_update(&c, &w->r[i], sizeof w->r[i]);
+    }
+    for (size_t p = 0; p < w->npairs; p++) {
+        if (!w->pcontact[p])
+            continue;
+        uint64_t ids[2] = {w->id[w->pi[p]], w->id[w->pj[p]]};
+        core_sha256_update(&c, ids, sizeof ids);
+        core_sha256_update(&c, w->hist[p], sizeof w->hist[p]);
+    }
+    core_free(at);
+    uint8_t out[32];
+    core_sha256_final(&c, out);
+    for (int i = 0; i < 32; i++)
+        snprintf(hex + 2 * i, 3, "%02x", out[i]);
+}
+
+/* ---- save / load -------------------------------------------------------- */
+
+#define DEM_SAVE_MAGIC 0x3144454d53464655ULL /* "UFFSMED1" */
+
+typedef struct wbuf {
+    unsigned char *p;
+    size_t len, cap;
+    int failed;
+} wbuf;
+
+static void put(wbuf *b, const void *src, size_t n)
+{
+    if (b->failed || n == 0)
+        return;
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap < b->len + n)
+            cap *= 2;
+        void *q = core_realloc(b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+    memcpy(b->p + b->len, src, n);
+    b->len += n;
+}
+
+int dem_world_save(const dem_world *w, void **buf, size_t *len, core_error *err)
+{
+    wbuf b = {0};
+    uint64_t magic = DEM_SAVE_MAGIC;
+    put(&b, &magic, sizeof magic);
+    char law[32] = {0};
+    snprintf(law, sizeof law, "%s", w->law->name);
+    put(&b, law, sizeof law);
+    put(&b, w, sizeof *w); /* scalars; pointers are overwritten on load */
+    size_t n = w->n, np = w->npairs;
+    put(&b, w->x, n * sizeof *w->x);
+    put(&b, w->v, n * sizeof *w->v);
+    put(&b, w->w, n * sizeof *w->w);
+    put(&b, w->f, n * sizeof *w->f);
+    put(&b, w->t, n * sizeof *w->t);
+    put(&b, w->xref, n * sizeof *w->xref);
+    put(&b, w->r, n * sizeof *w->r);
+    put(&b, w->mat_of, n * sizeof *w->mat_of);
+    put(&b, w->group, n * sizeof *w->group);
+    put(&b, w->id, n * sizeof *w->id);
+    put(&b, w->whist, n * DEM_MAX_WALLS * sizeof *w->whist);
+    put(&b, w->wrhist, n * DEM_MAX_WALLS * sizeof *w->wrhist);
+    put(&b, w->pi, np * sizeof *w->pi);
+    put(&b, w->pj, np * sizeof *w->pj);
+    put(&b, w->hist, np * sizeof *w->hist);
+    put(&b, w->rhist, np * sizeof *w->rhist);
+    put(&b, w->pf, np * sizeof *w->pf);
+    put(&b, w->pfn, np * sizeof *w->pfn);
+    put(&b, w->pcontact, np * sizeof *w->pcontact);
+    if (b.failed) {
+        core_free(b.p);
+        return core_error_set(err, CORE_ENOMEM, "out of memory saving the DEM state");
+    }
+    *buf = b.p;
+    *len = b.len;
+    return CORE_OK;
+}
+
+typedef struct rbuf {
+    const unsigned char *p;
+    size_t len, at;
+} rbuf;
+
+static int get(rbuf *b, void *dst, size_t n)
+{
+    if (b->at + n > b->len)
+        return -1;
+    if (n)
+        memcpy(dst, b->p + b->at, n);
+    b->at += n;
+    return 0;
+}
+
+int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err)
+{
+    rbuf b = {buf, len, 0};
+    uint64_t magic;
+    char law[32];
+    dem_world tmp;
+    *out = NULL;
+    if (get(&b, &magic, sizeof magic) || magic != DEM_SAVE_MAGIC || get(&b, law, sizeof law) ||
+        get(&b, &tmp, sizeof tmp))
+        return core_error_set(err, CORE_EINVAL, "not a suffsim DEM state buffer");
+    law[sizeof law - 1] = 0;
+    const dem_contact_law *cl = dem_contact_law_find(law);
+    if (!cl)
+        return core_error_set(err, CORE_EINVAL, "saved state uses unknown contact law '%s'", law);
+    dem_world *w = core_calloc(1, sizeof *w);
+    if (!w)
+        return core_error_set(err, CORE_ENOMEM, "out of memory loading the DEM state");
+    /* copy the scalars, not the pointers */
+    *w = tmp;
+    w->law = cl;
+    w->opt.contact_law = cl->name;
+    w->has_obs = 0;
+    memset(&w->obs, 0, sizeof w->obs);
+    w->x = w->v = w->w = w->f = w->t = w->xref = NULL;
+    w->r = w->m = w->inv_m = w->inv_I = NULL;
+    w->mat_of = w->group = NULL;
+    w->id = NULL;
+    w->whist = w->wrhist = NULL;
+    w->pi = w->pj = NULL;
+    w->hist = w->rhist = w->pf = w->pta = w->ptr = NULL;
+    w->pfn = w->pen = NULL;
+    w->pcontact = NULL;
+    w->row = w->rev_start = NULL;
+    w->rev = NULL;
+    w->wblk = NULL;
+    w->wblk_cap = 0;
+    w->rcap = w->pcap = w->cap = 0;
+    memset(&w->grid, 0, sizeof w->grid);
+    for (int k = 0; k < w->nwalls; k++)
+        w->walls[k].spec.type = dem_wall_type_get(w->walls[k].type)->name;
+    size_t n = tmp.n, np = tmp.npairs;
+    w->n = 0;
+    int rc = dem_world_reserve(w, n > 0 ? n : 1, err);
+    if (!rc)
+        rc = dem_neighbours_alloc_pairs(w, np, err);
+    if (rc) {
+        dem_world_destroy(w);
+        return rc;
+    }
+    w->n = n;
+    w->npairs = np;
+    int bad = get(&b, w->x, n * sizeof *w->x) | get(&b, w->v, n * sizeof *w->v) |
+              get(&b, w->w, n * sizeof *w->w) | get(&b, w->f, n * sizeof *w->f) |
+              get(&b, w->t, n * sizeof *w->t) | get(&b, w->xref, n * sizeof *w->xref) |
+              get(&b, w->r, n * sizeof *w->r) | get(&b, w->mat_of, n * sizeof *w->mat_of) |
+              get(&b, w->group, n * sizeof *w->group) | get(&b, w->id, n * sizeof *w->id) |
+              get(&b, w->whist, n * DEM_MAX_WALLS * sizeof *w->whist) |
+              get(&b, w->wrhist, n * DEM_MAX_WALLS * sizeof *w->wrhist) |
+              get(&b, w->pi, np * sizeof *w->pi) | get(&b, w->pj, np * sizeof *w->pj) |
+              get(&b, w->hist, np * sizeof *w->hist) | get(&b, w->rhist, np * sizeof *w->rhist) |
+              get(&b, w->pf, np * sizeof *w->pf) | get(&b, w->pfn, np * sizeof *w->pfn) |
+              get(&b, w->pcontact, np * sizeof *w->pcontact);
+    if (bad || b.at != b.len) {
+        dem_world_destroy(w);
+        return core_error_set(err, CORE_EINVAL, "DEM state buffer is truncated or corrupt");
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (w->mat_of[i] < 0 || w->mat_of[i] >= w->nmat) {
+            dem_world_destroy(w);
+            return core_error_set(err, CORE_EINVAL, "DEM state buffer is corrupt (material)");
+        }
+        set_mass(w, i);
+    }
+    for (size_t p = 0; p < np; p++)
+        if ((size_t)w->pi[p] >= n || (size_t)w->pj[p] >= n) {
+            dem_world_destroy(w);
+            return core_error_set(err, CORE_EINVAL, "DEM state buffer is corrupt (pairs)");
+        }
+    if (dem_neighbours_index(w)) {
+        dem_world_destroy(w);
+        return core_error_set(err, CORE_ENOMEM, "out of memory loading the DEM state");
+    }
+    *out = w;
+    return CORE_OK;
+}

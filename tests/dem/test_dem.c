@@ -1,0 +1,514 @@
+/*
+ * test_dem.c - the DEM engine: contact law, time step, contact detection,
+ * insertion, walls, observables, determinism and restart, and the
+ * verification suite (each group of `suffsim verify` is one test here).
+ */
+#include "dem.h"
+#include "dem_internal.h"
+#include "harness.h"
+
+#include <stdlib.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+static dem_world *world(const dem_options *o, const dem_material *m)
+{
+    dem_world *w = NULL;
+    core_error e;
+    dem_options def = DEM_OPTIONS_INIT;
+    dem_material md = DEM_MATERIAL_INIT;
+    CHECK(dem_world_create(&w, o ? o : &def, &e) == 0);
+    CHECK(dem_world_add_material(w, m ? m : &md, NULL, &e) == 0);
+    return w;
+}
+
+/* ---- time step ----------------------------------------------------------- */
+
+TEST(rayleigh_time_of_smallest_particle_sets_default_dt)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    double x[3] = {0, 0, 0.1}, y[3] = {0, 0, 0.2};
+    CHECK(dem_world_add_particle(w, x, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, y, 0.001, 0, 0, NULL, &e) == 0);
+    dem_timestep_info ti;
+    CHECK(dem_world_timestep(w, &ti, &e) == 0);
+    /* t_R = pi r sqrt(rho/G)/(0.1631 nu + 0.8766), G = E/(2(1+nu)), r = 1 mm */
+    double G = 5e6 / 2.6;
+    double tr = M_PI * 0.001 * sqrt(2500.0 / G) / (0.1631 * 0.3 + 0.8766);
+    CHECK_NEAR(ti.rayleigh, tr, 1e-12 * tr);
+    CHECK_NEAR(ti.dt, 0.2 * tr, 1e-12 * tr);
+    CHECK(ti.limit >= ti.dt);
+    dem_world_destroy(w);
+}
+
+TEST(dt_above_safe_limit_is_refused_with_both_numbers)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    double x[3] = {0, 0, 0.1};
+    CHECK(dem_world_add_particle(w, x, 0.002, 0, 0, NULL, &e) == 0);
+    dem_timestep_info ti;
+    CHECK(dem_world_timestep(w, &ti, &e) == 0);
+    CHECK_EQ_INT(dem_world_set_dt(w, 1.5 * ti.limit, &e), CORE_ERANGE);
+    char lim[32], dt[32];
+    snprintf(lim, sizeof lim, "%.4g", ti.limit);
+    snprintf(dt, sizeof dt, "%.4g", 1.5 * ti.limit);
+    CHECK_CONTAINS(e.msg, lim);
+    CHECK_CONTAINS(e.msg, dt);
+    CHECK(dem_world_set_dt(w, 0.9 * ti.limit, &e) == 0);
+    CHECK_NEAR(dem_world_get_dt(w), 0.9 * ti.limit, 1e-18);
+    dem_world_destroy(w);
+}
+
+TEST(unknown_names_and_bad_values_are_rejected)
+{
+    dem_world *w = NULL;
+    core_error e;
+    dem_options o = DEM_OPTIONS_INIT;
+    o.contact_law = "hooke";
+    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "hertz_history");
+    w = world(NULL, NULL);
+    dem_wall_spec ws = DEM_WALL_SPEC_INIT;
+    ws.type = "sphere";
+    CHECK_EQ_INT(dem_world_add_wall(w, &ws, NULL, &e), CORE_EINVAL);
+    ws.type = "cylinder";
+    ws.radius = -1;
+    CHECK_EQ_INT(dem_world_add_wall(w, &ws, NULL, &e), CORE_EINVAL);
+    dem_material m = DEM_MATERIAL_INIT;
+    m.restitution = 0.0;
+    CHECK_EQ_INT(dem_world_add_material(w, &m, NULL, &e), CORE_EINVAL);
+    double x[3] = {0, 0, 0};
+    CHECK_EQ_INT(dem_world_add_particle(w, x, -1.0, 0, 0, NULL, &e), CORE_EINVAL);
+    CHECK_EQ_INT(dem_world_add_particle(w, x, 1e-3, 3, 0, NULL, &e), CORE_EINVAL);
+    dem_world_destroy(w);
+}
+
+/* ---- contact law --------------------------------------------------------- */
+
+TEST(hertz_normal_force_of_a_static_overlap)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    const double r = 0.002, delta = 1e-5;
+    double a[3] = {0, 0, r - 0.5 * delta}, b[3] = {0, 0, -r + 0.5 * delta};
+    CHECK(dem_world_add_particle(w, a, r, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, b, r, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 0, &e) == 0);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    /* F = 4/3 Y* sqrt(R* d) d, Y* = E / (2 (1 - nu^2)), R* = r/2 */
+    double Y = 5e6 / (2 * (1 - 0.09));
+    double F = (4.0 / 3.0) * Y * sqrt(0.5 * r * delta) * delta;
+    size_t top = p.x[0][2] > 0 ? 0 : 1;
+    CHECK_NEAR(p.force[top][2], F, 1e-9 * F);
+    CHECK_NEAR(p.force[1 - top][2], -F, 1e-9 * F);
+    dem_world_destroy(w);
+}
+
+TEST(coulomb_limit_caps_tangential_force_when_sliding)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = -9.81;
+    o.energy_check = 0;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.friction = 0.2;
+    dem_world *w = world(&o, &m);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    double x[3] = {0, 0, 0.002 - 1e-6}, v[3] = {1.0, 0, 0};
+    uint64_t id;
+    CHECK(dem_world_add_particle(w, x, 0.002, 0, 0, &id, &e) == 0);
+    CHECK(dem_world_step(w, 200, &e) == 0);
+    CHECK(dem_world_set_velocity(w, id, v, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 5, &e) == 0);
+    double f[3];
+    CHECK(dem_world_get_wall(w, 0, f, NULL, &e) == 0);
+    /* the wall feels mu * F_n backwards-to-forwards: |F_x| = mu |F_z| */
+    CHECK_NEAR(fabs(f[0]), 0.2 * fabs(f[2]), 1e-9 * fabs(f[2]));
+    dem_world_destroy(w);
+}
+
+/* ---- contact detection --------------------------------------------------- */
+
+static void brute_force_check(dem_world *w)
+{
+    /* every pair within r_i + r_j + skin is in the list exactly once */
+    size_t n = w->n, expect = 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j < n; j++) {
+            double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1],
+                           w->x[i][2] - w->x[j][2]};
+            dem_min_image(w, d);
+            double cut = w->r[i] + w->r[j] + w->skin;
+            if (dem_dot(d, d) < cut * cut) {
+                expect++;
+                int found = 0;
+                for (size_t p = w->row[i]; p < w->row[i + 1]; p++)
+                    found += (size_t)w->pj[p] == j;
+                for (size_t p = w->row[j]; p < w->row[j + 1]; p++)
+                    found += (size_t)w->pj[p] == i;
+                CHECK_MSG(found == 1, "pair %zu-%zu found %d times", i, j, found);
+            }
+        }
+    CHECK_EQ_INT(w->npairs, expect);
+}
+
+static void random_spheres(dem_world *w, size_t n, double rmin, double rmax, double L, uint64_t seed)
+{
+    core_rng rng;
+    core_error e;
+    core_rng_init(&rng, seed, 1);
+    for (size_t i = 0; i < n; i++) {
+        /* log-uniform radii: every level of the grid populated */
+        double r = rmin * pow(rmax / rmin, core_rng_uniform(&rng));
+        if (i < 3)
+            r = rmax;
+        double x[3] = {core_rng_range(&rng, 0, L), core_rng_range(&rng, 0, L),
+                       core_rng_range(&rng, 0, L)};
+        CHECK(dem_world_add_particle(w, x, r, 0, 0, NULL, &e) == 0);
+    }
+}
+
+TEST(multilevel_grid_finds_every_pair_size_ratio_100)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    o.energy_check = 0;
+    o.overlap_limit = 1.0;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    random_spheres(w, 3000, 0.0001, 0.01, 0.05, 11);
+    w->skin = 0.0001;
+    CHECK(dem_neighbours_build(w, &e) == 0);
+    CHECK(w->grid.nlevels >= 6);
+    brute_force_check(w);
+    dem_world_destroy(w);
+}
+
+TEST(multilevel_grid_finds_pairs_across_periodic_boundaries)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    o.energy_check = 0;
+    o.overlap_limit = 1.0;
+    for (int k = 0; k < 3; k++) {
+        o.periodic[k] = 1;
+        o.box_hi[k] = 0.05;
+    }
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    random_spheres(w, 2000, 0.0005, 0.005, 0.05, 12);
+    w->skin = 0.0005;
+    CHECK(dem_neighbours_build(w, &e) == 0);
+    brute_force_check(w);
+    dem_world_destroy(w);
+}
+
+TEST(periodic_contact_across_the_boundary_pushes_apart)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    o.periodic[0] = 1;
+    o.box_hi[0] = 0.05;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    double a[3] = {0.0005, 0, 0}, b[3] = {0.0495 - 0.0025, 0, 0};
+    CHECK(dem_world_add_particle(w, a, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, b, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 0, &e) == 0);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    size_t ia = p.id[0] == 0 ? 0 : 1;
+    CHECK(p.force[ia][0] > 0); /* a is pushed in +x, away from b's image */
+    CHECK(p.force[1 - ia][0] < 0);
+    dem_world_destroy(w);
+}
+
+/* ---- insertion ----------------------------------------------------------- */
+
+TEST(insertion_places_without_overlap_inside_the_cylinder_largest_first)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    dem_wall_spec cy = DEM_WALL_SPEC_INIT, fl = DEM_WALL_SPEC_INIT;
+    cy.type = "cylinder";
+    cy.radius = 0.03;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &cy, NULL, &e) == 0);
+    size_t n = 2000;
+    double *r = malloc(n * sizeof *r);
+    for (size_t i = 0; i < n; i++)
+        r[i] = i % 10 == 0 ? 0.004 : 0.0008;
+    dem_insert_spec ins = {DEM_REGION_CYLINDER, {0, 0, 0.0}, {0, 0, 0.08}, {0, 0}, 0.029, 5, 1, 0};
+    size_t placed;
+    CHECK(dem_world_insert(w, &ins, n, r, NULL, NULL, &placed, &e) == 0);
+    CHECK_EQ_INT(placed, n);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    /* largest first: the first 200 ids are the big ones */
+    for (size_t i = 0; i < p.n; i++) {
+        CHECK(p.id[i] < 200 ? p.radius[i] == 0.004 : p.radius[i] == 0.0008);
+        double rho = sqrt(p.x[i][0] * p.x[i][0] + p.x[i][1] * p.x[i][1]);
+        CHECK(rho + p.radius[i] <= 0.029 + 1e-12);
+        CHECK(p.x[i][2] - p.radius[i] >= -1e-12 && p.x[i][2] + p.radius[i] <= 0.08 + 1e-12);
+        for (size_t j = i + 1; j < p.n; j++) {
+            double d[3] = {p.x[i][0] - p.x[j][0], p.x[i][1] - p.x[j][1], p.x[i][2] - p.x[j][2]};
+            CHECK(dem_dot(d, d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]));
+        }
+    }
+    /* same seed, same placement */
+    dem_world *w2 = world(NULL, NULL);
+    CHECK(dem_world_add_wall(w2, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w2, &cy, NULL, &e) == 0);
+    CHECK(dem_world_insert(w2, &ins, n, r, NULL, NULL, NULL, &e) == 0);
+    char h1[65], h2[65];
+    dem_world_state_hash(w, h1);
+    dem_world_state_hash(w2, h2);
+    CHECK_STR(h1, h2);
+    free(r);
+    dem_world_destroy(w);
+    dem_world_destroy(w2);
+}
+
+TEST(insertion_reports_a_full_region)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    double r[200];
+    for (int i = 0; i < 200; i++)
+        r[i] = 0.002;
+    dem_insert_spec ins = {DEM_REGION_BOX, {0, 0, 0}, {0.01, 0.01, 0.01}, {0, 0}, 0, 1, 1, 200};
+    size_t placed;
+    CHECK_EQ_INT(dem_world_insert(w, &ins, 200, r, NULL, NULL, &placed, &e), CORE_EFAIL);
+    CHECK(placed < 200);
+    CHECK_CONTAINS(e.msg, "too full");
+    dem_world_destroy(w);
+}
+
+/* ---- walls --------------------------------------------------------------- */
+
+TEST(servo_plate_holds_its_target_force)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.energy_check = 0;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT, cy = DEM_WALL_SPEC_INIT, pl = DEM_WALL_SPEC_INIT;
+    cy.type = "cylinder";
+    cy.radius = 0.01;
+    pl.point[2] = 0.03;
+    pl.normal[2] = -1;
+    pl.radius = 0.01;
+    pl.motion = DEM_WALL_SERVO;
+    pl.target_force = 0.5;
+    pl.servo_gain = 0.2;
+    pl.servo_vmax = 0.05;
+    int plate;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &cy, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &pl, &plate, &e) == 0);
+    double r[60];
+    for (int i = 0; i < 60; i++)
+        r[i] = 0.0015;
+    dem_insert_spec ins = {DEM_REGION_CYLINDER, {0, 0, 0}, {0, 0, 0.029}, {0, 0}, 0.0099, 3, 3, 0};
+    CHECK(dem_world_insert(w, &ins, 60, r, NULL, NULL, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 40000, &e) == 0);
+    double f[3], z;
+    double mean = 0;
+    for (int s = 0; s < 100; s++) {
+        CHECK(dem_world_step(w, 10, &e) == 0);
+        CHECK(dem_world_get_wall(w, plate, f, &z, &e) == 0);
+        mean += -(-f[2]) / 100; /* plate normal is -z: compressive force is +F_z */
+    }
+    CHECK_NEAR(mean, 0.5, 0.02);
+    CHECK(-z < 0.03); /* position along its normal -z: it moved down */
+    dem_world_destroy(w);
+}
+
+/* ---- observables --------------------------------------------------------- */
+
+TEST(solid_fraction_profile_integrates_to_the_solid_volume)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    double x[3] = {0, 0, 0.0123}, y[3] = {0.01, 0, 0.0051};
+    CHECK(dem_world_add_particle(w, x, 0.003, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, y, 0.002, 0, 0, NULL, &e) == 0);
+    double prof[40], sum = 0;
+    dem_world_solid_fraction_profile(w, 0.0, 0.001, 40, 1e-4, prof);
+    for (int b = 0; b < 40; b++)
+        sum += prof[b] * 1e-4 * 0.001;
+    CHECK_NEAR(sum, dem_world_solid_volume(w), 1e-15);
+    CHECK_NEAR(dem_world_bed_height(w, 0, 0, 0.02, 0.005), 0.5 * (0.0153 + 0.0071), 1e-12);
+    dem_world_destroy(w);
+}
+
+TEST(contact_stress_of_a_compressed_pair)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    for (int k = 0; k < 3; k++) {
+        o.periodic[k] = 1;
+        o.box_hi[k] = 0.02;
+    }
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    double a[3] = {0.01, 0.01, 0.01 + 0.002 - 5e-6}, b[3] = {0.01, 0.01, 0.01 - 0.002 + 5e-6};
+    CHECK(dem_world_add_particle(w, a, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, b, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 0, &e) == 0);
+    double s[9];
+    dem_world_get_stress(w, 0, s);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    double F = fabs(p.force[0][2]), l = 0.004 - 1e-5;
+    CHECK_NEAR(s[8], F * l / 8e-6, 1e-9 * F * l / 8e-6);
+    CHECK_NEAR(s[0], 0.0, 1e-12);
+    dem_contact_stats cs;
+    dem_world_get_contact_stats(w, &cs);
+    CHECK_EQ_INT(cs.contacts, 1);
+    CHECK_NEAR(cs.coordination, 1.0, 1e-12);
+    int c[2], nb[2];
+    CHECK(dem_world_count_neighbours(w, 0.0005, c, nb, &e) == 0);
+    CHECK_EQ_INT(c[0], 1);
+    CHECK_EQ_INT(nb[1], 1);
+    CHECK_EQ_INT(dem_world_count_neighbours(w, 1.0, NULL, nb, &e), CORE_ERANGE);
+    dem_world_destroy(w);
+}
+
+/* ---- determinism --------------------------------------------------------- */
+
+/* A pour big enough (> DEM_PAR_MIN particles) for the loops to go parallel. */
+static dem_world *pour_world(int threads)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.threads = threads;
+    o.periodic[0] = o.periodic[1] = 1;
+    o.box_hi[0] = o.box_hi[1] = 0.06;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.rolling_friction = 0.05;
+    dem_world *w = world(&o, &m);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    size_t n = 3000;
+    double *r = malloc(n * sizeof *r);
+    core_rng rng;
+    core_rng_init(&rng, 99, 1);
+    for (size_t i = 0; i < n; i++)
+        r[i] = core_rng_range(&rng, 0.001, 0.002);
+    dem_insert_spec ins = {DEM_REGION_BOX, {0, 0, 0}, {0.06, 0.06, 0.04}, {0, 0}, 0, 7, 2, 0};
+    CHECK(dem_world_insert(w, &ins, n, r, NULL, NULL, NULL, &e) == 0);
+    free(r);
+    return w;
+}
+
+TEST(one_and_two_threads_are_bit_identical)
+{
+    core_error e;
+    char h1[65], h2[65], h3[65];
+    dem_world *a = pour_world(1), *b = pour_world(2), *c = pour_world(2);
+    CHECK(dem_world_step(a, 2000, &e) == 0);
+    CHECK(dem_world_step(b, 2000, &e) == 0);
+    CHECK(dem_world_step(c, 2000, &e) == 0);
+    dem_world_state_hash(a, h1);
+    dem_world_state_hash(b, h2);
+    dem_world_state_hash(c, h3);
+    CHECK_STR(h1, h2);
+    CHECK_STR(h2, h3);
+    dem_contact_stats cs;
+    dem_world_get_contact_stats(a, &cs);
+    CHECK(cs.contacts > 500); /* the bed is landing: contacts and history matter */
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+    dem_world_destroy(c);
+}
+
+TEST(restart_from_saved_state_continues_bit_for_bit)
+{
+    core_error e;
+    dem_world *a = pour_world(2);
+    CHECK(dem_world_step(a, 1200, &e) == 0);
+    void *buf;
+    size_t len;
+    CHECK(dem_world_save(a, &buf, &len, &e) == 0);
+    dem_world *b = NULL;
+    CHECK(dem_world_load(&b, buf, len, &e) == 0);
+    CHECK(dem_world_step(a, 500, &e) == 0);
+    CHECK(dem_world_step(b, 500, &e) == 0);
+    char h1[65], h2[65];
+    dem_world_state_hash(a, h1);
+    dem_world_state_hash(b, h2);
+    CHECK_STR(h1, h2);
+    CHECK_EQ_INT(dem_world_get_step(b), 1700);
+    /* a corrupt buffer is refused */
+    dem_world *c = NULL;
+    CHECK_EQ_INT(dem_world_load(&c, buf, len / 2, &e), CORE_EINVAL);
+    core_free(buf);
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+}
+
+TEST(instability_stops_with_step_particle_and_dt)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.allow_unsafe_dt = 1;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    double x[3] = {0, 0, 0.0021}, v[3] = {0, 0, -2.0};
+    CHECK(dem_world_add_particle(w, x, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_set_velocity(w, 0, v, NULL, &e) == 0);
+    dem_timestep_info ti;
+    CHECK(dem_world_timestep(w, &ti, &e) == 0);
+    CHECK(dem_world_set_dt(w, 20 * ti.limit, &e) == 0);
+    int rc = dem_world_step(w, 1000, &e);
+    CHECK_EQ_INT(rc, CORE_EFAIL);
+    CHECK_CONTAINS(e.msg, "unstable: at step");
+    CHECK_CONTAINS(e.msg, "particle");
+    CHECK_CONTAINS(e.msg, "dt =");
+    dem_world_destroy(w);
+}
+
+/* ---- the verification suite (suffsim verify) ------------------------------ */
+
+static int print_sink(void *ctx, const dem_verify_result *r)
+{
+    (void)ctx;
+    printf("  %-44s %s measured %.6g theory %.6g rel.err %.3g (%s)\n", r->name,
+           r->pass ? "pass" : "FAIL", r->measured, r->theory, r->rel_err, r->note);
+    return 0;
+}
+
+static void run_group(const char *g)
+{
+    core_error e;
+    core_error_clear(&e);
+    int failed = -1;
+    int rc = dem_verify_run(g, 0, print_sink, NULL, &failed, &e);
+    CHECK_MSG(rc == 0, "%s: %s", g, e.msg);
+    CHECK_EQ_INT(failed, 0);
+}
+
+TEST(verify_normal_impact_duration_and_restitution) { run_group("impact"); }
+TEST(verify_oblique_impact_chung_ooi) { run_group("oblique"); }
+TEST(verify_energy_conserved_elastic_frictionless) { run_group("energy"); }
+TEST(verify_column_floor_force_equals_weight) { run_group("column"); }
+TEST(verify_pour_packing_fraction) { run_group("pour"); }
+TEST(verify_extremes_bounded_or_clear_error) { run_group("extremes"); }
+
+TEST(verify_unknown_group_is_an_error)
+{
+    core_error e;
+    int failed;
+    CHECK_EQ_INT(dem_verify_run("nosuch", 0, NULL, NULL, &failed, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "impact");
+}
