@@ -12,22 +12,27 @@
 typedef struct an_runs {
     int w, h;
     int32_t *row_start;  /* h + 1 entries */
+    int row_cap;
     int32_t *s, *e;
     size_t n, cap;
 } an_runs;
 
+/* Encode img into runs, reusing its buffers: runs must be zeroed before the
+ * first use and freed with an_runs_free (also after a failure). */
 int an_runs_build(const an_image *img, an_runs *runs, core_error *err);
 void an_runs_free(an_runs *runs);
 
 /* Work space of the labeller, reused between windows. */
 typedef struct an_labeller {
     size_t cap;
-    int32_t *s, *e, *row, *parent, *lab;
+    int32_t *s, *e, *parent, *lab;
     int32_t *wrow;       /* window row -> first local run, h + 1 entries */
     int wrow_cap;
     /* per-region integer moment sums (exact) */
     int64_t *acc;        /* 6 per region: A, Sx, Sy, Sxx, Syy, Sxy */
     size_t acc_cap;
+    int64_t *p1, *p2;    /* prefix sums of x and x^2, x = 0..pcap */
+    int pcap;
 } an_labeller;
 
 void an_labeller_init(an_labeller *lb);

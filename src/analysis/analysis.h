@@ -172,6 +172,15 @@ typedef struct an_ch_result {
 int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *res,
                   core_error *err);
 
+/* The same with a reusable workspace: buffers are kept between calls, so a
+ * stream of sections (or the benchmark) allocates nothing after the first.
+ * One workspace per thread. */
+typedef struct an_ch_workspace an_ch_workspace;
+int an_ch_workspace_create(an_ch_workspace **ws, core_error *err);
+void an_ch_workspace_destroy(an_ch_workspace *ws);
+int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
+                     an_ch_result *res, core_error *err);
+
 /* Statistics of C_H over sections (section 5.5, Table 5.1 after Phoon 2008). */
 typedef enum an_quality {
     AN_QUALITY_EXCELLENT = 0,   /* COV < 10 % */

@@ -120,8 +120,47 @@ static int ch_division(const an_image *img, const an_runs *runs, const an_ch_opt
     return CORE_OK;
 }
 
+struct an_ch_workspace {
+    an_runs runs;
+    an_labeller lb;
+    an_regions regs;
+    double *vals;
+    size_t vals_cap;
+};
+
+int an_ch_workspace_create(an_ch_workspace **ws, core_error *err)
+{
+    *ws = core_calloc(1, sizeof **ws);
+    if (!*ws)
+        return core_error_set(err, CORE_ENOMEM, "no memory for a C_H workspace");
+    return CORE_OK;
+}
+
+void an_ch_workspace_destroy(an_ch_workspace *ws)
+{
+    if (!ws)
+        return;
+    an_runs_free(&ws->runs);
+    an_labeller_free(&ws->lb);
+    an_regions_free(&ws->regs);
+    core_free(ws->vals);
+    core_free(ws);
+}
+
 int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *res,
                   core_error *err)
+{
+    an_ch_workspace *ws;
+    int rc = an_ch_workspace_create(&ws, err);
+    if (rc)
+        return rc;
+    rc = an_ch_compute_ws(ws, img, opt, res, err);
+    an_ch_workspace_destroy(ws);
+    return rc;
+}
+
+int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
+                     an_ch_result *res, core_error *err)
 {
     static const an_ch_options defaults = AN_CH_OPTIONS_INIT;
     const an_ch_param *par[AN_CH_MAX_PARAMS];
@@ -149,19 +188,16 @@ int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *r
         return core_error_set(err, CORE_ERANGE,
                               "a %d x %d image is too small for %d divisions (a sub-image side "
                               "would be 0 px)", img->w, img->h, opt->max_div);
-    an_runs runs;
-    an_labeller lb;
-    an_regions regs;
-    an_labeller_init(&lb);
-    an_regions_init(&regs);
-    int rc = an_runs_build(img, &runs, err);
+    int rc = an_runs_build(img, &ws->runs, err);
     if (rc)
         return rc;
-    size_t nsub_max = (size_t)opt->max_div * (size_t)opt->max_div;
-    double *vals = core_malloc(nsub_max * (size_t)opt->nparams * sizeof *vals);
-    if (!vals) {
-        rc = core_error_set(err, CORE_ENOMEM, "no memory for C_H");
-        goto out;
+    size_t need = (size_t)opt->max_div * (size_t)opt->max_div * (size_t)opt->nparams;
+    if (need > ws->vals_cap) {
+        double *v = core_realloc(ws->vals, need * sizeof *v);
+        if (!v)
+            return core_error_set(err, CORE_ENOMEM, "no memory for C_H");
+        ws->vals = v;
+        ws->vals_cap = need;
     }
     const int n0 = n;
     for (int j = 1; j <= opt->max_div; j++) {
@@ -174,18 +210,13 @@ int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *r
             n = n0 - n0 % j;
             crop_h = crop_w = n;
         }
-        rc = ch_division(img, &runs, opt, par, j, n, crop_w, crop_h, &lb, &regs, vals,
-                         &res->div[j - 1], err);
+        rc = ch_division(img, &ws->runs, opt, par, j, n, crop_w, crop_h, &ws->lb, &ws->regs,
+                         ws->vals, &res->div[j - 1], err);
         if (rc)
-            goto out;
+            return rc;
         res->ndiv = j;
     }
-out:
-    core_free(vals);
-    an_regions_free(&regs);
-    an_labeller_free(&lb);
-    an_runs_free(&runs);
-    return rc;
+    return CORE_OK;
 }
 
 /* ---- statistics over sections ------------------------------------------------- */

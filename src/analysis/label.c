@@ -19,6 +19,9 @@
 
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 __extension__ typedef __int128 an_i128;
 
@@ -86,17 +89,34 @@ static int runs_push(an_runs *runs, int32_t s, int32_t e, core_error *err)
 #define HIGH8 0x8080808080808080ull
 
 /* Index of the first pixel >= x of row p (length w) whose "solidness" is
- * want (0 or 1); w when there is none.  Eight pixels at a time. */
+ * want (0 or 1); w when there is none.  Eight pixels at a time: the lowest
+ * nonzero byte of v, or of the zero-byte mask of v, is found with ctz
+ * (little-endian byte order). */
 static int scan_row(const uint8_t *p, int x, int w, int want)
 {
+#if defined(__SSE2__)
+    /* sixteen pixels at a time: bit k of mask = pixel k is a pore */
+    const __m128i zero = _mm_setzero_si128();
+    while (x + 16 <= w) {
+        __m128i v = _mm_loadu_si128((const __m128i *)(const void *)(p + x));
+        unsigned m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero));
+        if (want)
+            m = ~m & 0xffffu;
+        if (m)
+            return x + __builtin_ctz(m);
+        x += 16;
+    }
+#endif
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
     while (x + 8 <= w) {
-        uint64_t v;
+        uint64_t v, m;
         memcpy(&v, p + x, 8);
-        int uniform = want ? (v == 0) : (((v - ONES8) & ~v & HIGH8) == 0);
-        if (!uniform)
-            break;
+        m = want ? v : ((v - ONES8) & ~v & HIGH8);
+        if (m)
+            return x + (__builtin_ctzll(m) >> 3);
         x += 8;
     }
+#endif
     while (x < w && (p[x] != 0) != want)
         x++;
     return x;
@@ -104,12 +124,28 @@ static int scan_row(const uint8_t *p, int x, int w, int want)
 
 int an_runs_build(const an_image *img, an_runs *runs, core_error *err)
 {
-    memset(runs, 0, sizeof *runs);
     runs->w = img->w;
     runs->h = img->h;
-    runs->row_start = core_malloc(((size_t)img->h + 1) * sizeof *runs->row_start);
-    if (!runs->row_start)
-        return core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+    runs->n = 0;
+    if (img->h + 1 > runs->row_cap) {
+        int32_t *rs = core_realloc(runs->row_start, ((size_t)img->h + 1) * sizeof *rs);
+        if (!rs)
+            return core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+        runs->row_start = rs;
+        runs->row_cap = img->h + 1;
+    }
+    if (runs->cap < (size_t)img->h * 4 + 16) {
+        size_t cap = (size_t)img->h * 4 + 16;
+        int32_t *a = core_realloc(runs->s, cap * sizeof *a);
+        if (a)
+            runs->s = a;
+        int32_t *b = a ? core_realloc(runs->e, cap * sizeof *b) : NULL;
+        if (b)
+            runs->e = b;
+        if (!a || !b)
+            return core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+        runs->cap = cap;
+    }
     for (int y = 0; y < img->h; y++) {
         const uint8_t *p = img->px + (size_t)y * (size_t)img->w;
         runs->row_start[y] = (int32_t)runs->n;
@@ -119,10 +155,8 @@ int an_runs_build(const an_image *img, an_runs *runs, core_error *err)
             if (x >= img->w)
                 break;
             int e = scan_row(p, x, img->w, 0);
-            if (runs_push(runs, x, e, err)) {
-                an_runs_free(runs);
+            if (runs_push(runs, x, e, err))
                 return CORE_ENOMEM;
-            }
             x = e;
         }
     }
@@ -146,11 +180,12 @@ void an_labeller_free(an_labeller *lb)
 {
     core_free(lb->s);
     core_free(lb->e);
-    core_free(lb->row);
     core_free(lb->parent);
     core_free(lb->lab);
     core_free(lb->wrow);
     core_free(lb->acc);
+    core_free(lb->p1);
+    core_free(lb->p2);
     memset(lb, 0, sizeof *lb);
 }
 
@@ -158,7 +193,7 @@ static int labeller_reserve(an_labeller *lb, size_t nruns, int h, core_error *er
 {
     if (nruns > lb->cap) {
         size_t cap = nruns + nruns / 2 + 16;
-        int32_t **arr[] = {&lb->s, &lb->e, &lb->row, &lb->parent, &lb->lab};
+        int32_t **arr[] = {&lb->s, &lb->e, &lb->parent, &lb->lab};
         for (size_t i = 0; i < sizeof arr / sizeof *arr; i++) {
             int32_t *p = core_realloc(*arr[i], cap * sizeof(int32_t));
             if (!p)
@@ -186,7 +221,8 @@ static inline int32_t uf_find(int32_t *parent, int32_t i)
     return i;
 }
 
-static inline void uf_union(int32_t *parent, int32_t a, int32_t b)
+/* Merge the sets of a and b; 1 if they were distinct. */
+static inline int uf_union(int32_t *parent, int32_t a, int32_t b)
 {
     a = uf_find(parent, a);
     b = uf_find(parent, b);
@@ -194,6 +230,7 @@ static inline void uf_union(int32_t *parent, int32_t a, int32_t b)
         parent[b] = a;
     else if (b < a)
         parent[a] = b;
+    return a != b;
 }
 
 /* First run of row y (of the image) ending after column x0. */
@@ -210,11 +247,26 @@ static int32_t first_run_after(const an_runs *runs, int y, int x0)
     return lo;
 }
 
-/* Sum of x and x^2 for x = a..b (inclusive). */
-static inline void sum_range(int64_t a, int64_t b, int64_t *sx, int64_t *sxx)
+/* Prefix sums of x and x^2 (x = 1..w) so that a run's sums need no division. */
+static int labeller_prefix(an_labeller *lb, int w, core_error *err)
 {
-    *sx = (a + b) * (b - a + 1) / 2;
-    *sxx = (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6;
+    if (w <= lb->pcap)
+        return CORE_OK;
+    int64_t *p1 = core_realloc(lb->p1, ((size_t)w + 1) * sizeof *p1);
+    if (!p1)
+        return core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+    lb->p1 = p1;
+    int64_t *p2 = core_realloc(lb->p2, ((size_t)w + 1) * sizeof *p2);
+    if (!p2)
+        return core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+    lb->p2 = p2;
+    p1[0] = p2[0] = 0;
+    for (int64_t x = 1; x <= w; x++) {
+        p1[x] = p1[x - 1] + x;
+        p2[x] = p2[x - 1] + x * x;
+    }
+    lb->pcap = w;
+    return CORE_OK;
 }
 
 int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn, an_labeller *lb,
@@ -228,9 +280,9 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
     const int x1 = x0 + w, touch = conn == 8 ? 1 : 0;
     size_t need = (size_t)(runs->row_start[y0 + h] - runs->row_start[y0]);
     int rc = labeller_reserve(lb, need, h, err);
-    if (rc)
+    if (rc || (rc = labeller_prefix(lb, w, err)))
         return rc;
-    int32_t nr = 0;
+    int32_t nr = 0, merges = 0;
     int32_t *S = lb->s, *E = lb->e, *P = lb->parent;
     for (int yy = 0; yy < h; yy++) {
         int y = y0 + yy;
@@ -241,7 +293,6 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
             int32_t e = runs->e[k] > x1 ? x1 : runs->e[k];
             S[nr] = s - x0;
             E[nr] = e - x0;
-            lb->row[nr] = yy;
             P[nr] = nr;
             nr++;
         }
@@ -250,7 +301,7 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
         int32_t i = lb->wrow[yy - 1], iend = lb->wrow[yy], j = lb->wrow[yy], jend = nr;
         while (i < iend && j < jend) {
             if (S[i] < E[j] + touch && S[j] < E[i] + touch)
-                uf_union(P, i, j);
+                merges += uf_union(P, i, j);
             if (E[i] < E[j])
                 i++;
             else
@@ -258,42 +309,48 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
         }
     }
     lb->wrow[h] = nr;
-    /* Compact labels in raster order of each component's first run. */
-    size_t nreg = 0;
-    for (int32_t i = 0; i < nr; i++) {
-        int32_t r = uf_find(P, i);
-        if (r == i)
-            lb->lab[i] = (int32_t)nreg++;
-        else
-            lb->lab[i] = lb->lab[r];
-    }
-    if (nreg * 6 > lb->acc_cap) {
+    /* One pass in raster order: compact labels (a root is never after its
+     * runs, union keeps the smaller index) and integer moment sums. */
+    const size_t ncomp = (size_t)(nr - merges);
+    if (ncomp * 6 > lb->acc_cap) {
         size_t cap = lb->acc_cap;
-        if (core_grow((void **)&lb->acc, &cap, nreg * 6, sizeof *lb->acc))
+        if (core_grow((void **)&lb->acc, &cap, ncomp * 6, sizeof *lb->acc))
             return core_error_set(err, CORE_ENOMEM, "no memory for region moments");
         lb->acc_cap = cap;
     }
-    if (nreg > out->cap) {
+    if (ncomp > out->cap) {
         size_t cap = out->cap;
-        if (core_grow((void **)&out->r, &cap, nreg, sizeof *out->r))
-            return core_error_set(err, CORE_ENOMEM, "no memory for %zu regions", nreg);
+        if (core_grow((void **)&out->r, &cap, ncomp, sizeof *out->r))
+            return core_error_set(err, CORE_ENOMEM, "no memory for %zu regions", ncomp);
         out->cap = cap;
     }
     int64_t *acc = lb->acc;
-    memset(acc, 0, nreg * 6 * sizeof *acc);
-    for (int32_t i = 0; i < nr; i++) {
-        int32_t l = lb->lab[i];
-        int64_t *a = acc + 6 * (size_t)l;
-        int64_t n = E[i] - S[i], yv = lb->row[i] + 1, sx, sxx;
-        sum_range(S[i] + 1, E[i], &sx, &sxx);
-        if (a[0] == 0)
-            out->r[l].first = (int32_t)((int64_t)lb->row[i] * w + S[i]);
-        a[0] += n;
-        a[1] += sx;
-        a[2] += n * yv;
-        a[3] += sxx;
-        a[4] += n * yv * yv;
-        a[5] += yv * sx;
+    const int64_t *p1 = lb->p1, *p2 = lb->p2;
+    size_t nreg = 0;
+    for (int yy = 0; yy < h; yy++) {
+        const int64_t yv = yy + 1;
+        for (int32_t i = lb->wrow[yy]; i < lb->wrow[yy + 1]; i++) {
+            int32_t r = uf_find(P, i), l;
+            int64_t *a;
+            if (r == i) {
+                l = (int32_t)nreg++;
+                a = acc + 6 * (size_t)l;
+                memset(a, 0, 6 * sizeof *a);
+                out->r[l].first = (int32_t)((int64_t)yy * w + S[i]);
+            } else {
+                l = lb->lab[r];
+                a = acc + 6 * (size_t)l;
+            }
+            lb->lab[i] = l;
+            /* columns S+1 .. E (1-based) */
+            int64_t n = E[i] - S[i], sx = p1[E[i]] - p1[S[i]];
+            a[0] += n;
+            a[1] += sx;
+            a[2] += n * yv;
+            a[3] += p2[E[i]] - p2[S[i]];
+            a[4] += n * yv * yv;
+            a[5] += yv * sx;
+        }
     }
     for (size_t l = 0; l < nreg; l++) {
         const int64_t *a = acc + 6 * l;
@@ -316,10 +373,11 @@ int an_label(const an_image *img, int conn, int32_t *labels, an_regions *out, co
     an_runs runs;
     an_labeller lb;
     an_labeller_init(&lb);
+    memset(&runs, 0, sizeof runs);
     out->n = 0;
     int rc = an_runs_build(img, &runs, err);
     if (rc)
-        return rc;
+        goto out;
     if ((rc = an_label_window(&runs, 0, 0, img->w, img->h, conn, &lb, out, err)))
         goto out;
     if (labels) {

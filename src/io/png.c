@@ -156,6 +156,29 @@ out:
     return rc;
 }
 
+/* Pack w bytes (nonzero = 1) into bits, most significant first.  Eight at a
+ * time: the high bit of each byte becomes "nonzero", then one multiply
+ * gathers the eight bits (bytes in little-endian order). */
+static void pack_bits(const uint8_t *src, int w, png_bytep out)
+{
+    int x = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    const uint64_t lo7 = 0x7f7f7f7f7f7f7f7full, hi = 0x8080808080808080ull;
+    for (; x + 8 <= w; x += 8) {
+        uint64_t v;
+        memcpy(&v, src + x, 8);
+        uint64_t nz = (((v & lo7) + lo7) | v) & hi;   /* 0x80 where nonzero */
+        out[x >> 3] = (png_byte)(((nz >> 7) * 0x8040201008040201ull) >> 56);
+    }
+#endif
+    if (x < w) {
+        out[x >> 3] = 0;
+        for (; x < w; x++)
+            if (src[x])
+                out[x >> 3] |= (png_byte)(0x80u >> (x & 7));
+    }
+}
+
 int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bits, int zlevel,
                       core_error *err)
 {
@@ -186,6 +209,8 @@ int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bit
     png_init_io(png, f);
     if (zlevel >= 0 && zlevel <= 9)
         png_set_compression_level(png, zlevel);
+    if (bits == 1)
+        png_set_filter(png, 0, PNG_FILTER_NONE);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, bits, PNG_COLOR_TYPE_GRAY,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
@@ -195,10 +220,7 @@ int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bit
             png_write_row(png, (png_const_bytep)src);
             continue;
         }
-        memset(row, 0, ((size_t)w + 7) / 8);
-        for (int x = 0; x < w; x++)
-            if (src[x])
-                row[x >> 3] |= (png_byte)(0x80u >> (x & 7));
+        pack_bits(src, w, row);
         png_write_row(png, row);
     }
     png_write_end(png, NULL);
