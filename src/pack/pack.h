@@ -115,5 +115,158 @@ void pack_rev_rule_eval(double mass_kg, double d_cyl_over_dmax, pack_rev_rule *o
  * P_t the target): 1 % per cycle from rest, slowing as P nears P_t and
  * shrinking once P overshoots. */
 double pack_mfba_growrate(double pressure, double target);
+/* The same rule with another base: b^((P_t + P_t/1e4 - P) / P_t), the
+ * exponent clamped to [-1, 1] (pack_mfba halves log b at every overshoot). */
+double pack_mfba_growrate_base(double pressure, double target, double log_base);
+
+/* ---- DEM-driven packings: pouring (PA) and MFBA growth ------------------------ */
+
+#include "dem.h"
+
+/* What a long protocol reports while it runs (all members optional). */
+typedef struct pack_monitor {
+    void *ctx;
+    int (*should_stop)(void *ctx);                 /* non-zero: stop with CORE_EINTR */
+    void (*progress)(void *ctx, double fraction);  /* in [0, 1] */
+    /* A time series sample: name is "plate_force", "plate_z", "kinetic",
+     * "pressure", "solid_fraction" ... */
+    void (*series)(void *ctx, const char *name, double t, double value);
+} pack_monitor;
+
+/* The particles of a PSD for a total mass: per fraction, radii drawn
+ * uniformly in [d_min/2, d_max/2] (stream `stream` of seed, sub-stream per
+ * fraction) until the fraction's mass is reached to within half a particle.
+ * radius_scale multiplies every radius (MFBA inserts shrunk particles).
+ * Output arrays are allocated (core_free them). */
+int pack_psd_particles(const psd *p, double total_mass_kg, uint64_t seed, uint64_t stream,
+                       double **radii, int **fraction, size_t *n, core_error *err);
+
+typedef struct pack_pour_options {
+    dem_material material;      /* particles and walls (density: the PSD's) */
+    double container_diameter;  /* m, vertical cylinder on a floor at z = 0 */
+    double insertion_fraction;  /* solid fraction of the inserted cloud (0.3) */
+    double settle_speed;        /* settled when v_eq = sqrt(2 KE / M) < this, m/s (1e-3) */
+    double settle_tmin;         /* s, not before (0.3) */
+    uint64_t settle_every;      /* steps between checks (1000) */
+    double max_time;            /* s of simulated time allowed per phase (30) */
+    double compaction_stress;   /* Pa on a disc plate after the pour; 0 = none */
+    double plate_speed;         /* m/s, the plate's fastest approach (0.1) */
+    double stress_tolerance;    /* compaction done when |sigma - target| < tol * target (0.05) */
+    double dt_fraction;         /* dt / Rayleigh time of the smallest particle (0.2) */
+    double overlap_limit;       /* the engine stops when an overlap exceeds this fraction of the
+                                   smaller radius (0.4): soft materials need stiffer E or more */
+    int layers;                 /* horizontal layers for the porosity COV (4) */
+    double annp_gap;            /* m: neighbours of the ANNP have a surface gap below this
+                                   (0.002, the neighbour skin of the thesis's LIGGGHTS runs) */
+    uint64_t seed, stream;
+    int threads;
+    pack_monitor monitor;
+} pack_pour_options;
+#define PACK_POUR_OPTIONS_INIT                                                                     \
+    {DEM_MATERIAL_INIT, 0.1, 0.3, 1e-3, 0.3, 1000, 30.0, 0.0, 0.1, 0.05, 0.2, 0.4, 4, 0.002, 1, 0, \
+     0, {NULL, NULL, NULL, NULL}}
+
+#define PACK_MAX_LAYERS 32
+
+typedef struct pack_pour_result {
+    size_t n;
+    size_t count[PSD_MAX_FRACTIONS];      /* particles per fraction */
+    double mass_kg;
+    double bed_height_poured;             /* m, after settling */
+    double porosity_poured;
+    double bed_height;                    /* m, after compaction (= poured without) */
+    double porosity;                      /* 1 - V_s / (pi R^2 H) */
+    int layers;
+    double layer_porosity[PACK_MAX_LAYERS];
+    double layer_porosity_cov;            /* %, sample sd / mean */
+    double annp;                          /* mean neighbours per particle */
+    double annp_fraction[PSD_MAX_FRACTIONS];
+    double coordination;                  /* mean contacts per particle */
+    double coordination_fraction[PSD_MAX_FRACTIONS];
+    double plate_stress;                  /* Pa at the end (0 without compaction) */
+    uint64_t steps;
+    double sim_time;                      /* s */
+    double dt, t_rayleigh;                /* s */
+    double particle_steps;                /* sum over phases of n x steps */
+    pack_spheres final;                   /* positions at the end (m) */
+} pack_pour_result;
+
+void pack_pour_result_free(pack_pour_result *r);
+/* Pour the PSD's particles for total_mass_kg into the cylinder, settle, and
+ * compact when compaction_stress > 0.  Bed height is dem_world_bed_height
+ * with cells of side D_max (dem-benchmarks.md). */
+int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
+              pack_pour_result *res, core_error *err);
+
+/* The sequential fill test (thesis 3.2, 4.3): for k = 1..steps, a pour of
+ * F1..Fk with each fraction's mass in the full sample, compacted alike. */
+typedef struct pack_sft_step {
+    size_t k;                 /* F1..Fk */
+    double mass_kg;
+    size_t n;
+    double height;            /* m */
+    double relative_height;   /* h_k / h_max */
+    double porosity;
+    double annp;
+    double coordination;
+    double layer_porosity_cov;
+    uint64_t steps;
+    double particle_steps;
+} pack_sft_step;
+
+typedef struct pack_sft_result {
+    size_t nsteps;
+    pack_sft_step step[PSD_MAX_FRACTIONS];
+    size_t separation_plateau;  /* skeleton F1..Fk by the height plateau (0: none) */
+    size_t separation_annp;     /* skeleton F1..Fk by the ANNP jump (0: none) */
+    double plateau_tol;
+} pack_sft_result;
+
+/* Run the SFT for steps 1..nsteps (nsteps <= p->n) with the pour options;
+ * step k uses stream substream(opt->stream, k).  on_step, when not NULL, is
+ * called after each step with its pour result (to save frames/images). */
+typedef int (*pack_sft_step_fn)(void *ctx, const pack_sft_step *step, const pack_pour_result *pour);
+int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_options *opt,
+             double plateau_tol, pack_sft_step_fn on_step, void *ctx, pack_sft_result *res,
+             core_error *err);
+
+typedef struct pack_mfba_options {
+    dem_material material;
+    double box_side;            /* m, periodic cube */
+    double insertion_fraction;  /* solid fraction of the random sequential addition (0.35) */
+    double target_fraction;     /* the solid fraction the particle count is made for (0.65) */
+    double target_pressure;     /* Pa, grow until the mean stress is this */
+    double pressure_tolerance;  /* growth ends when |P - P_t| <= tol P_t (0.05) */
+    uint64_t grow_every;        /* steps between growth cycles (1000, as appendix B.2) */
+    int max_grows;              /* failsafe (2000) */
+    double settle_speed;        /* relaxation ends when v_eq < this, m/s (1e-3) */
+    double relax_time;          /* s of relaxation at most (5) */
+    double dt_fraction;
+    uint64_t seed, stream;
+    int threads;
+    pack_monitor monitor;
+} pack_mfba_options;
+#define PACK_MFBA_OPTIONS_INIT                                                                     \
+    {DEM_MATERIAL_INIT, 0.08, 0.35, 0.65, 1000.0, 0.05, 1000, 2000, 1e-3, 5.0, 0.2, 1, 0, 0,      \
+     {NULL, NULL, NULL, NULL}}
+
+typedef struct pack_mfba_result {
+    size_t n;
+    size_t count[PSD_MAX_FRACTIONS];
+    int grows;
+    double pressure;            /* Pa after relaxation */
+    double pressure_grown;      /* Pa when growth stopped */
+    double radius_factor;       /* final radii / the PSD's radii */
+    pack_porosity porosity;     /* apparent and overlap-corrected */
+    double coordination;
+    double annp;
+    uint64_t steps;
+    double particle_steps;
+    pack_spheres final;
+} pack_mfba_result;
+
+void pack_mfba_result_free(pack_mfba_result *r);
+int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
+              core_error *err);
 
 #endif /* SUFFSIM_PACK_H */

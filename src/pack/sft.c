@@ -65,3 +65,13 @@ double pack_mfba_growrate(double pressure, double target)
      * growpress), growpressdelta = growpress / 1e4. */
     return pow(1.01, (target + target / 1e4 - pressure) / target);
 }
+
+double pack_mfba_growrate_base(double pressure, double target, double log_base)
+{
+    double x = (target + target / 1e4 - pressure) / target;
+    if (x > 1.0)
+        x = 1.0;
+    if (x < -1.0)
+        x = -1.0;
+    return exp(log_base * x);
+}

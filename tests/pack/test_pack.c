@@ -196,3 +196,140 @@ TEST(lattice_neighbour_counts_are_the_coordination_numbers)
         pack_spheres_free(&s);
     }
 }
+
+static psd mono(double d_mm)
+{
+    psd p;
+    psd_init(&p);
+    p.density = 2500;
+    p.n = 1;
+    p.f[0] = (psd_fraction){"F1", d_mm, d_mm, d_mm, 100};
+    return p;
+}
+
+TEST(psd_particles_reach_each_fraction_mass_within_half_a_particle)
+{
+    psd p;
+    psd_init(&p);
+    p.density = 2500;
+    p.n = 2;
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70};
+    p.f[1] = (psd_fraction){"F2", 2, 2, 2, 30};
+    double *r;
+    int *f;
+    size_t n;
+    core_error e;
+    CHECK(pack_psd_particles(&p, 0.5, 3, 0, &r, &f, &n, &e) == CORE_OK);
+    double m[2] = {0, 0}, mmax[2] = {0, 0};
+    for (size_t i = 0; i < n; i++) {
+        double mi = 2500 * 4.0 / 3.0 * M_PI * r[i] * r[i] * r[i];
+        m[f[i]] += mi;
+        if (mi > mmax[f[i]])
+            mmax[f[i]] = mi;
+        if (f[i] == 0)
+            CHECK(r[i] >= 4e-3 && r[i] <= 5e-3);
+        else
+            CHECK(r[i] == 1e-3);
+    }
+    CHECK(fabs(m[0] - 0.35) <= 0.5 * mmax[0] + 1e-12);
+    CHECK(fabs(m[1] - 0.15) <= 0.5 * mmax[1] + 1e-12);
+    /* Same seed, same particles; another seed, others. */
+    double *r2;
+    int *f2;
+    size_t n2;
+    CHECK(pack_psd_particles(&p, 0.5, 3, 0, &r2, &f2, &n2, &e) == CORE_OK);
+    CHECK(n2 == n && memcmp(r, r2, n * sizeof *r) == 0);
+    core_free(r2);
+    core_free(f2);
+    CHECK(pack_psd_particles(&p, 0.5, 4, 0, &r2, &f2, &n2, &e) == CORE_OK);
+    CHECK(r2[0] != r[0]);
+    core_free(r2);
+    core_free(f2);
+    core_free(r);
+    core_free(f);
+}
+
+TEST(compaction_lowers_the_bed)
+{
+    psd p = mono(4.0);
+    pack_pour_options o = PACK_POUR_OPTIONS_INIT;
+    pack_pour_result loose, dense;
+    core_error e;
+    o.container_diameter = 0.03;
+    double mass = 300 * 2500 * 4.0 / 3.0 * M_PI * 8e-9; /* 300 spheres */
+    int rc = pack_pour(&p, mass, &o, &loose, &e);
+    CHECK_MSG(rc == CORE_OK, "pour: %s", e.msg);
+    o.compaction_stress = 2000.0; /* Pa: 4e-4 of E = 5 MPa */
+    rc = pack_pour(&p, mass, &o, &dense, &e);
+    CHECK_MSG(rc == CORE_OK, "compaction: %s", e.msg);
+    if (rc == CORE_OK) {
+        CHECK_EQ_INT(loose.n, 300);
+        CHECK(loose.bed_height > 0.01 && loose.bed_height < 0.06);
+        CHECK(loose.porosity > 0.3 && loose.porosity < 0.55);
+        CHECK_NEAR(dense.bed_height_poured, loose.bed_height, 1e-12); /* same pour */
+        CHECK(dense.bed_height < loose.bed_height);
+        CHECK_NEAR(dense.plate_stress, 2000.0, 0.05 * 2000.0);
+        CHECK(dense.coordination > loose.coordination);
+        CHECK(loose.annp >= loose.coordination);
+    }
+    pack_pour_result_free(&loose);
+    pack_pour_result_free(&dense);
+}
+
+TEST(sft_heights_rise_with_each_skeleton_fraction_and_give_a_separation_point)
+{
+    /* A small gap-graded soil: two coarse skeleton fractions and a fine
+     * fill that enters their pores.  Heights must rise with F2 and stay
+     * within the plateau when the fill is added. */
+    psd p;
+    psd_init(&p);
+    p.density = 2500;
+    p.n = 3;
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70};
+    p.f[1] = (psd_fraction){"F2", 5, 6, 5, 20};
+    p.f[2] = (psd_fraction){"F3", 2.5, 2.5, 2.5, 10};
+    pack_pour_options o = PACK_POUR_OPTIONS_INIT;
+    o.container_diameter = 0.05;
+    o.max_time = 5.0;
+    pack_sft_result r;
+    core_error e;
+    int rc = pack_sft(&p, 0.06, 3, &o, 0.02, NULL, NULL, &r, &e);
+    CHECK_MSG(rc == CORE_OK, "%s", e.msg);
+    if (rc == CORE_OK) {
+        CHECK_EQ_INT(r.nsteps, 3);
+        CHECK(r.step[1].height > r.step[0].height);
+        CHECK(r.step[2].porosity < r.step[1].porosity); /* the fill goes into the pores */
+        CHECK_EQ_INT(r.separation_plateau, 2); /* the fill does not raise the bed */
+        CHECK_EQ_INT(r.separation_annp, 2);    /* the fines bring the ANNP jump */
+        CHECK_NEAR(r.step[0].mass_kg, 0.042, 0.005);
+        CHECK_NEAR(r.step[2].relative_height, 1.0, 0.03);
+    }
+}
+
+TEST(mfba_reaches_the_target_pressure_within_5_percent)
+{
+    psd p;
+    psd_init(&p);
+    p.density = 2500;
+    p.n = 2;
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 80};
+    p.f[1] = (psd_fraction){"F2", 4, 4, 4, 20};
+    pack_mfba_options o = PACK_MFBA_OPTIONS_INIT;
+    o.box_side = 0.04;
+    o.target_pressure = 1000.0; /* p/E = 2e-4 as the thesis's 10 MPa at 50 GPa */
+    pack_mfba_result r;
+    core_error e;
+    int rc = pack_mfba(&p, &o, &r, &e);
+    CHECK_MSG(rc == CORE_OK, "%s", e.msg);
+    if (rc == CORE_OK) {
+        CHECK_NEAR(r.pressure_grown, 1000.0, 50.0);
+        CHECK(r.grows > 5);
+        double phi = 1.0 - r.porosity.corrected;
+        CHECK_MSG(phi > 0.5 && phi < 0.7, "solid fraction %g", phi);
+        /* Overlaps make the apparent porosity lower than the real one. */
+        CHECK(r.porosity.apparent < r.porosity.corrected);
+        CHECK(r.porosity.corrected - r.porosity.apparent < 0.02);
+        CHECK(r.coordination > 3.0);
+    }
+    pack_mfba_result_free(&r);
+}
