@@ -12,6 +12,8 @@ function(suffsim_add_test_file name source)
   target_compile_definitions(${name} PRIVATE SUFFSIM_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              SUFFSIM_BINARY="$<TARGET_FILE:suffsim>")
   add_dependencies(${name} suffsim)
+  # Re-configure when the file changes, so that new TEST cases get registered.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
   file(STRINGS ${source} lines REGEX "^TEST\\(([A-Za-z0-9_]+)\\)")
   string(REGEX REPLACE "^test_" "" mod ${name})
   foreach(line ${lines})
