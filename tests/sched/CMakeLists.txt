@@ -10,3 +10,4 @@ suffsim_add_script_test(sched.query ${CMAKE_CURRENT_SOURCE_DIR}/query.sh LABELS 
 add_test(NAME bench.scheduler_smoke COMMAND bash ${CMAKE_SOURCE_DIR}/bench/sched/scheduler_bench.sh --smoke)
 set_tests_properties(bench.scheduler_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
   ENVIRONMENT "SUFFSIM_BINARY=$<TARGET_FILE:suffsim>")
+suffsim_add_script_test(sched.stale_lock_task ${CMAKE_CURRENT_SOURCE_DIR}/stale.sh LABELS sched TIMEOUT 60)
