@@ -293,6 +293,47 @@ int an_slicer_render_at(an_slicer *s, double c, an_image *img, core_error *err);
  * section 5.5): fills up to cap indices into k, *count = how many. */
 int an_slicer_layers(const an_slicer *s, double spacing, int *k, int cap, int *count);
 
+/* ---- C_H of a packing's sections (section 5.5) ------------------------------ */
+
+typedef struct an_section_options {
+    an_slice_options slice;   /* axis, fractions, supersampling */
+    double spacing;           /* metres between sections; <= 0: D_max / 2 */
+    double px_per_dmax;       /* resolution (or px_across > 0: pixels across x) */
+    int px_across;
+    an_ch_options ch;
+    /* Called with every section image (e.g. to write it); may be NULL. */
+    int (*on_section)(void *ctx, size_t index, int layer, const an_image *img, core_error *err);
+    void *ctx;
+} an_section_options;
+#define AN_SECTION_OPTIONS_INIT {AN_SLICE_OPTIONS_INIT, 0.0, 20.0, 0, AN_CH_OPTIONS_INIT, NULL, NULL}
+
+typedef struct an_section {
+    int layer;              /* voxel layer index along the axis */
+    double coord;           /* its plane, metres */
+    double solid_fraction;  /* 1 - porosity of the section */
+    an_ch_result ch;
+} an_section;
+
+typedef struct an_sections {
+    an_grid grid;
+    int axis;
+    double dmax;            /* metres */
+    size_t n;
+    an_section *s;
+    /* per division j (index j-1): statistics of C_H over the sections;
+     * stats_rc[j-1] is CORE_EUNDEF where fewer than 2 were defined */
+    int ndiv;
+    an_ch_stats stats[AN_CH_MAX_DIV];
+    int stats_rc[AN_CH_MAX_DIV];
+    double mean_porosity;   /* over the sections */
+} an_sections;
+
+/* Section p over the region [lo, hi] (NULL: the packing's box) and compute
+ * C_H of every section and its mean, COV and Phoon class per division. */
+int an_sections_ch(const an_packing *p, const double *lo, const double *hi,
+                   const an_section_options *opt, an_sections *out, core_error *err);
+void an_sections_free(an_sections *s);
+
 /* ---- Laguerre (radical) cells ----------------------------------------------- */
 
 typedef struct an_cells {

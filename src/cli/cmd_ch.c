@@ -32,11 +32,32 @@ static void help(FILE *out)
             "  --conn 4|8       pixel connectivity (default 8)\n"
             "  --min-area PX    remove particles of fewer pixels (bwareaopen; C.2 used 140/400)\n"
             "  --fill-holes     fill pores enclosed by a particle (imfill 'holes')\n"
-            "  --json           one JSON object (docs/analysis.md) instead of a table\n");
+            "  --json           one JSON object (docs/analysis.md) instead of a table\n\n"
+            "usage: suffsim ch --packing FILE [--scale S] [--axis x|y|z] [--px-per-dmax N | --px N]\n"
+            "                  [--spacing-mm MM] [--fractions LIST] [--supersample S]\n"
+            "                  [--sections-dir DIR] [--cells] [C_H options] [--json]\n\n"
+            "C_H of the sections of a sphere packing (thesis sec. 5.5): sections every\n"
+            "D_max/2 (or --spacing-mm), C_H per section and division, mean and COV of C_H over\n"
+            "the sections with the quality class of Table 5.1 (Phoon 2008).\n\n"
+            "  --packing FILE   a LIGGGHTS/LAMMPS dump (ITEM: ATOMS ... x y z ... radius; the\n"
+            "                   last snapshot, BOX BOUNDS pp = periodic) or lines 'x y z r [F]'\n"
+            "  --scale S        multiply the file's lengths by S to get metres (default 1;\n"
+            "                   0.001 for mm)\n"
+            "  --axis A         sections perpendicular to x, y or z (default z)\n"
+            "  --px-per-dmax N  resolution in pixels per D_max (default 20); --px N instead\n"
+            "                   gives N pixels across the box (the thesis used 100)\n"
+            "  --fractions LIST only these fractions (1-based, e.g. 1,2,3 = skeleton F1..3)\n"
+            "  --supersample S  S x S samples per pixel, solid by majority\n"
+            "  --sections-dir D write every section as D/section_<axis><layer>.png (1-bit)\n"
+            "  --cells          add the Laguerre (radical) cell porosity and its COV\n");
 }
 
 typedef struct ch_args {
     const char *file;
+    const char *packing, *sections_dir;
+    double scale, spacing_mm, px_per_dmax;
+    int px, axis, supersample, cells;
+    uint64_t fractions;
     int json, otsu;
     an_binarize_options bin;
     an_ch_options ch;
@@ -53,6 +74,57 @@ static int parse_int(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
+/* The options of the packing mode; 1 if o was one of them (ex = exit code). */
+static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, int *ex)
+{
+    char *end;
+    long n = 0;
+    *ex = CLI_EXIT_OK;
+    if (strcmp(o, "--packing") == 0) {
+        a->packing = v;
+    } else if (strcmp(o, "--sections-dir") == 0) {
+        a->sections_dir = v;
+    } else if (strcmp(o, "--scale") == 0) {
+        a->scale = strtod(v, &end);
+        if (*end || !(a->scale > 0))
+            *ex = cli_usage_error("ch", "--scale: a positive factor, not '%s'", v);
+    } else if (strcmp(o, "--spacing-mm") == 0) {
+        a->spacing_mm = strtod(v, &end);
+        if (*end || !(a->spacing_mm > 0))
+            *ex = cli_usage_error("ch", "--spacing-mm: a positive length, not '%s'", v);
+    } else if (strcmp(o, "--px-per-dmax") == 0) {
+        a->px_per_dmax = strtod(v, &end);
+        if (*end || !(a->px_per_dmax >= 1 && a->px_per_dmax <= 10000))
+            *ex = cli_usage_error("ch", "--px-per-dmax: 1..10000, not '%s'", v);
+    } else if (strcmp(o, "--px") == 0) {
+        if (parse_int(v, 1, 100000, &n))
+            *ex = cli_usage_error("ch", "--px: pixels across the box, not '%s'", v);
+        a->px = (int)n;
+    } else if (strcmp(o, "--supersample") == 0) {
+        if (parse_int(v, 1, 16, &n))
+            *ex = cli_usage_error("ch", "--supersample: 1..16, not '%s'", v);
+        a->supersample = (int)n;
+    } else if (strcmp(o, "--axis") == 0) {
+        if (strlen(v) != 1 || v[0] < 'x' || v[0] > 'z')
+            *ex = cli_usage_error("ch", "--axis: x, y or z, not '%s'", v);
+        a->axis = v[0] - 'x';
+    } else if (strcmp(o, "--fractions") == 0) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", v);
+        for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+            if (parse_int(t, 1, 64, &n)) {
+                *ex = cli_usage_error("ch", "--fractions: 1-based fraction numbers, not '%s'", t);
+                break;
+            }
+            a->fractions |= 1ull << (n - 1);
+        }
+    } else {
+        return 0;
+    }
+    (*i)++;
+    return 1;
+}
+
 static int parse_args(int argc, char **argv, ch_args *a)
 {
     static const an_binarize_options bin0 = AN_BINARIZE_OPTIONS_INIT;
@@ -60,6 +132,11 @@ static int parse_args(int argc, char **argv, ch_args *a)
     memset(a, 0, sizeof *a);
     a->bin = bin0;
     a->ch = ch0;
+    a->scale = 1.0;
+    a->px_per_dmax = 20.0;
+    a->axis = 2;
+    a->supersample = 1;
+    int ex;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         long n;
@@ -67,6 +144,11 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->json = 1;
         } else if (strcmp(o, "--fill-holes") == 0) {
             a->bin.fill_holes = 1;
+        } else if (strcmp(o, "--cells") == 0) {
+            a->cells = 1;
+        } else if (o[0] == '-' && o[1] && v && parse_packing_opt(a, o, v, &i, &ex)) {
+            if (ex != CLI_EXIT_OK)
+                return ex;
         } else if (o[0] == '-' && o[1] && !v) {
             return cli_usage_error("ch", "%s needs a value", o);
         } else if (strcmp(o, "--particles") == 0) {
@@ -130,8 +212,10 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->file = o;
         }
     }
-    if (!a->file)
-        return cli_usage_error("ch", "no IMAGE given");
+    if (!a->file && !a->packing)
+        return cli_usage_error("ch", "no IMAGE (or --packing FILE) given");
+    if (a->file && a->packing)
+        return cli_usage_error("ch", "give an IMAGE or --packing FILE, not both");
     return CLI_EXIT_OK;
 }
 
@@ -230,12 +314,250 @@ static void print_text(const ch_args *a, const an_gray *g, const an_image *img,
     }
 }
 
+static int write_section(void *ctx, size_t index, int layer, const an_image *img, core_error *err)
+{
+    const ch_args *a = ctx;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/section_%c%05d.png", a->sections_dir, 'x' + a->axis, layer);
+    return io_png_write_gray(path, img->w, img->h, img->px, 1, 1, err);
+}
+
+static void json_stats(io_json *j, const an_sections *ss, int k)
+{
+    const an_ch_stats *st = &ss->stats[k];
+    io_json_key(j, "sections_defined");
+    io_json_int(j, (long long)st->n);
+    io_json_key(j, "sections_undefined");
+    io_json_int(j, (long long)st->undefined);
+    int ok = ss->stats_rc[k] == CORE_OK;
+    io_json_key(j, "mean_ch_percent");
+    if (st->n > 0)
+        io_json_number(j, st->mean);
+    else
+        io_json_null(j);
+    io_json_key(j, "sd_ch_percent");
+    if (ok)
+        io_json_number(j, st->sd);
+    else
+        io_json_null(j);
+    io_json_key(j, "cov_ch_percent");
+    if (ok)
+        io_json_number(j, st->cov);
+    else
+        io_json_null(j);
+    io_json_key(j, "quality");
+    if (ok)
+        io_json_string(j, an_quality_name(st->quality));
+    else
+        io_json_null(j);
+}
+
+static void print_packing(const ch_args *a, const an_packing *p, const an_sections *ss,
+                          const an_cells *cells)
+{
+    const double mm = 1e3;
+    if (!a->json) {
+        printf("packing: %s, %zu spheres, D_max %.6g mm, box %.6g x %.6g x %.6g mm%s\n", a->packing,
+               p->n, ss->dmax * mm, (p->hi[0] - p->lo[0]) * mm, (p->hi[1] - p->lo[1]) * mm,
+               (p->hi[2] - p->lo[2]) * mm, p->periodic[0] || p->periodic[1] || p->periodic[2] ? " (periodic)" : "");
+        printf("grid: %d x %d x %d voxels of %.6g mm (%.4g px per D_max); %zu sections perpendicular "
+               "to %c, mean section porosity %.4f\n", ss->grid.n[0], ss->grid.n[1], ss->grid.n[2],
+               ss->grid.h * mm, ss->dmax / ss->grid.h, ss->n, 'x' + ss->axis, ss->mean_porosity);
+        printf("C_H over sections (%s mode):\n  %3s %9s %10s %12s %10s  %s\n",
+               an_ch_mode_name(a->ch.mode), "j", "side[px]", "side[mm]", "mean C_H[%]", "COV[%]", "quality");
+        for (int k = 0; k < ss->ndiv; k++) {
+            int side = ss->s[0].ch.div[k].side_px;
+            if (ss->stats_rc[k] == CORE_OK)
+                printf("  %3d %9d %10.4g %12.4f %10.4f  %s\n", k + 1, side, side * ss->grid.h * mm,
+                       ss->stats[k].mean, ss->stats[k].cov, an_quality_name(ss->stats[k].quality));
+            else
+                printf("  %3d %9d %10.4g    undefined (%zu of %zu sections defined)\n", k + 1, side,
+                       side * ss->grid.h * mm, ss->stats[k].n, ss->n);
+        }
+        if (cells)
+            printf("Laguerre cells: mean cell porosity %.4f, COV %.4f %% (1 - COV = %.2f %%)\n",
+                   cells->mean_porosity, cells->cov_porosity, 100 - cells->cov_porosity);
+        return;
+    }
+    core_buf b;
+    io_json j;
+    core_buf_init(&b);
+    io_json_init(&j, &b, 1);
+    io_json_begin_object(&j);
+    io_json_key(&j, "format");
+    io_json_string(&j, "suffsim.ch-packing/1");
+    io_json_key(&j, "suffsim_version");
+    io_json_string(&j, SUFFSIM_VERSION);
+    io_json_key(&j, "packing");
+    io_json_string(&j, a->packing);
+    io_json_key(&j, "spheres");
+    io_json_int(&j, (long long)p->n);
+    io_json_key(&j, "d_max_mm");
+    io_json_number(&j, ss->dmax * mm);
+    io_json_key(&j, "box_mm");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++) {
+        io_json_begin_array(&j);
+        io_json_number(&j, p->lo[k] * mm);
+        io_json_number(&j, p->hi[k] * mm);
+        io_json_end_array(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "periodic");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++)
+        io_json_bool(&j, p->periodic[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "axis");
+    char ax[2] = {(char)('x' + ss->axis), 0};
+    io_json_string(&j, ax);
+    io_json_key(&j, "voxel_mm");
+    io_json_number(&j, ss->grid.h * mm);
+    io_json_key(&j, "px_per_dmax");
+    io_json_number(&j, ss->dmax / ss->grid.h);
+    io_json_key(&j, "grid");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++)
+        io_json_int(&j, ss->grid.n[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "fractions");
+    if (!a->fractions) {
+        io_json_string(&j, "all");
+    } else {
+        io_json_begin_array(&j);
+        for (int f = 0; f < 64; f++)
+            if (a->fractions >> f & 1)
+                io_json_int(&j, f + 1);
+        io_json_end_array(&j);
+    }
+    io_json_key(&j, "mode");
+    io_json_string(&j, an_ch_mode_name(a->ch.mode));
+    io_json_key(&j, "connectivity");
+    io_json_int(&j, a->ch.conn);
+    io_json_key(&j, "params");
+    io_json_begin_array(&j);
+    for (int k = 0; k < a->ch.nparams; k++)
+        io_json_string(&j, a->ch.params[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "mean_section_porosity");
+    io_json_number(&j, ss->mean_porosity);
+    io_json_key(&j, "divisions");
+    io_json_begin_array(&j);
+    for (int k = 0; k < ss->ndiv; k++) {
+        int side = ss->s[0].ch.div[k].side_px;
+        io_json_begin_object(&j);
+        io_json_key(&j, "j");
+        io_json_int(&j, k + 1);
+        io_json_key(&j, "side_px");
+        io_json_int(&j, side);
+        io_json_key(&j, "side_mm");
+        io_json_number(&j, side * ss->grid.h * mm);
+        json_stats(&j, ss, k);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "sections");
+    io_json_begin_array(&j);
+    for (size_t i = 0; i < ss->n; i++) {
+        const an_section *s = &ss->s[i];
+        io_json_begin_object(&j);
+        io_json_key(&j, "layer");
+        io_json_int(&j, s->layer);
+        io_json_key(&j, "coord_mm");
+        io_json_number(&j, s->coord * mm);
+        io_json_key(&j, "porosity");
+        io_json_number(&j, 1 - s->solid_fraction);
+        io_json_key(&j, "ch_percent");
+        io_json_begin_array(&j);
+        for (int k = 0; k < s->ch.ndiv; k++)
+            if (s->ch.div[k].defined)
+                io_json_number(&j, s->ch.div[k].ch);
+            else
+                io_json_null(&j);
+        io_json_end_array(&j);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    if (cells) {
+        io_json_key(&j, "laguerre_cells");
+        io_json_begin_object(&j);
+        io_json_key(&j, "mean_porosity");
+        io_json_number(&j, cells->mean_porosity);
+        io_json_key(&j, "cov_porosity_percent");
+        io_json_number(&j, cells->cov_porosity);
+        io_json_key(&j, "total_volume_mm3");
+        io_json_number(&j, cells->total_volume * 1e9);
+        io_json_end_object(&j);
+    }
+    io_json_end_object(&j);
+    fputs(b.data ? b.data : "{}", stdout);
+    fputc('\n', stdout);
+    core_buf_free(&b);
+}
+
+static int run_packing(ch_args *a)
+{
+    core_error err;
+    core_error_clear(&err);
+    char *text = NULL;
+    size_t len;
+    an_packing p;
+    an_sections ss;
+    an_cells cells;
+    int have_cells = 0;
+    an_packing_init(&p);
+    memset(&ss, 0, sizeof ss);
+    int rc = io_read_file(a->packing, (size_t)1 << 30, &text, &len, &err);
+    if (rc)
+        goto out;
+    rc = strstr(text, "ITEM:") ? an_packing_parse_dump(text, len, a->scale, &p, &err)
+                               : an_packing_parse_xyzr(text, len, a->scale, &p, &err);
+    if (rc) {
+        core_error_locate(&err, a->packing, err.line, 0, "");
+        goto out;
+    }
+    an_section_options so = AN_SECTION_OPTIONS_INIT;
+    so.slice.axis = a->axis;
+    so.slice.fractions = a->fractions;
+    so.slice.supersample = a->supersample;
+    so.spacing = a->spacing_mm * 1e-3;
+    so.px_per_dmax = a->px_per_dmax;
+    so.px_across = a->px;
+    so.ch = a->ch;
+    if (a->sections_dir) {
+        so.on_section = write_section;
+        so.ctx = a;
+    }
+    if ((rc = an_sections_ch(&p, NULL, NULL, &so, &ss, &err)))
+        goto out;
+    if (a->cells) {
+        if ((rc = an_laguerre_cells(&p, &cells, &err)))
+            goto out;
+        have_cells = 1;
+    }
+    print_packing(a, &p, &ss, have_cells ? &cells : NULL);
+out:
+    if (rc) {
+        char buf[2048];
+        fprintf(stderr, "suffsim ch: %s\n", core_error_format(&err, buf, sizeof buf));
+        rc = rc == CORE_ENOMEM || rc == CORE_EIO ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+    }
+    if (have_cells)
+        an_cells_free(&cells);
+    an_sections_free(&ss);
+    an_packing_free(&p);
+    core_free(text);
+    return rc;
+}
+
 static int run(int argc, char **argv)
 {
     ch_args a;
     int ex = parse_args(argc, argv, &a);
     if (ex != CLI_EXIT_OK)
         return ex;
+    if (a.packing)
+        return run_packing(&a);
     core_error err;
     core_error_clear(&err);
     an_gray g = {0, 0, NULL, 0};

@@ -9,6 +9,7 @@
 
 #include <png.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -297,4 +298,64 @@ TEST(cli_ch_awkward_pngs_under_valgrind)
         return;
     }
     check_cli_on_images(1);
+}
+
+TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
+{
+    /* 5 x 5 x 5 simple-cubic lattice, D = 10 mm, as "x y z r F" in mm */
+    char file[1200], dir[1200], cmd[4000];
+    snprintf(file, sizeof file, "%s/sc5.txt", th_tmp_dir());
+    snprintf(dir, sizeof dir, "%s/sections", th_tmp_dir());
+    FILE *f = fopen(file, "w");
+    CHECK(f != NULL);
+    fprintf(f, "# SC lattice, mm\n");
+    for (int i = 0; i < 5; i++)
+        for (int j = 0; j < 5; j++)
+            for (int k = 0; k < 5; k++)
+                fprintf(f, "%g %g %g 5 %d\n", (i + 0.5) * 10, (j + 0.5) * 10, (k + 0.5) * 10, 1 + (i + j + k) % 3);
+    fclose(f);
+    CHECK(mkdir(dir, 0755) == 0);
+    static char out[200000];
+    char extra[1400];
+    snprintf(extra, sizeof extra, "--scale 0.001 --px 100 --compat matlab --cells --sections-dir '%s'", dir);
+    const char *bin = getenv("SUFFSIM_BINARY") ? getenv("SUFFSIM_BINARY") : SUFFSIM_BINARY;
+    snprintf(cmd, sizeof cmd, "%s ch --packing '%s' --json %s > '%s/pk.json' 2>&1", bin, file, extra,
+             th_tmp_dir());
+    CHECK(system(cmd) == 0);
+    snprintf(cmd, sizeof cmd, "%s/pk.json", th_tmp_dir());
+    f = fopen(cmd, "r");
+    CHECK(f != NULL);
+    size_t len = fread(out, 1, sizeof out - 1, f);
+    out[len] = 0;
+    fclose(f);
+    CHECK_CONTAINS(out, "\"format\": \"suffsim.ch-packing/1\"");
+    CHECK_CONTAINS(out, "\"side_px\": 24");          /* the thesis's 24 px sub-images */
+    CHECK_CONTAINS(out, "\"quality\": \"excellent\"");
+    CHECK_CONTAINS(out, "\"mode\": \"matlab\"");
+    const char *c = strstr(out, "\"laguerre_cells\"");
+    CHECK(c != NULL);
+    if (c) {
+        c = strstr(c, "\"mean_porosity\": ");
+        CHECK(c != NULL);
+        if (c)
+            CHECK_NEAR(strtod(c + strlen("\"mean_porosity\": "), NULL), 1 - M_PI / 6, 1e-9);
+    }
+    /* ten sections every D/2 = 10 px, each a readable 100 x 100 PNG */
+    char png[1400];
+    snprintf(png, sizeof png, "%s/section_z00005.png", dir);
+    an_gray g;
+    core_error err;
+    CHECK_MSG(io_png_read_gray(png, &g.w, &g.h, &g.px, &g.maxval, &err) == 0, "%s", err.msg);
+    CHECK_EQ_INT(g.w, 100);
+    an_gray_destroy(&g);
+    snprintf(cmd, sizeof cmd, "test $(ls '%s' | wc -l) -eq 10", dir);
+    CHECK(system(cmd) == 0);
+    /* a missing file is an I/O failure (exit 1); IMAGE and --packing together
+     * are a usage error (exit 2) */
+    snprintf(cmd, sizeof cmd, "%s ch --packing /nonexistent/p.txt 2>/dev/null", bin);
+    int st = system(cmd);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 1);
+    snprintf(cmd, sizeof cmd, "%s ch x.png --packing '%s' 2>/dev/null", bin, file);
+    st = system(cmd);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
 }
