@@ -84,10 +84,18 @@ static int on_row(void *vctx, int ncol, const char *const *names, const io_value
         for (int i = 0; i < ncol; i++) {
             io_json_key(&j, names[i]);
             switch (vals[i].type) {
-            case IO_VAL_NULL: io_json_null(&j); break;
-            case IO_VAL_INT: io_json_int(&j, vals[i].i); break;
-            case IO_VAL_REAL: io_json_number(&j, vals[i].d); break;
-            case IO_VAL_TEXT: io_json_string(&j, vals[i].s); break;
+            case IO_VAL_NULL:
+                io_json_null(&j);
+                break;
+            case IO_VAL_INT:
+                io_json_int(&j, vals[i].i);
+                break;
+            case IO_VAL_REAL:
+                io_json_number(&j, vals[i].d);
+                break;
+            case IO_VAL_TEXT:
+                io_json_string(&j, vals[i].s);
+                break;
             }
         }
         io_json_end_object(&j);

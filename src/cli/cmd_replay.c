@@ -12,17 +12,16 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim replay FILE.tar.gz [--runs N|all] [--into DIR] [--seed S] [-j N]\n"
-            "                      [--all-metrics]\n\n"
-            "Extract a study archive into a fresh directory (refusing absolute paths, '..'\n"
-            "and links), check every member against the manifest's SHA-256, re-run the\n"
-            "study's done runs (all, or a random sample of N drawn with seed S) and print,\n"
-            "per metric that is not bit-for-bit equal (every metric with --all-metrics), the\n"
-            "run, the metric, the old value, the new value and the difference.\n\n"
-            "  --into DIR   where to extract and re-run (default ./suffsim-replay-XXXXXX)\n\n"
-            "Exit status: 0 when every metric matches (bit for bit, or within the relative\n"
-            "tolerance the metric declares), 1 otherwise, 2 for a bad or unsafe archive.\n");
+    fprintf(out, "usage: suffsim replay FILE.tar.gz [--runs N|all] [--into DIR] [--seed S] [-j N]\n"
+                 "                      [--all-metrics]\n\n"
+                 "Extract a study archive into a fresh directory (refusing absolute paths, '..'\n"
+                 "and links), check every member against the manifest's SHA-256, re-run the\n"
+                 "study's done runs (all, or a random sample of N drawn with seed S) and print,\n"
+                 "per metric that is not bit-for-bit equal (every metric with --all-metrics), the\n"
+                 "run, the metric, the old value, the new value and the difference.\n\n"
+                 "  --into DIR   where to extract and re-run (default ./suffsim-replay-XXXXXX)\n\n"
+                 "Exit status: 0 when every metric matches (bit for bit, or within the relative\n"
+                 "tolerance the metric declares), 1 otherwise, 2 for a bad or unsafe archive.\n");
 }
 
 typedef struct rctx {

@@ -62,7 +62,8 @@ static void on_progress(const sched_progress *p, void *vctx)
     fmt_time(p->elapsed_s, el, sizeof el);
     fmt_time(p->eta_s, eta, sizeof eta);
     if (c->live) {
-        fprintf(stderr, "\r\033[K[%zu/%zu] done %zu, running %zu, failed %zu, interrupted %zu | %s, ETA %s",
+        fprintf(stderr,
+                "\r\033[K[%zu/%zu] done %zu, running %zu, failed %zu, interrupted %zu | %s, ETA %s",
                 p->finished, p->queued, p->done, p->running, p->failed, p->interrupted, el, eta);
         if (p->long_id && p->long_elapsed_s > 2.0) {
             if (p->long_fraction >= 0)
@@ -74,8 +75,9 @@ static void on_progress(const sched_progress *p, void *vctx)
             fputc('\n', stderr);
         c->printed_live = 1;
     } else {
-        fprintf(stderr, "suffsim run: %zu/%zu finished (done %zu, failed %zu, interrupted %zu), "
-                        "%zu running, %s elapsed, ETA %s\n",
+        fprintf(stderr,
+                "suffsim run: %zu/%zu finished (done %zu, failed %zu, interrupted %zu), "
+                "%zu running, %s elapsed, ETA %s\n",
                 p->finished, p->queued, p->done, p->failed, p->interrupted, p->running, el, eta);
     }
     fflush(stderr);
@@ -107,11 +109,12 @@ static void dry_run(const sched_plan *plan, int json)
 static void print_summary(const sched_plan *plan, const sched_summary *s, double wall, int json)
 {
     if (json) {
-        printf("{\"study\": \"%s\", \"runs\": %zu, \"skipped\": %zu, \"done\": %zu, \"failed\": %zu, "
-               "\"interrupted\": %zu, \"merged\": %zu, \"stale\": %zu, \"stopped\": %s, "
-               "\"wall_s\": %.3f}\n",
-               sched_plan_study(plan), s->total, s->skipped, s->done, s->failed, s->interrupted,
-               s->merged, s->stale, s->stopped ? "true" : "false", wall);
+        printf(
+            "{\"study\": \"%s\", \"runs\": %zu, \"skipped\": %zu, \"done\": %zu, \"failed\": %zu, "
+            "\"interrupted\": %zu, \"merged\": %zu, \"stale\": %zu, \"stopped\": %s, "
+            "\"wall_s\": %.3f}\n",
+            sched_plan_study(plan), s->total, s->skipped, s->done, s->failed, s->interrupted,
+            s->merged, s->stale, s->stopped ? "true" : "false", wall);
         return;
     }
     printf("study %s: %zu run(s): %zu already done, %zu done now, %zu failed, %zu interrupted",
@@ -199,13 +202,15 @@ static int run(int argc, char **argv)
     }
     print_summary(plan, &sum, core_time_wall() - t0, json);
     if (sum.failed)
-        fprintf(stderr, "suffsim run: %zu run(s) failed: `suffsim status %s` shows why; "
-                        "--retry-failed runs them again\n", sum.failed, sched_plan_study(plan));
+        fprintf(stderr,
+                "suffsim run: %zu run(s) failed: `suffsim status %s` shows why; "
+                "--retry-failed runs them again\n",
+                sum.failed, sched_plan_study(plan));
     if (rc == CORE_EINTR)
         fprintf(stderr, "suffsim run: stopped; run the same command again to continue\n");
     sched_plan_free(plan);
     return rc || sum.failed || sum.interrupted ? CLI_EXIT_FAIL : CLI_EXIT_OK;
 }
 
-const cli_command cli_cmd_run = {"run", "run a study: every run of a job's sweep, in parallel, recorded",
-                                 run, help};
+const cli_command cli_cmd_run = {
+    "run", "run a study: every run of a job's sweep, in parallel, recorded", run, help};

@@ -13,14 +13,13 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim run-task JOB --run ID [--results DIR]\n\n"
-            "Run one run of JOB's study (ID: its run id, or a unique prefix of at least 6\n"
-            "characters, as `suffsim run JOB --dry-run` lists them) in this process.  Writes\n"
-            "DIR/<study>/<id>.result (and .h5/.xdmf when the job writes bulk data); does not\n"
-            "touch the database.\n\n"
-            "  --results DIR  default results\n\n"
-            "Exit status: 0 the run is done, 1 it failed or was interrupted, 2 bad input.\n");
+    fprintf(out, "usage: suffsim run-task JOB --run ID [--results DIR]\n\n"
+                 "Run one run of JOB's study (ID: its run id, or a unique prefix of at least 6\n"
+                 "characters, as `suffsim run JOB --dry-run` lists them) in this process.  Writes\n"
+                 "DIR/<study>/<id>.result (and .h5/.xdmf when the job writes bulk data); does not\n"
+                 "touch the database.\n\n"
+                 "  --results DIR  default results\n\n"
+                 "Exit status: 0 the run is done, 1 it failed or was interrupted, 2 bad input.\n");
 }
 
 static int run(int argc, char **argv)

@@ -13,16 +13,17 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim status [STUDY] [--db PATH] [--json] [--failures N]\n\n"
-            "Summarise a study (default: every study in the database): runs by status\n"
-            "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
-            "by another suffsim version or commit than this one (stale: re-run them with\n"
-            "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
-            "their error (at most N, default 10).\n\n"
-            "  --db PATH   results database (default results/suffsim.db)\n"
-            "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
-            "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}]}]}\n");
+    fprintf(
+        out,
+        "usage: suffsim status [STUDY] [--db PATH] [--json] [--failures N]\n\n"
+        "Summarise a study (default: every study in the database): runs by status\n"
+        "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
+        "by another suffsim version or commit than this one (stale: re-run them with\n"
+        "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
+        "their error (at most N, default 10).\n\n"
+        "  --db PATH   results database (default results/suffsim.db)\n"
+        "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
+        "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}]}]}\n");
 }
 
 typedef struct study_info {
@@ -67,7 +68,7 @@ static int on_count(void *vctx, int ncol, const char *const *names, const io_val
 }
 
 typedef struct fctx {
-    io_json *j;   /* NULL: text */
+    io_json *j; /* NULL: text */
 } fctx;
 
 static int on_failure(void *vctx, int ncol, const char *const *names, const io_value *v)
@@ -121,8 +122,8 @@ static int run(int argc, char **argv)
     }
     sctx c = {NULL, 0, 0};
     const char *p1[1] = {study};
-    rc = study ? io_store_query(st, "SELECT name FROM studies WHERE name = ?1", 1, p1, on_study,
-                                &c, &err)
+    rc = study ? io_store_query(st, "SELECT name FROM studies WHERE name = ?1", 1, p1, on_study, &c,
+                                &err)
                : io_store_query(st, "SELECT name FROM studies ORDER BY name", 0, NULL, on_study, &c,
                                 &err);
     if (!rc && study && c.n == 0)

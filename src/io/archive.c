@@ -205,7 +205,8 @@ static int make_parents(const char *dir, const char *rel, int is_dir, core_error
             if (!S_ISDIR(sb.st_mode)) {
                 return core_error_set(err, CORE_EINVAL,
                                       "archive member %s: %s exists and is not a directory "
-                                      "(refused: extraction never follows links)", rel, path);
+                                      "(refused: extraction never follows links)",
+                                      rel, path);
             }
         } else if (mkdir(path, 0755) != 0) {
             return core_error_set(err, CORE_EIO, "cannot create %s: %s", path, strerror(errno));
@@ -272,7 +273,8 @@ int io_tar_extract(const char *path, const char *dir, int (*fn)(void *ctx, const
         if (!name_ok(name)) {
             rc = core_error_set(err, CORE_EINVAL,
                                 "%s: member '%s' refused: absolute names and '..' are not "
-                                "extracted", path, name);
+                                "extracted",
+                                path, name);
             break;
         }
         if (type == '5') {
@@ -287,8 +289,8 @@ int io_tar_extract(const char *path, const char *dir, int (*fn)(void *ctx, const
         if (type != '0' && type != '\0') {
             rc = core_error_set(err, CORE_EINVAL,
                                 "%s: member '%s' refused: type '%c' (only regular files and "
-                                "directories are extracted; links are not)", path, name,
-                                type >= 32 && type < 127 ? type : '?');
+                                "directories are extracted; links are not)",
+                                path, name, type >= 32 && type < 127 ? type : '?');
             break;
         }
         if ((rc = make_parents(dir, name, 0, err)))

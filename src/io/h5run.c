@@ -39,7 +39,7 @@ int io_h5run_create(const char *final_path, io_h5run **out, core_error *err)
     io_h5run *h = core_calloc(1, sizeof *h);
     if (!h)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);   /* errors come back as return codes */
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* errors come back as return codes */
     snprintf(h->final_path, sizeof h->final_path, "%s", final_path);
     snprintf(h->tmp_path, sizeof h->tmp_path, "%s.tmp.%ld", final_path, (long)getpid());
     h->file = H5Fcreate(h->tmp_path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -71,8 +71,9 @@ int io_h5run_attr(io_h5run *h, const char *name, const char *value, core_error *
 
 static hid_t mem_type(io_h5_type type)
 {
-    return type == IO_H5_F64 ? H5T_NATIVE_DOUBLE : type == IO_H5_I32 ? H5T_NATIVE_INT
-                                                                     : H5T_NATIVE_UINT8;
+    return type == IO_H5_F64   ? H5T_NATIVE_DOUBLE
+           : type == IO_H5_I32 ? H5T_NATIVE_INT
+                               : H5T_NATIVE_UINT8;
 }
 
 static hid_t file_type(io_h5_type type)
@@ -102,8 +103,8 @@ static int write_dataset(hid_t loc, const char *path, int ndims, const size_t *d
     return ok ? 0 : -1;
 }
 
-int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims,
-                     io_h5_type type, const void *data, core_error *err)
+int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims, io_h5_type type,
+                     const void *data, core_error *err)
 {
     if (!path || path[0] != '/')
         return core_error_set(err, CORE_EINVAL, "HDF5 dataset path must be absolute: '%s'",
@@ -113,9 +114,9 @@ int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dim
     return CORE_OK;
 }
 
-int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position,
-                   const double *radius, const int *fraction, const double *velocity,
-                   const int *contacts, core_error *err)
+int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position, const double *radius,
+                   const int *fraction, const double *velocity, const int *contacts,
+                   core_error *err)
 {
     char base[64], path[96];
     size_t k = h->nframes;
@@ -164,7 +165,8 @@ static void xdmf_item(FILE *f, const char *h5name, size_t k, const char *what, s
         fprintf(f, "          <DataItem Dimensions=\"%zu 3\"", n);
     else
         fprintf(f, "          <DataItem Dimensions=\"%zu\"", n);
-    fprintf(f, " NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">%s:/frames/%06zu/%s</DataItem>\n",
+    fprintf(f,
+            " NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">%s:/frames/%06zu/%s</DataItem>\n",
             is_int ? "Int" : "Float", is_int ? 4 : 8, h5name, k, what);
 }
 
@@ -182,14 +184,17 @@ static int write_xdmf(const io_h5run *h, core_error *err)
     FILE *f = fopen(tmp, "w");
     if (!f)
         return core_error_set(err, CORE_EIO, "cannot write %s: %s", tmp, strerror(errno));
-    fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
-               "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    fprintf(f,
+            "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
+            "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (size_t k = 0; k < h->nframes; k++) {
         const h5frame *fr = &h->frames[k];
         fprintf(f, "      <Grid Name=\"frame_%06zu\" GridType=\"Uniform\">\n", k);
         fprintf(f, "        <Time Value=\"%.17g\"/>\n", fr->time);
-        fprintf(f, "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-                   "NodesPerElement=\"1\"/>\n        <Geometry GeometryType=\"XYZ\">\n", fr->n);
+        fprintf(f,
+                "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+                "NodesPerElement=\"1\"/>\n        <Geometry GeometryType=\"XYZ\">\n",
+                fr->n);
         xdmf_item(f, h5name, k, "position", fr->n, 1, 0);
         fprintf(f, "        </Geometry>\n");
         const char *names[4] = {"radius", "fraction", "velocity", "contacts"};

@@ -114,11 +114,11 @@ static const char *const kMigrations[] = {
 static int sql_err(io_store *st, core_error *err, int rc, const char *what)
 {
     int code = (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) ? CORE_EEXIST
-               : rc == SQLITE_NOMEM                      ? CORE_ENOMEM
-               : rc == SQLITE_CONSTRAINT                 ? CORE_EINVAL
-                                                         : CORE_EIO;
-    return core_error_set(err, code, "%s: %s", what, st && st->db ? sqlite3_errmsg(st->db)
-                                                                   : sqlite3_errstr(rc));
+               : rc == SQLITE_NOMEM                       ? CORE_ENOMEM
+               : rc == SQLITE_CONSTRAINT                  ? CORE_EINVAL
+                                                          : CORE_EIO;
+    return core_error_set(err, code, "%s: %s", what,
+                          st && st->db ? sqlite3_errmsg(st->db) : sqlite3_errstr(rc));
 }
 
 static int exec(io_store *st, const char *sql, core_error *err)
@@ -156,7 +156,8 @@ static int migrate(io_store *st, core_error *err)
     if (v > N_MIGRATIONS) {
         rc = core_error_set(err, CORE_EINVAL,
                             "the database has schema version %d, newer than this suffsim knows "
-                            "(%d): use a newer suffsim", v, N_MIGRATIONS);
+                            "(%d): use a newer suffsim",
+                            v, N_MIGRATIONS);
         goto out_rollback;
     }
     for (; v < N_MIGRATIONS; v++) {
@@ -182,8 +183,10 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
     st->readonly = readonly;
     if (readonly && access(path, R_OK) != 0) {
         core_free(st);
-        return core_error_set(err, CORE_EINVAL, "no database at %s (run `suffsim run` first, or "
-                                                "give --db PATH)", path);
+        return core_error_set(err, CORE_EINVAL,
+                              "no database at %s (run `suffsim run` first, or "
+                              "give --db PATH)",
+                              path);
     }
     int flags = readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     int rc = sqlite3_open_v2(path, &st->db, flags | SQLITE_OPEN_NOMUTEX, NULL);
@@ -207,9 +210,10 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
         if ((rc = user_version(st, &v, err)))
             goto out_close;
         if (v != IO_STORE_SCHEMA_VERSION) {
-            rc = core_error_set(err, CORE_EINVAL, "%s: schema version %d, this suffsim reads %d%s",
-                                path, v, IO_STORE_SCHEMA_VERSION,
-                                v < IO_STORE_SCHEMA_VERSION ? " (a `suffsim run` migrates it)" : "");
+            rc =
+                core_error_set(err, CORE_EINVAL, "%s: schema version %d, this suffsim reads %d%s",
+                               path, v, IO_STORE_SCHEMA_VERSION,
+                               v < IO_STORE_SCHEMA_VERSION ? " (a `suffsim run` migrates it)" : "");
             goto out_close;
         }
     }
@@ -229,8 +233,14 @@ void io_store_close(io_store *st)
     core_free(st);
 }
 
-int io_store_begin(io_store *st, core_error *err) { return exec(st, "BEGIN IMMEDIATE", err); }
-int io_store_commit(io_store *st, core_error *err) { return exec(st, "COMMIT", err); }
+int io_store_begin(io_store *st, core_error *err)
+{
+    return exec(st, "BEGIN IMMEDIATE", err);
+}
+int io_store_commit(io_store *st, core_error *err)
+{
+    return exec(st, "COMMIT", err);
+}
 void io_store_rollback(io_store *st)
 {
     if (!sqlite3_get_autocommit(st->db))
@@ -257,8 +267,12 @@ static int run_stmt(io_store *st, core_error *err, const char *what, const char 
                 sqlite3_bind_null(s, i + 1);
             break;
         }
-        case 'i': sqlite3_bind_int64(s, i + 1, va_arg(ap, long long)); break;
-        case 'd': sqlite3_bind_double(s, i + 1, va_arg(ap, double)); break;
+        case 'i':
+            sqlite3_bind_int64(s, i + 1, va_arg(ap, long long));
+            break;
+        case 'd':
+            sqlite3_bind_double(s, i + 1, va_arg(ap, double));
+            break;
         }
     }
     va_end(ap);
@@ -269,10 +283,13 @@ static int run_stmt(io_store *st, core_error *err, const char *what, const char 
     return CORE_OK;
 }
 
-static char *iso(double epoch, char *buf, size_t n) { return core_time_iso(epoch, buf, n); }
+static char *iso(double epoch, char *buf, size_t n)
+{
+    return core_time_iso(epoch, buf, n);
+}
 
-int io_store_study_put(io_store *st, const char *name, const char *job_path,
-                       const char *job_text, const char *job_hash, core_error *err)
+int io_store_study_put(io_store *st, const char *name, const char *job_path, const char *job_text,
+                       const char *job_hash, core_error *err)
 {
     char now[32];
     iso(core_time_epoch(), now, sizeof now);
@@ -298,8 +315,8 @@ int io_store_run_state(io_store *st, const char *id, char status[16], char versi
 {
     sqlite3_stmt *s;
     status[0] = version[0] = commit[0] = '\0';
-    int rc = sqlite3_prepare_v2(st->db, "SELECT status, version, git_commit FROM runs WHERE id = ?1",
-                                -1, &s, NULL);
+    int rc = sqlite3_prepare_v2(
+        st->db, "SELECT status, version, git_commit FROM runs WHERE id = ?1", -1, &s, NULL);
     if (rc)
         return sql_err(st, err, rc, "reading a run");
     sqlite3_bind_text(s, 1, id, -1, SQLITE_TRANSIENT);
@@ -332,8 +349,8 @@ int io_store_run_mark(io_store *st, const char *id, const char *status, const ch
                       core_error *err)
 {
     return run_stmt(st, err, "setting a run's status",
-                    "UPDATE runs SET status = ?2, error = coalesce(?3, error) WHERE id = ?1",
-                    "sss", id, status, error);
+                    "UPDATE runs SET status = ?2, error = coalesce(?3, error) WHERE id = ?1", "sss",
+                    id, status, error);
 }
 
 int io_store_run_finish(io_store *st, const char *id, const io_store_finish *f, core_error *err)
@@ -345,17 +362,19 @@ int io_store_run_finish(io_store *st, const char *id, const io_store_finish *f, 
         return rc;
     iso(f->start_epoch, t0, sizeof t0);
     iso(f->end_epoch, t1, sizeof t1);
-    if ((rc = run_stmt(st, err, "replacing a run's results", "DELETE FROM metrics WHERE run_id = ?1",
-                       "s", id)) ||
+    if ((rc = run_stmt(st, err, "replacing a run's results",
+                       "DELETE FROM metrics WHERE run_id = ?1", "s", id)) ||
         (rc = run_stmt(st, err, "replacing a run's results", "DELETE FROM cells WHERE run_id = ?1",
                        "s", id)))
         goto out_rollback;
     if ((rc = sqlite3_prepare_v2(st->db,
                                  "INSERT INTO metrics(run_id, name, value, unit, rel_tol)"
-                                 " VALUES (?1, ?2, ?3, ?4, ?5)", -1, &m, NULL)) ||
+                                 " VALUES (?1, ?2, ?3, ?4, ?5)",
+                                 -1, &m, NULL)) ||
         (rc = sqlite3_prepare_v2(st->db,
                                  "INSERT INTO cells(run_id, tbl, row, col, value, text)"
-                                 " VALUES (?1, ?2, ?3, ?4, ?5, ?6)", -1, &c, NULL))) {
+                                 " VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+                                 -1, &c, NULL))) {
         rc = sql_err(st, err, rc, "recording results");
         goto out_rollback;
     }
@@ -364,7 +383,7 @@ int io_store_run_finish(io_store *st, const char *id, const io_store_finish *f, 
         sqlite3_reset(m);
         sqlite3_bind_text(m, 1, id, -1, SQLITE_STATIC);
         sqlite3_bind_text(m, 2, x->name, -1, SQLITE_STATIC);
-        sqlite3_bind_double(m, 3, x->value);   /* NaN is stored as NULL */
+        sqlite3_bind_double(m, 3, x->value); /* NaN is stored as NULL */
         sqlite3_bind_text(m, 4, x->unit ? x->unit : "", -1, SQLITE_STATIC);
         sqlite3_bind_double(m, 5, x->rel_tol);
         if ((rc = sqlite3_step(m)) != SQLITE_DONE) {
@@ -418,12 +437,14 @@ int io_store_query(io_store *st, const char *sql, int nparams, const char *const
         return sql_err(st, err, rc, "query");
     if (!s)
         return core_error_set(err, CORE_EINVAL, "query: no SQL statement given");
-    while (tail && (*tail == ' ' || *tail == '\n' || *tail == '\t' || *tail == ';' || *tail == '\r'))
+    while (tail &&
+           (*tail == ' ' || *tail == '\n' || *tail == '\t' || *tail == ';' || *tail == '\r'))
         tail++;
     if (tail && *tail) {
         sqlite3_finalize(s);
-        return core_error_set(err, CORE_EINVAL, "query: one statement at a time (found more "
-                                                "after the first)");
+        return core_error_set(err, CORE_EINVAL,
+                              "query: one statement at a time (found more "
+                              "after the first)");
     }
     if (!sqlite3_stmt_readonly(s)) {
         sqlite3_finalize(s);
@@ -454,8 +475,12 @@ int io_store_query(io_store *st, const char *sql, int nparams, const char *const
                 v->type = IO_VAL_REAL;
                 v->d = sqlite3_column_double(s, i);
                 break;
-            case SQLITE_NULL: v->type = IO_VAL_NULL; break;
-            default: v->type = IO_VAL_TEXT; break;
+            case SQLITE_NULL:
+                v->type = IO_VAL_NULL;
+                break;
+            default:
+                v->type = IO_VAL_TEXT;
+                break;
             }
             if (v->type != IO_VAL_NULL)
                 v->s = (const char *)sqlite3_column_text(s, i);
@@ -494,10 +519,12 @@ int io_store_export_study(io_store *st, const char *study, const char *dst_path,
                        study)) ||
         (rc = run_stmt(dst, err, "copying metrics",
                        "INSERT INTO main.metrics SELECT m.* FROM src.metrics m"
-                       " JOIN src.runs r ON r.id = m.run_id WHERE r.study = ?1", "s", study)) ||
+                       " JOIN src.runs r ON r.id = m.run_id WHERE r.study = ?1",
+                       "s", study)) ||
         (rc = run_stmt(dst, err, "copying cells",
                        "INSERT INTO main.cells SELECT c.* FROM src.cells c"
-                       " JOIN src.runs r ON r.id = c.run_id WHERE r.study = ?1", "s", study))) {
+                       " JOIN src.runs r ON r.id = c.run_id WHERE r.study = ?1",
+                       "s", study))) {
         io_store_rollback(dst);
         goto out_close;
     }

@@ -7,6 +7,7 @@
 #include "sched_int.h"
 #include "suffsim_version.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -48,8 +49,8 @@ static int sha256_file(const char *path, char hex[65], unsigned long long *size,
 }
 
 typedef struct member {
-    char name[512];   /* in the archive */
-    char src[1100];   /* on disk */
+    char name[512]; /* in the archive */
+    char src[1100]; /* on disk */
     char sha[65];
     unsigned long long size;
 } member;
@@ -192,11 +193,12 @@ int sched_archive(const char *db_path, const char *results_dir, const char *stud
         rc = core_error_set(err, CORE_EIO, "cannot write %s", jobfile);
         goto out_rmdir;
     }
-    if ((rc = io_store_export_study(st, study, dbcopy, err)) || (rc = add_member(&ms, "job.yaml", jobfile)) ||
-        (rc = add_member(&ms, "study.db", dbcopy)) ||
-        (rc = io_store_query(st, "SELECT id FROM runs WHERE study = ?1 AND status = 'done'"
-                                 " AND h5_path IS NOT NULL ORDER BY idx", 1, p, on_h5_row, &ms,
-                             err)))
+    if ((rc = io_store_export_study(st, study, dbcopy, err)) ||
+        (rc = add_member(&ms, "job.yaml", jobfile)) || (rc = add_member(&ms, "study.db", dbcopy)) ||
+        (rc = io_store_query(st,
+                             "SELECT id FROM runs WHERE study = ?1 AND status = 'done'"
+                             " AND h5_path IS NOT NULL ORDER BY idx",
+                             1, p, on_h5_row, &ms, err)))
         goto out_rmdir;
     manifest_json(&man, study, &ms);
     io_tar *t = NULL;
@@ -288,7 +290,8 @@ static int check_manifest(const char *dir, const names *ns, char *study, size_t 
     }
     snprintf(study, study_size, "%s", io_str(io_map_get(root, "study"), ""));
     if (strcmp(study, top) != 0) {
-        rc = core_error_set(err, CORE_EINVAL, "manifest: study '%s' but directory '%s'", study, top);
+        rc =
+            core_error_set(err, CORE_EINVAL, "manifest: study '%s' but directory '%s'", study, top);
         goto out_free;
     }
     for (size_t i = 0; i < ns->n; i++) {
@@ -318,8 +321,8 @@ static int check_manifest(const char *dir, const names *ns, char *study, size_t 
         if ((rc = sha256_file(path, hex, &size, err)))
             goto out_free;
         if (strcmp(hex, want) != 0) {
-            rc = core_error_set(err, CORE_EINVAL,
-                                "%s: SHA-256 %s does not match the manifest's %s", name, hex, want);
+            rc = core_error_set(err, CORE_EINVAL, "%s: SHA-256 %s does not match the manifest's %s",
+                                name, hex, want);
             goto out_free;
         }
     }
@@ -381,7 +384,7 @@ static sched_replay_verdict compare(const mrow *a, const mrow *b)
 {
     if (!a || !b)
         return SCHED_REPLAY_MISSING;
-    if (!a->has || !b->has)   /* NULL (NaN) on both sides is equal */
+    if (!a->has || !b->has) /* NULL (NaN) on both sides is equal */
         return a->has == b->has ? SCHED_REPLAY_EQUAL : SCHED_REPLAY_DIFFERENT;
     if (memcmp(&a->value, &b->value, sizeof a->value) == 0)
         return SCHED_REPLAY_EQUAL;
@@ -396,7 +399,8 @@ static sched_replay_verdict compare(const mrow *a, const mrow *b)
 static int compare_run(io_store *old_db, io_store *new_db, const char *id, sched_replay_fn fn,
                        void *ctx, sched_replay_summary *sum, core_error *err)
 {
-    const char *sql = "SELECT name, value, rel_tol, unit FROM metrics WHERE run_id = ?1 ORDER BY name";
+    const char *sql =
+        "SELECT name, value, rel_tol, unit FROM metrics WHERE run_id = ?1 ORDER BY name";
     const char *p[1] = {id};
     mlist a = {NULL, 0, 0}, b = {NULL, 0, 0};
     int rc = io_store_query(old_db, sql, 1, p, on_metric, &a, err);
@@ -406,9 +410,16 @@ static int compare_run(io_store *old_db, io_store *new_db, const char *id, sched
     while (!rc && (i < a.n || k < b.n)) {
         int c = i >= a.n ? 1 : k >= b.n ? -1 : strcmp(a.m[i].name, b.m[k].name);
         const mrow *x = c <= 0 ? &a.m[i] : NULL, *y = c >= 0 ? &b.m[k] : NULL;
-        sched_replay_metric m = {id, x ? x->name : y->name, x ? x->unit : y->unit,
-                                 x ? x->has : 0, y ? y->has : 0, x ? x->value : 0,
-                                 y ? y->value : 0, x ? x->rel_tol : 0, compare(x, y)};
+        assert(x || y);
+        sched_replay_metric m = {id,
+                                 x ? x->name : y->name,
+                                 x ? x->unit : y->unit,
+                                 x ? x->has : 0,
+                                 y ? y->has : 0,
+                                 x ? x->value : 0,
+                                 y ? y->value : 0,
+                                 x ? x->rel_tol : 0,
+                                 compare(x, y)};
         sum->count[m.verdict]++;
         sum->metrics++;
         if (fn)
@@ -454,8 +465,10 @@ int sched_replay(const sched_replay_options *opt, sched_replay_fn fn, void *ctx,
     if ((rc = io_store_open(path, 1, &old_db, err)))
         goto out_free;
     const char *p[1] = {sum->study};
-    if ((rc = io_store_query(old_db, "SELECT id, params FROM runs WHERE study = ?1 AND"
-                                     " status = 'done' ORDER BY idx", 1, p, on_run, &rr, err)))
+    if ((rc = io_store_query(old_db,
+                             "SELECT id, params FROM runs WHERE study = ?1 AND"
+                             " status = 'done' ORDER BY idx",
+                             1, p, on_run, &rr, err)))
         goto out_free;
     if ((rc = sched_plan_from_params(sum->study, rr.n, (const char *const *)rr.ids,
                                      (const char *const *)rr.params, &plan, err)))

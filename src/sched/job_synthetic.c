@@ -42,7 +42,7 @@ static int spend(double duration, int busy, sched_sink *sink)
         } else {
             nap(left < 0.01 ? left : 0.01);
         }
-        if (sink_acc < 0)   /* keeps the busy loop from being optimised away */
+        if (sink_acc < 0) /* keeps the busy loop from being optimised away */
             return CORE_EFAIL;
     }
 }

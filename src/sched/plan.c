@@ -31,13 +31,34 @@ void sched_plan_free(sched_plan *plan)
     core_free(plan);
 }
 
-const char *sched_plan_study(const sched_plan *p) { return p->study; }
-const char *sched_plan_job_path(const sched_plan *p) { return p->job_path ? p->job_path : ""; }
-const char *sched_plan_job_text(const sched_plan *p) { return p->job_text ? p->job_text : ""; }
-size_t sched_plan_count(const sched_plan *p) { return p->n; }
-const char *sched_plan_run_id(const sched_plan *p, size_t i) { return p->runs[i].id; }
-const io_node *sched_plan_run_params(const sched_plan *p, size_t i) { return p->runs[i].params; }
-const char *sched_plan_run_json(const sched_plan *p, size_t i) { return p->runs[i].json; }
+const char *sched_plan_study(const sched_plan *p)
+{
+    return p->study;
+}
+const char *sched_plan_job_path(const sched_plan *p)
+{
+    return p->job_path ? p->job_path : "";
+}
+const char *sched_plan_job_text(const sched_plan *p)
+{
+    return p->job_text ? p->job_text : "";
+}
+size_t sched_plan_count(const sched_plan *p)
+{
+    return p->n;
+}
+const char *sched_plan_run_id(const sched_plan *p, size_t i)
+{
+    return p->runs[i].id;
+}
+const io_node *sched_plan_run_params(const sched_plan *p, size_t i)
+{
+    return p->runs[i].params;
+}
+const char *sched_plan_run_json(const sched_plan *p, size_t i)
+{
+    return p->runs[i].json;
+}
 
 long sched_plan_find(const sched_plan *p, const char *id)
 {
@@ -48,7 +69,7 @@ long sched_plan_find(const sched_plan *p, const char *id)
     for (size_t i = 0; i < p->n; i++)
         if (strncmp(p->runs[i].id, id, len) == 0) {
             if (found >= 0)
-                return -1;   /* ambiguous */
+                return -1; /* ambiguous */
             found = (long)i;
         }
     return found;
@@ -102,8 +123,8 @@ static int set_path(io_doc *doc, io_node *root, const char *path, const io_node 
                 return core_error_set(err, CORE_EINVAL, "sweep path '%s': bad index", path);
             p = end + 1;
             if (!child || child->kind != IO_SEQ || (size_t)idx >= child->count)
-                return core_error_set(err, CORE_EINVAL,
-                                      "sweep path '%s': '%s' has no item %ld", path, key, idx);
+                return core_error_set(err, CORE_EINVAL, "sweep path '%s': '%s' has no item %ld",
+                                      path, key, idx);
         }
         int last = (*p == '\0');
         if (*p == '.')
@@ -256,8 +277,8 @@ static int read_sweep(const io_doc *doc, const io_node *root, sweep *sw, core_er
         if (strcmp(path, "study") == 0 || strcmp(path, "type") == 0 ||
             strncmp(path, "sweep", 5) == 0) {
             push_err(errs, doc, ps->pairs[i].key, "sweep.parameters", CORE_EINVAL,
-                     "'%s' cannot be swept (a study has one name, one type and one sweep)%s",
-                     path, "");
+                     "'%s' cannot be swept (a study has one name, one type and one sweep)%s", path,
+                     "");
             return CORE_EINVAL;
         }
         sw->path[sw->n] = path;
@@ -272,7 +293,8 @@ static int read_sweep(const io_doc *doc, const io_node *root, sweep *sw, core_er
                 snprintf(b, sizeof b, "%zu", sw->runs);
                 push_err(errs, doc, v, "sweep.parameters", CORE_EINVAL,
                          "combine: zip needs lists of equal length; this one has %s values, "
-                         "the first %s", a, b);
+                         "the first %s",
+                         a, b);
                 return CORE_EINVAL;
             }
         } else {
@@ -358,12 +380,13 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
         }
         copy_marks(run->params, base);
         size_t rest = r;
-        for (size_t k = sw.n; k-- > 0;) {   /* the last list varies fastest */
+        for (size_t k = sw.n; k-- > 0;) { /* the last list varies fastest */
             size_t pick = sw.zip ? r : rest % sw.values[k]->count;
             if (!sw.zip)
                 rest /= sw.values[k]->count;
             core_error_clear(&e);
-            if ((rc = set_path(plan->doc, run->params, sw.path[k], sw.values[k]->items[pick], &e))) {
+            if ((rc =
+                     set_path(plan->doc, run->params, sw.path[k], sw.values[k]->items[pick], &e))) {
                 io_error_at(&e, plan->doc, sw.values[k], "sweep.parameters");
                 core_errlist_push(errs, &e);
                 goto out_free_plan;
@@ -390,7 +413,8 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
                 snprintf(b, sizeof b, "%zu", r + 1);
                 push_err(errs, plan->doc, io_map_get(root, "sweep"), "sweep", CORE_EINVAL,
                          "runs %s and %s of the sweep have identical parameters (a value is "
-                         "listed twice?)", a, b);
+                         "listed twice?)",
+                         a, b);
                 rc = CORE_EINVAL;
                 goto out_free_plan;
             }

@@ -182,7 +182,7 @@ static int split(char *line, char **fields, int max)
         if (*p == '\\' && p[1]) {
             p++;
             if (*p == '0' && p - 1 == start && (p[1] == '\t' || p[1] == '\0')) {
-                *w++ = '\x01';   /* marks the NULL text */
+                *w++ = '\x01'; /* marks the NULL text */
                 continue;
             }
             *w++ = *p == 't' ? '\t' : *p == 'n' ? '\n' : *p;

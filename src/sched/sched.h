@@ -63,13 +63,13 @@ int sched_sink_dataset_u8(sched_sink *s, const char *path, int ndims, const size
  * fraction, velocity (n x 3), contacts}; velocity and contacts may be NULL.
  * Frames are listed in the XDMF file beside the HDF5 file. */
 typedef struct sched_frame {
-    double time;             /* s */
-    size_t n;                /* particles */
-    const double *position;  /* 3n, m */
-    const double *radius;    /* n, m */
-    const int *fraction;     /* n, 0-based fraction index */
-    const double *velocity;  /* 3n, m/s, or NULL */
-    const int *contacts;     /* n, or NULL */
+    double time;            /* s */
+    size_t n;               /* particles */
+    const double *position; /* 3n, m */
+    const double *radius;   /* n, m */
+    const int *fraction;    /* n, 0-based fraction index */
+    const double *velocity; /* 3n, m/s, or NULL */
+    const int *contacts;    /* n, or NULL */
 } sched_frame;
 int sched_sink_frame(sched_sink *s, const sched_frame *frame);
 
@@ -101,9 +101,9 @@ typedef struct sched_run_ctx {
 typedef int (*sched_run_fn)(const sched_run_ctx *ctx, sched_sink *sink, core_error *err);
 
 typedef struct sched_job_type {
-    const char *name;          /* the job file's `type` */
-    const char *summary;       /* one line */
-    const char *schema_block;  /* the job property holding its parameters, or NULL */
+    const char *name;         /* the job file's `type` */
+    const char *summary;      /* one line */
+    const char *schema_block; /* the job property holding its parameters, or NULL */
     sched_run_fn run;
 } sched_job_type;
 
@@ -126,8 +126,8 @@ int sched_plan_from_params(const char *study, size_t n, const char *const *ids,
 void sched_plan_free(sched_plan *plan);
 
 const char *sched_plan_study(const sched_plan *plan);
-const char *sched_plan_job_path(const sched_plan *plan);   /* "" for a replay plan */
-const char *sched_plan_job_text(const sched_plan *plan);   /* "" for a replay plan */
+const char *sched_plan_job_path(const sched_plan *plan); /* "" for a replay plan */
+const char *sched_plan_job_text(const sched_plan *plan); /* "" for a replay plan */
 size_t sched_plan_count(const sched_plan *plan);
 const char *sched_plan_run_id(const sched_plan *plan, size_t i);
 const io_node *sched_plan_run_params(const sched_plan *plan, size_t i);
@@ -137,7 +137,7 @@ const char *sched_plan_run_json(const sched_plan *plan, size_t i);
  * or -1. */
 long sched_plan_find(const sched_plan *plan, const char *id);
 
-#define SCHED_ID_LEN 16   /* hex characters of a run id */
+#define SCHED_ID_LEN 16 /* hex characters of a run id */
 
 /* ---- running ---------------------------------------------------------------------- */
 
@@ -145,17 +145,17 @@ long sched_plan_find(const sched_plan *plan, const char *id);
  * starts or ends and about every 0.2 s while runs go on; the CLI renders it
  * (a live line on a terminal, periodic plain lines otherwise). */
 typedef struct sched_progress {
-    size_t total;        /* runs considered */
-    size_t skipped;      /* already done */
-    size_t queued;       /* to be run in this session */
-    size_t finished;     /* of the queued ones: done + failed + interrupted */
+    size_t total;    /* runs considered */
+    size_t skipped;  /* already done */
+    size_t queued;   /* to be run in this session */
+    size_t finished; /* of the queued ones: done + failed + interrupted */
     size_t done, failed, interrupted, running;
     double elapsed_s;
-    double eta_s;        /* < 0: not known yet */
-    const char *long_id; /* the longest-running run now (NULL: none) */
-    double long_fraction;   /* its progress in [0, 1], < 0 when it reports none */
+    double eta_s;         /* < 0: not known yet */
+    const char *long_id;  /* the longest-running run now (NULL: none) */
+    double long_fraction; /* its progress in [0, 1], < 0 when it reports none */
     double long_elapsed_s;
-    int final;           /* the last call */
+    int final; /* the last call */
 } sched_progress;
 typedef void (*sched_progress_fn)(const sched_progress *p, void *ctx);
 
@@ -167,18 +167,21 @@ typedef struct sched_options {
     int rerun_stale;            /* re-run done runs made by another version/commit */
     sched_progress_fn progress; /* NULL: none */
     void *progress_ctx;
-    const size_t *only;         /* run only these plan indices (NULL: all) */
+    const size_t *only; /* run only these plan indices (NULL: all) */
     size_t nonly;
 } sched_options;
-#define SCHED_OPTIONS_INIT {0, "results/suffsim.db", "results", 0, 0, NULL, NULL, NULL, 0}
+#define SCHED_OPTIONS_INIT                                                                         \
+    {                                                                                              \
+        0, "results/suffsim.db", "results", 0, 0, NULL, NULL, NULL, 0                              \
+    }
 
 typedef struct sched_summary {
-    size_t total;        /* runs in the plan (or in `only`) */
-    size_t skipped;      /* already done */
-    size_t done, failed, interrupted;   /* of the runs started now */
-    size_t merged;       /* result files of an earlier session merged */
-    size_t stale;        /* done runs of another version (skipped or re-run) */
-    int stopped;         /* a stop was requested (SIGINT/SIGTERM) */
+    size_t total;                     /* runs in the plan (or in `only`) */
+    size_t skipped;                   /* already done */
+    size_t done, failed, interrupted; /* of the runs started now */
+    size_t merged;                    /* result files of an earlier session merged */
+    size_t stale;                     /* done runs of another version (skipped or re-run) */
+    int stopped;                      /* a stop was requested (SIGINT/SIGTERM) */
 } sched_summary;
 
 /* Run the plan: record the study and its runs, skip finished ones, run the
@@ -210,20 +213,23 @@ int sched_archive(const char *db_path, const char *results_dir, const char *stud
 
 typedef struct sched_replay_options {
     const char *archive;
-    const char *into;        /* NULL: a new ./suffsim-replay-XXXXXX */
-    long runs;               /* < 0: all done runs; else a random sample of this many */
-    uint64_t sample_seed;    /* of the sample */
-    int jobs;                /* workers, 0 = all cores */
+    const char *into;     /* NULL: a new ./suffsim-replay-XXXXXX */
+    long runs;            /* < 0: all done runs; else a random sample of this many */
+    uint64_t sample_seed; /* of the sample */
+    int jobs;             /* workers, 0 = all cores */
     sched_progress_fn progress;
     void *progress_ctx;
 } sched_replay_options;
-#define SCHED_REPLAY_OPTIONS_INIT {NULL, NULL, -1, 1, 0, NULL, NULL}
+#define SCHED_REPLAY_OPTIONS_INIT                                                                  \
+    {                                                                                              \
+        NULL, NULL, -1, 1, 0, NULL, NULL                                                           \
+    }
 
 typedef enum sched_replay_verdict {
-    SCHED_REPLAY_EQUAL = 0,      /* bit for bit */
-    SCHED_REPLAY_WITHIN_TOL,     /* within the metric's declared rel_tol */
+    SCHED_REPLAY_EQUAL = 0,  /* bit for bit */
+    SCHED_REPLAY_WITHIN_TOL, /* within the metric's declared rel_tol */
     SCHED_REPLAY_DIFFERENT,
-    SCHED_REPLAY_MISSING         /* in one of the two only */
+    SCHED_REPLAY_MISSING /* in one of the two only */
 } sched_replay_verdict;
 
 typedef struct sched_replay_metric {
@@ -235,10 +241,10 @@ typedef struct sched_replay_metric {
 typedef void (*sched_replay_fn)(const sched_replay_metric *m, void *ctx);
 
 typedef struct sched_replay_summary {
-    char dir[1024];          /* where it was extracted and re-run */
+    char dir[1024]; /* where it was extracted and re-run */
     char study[128];
     size_t runs, metrics;
-    size_t count[4];         /* by verdict */
+    size_t count[4]; /* by verdict */
 } sched_replay_summary;
 
 /* Extract (refusing unsafe members), check the manifest, re-run the runs

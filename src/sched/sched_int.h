@@ -8,21 +8,21 @@
 #include "sched.h"
 
 typedef struct plan_run {
-    char id[SCHED_ID_LEN + 1];    /* shortened SHA-256 of json */
-    char cell[SCHED_ID_LEN + 1];  /* the same without `seed`: runs that differ only in seed */
-    io_node *params;              /* owned by the plan's doc (or own_doc) */
-    io_doc *own_doc;              /* replay plans: one document per run */
-    char *json;                   /* canonical JSON of params */
+    char id[SCHED_ID_LEN + 1];   /* shortened SHA-256 of json */
+    char cell[SCHED_ID_LEN + 1]; /* the same without `seed`: runs that differ only in seed */
+    io_node *params;             /* owned by the plan's doc (or own_doc) */
+    io_doc *own_doc;             /* replay plans: one document per run */
+    char *json;                  /* canonical JSON of params */
     uint64_t seed;
     const sched_job_type *type;
 } plan_run;
 
 struct sched_plan {
-    io_doc *doc;        /* the job document (NULL for a replay plan) */
+    io_doc *doc; /* the job document (NULL for a replay plan) */
     char *study;
     char *job_path;
     char *job_text;
-    char job_hash[65];  /* SHA-256 of job_text */
+    char job_hash[65]; /* SHA-256 of job_text */
     plan_run *runs;
     size_t n;
 };
@@ -40,17 +40,17 @@ typedef struct sched_cellrec {
     long row;
     char *column;
     double value;
-    char *text;   /* NULL: a number */
+    char *text; /* NULL: a number */
 } sched_cellrec;
 
 /* A run's outcome as written to <id>.result and merged into the store. */
 typedef struct sched_result {
-    char status[16];        /* done, failed, interrupted */
-    char *error;            /* NULL when done */
+    char status[16]; /* done, failed, interrupted */
+    char *error;     /* NULL when done */
     double wall_s, cpu_s;
     double start_epoch, end_epoch;
     long long particles, steps;
-    char *h5_path;          /* NULL: no HDF5 file */
+    char *h5_path; /* NULL: no HDF5 file */
     sched_metric *metrics;
     size_t nmetrics, capmetrics;
     sched_cellrec *cells;
@@ -70,15 +70,15 @@ int sched_result_read(const char *path, sched_result *r, core_error *err);
 /* The sink a worker hands to the job type. */
 struct sched_sink {
     sched_result *result;
-    const char *h5_path;      /* final path of the run's HDF5 file */
-    struct io_h5run *h5;      /* opened on first bulk write */
+    const char *h5_path; /* final path of the run's HDF5 file */
+    struct io_h5run *h5; /* opened on first bulk write */
     const char *run_id;
     const char *study;
     const char *params_json;
-    int progress_fd;          /* -1: none */
-    double last_progress;     /* wall time of the last progress message */
-    volatile int *stop;       /* set by the worker's signal handler */
-    int error;                /* first bulk-write failure, reported at the end */
+    int progress_fd;      /* -1: none */
+    double last_progress; /* wall time of the last progress message */
+    volatile int *stop;   /* set by the worker's signal handler */
+    int error;            /* first bulk-write failure, reported at the end */
     core_error h5err;
 };
 

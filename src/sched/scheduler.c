@@ -54,11 +54,11 @@ static void on_worker_term(int sig)
 }
 
 typedef struct slot {
-    pid_t pid;      /* 0: free */
-    size_t run;     /* plan index */
-    int fd;         /* progress pipe, read end */
+    pid_t pid;  /* 0: free */
+    size_t run; /* plan index */
+    int fd;     /* progress pipe, read end */
     double t0;
-    double fraction;   /* last progress reported, < 0 none */
+    double fraction; /* last progress reported, < 0 none */
     char buf[128];
     size_t blen;
 } slot;
@@ -72,7 +72,7 @@ typedef struct sched_state {
     sched_progress prog;
     double t0;
     double last_report;
-    unsigned char *tried;   /* per plan index: started before (may have left files) */
+    unsigned char *tried; /* per plan index: started before (may have left files) */
 } sched_state;
 
 static int ncores(void)
@@ -115,9 +115,9 @@ static int merge_result(sched_state *s, size_t i, const sched_result *r, const c
     for (size_t k = 0; k < r->ncells; k++)
         c[k] = (io_store_cell){r->cells[k].table, r->cells[k].column, r->cells[k].text,
                                r->cells[k].row, r->cells[k].value};
-    io_store_finish f = {r->status, r->error, r->start_epoch, r->end_epoch, r->wall_s, r->cpu_s,
-                         r->particles, r->steps, r->h5_path, res_path, r->nmetrics, m,
-                         r->ncells, c};
+    io_store_finish f = {
+        r->status, r->error,   r->start_epoch, r->end_epoch, r->wall_s, r->cpu_s,  r->particles,
+        r->steps,  r->h5_path, res_path,       r->nmetrics,  m,         r->ncells, c};
     rc = io_store_run_finish(s->st, s->plan->runs[i].id, &f, err);
 out_free:
     core_free(m);
@@ -183,16 +183,29 @@ static int reap(sched_state *s, slot *sl, int *reaped, core_error *err)
         int outside = sig == SIGKILL || sig == SIGTERM || sig == SIGINT || sig == SIGHUP;
         if (outside)
             status = "interrupted";
-        core_buf_printf(&msg, "%s: worker %s by signal %d (%s)", outside ? "CORE_EINTR" : "CORE_EFAIL",
-                        outside ? "killed" : "crashed", sig, strsignal(sig));
+        core_buf_printf(&msg, "%s: worker %s by signal %d (%s)",
+                        outside ? "CORE_EINTR" : "CORE_EFAIL", outside ? "killed" : "crashed", sig,
+                        strsignal(sig));
     } else {
         core_buf_printf(&msg, "CORE_EFAIL: worker exited with status %d and left no result",
                         WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
     }
     log_tail(logp, &msg);
     double now = core_time_epoch();
-    io_store_finish f = {status, msg.data, now - (core_time_wall() - sl->t0), now,
-                         core_time_wall() - sl->t0, 0.0, 0, 0, NULL, NULL, 0, NULL, 0, NULL};
+    io_store_finish f = {status,
+                         msg.data,
+                         now - (core_time_wall() - sl->t0),
+                         now,
+                         core_time_wall() - sl->t0,
+                         0.0,
+                         0,
+                         0,
+                         NULL,
+                         NULL,
+                         0,
+                         NULL,
+                         0,
+                         NULL};
     rc = io_store_run_finish(s->st, run->id, &f, err);
     core_buf_free(&msg);
     if (!rc)
@@ -223,8 +236,8 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
             p->long_fraction = slots[k].fraction;
         }
     }
-    p->eta_s = p->finished ? p->elapsed_s / (double)p->finished * (double)(p->queued - p->finished)
-                           : -1.0;
+    p->eta_s =
+        p->finished ? p->elapsed_s / (double)p->finished * (double)(p->queued - p->finished) : -1.0;
     p->final = final;
     s->opt->progress(p, s->opt->progress_ctx);
 }
@@ -357,21 +370,22 @@ static int triage(sched_state *s, size_t *queue, size_t *nqueue, core_error *err
             } else {
                 if ((rc = io_store_run_mark(s->st, run->id, "interrupted",
                                             "CORE_EINTR: the scheduler stopped while the run was "
-                                            "running", err)))
+                                            "running",
+                                            err)))
                     return rc;
                 snprintf(status, sizeof status, "interrupted");
             }
         }
         int go;
         if (strcmp(status, "done") == 0) {
-            int stale = strcmp(version, SUFFSIM_VERSION) != 0 ||
-                        strcmp(commit, SUFFSIM_GIT_COMMIT) != 0;
+            int stale =
+                strcmp(version, SUFFSIM_VERSION) != 0 || strcmp(commit, SUFFSIM_GIT_COMMIT) != 0;
             s->sum->stale += (size_t)stale;
             go = stale && s->opt->rerun_stale;
         } else if (strcmp(status, "failed") == 0) {
             go = s->opt->retry_failed;
         } else {
-            go = 1;   /* pending, interrupted */
+            go = 1; /* pending, interrupted */
         }
         s->tried[i] = strcmp(status, "pending") != 0;
         if (go)
@@ -392,8 +406,8 @@ static int record_plan(sched_state *s, core_error *err)
                             plan->job_text ? plan->job_text : "", plan->job_hash, err);
     for (size_t i = 0; !rc && i < plan->n; i++) {
         const plan_run *r = &plan->runs[i];
-        io_store_run run = {r->id, plan->study, r->type->name, r->cell, r->json,
-                            (long long)r->seed, (long)i};
+        io_store_run run = {r->id,   plan->study,        r->type->name, r->cell,
+                            r->json, (long long)r->seed, (long)i};
         rc = io_store_run_put(s->st, &run, err);
     }
     if (rc) {
@@ -415,7 +429,8 @@ static int lock_db(const char *db_path, int *fd, core_error *err)
         *fd = -1;
         return core_error_set(err, CORE_EEXIST,
                               "another `suffsim run` is using %s (lock %s held); wait for it or "
-                              "use another --db", db_path, path);
+                              "use another --db",
+                              db_path, path);
     }
     return CORE_OK;
 }
@@ -487,7 +502,7 @@ static int loop(sched_state *s, const size_t *queue, size_t nqueue, int nslots, 
                 running--;
             }
         }
-        for (int k = 0; k < nexiting;) {   /* reap exited workers without waiting */
+        for (int k = 0; k < nexiting;) { /* reap exited workers without waiting */
             if (waitpid(exiting[k], NULL, WNOHANG) != 0)
                 exiting[k] = exiting[--nexiting];
             else
@@ -501,8 +516,7 @@ static int loop(sched_state *s, const size_t *queue, size_t nqueue, int nslots, 
     return rc;
 }
 
-int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *sum,
-              core_error *err)
+int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *sum, core_error *err)
 {
     int lock_fd = -1, rc;
     size_t *queue = NULL;
@@ -546,7 +560,7 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
         nslots = 256;
     struct sigaction sa, old_int, old_term;
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop_signal;   /* no SA_RESTART: poll() returns at once */
+    sa.sa_handler = on_stop_signal; /* no SA_RESTART: poll() returns at once */
     g_stop_requests = 0;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);

@@ -48,8 +48,12 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
 
     core_rng rng;
     core_rng_init(&rng, run->seed, 0);
-    sched_run_ctx ctx = {run->own_doc ? run->own_doc : plan->doc, run->params, run->seed, &rng,
-                         run->id, plan->study};
+    sched_run_ctx ctx = {run->own_doc ? run->own_doc : plan->doc,
+                         run->params,
+                         run->seed,
+                         &rng,
+                         run->id,
+                         plan->study};
     core_error e;
     core_error_clear(&e);
     r.start_epoch = core_time_epoch();
@@ -76,8 +80,8 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
         snprintf(r.status, sizeof r.status, "%s", run_rc == CORE_EINTR ? "interrupted" : "failed");
         char msg[1400];
         if (!e.msg[0])
-            snprintf(e.msg, sizeof e.msg, "%s", run_rc == CORE_EINTR ? "stopped on request"
-                                                                     : "failed without a message");
+            snprintf(e.msg, sizeof e.msg, "%s",
+                     run_rc == CORE_EINTR ? "stopped on request" : "failed without a message");
         snprintf(msg, sizeof msg, "%s: %s", core_strerror(run_rc), e.msg);
         r.error = core_strdup(msg);
         core_log(run_rc == CORE_EINTR ? CORE_LOG_WARN : CORE_LOG_ERROR, "run %s %s: %s", run->id,

@@ -11,3 +11,4 @@ add_test(NAME bench.scheduler_smoke COMMAND bash ${CMAKE_SOURCE_DIR}/bench/sched
 set_tests_properties(bench.scheduler_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
   ENVIRONMENT "SUFFSIM_BINARY=$<TARGET_FILE:suffsim>")
 suffsim_add_script_test(sched.stale_lock_task ${CMAKE_CURRENT_SOURCE_DIR}/stale.sh LABELS sched TIMEOUT 60)
+suffsim_add_script_test(sched.h5files ${CMAKE_CURRENT_SOURCE_DIR}/h5files.sh LABELS sched TIMEOUT 60)

@@ -109,7 +109,8 @@ TEST(run_id_is_the_hash_of_resolved_parameters_defaults_included)
                                         "description: other words\n"
                                         "synthetic: {a: 2.0, duration: 0.2}\n");
     sched_plan *pb = load(b);
-    const char *c = write_job("c.yaml", "study: s\ntype: synthetic\nsynthetic: {a: 2, duration: 0.3}\n");
+    const char *c =
+        write_job("c.yaml", "study: s\ntype: synthetic\nsynthetic: {a: 2, duration: 0.3}\n");
     sched_plan *pc = load(c);
     if (!pa || !pb || !pc)
         return;
@@ -139,7 +140,8 @@ TEST(replay_plan_from_stored_parameters_keeps_ids)
     core_error e;
     core_error_clear(&e);
     CHECK_EQ_INT(sched_plan_from_params("synthetic-zip", 3, ids, js, &q, &e), CORE_OK);
-    const char *bad_js[1] = {"{\"seed\":2,\"study\":\"x\",\"type\":\"synthetic\",\"synthetic\":{}}"};
+    const char *bad_js[1] = {
+        "{\"seed\":2,\"study\":\"x\",\"type\":\"synthetic\",\"synthetic\":{}}"};
     sched_plan *r = NULL;
     CHECK_EQ_INT(sched_plan_from_params("x", 1, ids, bad_js, &r, &e), CORE_EINVAL);
     CHECK_CONTAINS(e.msg, "hash");
@@ -202,7 +204,7 @@ TEST(store_refuses_writes_when_read_only_and_replaces_metrics_of_a_rerun)
     CHECK_EQ_INT(io_store_study_put(st, "s", "job.yaml", "study: s", "h", &e), 0);
     io_store_run run = {"abc", "s", "synthetic", "cell", "{}", 1, 0};
     CHECK_EQ_INT(io_store_run_put(st, &run, &e), 0);
-    CHECK_EQ_INT(io_store_run_put(st, &run, &e), 0);   /* idempotent */
+    CHECK_EQ_INT(io_store_run_put(st, &run, &e), 0); /* idempotent */
     io_store_metric m[2] = {{"x", "m", 1.5, 0}, {"y", "1", 2.5, 0}};
     io_store_finish fin = {"done", NULL, 0, 1, 1, 1, 0, 0, NULL, NULL, 2, m, 0, NULL};
     CHECK_EQ_INT(io_store_run_finish(st, "abc", &fin, &e), 0);
@@ -236,8 +238,9 @@ TEST(store_refuses_writes_when_read_only_and_replaces_metrics_of_a_rerun)
 
 TEST(synthetic_run_is_deterministic_and_writes_hdf5_and_result)
 {
-    const char *path = write_job("one.yaml", "study: one\ntype: synthetic\n"
-                                             "synthetic: {duration: 0, particles: 50, frames: 3}\n");
+    const char *path =
+        write_job("one.yaml", "study: one\ntype: synthetic\n"
+                              "synthetic: {duration: 0, particles: 50, frames: 3}\n");
     sched_plan *p = load(path);
     if (!p)
         return;
@@ -276,7 +279,7 @@ TEST(criteria_job_records_packing_model_verdict_and_fraction_rows)
     snprintf(dir, sizeof dir, "%s/cres", th_tmp_dir());
     core_error e;
     core_error_clear(&e);
-    CHECK_EQ_INT(sched_run_one(p, 3, dir, &e), CORE_OK);   /* W = 5 D_max, 3 rows: the thesis's */
+    CHECK_EQ_INT(sched_run_one(p, 3, dir, &e), CORE_OK); /* W = 5 D_max, 3 rows: the thesis's */
     sched_run_path(dir, sched_plan_study(p), sched_plan_run_id(p, 3), ".result", res, sizeof res);
     sched_result r;
     CHECK_EQ_INT(sched_result_read(res, &r, &e), 0);
