@@ -23,8 +23,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAXV 96    /* vertices per face */
-#define MAXF 128   /* faces per cell */
+#define MAXV 128   /* vertices per face */
+#define MAXF 512   /* faces per cell (a coarse grain among fines has hundreds) */
 
 typedef struct face {
     int n;
@@ -69,8 +69,20 @@ static int poly_clip(poly *P, const double n[3], double c, double eps)
     if (!out)
         return 0;
     int nf = 0;
+    face G;
     for (int f = 0; f < P->nf; f++) {
-        face *F = &P->f[f], G;
+        face *F = &P->f[f];
+        int all_in = 1;
+        for (int k = 0; k < F->n && all_in; k++)
+            all_in = dot3(n, F->v[k]) - c < -eps;
+        if (all_in) {   /* untouched: keep it (moved down over dropped faces) */
+            if (nf != f) {
+                P->f[nf].n = F->n;
+                memcpy(P->f[nf].v, F->v, (size_t)F->n * sizeof F->v[0]);
+            }
+            nf++;
+            continue;
+        }
         G.n = 0;
         for (int k = 0; k < F->n; k++) {
             const double *a = F->v[k], *b = F->v[(k + 1) % F->n];
@@ -94,8 +106,11 @@ static int poly_clip(poly *P, const double n[3], double c, double eps)
                     memcpy(cut[ncut++], p, sizeof p);
             }
         }
-        if (G.n >= 3)
-            P->f[nf++] = G;
+        if (G.n >= 3) {
+            P->f[nf].n = G.n;
+            memcpy(P->f[nf].v, G.v, (size_t)G.n * sizeof G.v[0]);
+            nf++;
+        }
     }
     /* the new face: unique cut points, ordered by angle around their mean */
     double u[MAXV][3];

@@ -477,3 +477,67 @@ TEST(binarize_otsu_specks_and_holes)
     CHECK(an_otsu_level(&g, &level, &err) == CORE_EUNDEF);
     free(g.px);
 }
+
+TEST(allocation_failures_are_reported_not_crashed)
+{
+    /* fault injection: the k-th allocation from now fails; every entry point
+     * must return CORE_ENOMEM (or succeed) and free what it took */
+    an_image img;
+    core_error err;
+    CHECK(an_image_create(&img, 120, 90, &err) == 0);
+    random_particles(&img, 11, 2, 9, 0.5, 1.5);
+    an_packing p;
+    an_packing_init(&p);
+    core_rng rng;
+    core_rng_init(&rng, 3, 3);
+    for (int i = 0; i < 60; i++)
+        CHECK(an_packing_add(&p, core_rng_uniform(&rng), core_rng_uniform(&rng),
+                             core_rng_uniform(&rng), 0.05, i % 2, &err) == 0);
+    for (int a = 0; a < 3; a++)
+        p.hi[a] = 1;
+    int ok_seen[4] = {0, 0, 0, 0};
+    for (long k = 0; k < 150; k++) {
+        an_ch_options opt = AN_CH_OPTIONS_INIT;
+        opt.nparams = 4;
+        opt.params[3] = "fractal";
+        an_ch_result res;
+        core_mem_fail_after(k);
+        int rc = an_ch_compute(&img, &opt, &res, &err);
+        core_mem_fail_after(-1);
+        CHECK_MSG(rc == 0 || rc == CORE_ENOMEM, "an_ch_compute: %d after %ld", rc, k);
+        ok_seen[0] |= rc == 0;
+
+        an_regions rs;
+        an_regions_init(&rs);
+        core_mem_fail_after(k);
+        rc = an_label(&img, 8, NULL, &rs, &err);
+        core_mem_fail_after(-1);
+        CHECK(rc == 0 || rc == CORE_ENOMEM);
+        ok_seen[1] |= rc == 0;
+        an_regions_free(&rs);
+
+        an_sections ss;
+        an_section_options so = AN_SECTION_OPTIONS_INIT;
+        so.slice.supersample = 2;
+        core_mem_fail_after(k);
+        rc = an_sections_ch(&p, NULL, NULL, &so, &ss, &err);
+        core_mem_fail_after(-1);
+        CHECK_MSG(rc == 0 || rc == CORE_ENOMEM, "an_sections_ch: %d after %ld", rc, k);
+        ok_seen[2] |= rc == 0;
+        if (rc == 0)
+            an_sections_free(&ss);
+
+        an_cells cells;
+        core_mem_fail_after(k);
+        rc = an_laguerre_cells(&p, &cells, &err);
+        core_mem_fail_after(-1);
+        CHECK(rc == 0 || rc == CORE_ENOMEM);
+        ok_seen[3] |= rc == 0;
+        if (rc == 0)
+            an_cells_free(&cells);
+    }
+    for (int i = 0; i < 4; i++)
+        CHECK_MSG(ok_seen[i], "entry point %d never succeeded within 150 allocations", i);
+    an_packing_free(&p);
+    an_image_destroy(&img);
+}

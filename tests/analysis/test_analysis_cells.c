@@ -163,3 +163,46 @@ TEST(laguerre_cells_of_a_simple_cubic_lattice_are_cubes)
     an_packing_free(&q);
     an_packing_free(&p);
 }
+
+TEST(laguerre_cells_of_a_coarse_grain_among_fines_equal_voro_plus_plus)
+{
+    /* widely graded: one sphere of radius 0.15 among 1500 of 0.008..0.02;
+     * the coarse cell has hundreds of faces */
+    if (system("voro++ --version >/dev/null 2>&1") != 0) {
+        fprintf(stderr, "SKIPPED: voro++ is not installed\n");
+        return;
+    }
+    an_packing p;
+    core_error err;
+    core_rng rng;
+    core_rng_init(&rng, 7, 7);
+    an_packing_init(&p);
+    CHECK(an_packing_add(&p, 0.5, 0.5, 0.5, 0.15, 0, &err) == 0);
+    for (int a = 0; a < 3; a++)
+        p.hi[a] = 1;
+    while (p.n < 1500) {
+        double r = core_rng_range(&rng, 0.008, 0.02), c[3];
+        for (int a = 0; a < 3; a++)
+            c[a] = core_rng_range(&rng, r, 1 - r);
+        int ok = 1;
+        for (size_t i = 0; i < p.n && ok; i++) {
+            double dx = c[0] - p.x[i], dy = c[1] - p.y[i], dz = c[2] - p.z[i];
+            ok = dx * dx + dy * dy + dz * dz > (r + p.r[i]) * (r + p.r[i]);
+        }
+        if (ok)
+            CHECK(an_packing_add(&p, c[0], c[1], c[2], r, 1, &err) == 0);
+    }
+    an_cells c;
+    CHECK_MSG(an_laguerre_cells(&p, &c, &err) == 0, "%s", err.msg);
+    double *vv = malloc(sizeof *vv * p.n);
+    CHECK(voro_volumes(&p, 0, vv) == 0);
+    for (size_t i = 0; i < p.n; i++) {
+        double half_ulp = 0.5 * pow(10.0, floor(log10(vv[i])) - 5);
+        CHECK_MSG(fabs(c.volume[i] - vv[i]) <= half_ulp * (1 + 1e-6), "cell %zu: %.9g vs %.6g", i + 1,
+                  c.volume[i], vv[i]);
+    }
+    CHECK_NEAR(c.total_volume, 1.0, 1e-12);
+    an_cells_free(&c);
+    free(vv);
+    an_packing_free(&p);
+}
