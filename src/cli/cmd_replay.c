@@ -13,19 +13,19 @@
 static void help(FILE *out)
 {
     fprintf(out, "usage: suffsim replay FILE.tar.gz [--runs N|all] [--into DIR] [--seed S] [-j N]\n"
-                 "                      [--all-metrics]\n\n"
+                 "                      [--differences]\n\n"
                  "Extract a study archive into a fresh directory (refusing absolute paths, '..'\n"
                  "and links), check every member against the manifest's SHA-256, re-run the\n"
                  "study's done runs (all, or a random sample of N drawn with seed S) and print,\n"
-                 "per metric that is not bit-for-bit equal (every metric with --all-metrics), the\n"
-                 "run, the metric, the old value, the new value and the difference.\n\n"
+                 "per metric (only those not bit-for-bit equal with --differences), the run, the\n"
+                 "metric, the old value, the new value, the difference and the verdict.\n\n"
                  "  --into DIR   where to extract and re-run (default ./suffsim-replay-XXXXXX)\n\n"
                  "Exit status: 0 when every metric matches (bit for bit, or within the relative\n"
                  "tolerance the metric declares), 1 otherwise, 2 for a bad or unsafe archive.\n");
 }
 
 typedef struct rctx {
-    int all;
+    int only_differences;
 } rctx;
 
 static const char *kVerdict[4] = {"equal", "within-tol", "DIFFERENT", "MISSING"};
@@ -33,7 +33,7 @@ static const char *kVerdict[4] = {"equal", "within-tol", "DIFFERENT", "MISSING"}
 static void on_metric(const sched_replay_metric *m, void *vctx)
 {
     rctx *c = vctx;
-    if (!c->all && m->verdict == SCHED_REPLAY_EQUAL)
+    if (c->only_differences && m->verdict == SCHED_REPLAY_EQUAL)
         return;
     printf("%s\t%s\t", m->run_id, m->name);
     if (m->has_old)
@@ -73,8 +73,8 @@ static int run(int argc, char **argv)
             opt.sample_seed = strtoull(argv[++i], NULL, 10);
         } else if (strcmp(a, "-j") == 0 && i + 1 < argc) {
             opt.jobs = atoi(argv[++i]);
-        } else if (strcmp(a, "--all-metrics") == 0) {
-            c.all = 1;
+        } else if (strcmp(a, "--differences") == 0) {
+            c.only_differences = 1;
         } else if (a[0] == '-' && a[1]) {
             return cli_usage_error("replay", "unknown option '%s' (or its value is missing)", a);
         } else if (opt.archive) {

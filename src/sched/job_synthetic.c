@@ -139,6 +139,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return rc;
     if (u_crash < io_num(io_map_get(p, "crash_rate"), 0)) {
         core_log(CORE_LOG_ERROR, "synthetic run %s crashes on purpose (crash_rate)", ctx->run_id);
+        signal(SIGSEGV, SIG_DFL);   /* a real crash even under a sanitizer's handler */
         raise(SIGSEGV);
     }
     if (u_fail < io_num(io_map_get(p, "failure_rate"), 0))

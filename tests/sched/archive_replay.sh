@@ -21,6 +21,7 @@ expect_eq "$(tar tzf arch.tar.gz | grep -c '\.h5$')" 12 "HDF5 files in the archi
 mkdir fresh && cd fresh
 "$S" replay ../arch.tar.gz --into r >out.txt 2>err.txt || { cat out.txt err.txt; fail "replay failed"; }
 grep -q "84 bit-for-bit equal, 0 within tolerance, 0 different, 0 missing" err.txt || { cat err.txt; fail "not every metric equal"; }
+expect_eq "$(grep -c '	equal$' out.txt)" 84 "metric lines printed"
 "$S" replay ../crit.tar.gz --into c --runs 3 >out.txt 2>err.txt || { cat out.txt err.txt; fail "criteria replay failed"; }
 grep -q "3 run(s)" err.txt || fail "--runs 3 did not sample 3 runs"
 "$S" replay ../arch.tar.gz --into r >/dev/null 2>&1
