@@ -101,8 +101,9 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
     an_packing_init(&p);
     double rm = cbrt(0.6 / (nsph * 4.0 / 3.0 * M_PI));
     for (size_t i = 0; i < nsph; i++)
-        if (an_packing_add(&p, core_rng_uniform(&rng), core_rng_uniform(&rng), core_rng_uniform(&rng),
-                           rm * core_rng_range(&rng, 0.6, 1.4), (int)(i % 3), &err))
+        if (an_packing_add(&p, core_rng_uniform(&rng), core_rng_uniform(&rng),
+                           core_rng_uniform(&rng), rm * core_rng_range(&rng, 0.6, 1.4),
+                           (int)(i % 3), &err))
             return 1;
     for (int a = 0; a < 3; a++) {
         p.lo[a] = 0;
@@ -115,7 +116,8 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
         an_grid g;
         an_slicer *s;
         an_image img;
-        if (an_grid_make(p.lo, p.hi, 0, 0, nvox, &g, &err) || an_slicer_create(&p, &g, NULL, &s, &err) ||
+        if (an_grid_make(p.lo, p.hi, 0, 0, nvox, &g, &err) ||
+            an_slicer_create(&p, &g, NULL, &s, &err) ||
             an_image_create(&img, g.n[0], g.n[1], &err)) {
             fprintf(stderr, "voxels: %s\n", err.msg);
             return 1;
@@ -140,8 +142,8 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
     }
     *sec = median(t, reps);
     printf("voxels: %zu spheres -> %d^3 voxels, %d z sections written as 1-bit PNG: median %.3f s "
-           "wall, of which PNG writing %.3f s (solid fraction %.3f)\n", nsph, nvox, nvox, *sec,
-           median(tw, reps), solid / nvox);
+           "wall, of which PNG writing %.3f s (solid fraction %.3f)\n",
+           nsph, nvox, nvox, *sec, median(tw, reps), solid / nvox);
     free(t);
     free(tw);
     an_packing_free(&p);
@@ -166,7 +168,8 @@ int main(int argc, char **argv)
     }
     char tmp[512];
     if (!dir) {
-        snprintf(tmp, sizeof tmp, "%s/suffsim-bench-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+        snprintf(tmp, sizeof tmp, "%s/suffsim-bench-XXXXXX",
+                 getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
         if (!mkdtemp(tmp)) {
             perror("mkdtemp");
             return 1;
@@ -176,7 +179,11 @@ int main(int argc, char **argv)
     double per_s, sec;
     if (bench_ch(smoke ? 256 : 2048, reps ? reps : smoke ? 3 : 31, &per_s))
         return 1;
-    if (bench_voxels(smoke ? 2000 : 100000, smoke ? 64 : 512, reps ? reps : smoke ? 1 : 5, dir, &sec))
+    if (bench_voxels(smoke ? 2000 : 100000, smoke ? 64 : 512,
+                     reps    ? reps
+                     : smoke ? 1
+                             : 5,
+                     dir, &sec))
         return 1;
     if (dir == tmp) {
         char cmd[600];

@@ -11,7 +11,7 @@
  * [row_start[y], row_start[y+1]), run i covering columns [s[i], e[i]). */
 typedef struct an_runs {
     int w, h;
-    int32_t *row_start;  /* h + 1 entries */
+    int32_t *row_start; /* h + 1 entries */
     int row_cap;
     int32_t *s, *e;
     size_t n, cap;
@@ -26,12 +26,12 @@ void an_runs_free(an_runs *runs);
 typedef struct an_labeller {
     size_t cap;
     int32_t *s, *e, *parent, *lab;
-    int32_t *wrow;       /* window row -> first local run, h + 1 entries */
+    int32_t *wrow; /* window row -> first local run, h + 1 entries */
     int wrow_cap;
     /* per-region integer moment sums (exact) */
-    int64_t *acc;        /* 6 per region: A, Sx, Sy, Sxx, Syy, Sxy */
+    int64_t *acc; /* 6 per region: A, Sx, Sy, Sxx, Syy, Sxy */
     size_t acc_cap;
-    int64_t *p1, *p2;    /* prefix sums of x and x^2, x = 0..pcap */
+    int64_t *p1, *p2; /* prefix sums of x and x^2, x = 0..pcap */
     int pcap;
 } an_labeller;
 

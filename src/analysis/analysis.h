@@ -35,8 +35,8 @@
 /* ---- binary images ---------------------------------------------------------- */
 
 typedef struct an_image {
-    int w, h;      /* columns, rows (either may be 0 only for an empty image) */
-    uint8_t *px;   /* w*h bytes, row-major, nonzero = solid */
+    int w, h;    /* columns, rows (either may be 0 only for an empty image) */
+    uint8_t *px; /* w*h bytes, row-major, nonzero = solid */
 } an_image;
 
 /* Allocate a w x h image, all pores (0).  w, h >= 0. */
@@ -49,8 +49,8 @@ double an_image_solid_fraction(const an_image *img);
 
 typedef struct an_gray {
     int w, h;
-    uint16_t *px;     /* w*h grey values, 0..maxval */
-    unsigned maxval;  /* 255 for 8-bit sources, 65535 for 16-bit */
+    uint16_t *px;    /* w*h grey values, 0..maxval */
+    unsigned maxval; /* 255 for 8-bit sources, 65535 for 16-bit */
 } an_gray;
 
 void an_gray_destroy(an_gray *g);
@@ -59,12 +59,15 @@ void an_gray_destroy(an_gray *g);
 int an_otsu_level(const an_gray *g, double *level, core_error *err);
 
 typedef struct an_binarize_options {
-    double level;        /* threshold in [0, 1]: solid iff value > level*maxval (im2bw) */
-    int particles_dark;  /* 0: bright pixels are particles; 1: dark (C.3's polarity) */
-    long min_area;       /* remove 8-connected particles of fewer pixels (bwareaopen); 0 off */
-    int fill_holes;      /* fill pores not 4-connected to the border (imfill 'holes') */
+    double level;       /* threshold in [0, 1]: solid iff value > level*maxval (im2bw) */
+    int particles_dark; /* 0: bright pixels are particles; 1: dark (C.3's polarity) */
+    long min_area;      /* remove 8-connected particles of fewer pixels (bwareaopen); 0 off */
+    int fill_holes;     /* fill pores not 4-connected to the border (imfill 'holes') */
 } an_binarize_options;
-#define AN_BINARIZE_OPTIONS_INIT {0.5, 0, 0, 0}
+#define AN_BINARIZE_OPTIONS_INIT                                                                   \
+    {                                                                                              \
+        0.5, 0, 0, 0                                                                               \
+    }
 
 /* Threshold a grey image into out (created here; destroy with an_image_destroy). */
 int an_binarize(const an_gray *g, const an_binarize_options *opt, an_image *out, core_error *err);
@@ -85,7 +88,7 @@ typedef struct an_region {
 
 typedef struct an_regions {
     size_t n;
-    an_region *r;         /* in raster order of their first pixel */
+    an_region *r; /* in raster order of their first pixel */
     size_t cap;
 } an_regions;
 
@@ -102,25 +105,25 @@ int an_label(const an_image *img, int conn, int32_t *labels, an_regions *out, co
 /* regionprops quantities, exactly as MATLAB defines them (its
  * ComputeEllipseParams: the moments plus 1/12 for the pixel's own extent,
  * y pointing up). */
-double an_region_equiv_diameter(const an_region *r);       /* sqrt(4A/pi) */
-double an_region_orientation(const an_region *r);          /* degrees, -90..90 */
-double an_region_eccentricity(const an_region *r);         /* 0..1 */
+double an_region_equiv_diameter(const an_region *r); /* sqrt(4A/pi) */
+double an_region_orientation(const an_region *r);    /* degrees, -90..90 */
+double an_region_eccentricity(const an_region *r);   /* 0..1 */
 void an_region_axes(const an_region *r, double *major, double *minor);
 
 /* ---- coefficient of homogeneity (section 5.5, appendix C.3) ------------------ */
 
 typedef enum an_ch_mode {
-    AN_CH_CORRECTED = 0,  /* the corrected default (docs/analysis.md) */
-    AN_CH_MATLAB = 1      /* reproduces appendix C.3 quirk for quirk */
+    AN_CH_CORRECTED = 0, /* the corrected default (docs/analysis.md) */
+    AN_CH_MATLAB = 1     /* reproduces appendix C.3 quirk for quirk */
 } an_ch_mode;
-const char *an_ch_mode_name(an_ch_mode mode);   /* "corrected", "matlab" */
+const char *an_ch_mode_name(an_ch_mode mode); /* "corrected", "matlab" */
 
 /* What a C_H parameter sees of one sub-image. */
 typedef struct an_subimage {
-    const an_image *img;  /* the whole image */
-    int x0, y0, w, h;     /* the window (w or h may be 0 in matlab mode) */
-    int side;             /* the nominal sub-image side u_width (px) */
-    const an_region *r;   /* its components, labelled inside the window */
+    const an_image *img; /* the whole image */
+    int x0, y0, w, h;    /* the window (w or h may be 0 in matlab mode) */
+    int side;            /* the nominal sub-image side u_width (px) */
+    const an_region *r;  /* its components, labelled inside the window */
     size_t n;
     an_ch_mode mode;
 } an_subimage;
@@ -129,7 +132,7 @@ typedef struct an_subimage {
  * over the sub-images).  Found by name; adding one is one file and one line
  * in the table of params.c. */
 typedef struct an_ch_param {
-    const char *name;     /* "number", "porosity", "diameter", ... */
+    const char *name; /* "number", "porosity", "diameter", ... */
     const char *summary;
     int (*value)(const an_subimage *s, double *out, core_error *err);
 } an_ch_param;
@@ -142,25 +145,31 @@ extern const an_ch_param *const an_ch_params[];
 #define AN_CH_MAX_DIV 64
 
 typedef struct an_ch_options {
-    int max_div;          /* u: divisions j = 1..u (thesis: 5) */
+    int max_div; /* u: divisions j = 1..u (thesis: 5) */
     an_ch_mode mode;
-    int conn;             /* 8 (thesis) or 4 */
+    int conn; /* 8 (thesis) or 4 */
     int nparams;
     const char *params[AN_CH_MAX_PARAMS]; /* names; thesis: number, porosity, diameter */
 } an_ch_options;
-#define AN_CH_OPTIONS_INIT {5, AN_CH_CORRECTED, 8, 3, {"number", "porosity", "diameter"}}
+#define AN_CH_OPTIONS_INIT                                                                         \
+    {                                                                                              \
+        5, AN_CH_CORRECTED, 8, 3,                                                                  \
+        {                                                                                          \
+            "number", "porosity", "diameter"                                                       \
+        }                                                                                          \
+    }
 
 typedef struct an_ch_division {
-    int j;                /* j x j sub-images */
-    int side_px;          /* sub-image side (the REV size in px) */
-    int crop_px;          /* side of the square analysed: j * side_px */
-    int defined;          /* 0: C_H is undefined (a parameter was 0 in every sub-image) */
-    int undefined_param;  /* index into the option's params of the culprit, -1 if none */
-    double ch;            /* C_H in percent; 0 when !defined (never NaN) */
+    int j;               /* j x j sub-images */
+    int side_px;         /* sub-image side (the REV size in px) */
+    int crop_px;         /* side of the square analysed: j * side_px */
+    int defined;         /* 0: C_H is undefined (a parameter was 0 in every sub-image) */
+    int undefined_param; /* index into the option's params of the culprit, -1 if none */
+    double ch;           /* C_H in percent; 0 when !defined (never NaN) */
 } an_ch_division;
 
 typedef struct an_ch_result {
-    an_ch_mode mode;      /* which mode made these numbers */
+    an_ch_mode mode; /* which mode made these numbers */
     int conn;
     int ndiv;
     an_ch_division div[AN_CH_MAX_DIV];
@@ -183,20 +192,20 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
 
 /* Statistics of C_H over sections (section 5.5, Table 5.1 after Phoon 2008). */
 typedef enum an_quality {
-    AN_QUALITY_EXCELLENT = 0,   /* COV < 10 % */
-    AN_QUALITY_GOOD,            /* 10-15 % */
-    AN_QUALITY_SATISFACTORY,    /* 15-20 % */
-    AN_QUALITY_BAD              /* > 20 % */
+    AN_QUALITY_EXCELLENT = 0, /* COV < 10 % */
+    AN_QUALITY_GOOD,          /* 10-15 % */
+    AN_QUALITY_SATISFACTORY,  /* 15-20 % */
+    AN_QUALITY_BAD            /* > 20 % */
 } an_quality;
 const char *an_quality_name(an_quality q);
 an_quality an_quality_of_cov(double cov_percent);
 
 typedef struct an_ch_stats {
-    size_t n;             /* defined values used */
-    size_t undefined;     /* values left out because undefined */
-    double mean;          /* percent */
-    double sd;            /* sample standard deviation (N-1) */
-    double cov;           /* sd / |mean| * 100, percent */
+    size_t n;         /* defined values used */
+    size_t undefined; /* values left out because undefined */
+    double mean;      /* percent */
+    double sd;        /* sample standard deviation (N-1) */
+    double cov;       /* sd / |mean| * 100, percent */
     an_quality quality;
 } an_ch_stats;
 
@@ -218,9 +227,9 @@ int an_fractal_dimension(const an_image *img, int x0, int y0, int w, int h, doub
 
 typedef struct an_packing {
     size_t n, cap;
-    double *x, *y, *z, *r;  /* metres */
-    int *fraction;          /* 0-based fraction index (LIGGGHTS type - 1), or 0 */
-    double lo[3], hi[3];    /* the box (a reader fills it from the file or the spheres) */
+    double *x, *y, *z, *r; /* metres */
+    int *fraction;         /* 0-based fraction index (LIGGGHTS type - 1), or 0 */
+    double lo[3], hi[3];   /* the box (a reader fills it from the file or the spheres) */
     int periodic[3];
 } an_packing;
 
@@ -228,7 +237,7 @@ void an_packing_init(an_packing *p);
 void an_packing_free(an_packing *p);
 int an_packing_add(an_packing *p, double x, double y, double z, double r, int fraction,
                    core_error *err);
-double an_packing_dmax(const an_packing *p);   /* largest diameter */
+double an_packing_dmax(const an_packing *p); /* largest diameter */
 
 /* Parse a LIGGGHTS/LAMMPS text dump ("ITEM: ATOMS id type x y z ... radius");
  * the last snapshot is taken; BOX BOUNDS give the box and "pp" periodicity.
@@ -243,9 +252,9 @@ int an_packing_parse_xyzr(const char *text, size_t len, double scale, an_packing
 /* ---- voxels and section images ---------------------------------------------- */
 
 typedef struct an_grid {
-    double lo[3];   /* corner of voxel (0,0,0) */
-    double h;       /* voxel side */
-    int n[3];       /* voxels along x, y, z */
+    double lo[3]; /* corner of voxel (0,0,0) */
+    double h;     /* voxel side */
+    int n[3];     /* voxels along x, y, z */
 } an_grid;
 
 /* The analysed region: the packing's box, or the largest square prism
@@ -263,12 +272,15 @@ int an_grid_make(const double lo[3], const double hi[3], double dmax, double px_
 typedef struct an_slicer an_slicer;
 
 typedef struct an_slice_options {
-    int axis;                 /* 0, 1, 2: sections perpendicular to x, y or z */
-    uint64_t fractions;       /* bit f set = fraction f included; 0 = all */
-    int supersample;          /* s x s samples per pixel: binary solid iff >= half of them
-                               * (majority), coverage images count them; 1 = centres */
+    int axis;           /* 0, 1, 2: sections perpendicular to x, y or z */
+    uint64_t fractions; /* bit f set = fraction f included; 0 = all */
+    int supersample;    /* s x s samples per pixel: binary solid iff >= half of them
+                         * (majority), coverage images count them; 1 = centres */
 } an_slice_options;
-#define AN_SLICE_OPTIONS_INIT {2, 0, 1}
+#define AN_SLICE_OPTIONS_INIT                                                                      \
+    {                                                                                              \
+        2, 0, 1                                                                                    \
+    }
 
 /* Index the packing for sections of grid g (the packing is not copied: keep
  * it alive).  Periodic directions of p are sectioned with periodic images. */
@@ -296,28 +308,31 @@ int an_slicer_layers(const an_slicer *s, double spacing, int *k, int cap, int *c
 /* ---- C_H of a packing's sections (section 5.5) ------------------------------ */
 
 typedef struct an_section_options {
-    an_slice_options slice;   /* axis, fractions, supersampling */
-    double spacing;           /* metres between sections; <= 0: D_max / 2 */
-    double px_per_dmax;       /* resolution (or px_across > 0: pixels across x) */
+    an_slice_options slice; /* axis, fractions, supersampling */
+    double spacing;         /* metres between sections; <= 0: D_max / 2 */
+    double px_per_dmax;     /* resolution (or px_across > 0: pixels across x) */
     int px_across;
     an_ch_options ch;
     /* Called with every section image (e.g. to write it); may be NULL. */
     int (*on_section)(void *ctx, size_t index, int layer, const an_image *img, core_error *err);
     void *ctx;
 } an_section_options;
-#define AN_SECTION_OPTIONS_INIT {AN_SLICE_OPTIONS_INIT, 0.0, 20.0, 0, AN_CH_OPTIONS_INIT, NULL, NULL}
+#define AN_SECTION_OPTIONS_INIT                                                                    \
+    {                                                                                              \
+        AN_SLICE_OPTIONS_INIT, 0.0, 20.0, 0, AN_CH_OPTIONS_INIT, NULL, NULL                        \
+    }
 
 typedef struct an_section {
-    int layer;              /* voxel layer index along the axis */
-    double coord;           /* its plane, metres */
-    double solid_fraction;  /* 1 - porosity of the section */
+    int layer;             /* voxel layer index along the axis */
+    double coord;          /* its plane, metres */
+    double solid_fraction; /* 1 - porosity of the section */
     an_ch_result ch;
 } an_section;
 
 typedef struct an_sections {
     an_grid grid;
     int axis;
-    double dmax;            /* metres */
+    double dmax; /* metres */
     size_t n;
     an_section *s;
     /* per division j (index j-1): statistics of C_H over the sections;
@@ -325,7 +340,7 @@ typedef struct an_sections {
     int ndiv;
     an_ch_stats stats[AN_CH_MAX_DIV];
     int stats_rc[AN_CH_MAX_DIV];
-    double mean_porosity;   /* over the sections */
+    double mean_porosity; /* over the sections */
 } an_sections;
 
 /* Section p over the region [lo, hi] (NULL: the packing's box) and compute
@@ -338,10 +353,10 @@ void an_sections_free(an_sections *s);
 
 typedef struct an_cells {
     size_t n;
-    double *volume;     /* cell volume, m^3 */
-    double *porosity;   /* 1 - sphere volume / cell volume */
+    double *volume;   /* cell volume, m^3 */
+    double *porosity; /* 1 - sphere volume / cell volume */
     double mean_porosity;
-    double cov_porosity;  /* sample sd / mean * 100, percent */
+    double cov_porosity; /* sample sd / mean * 100, percent */
     double total_volume;
 } an_cells;
 

@@ -53,7 +53,7 @@ int an_otsu_level(const an_gray *g, double *level, core_error *err)
             ksum = k;
             nbest = 1;
         } else if (fabs(s - best) <= 1e-12 * fabs(best)) {
-            ksum += k;   /* graythresh averages the maxima */
+            ksum += k; /* graythresh averages the maxima */
             nbest++;
         }
     }
@@ -70,7 +70,8 @@ int an_binarize(const an_gray *g, const an_binarize_options *opt, an_image *out,
     if (!opt)
         opt = &defaults;
     if (!(opt->level >= 0.0 && opt->level <= 1.0))
-        return core_error_set(err, CORE_EINVAL, "the threshold must be in [0, 1], not %g", opt->level);
+        return core_error_set(err, CORE_EINVAL, "the threshold must be in [0, 1], not %g",
+                              opt->level);
     int rc = an_image_create(out, g->w, g->h, err);
     if (rc)
         return rc;
@@ -125,13 +126,13 @@ int an_fill_holes(an_image *img, core_error *err)
         return core_error_set(err, CORE_ENOMEM, "no memory for hole filling");
     }
     size_t top = 0;
-#define PUSH(i)                                     \
-    do {                                            \
-        size_t i_ = (i);                            \
-        if (!img->px[i_] && !seen[i_]) {            \
-            seen[i_] = 1;                           \
-            stack[top++] = (int32_t)i_;             \
-        }                                           \
+#define PUSH(i)                                                                                    \
+    do {                                                                                           \
+        size_t i_ = (i);                                                                           \
+        if (!img->px[i_] && !seen[i_]) {                                                           \
+            seen[i_] = 1;                                                                          \
+            stack[top++] = (int32_t)i_;                                                            \
+        }                                                                                          \
     } while (0)
     for (int x = 0; x < w; x++) {
         PUSH((size_t)x);

@@ -109,7 +109,8 @@ static int ch_division(const an_image *img, const an_runs *runs, const an_ch_opt
         }
         for (int p = 0; p < np; p++)
             for (int q = 0; q < np; q++) {
-                const double *a = vals + (size_t)p * (size_t)nsub, *b = vals + (size_t)q * (size_t)nsub;
+                const double *a = vals + (size_t)p * (size_t)nsub,
+                             *b = vals + (size_t)q * (size_t)nsub;
                 double c = 0.0;
                 for (int i = 0; i < nsub; i++)
                     c += (a[i] - mean[p]) * (b[i] - mean[q]);
@@ -147,8 +148,7 @@ void an_ch_workspace_destroy(an_ch_workspace *ws)
     core_free(ws);
 }
 
-int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *res,
-                  core_error *err)
+int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *res, core_error *err)
 {
     an_ch_workspace *ws;
     int rc = an_ch_workspace_create(&ws, err);
@@ -187,7 +187,8 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
     if (n < opt->max_div)
         return core_error_set(err, CORE_ERANGE,
                               "a %d x %d image is too small for %d divisions (a sub-image side "
-                              "would be 0 px)", img->w, img->h, opt->max_div);
+                              "would be 0 px)",
+                              img->w, img->h, opt->max_div);
     int rc = an_runs_build(img, &ws->runs, err);
     if (rc)
         return rc;
@@ -203,8 +204,8 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
     for (int j = 1; j <= opt->max_div; j++) {
         int crop_w, crop_h;
         if (opt->mode == AN_CH_MATLAB) {
-            n -= n % j;              /* quirk (a): cumulative */
-            crop_h = n;              /* imcrop(wb2, [0 0 n n]), clamped */
+            n -= n % j; /* quirk (a): cumulative */
+            crop_h = n; /* imcrop(wb2, [0 0 n n]), clamped */
             crop_w = n < img->w ? n : img->w;
         } else {
             n = n0 - n0 % j;
@@ -254,8 +255,10 @@ int an_ch_stats_compute(const double *ch, const int *defined, size_t n, an_ch_st
         st->n++;
     }
     if (st->n < 2)
-        return core_error_set(err, CORE_EUNDEF, "the COV of C_H needs at least 2 defined values, "
-                              "%zu given", st->n);
+        return core_error_set(err, CORE_EUNDEF,
+                              "the COV of C_H needs at least 2 defined values, "
+                              "%zu given",
+                              st->n);
     st->mean = sum / (double)st->n;
     double ss = 0.0;
     for (size_t i = 0; i < n; i++)

@@ -16,7 +16,8 @@ int an_fractal_dimension(const an_image *img, int x0, int y0, int w, int h, doub
 {
     *d = 0.0;
     if (w <= 0 || h <= 0)
-        return core_error_set(err, CORE_EUNDEF, "the box-counting dimension of an empty window "
+        return core_error_set(err, CORE_EUNDEF,
+                              "the box-counting dimension of an empty window "
                               "is undefined");
     int maxdim = w > h ? w : h, levels = 0, side = 1;
     while (side < maxdim) {
@@ -24,7 +25,8 @@ int an_fractal_dimension(const an_image *img, int x0, int y0, int w, int h, doub
         levels++;
     }
     if (levels == 0)
-        return core_error_set(err, CORE_EUNDEF, "the box-counting dimension of a 1 x 1 image is "
+        return core_error_set(err, CORE_EUNDEF,
+                              "the box-counting dimension of a 1 x 1 image is "
                               "undefined (one box size)");
     uint8_t *g = core_calloc((size_t)side * (size_t)side, 1);
     if (!g)
@@ -40,7 +42,8 @@ int an_fractal_dimension(const an_image *img, int x0, int y0, int w, int h, doub
         }
     if (count == 0) {
         core_free(g);
-        return core_error_set(err, CORE_EUNDEF, "the box-counting dimension of a window without "
+        return core_error_set(err, CORE_EUNDEF,
+                              "the box-counting dimension of a window without "
                               "solid pixels is undefined (log 0)");
     }
     /* level with box size e = 2^k: g holds side_k x side_k occupancy */

@@ -31,7 +31,8 @@ int an_image_create(an_image *img, int w, int h, core_error *err)
 {
     img->w = img->h = 0;
     img->px = NULL;
-    if (w < 0 || h < 0 || (h > 0 && (size_t)w > SIZE_MAX / (size_t)h) || (size_t)w * (size_t)h > INT32_MAX)
+    if (w < 0 || h < 0 || (h > 0 && (size_t)w > SIZE_MAX / (size_t)h) ||
+        (size_t)w * (size_t)h > INT32_MAX)
         return core_error_set(err, CORE_ERANGE, "image size %d x %d is not supported", w, h);
     img->px = core_calloc((size_t)w * (size_t)h + 1, 1);
     if (!img->px)
@@ -166,7 +167,10 @@ int an_runs_build(const an_image *img, an_runs *runs, core_error *err)
 
 /* ---- the labeller ------------------------------------------------------------- */
 
-void an_regions_init(an_regions *rs) { memset(rs, 0, sizeof *rs); }
+void an_regions_init(an_regions *rs)
+{
+    memset(rs, 0, sizeof *rs);
+}
 
 void an_regions_free(an_regions *rs)
 {
@@ -174,7 +178,10 @@ void an_regions_free(an_regions *rs)
     memset(rs, 0, sizeof *rs);
 }
 
-void an_labeller_init(an_labeller *lb) { memset(lb, 0, sizeof *lb); }
+void an_labeller_init(an_labeller *lb)
+{
+    memset(lb, 0, sizeof *lb);
+}
 
 void an_labeller_free(an_labeller *lb)
 {
@@ -395,10 +402,14 @@ out:
 
 /* ---- regionprops ------------------------------------------------------------- */
 
-double an_region_equiv_diameter(const an_region *r) { return sqrt(4.0 * r->area / M_PI); }
+double an_region_equiv_diameter(const an_region *r)
+{
+    return sqrt(4.0 * r->area / M_PI);
+}
 
 /* MATLAB's normalised moments: + 1/12, y up (so the xy moment flips sign). */
-static void ellipse_moments(const an_region *r, double *uxx, double *uyy, double *uxy, double *common)
+static void ellipse_moments(const an_region *r, double *uxx, double *uyy, double *uxy,
+                            double *common)
 {
     *uxx = r->mxx + 1.0 / 12.0;
     *uyy = r->myy + 1.0 / 12.0;

@@ -23,8 +23,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAXV 128   /* vertices per face */
-#define MAXF 512   /* faces per cell (a coarse grain among fines has hundreds) */
+#define MAXV 128 /* vertices per face */
+#define MAXF 512 /* faces per cell (a coarse grain among fines has hundreds) */
 
 typedef struct face {
     int n;
@@ -51,7 +51,10 @@ static void poly_box(poly *P, const double lo[3], const double hi[3])
     }
 }
 
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 /* Clip P to n.x <= c.  eps: distances below it count as on the plane.
  * Returns 0, or -1 if a fixed capacity overflowed. */
@@ -75,7 +78,7 @@ static int poly_clip(poly *P, const double n[3], double c, double eps)
         int all_in = 1;
         for (int k = 0; k < F->n && all_in; k++)
             all_in = dot3(n, F->v[k]) - c < -eps;
-        if (all_in) {   /* untouched: keep it (moved down over dropped faces) */
+        if (all_in) { /* untouched: keep it (moved down over dropped faces) */
             if (nf != f) {
                 P->f[nf].n = F->n;
                 memcpy(P->f[nf].v, F->v, (size_t)F->n * sizeof F->v[0]);
@@ -153,7 +156,7 @@ static int poly_clip(poly *P, const double n[3], double c, double eps)
             ang[k] = atan2(dot3(d, e2), dot3(d, e1));
             idx[k] = k;
         }
-        for (int a = 1; a < nu; a++)   /* insertion sort: nu is small */
+        for (int a = 1; a < nu; a++) /* insertion sort: nu is small */
             for (int b = a; b > 0 && ang[idx[b]] < ang[idx[b - 1]]; b--) {
                 int s = idx[b];
                 idx[b] = idx[b - 1];
@@ -207,8 +210,8 @@ static double poly_rmax2(const poly *P, const double o[3])
 }
 
 typedef struct cand {
-    double d;        /* plane distance from c_i */
-    double n[3];     /* unit normal towards j */
+    double d;    /* plane distance from c_i */
+    double n[3]; /* unit normal towards j */
 } cand;
 
 static int cand_cmp(const void *a, const void *b)
@@ -344,11 +347,12 @@ int an_laguerre_cells(const an_packing *p, an_cells *out, core_error *err)
                         int cell = (w[2] * g.n[1] + w[1]) * g.n[0] + w[0];
                         for (int32_t t = g.start[cell]; t < g.start[cell + 1]; t++) {
                             size_t j = (size_t)g.ids[t];
-                            double cj[3] = {p->x[j] + shift[0], p->y[j] + shift[1], p->z[j] + shift[2]};
+                            double cj[3] = {p->x[j] + shift[0], p->y[j] + shift[1],
+                                            p->z[j] + shift[2]};
                             double dv[3] = {cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]};
                             double D2 = dot3(dv, dv);
                             if (D2 == 0.0 || D2 > rho * rho)
-                                continue;   /* itself (or a coincident centre) */
+                                continue; /* itself (or a coincident centre) */
                             double D = sqrt(D2);
                             if (nc == cdcap &&
                                 core_grow((void **)&cd, &cdcap, nc + 1, sizeof *cd)) {
@@ -367,7 +371,8 @@ int an_laguerre_cells(const an_packing *p, an_cells *out, core_error *err)
                 if (cd[t].d > R)
                     break;
                 if (poly_clip(P, cd[t].n, dot3(cd[t].n, ci) + cd[t].d, eps)) {
-                    rc = core_error_set(err, CORE_EFAIL, "cell %zu has too many faces or vertices", i + 1);
+                    rc = core_error_set(err, CORE_EFAIL, "cell %zu has too many faces or vertices",
+                                        i + 1);
                     goto out;
                 }
                 R = sqrt(poly_rmax2(P, ci));

@@ -11,7 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-void an_packing_init(an_packing *p) { memset(p, 0, sizeof *p); }
+void an_packing_init(an_packing *p)
+{
+    memset(p, 0, sizeof *p);
+}
 
 void an_packing_free(an_packing *p)
 {
@@ -27,8 +30,10 @@ int an_packing_add(an_packing *p, double x, double y, double z, double r, int fr
                    core_error *err)
 {
     if (!(r > 0) || !isfinite(x) || !isfinite(y) || !isfinite(z) || !isfinite(r))
-        return core_error_set(err, CORE_EINVAL, "sphere %zu: radius must be positive and "
-                              "coordinates finite (x %g y %g z %g r %g)", p->n + 1, x, y, z, r);
+        return core_error_set(err, CORE_EINVAL,
+                              "sphere %zu: radius must be positive and "
+                              "coordinates finite (x %g y %g z %g r %g)",
+                              p->n + 1, x, y, z, r);
     if (fraction < 0 || fraction >= 64)
         return core_error_set(err, CORE_ERANGE, "sphere %zu: fraction index %d is outside 0..63",
                               p->n + 1, fraction);
@@ -132,8 +137,8 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
             for (int a = 0; a < 3; a++) {
                 const char *b = next_line(&l);
                 if (!b || sscanf(b, "%lf %lf", &p->lo[a], &p->hi[a]) != 2) {
-                    rc = core_error_set(err, CORE_EINVAL, "dump line %d: expected 'lo hi' box bounds",
-                                        l.lineno);
+                    rc = core_error_set(err, CORE_EINVAL,
+                                        "dump line %d: expected 'lo hi' box bounds", l.lineno);
                     goto fail;
                 }
                 p->lo[a] *= scale;
@@ -158,8 +163,10 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
             }
             for (int c = 0; c < 4; c++)
                 if (col[c] < 0) {
-                    rc = core_error_set(err, CORE_EINVAL, "dump line %d: the ATOMS columns need x y "
-                                        "z and radius (found \"%s\")", l.lineno, line + 11);
+                    rc = core_error_set(err, CORE_EINVAL,
+                                        "dump line %d: the ATOMS columns need x y "
+                                        "z and radius (found \"%s\")",
+                                        l.lineno, line + 11);
                     goto fail;
                 }
             /* atom lines until the next ITEM */
@@ -175,8 +182,8 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
                         break;
                     v[nv++] = strtod(s, &e);
                     if (e == s) {
-                        rc = core_error_set(err, CORE_EINVAL, "dump line %d: not a number: \"%.40s\"",
-                                            l.lineno, s);
+                        rc = core_error_set(err, CORE_EINVAL,
+                                            "dump line %d: not a number: \"%.40s\"", l.lineno, s);
                         goto fail;
                     }
                     s = e;
@@ -184,8 +191,10 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
                 if (nv == 0)
                     continue;
                 if (nv < ncol) {
-                    rc = core_error_set(err, CORE_EINVAL, "dump line %d: %d values, the ATOMS "
-                                        "header names %d", l.lineno, nv, ncol);
+                    rc = core_error_set(err, CORE_EINVAL,
+                                        "dump line %d: %d values, the ATOMS "
+                                        "header names %d",
+                                        l.lineno, nv, ncol);
                     goto fail;
                 }
                 int frac = col[4] >= 0 ? (int)v[col[4]] - 1 : 0;
@@ -198,7 +207,8 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
         }
     }
     if (snapshots == 0 || p->n == 0) {
-        rc = core_error_set(err, CORE_EINVAL, "not a LIGGGHTS/LAMMPS dump with atoms "
+        rc = core_error_set(err, CORE_EINVAL,
+                            "not a LIGGGHTS/LAMMPS dump with atoms "
                             "(no ITEM: TIMESTEP / ITEM: ATOMS)");
         goto fail;
     }
@@ -229,7 +239,8 @@ int an_packing_parse_xyzr(const char *text, size_t len, double scale, an_packing
                 continue;
         }
         if (n < 4) {
-            rc = core_error_set(err, CORE_EINVAL, "line %d: expected \"x y z r [fraction]\"", l.lineno);
+            rc = core_error_set(err, CORE_EINVAL, "line %d: expected \"x y z r [fraction]\"",
+                                l.lineno);
             core_error_locate(err, "", l.lineno, 0, "");
             goto fail;
         }
@@ -306,7 +317,8 @@ int an_grid_make(const double lo[3], const double hi[3], double dmax, double px_
     for (int a = 0; a < 3; a++) {
         double n = floor((hi[a] - lo[a]) / g->h + 0.5);
         if (n < 1 || n > 1 << 20)
-            return core_error_set(err, CORE_ERANGE, "%g voxels along %c is not supported", n, 'x' + a);
+            return core_error_set(err, CORE_ERANGE, "%g voxels along %c is not supported", n,
+                                  'x' + a);
         g->n[a] = (int)n;
         g->lo[a] = lo[a];
     }

@@ -89,15 +89,20 @@ static int p_fractal(const an_subimage *s, double *out, core_error *err)
 
 static const an_ch_param k_number = {"number", "particle number (PND)", p_number};
 static const an_ch_param k_porosity = {"porosity", "pore area / sub-image area", p_porosity};
-static const an_ch_param k_diameter = {"diameter", "mean equivalent diameter sqrt(4A/pi)", p_diameter};
-static const an_ch_param k_distance = {"distance", "mean centroid distance (Dist_p, eq. 5.3)", p_distance};
-static const an_ch_param k_orientation = {"orientation", "mean orientation (deg, regionprops)", p_orientation};
-static const an_ch_param k_eccentricity = {"eccentricity", "mean eccentricity (regionprops)", p_eccentricity};
-static const an_ch_param k_fractal = {"fractal", "box-counting dimension (appendix C.4)", p_fractal};
+static const an_ch_param k_diameter = {"diameter", "mean equivalent diameter sqrt(4A/pi)",
+                                       p_diameter};
+static const an_ch_param k_distance = {"distance", "mean centroid distance (Dist_p, eq. 5.3)",
+                                       p_distance};
+static const an_ch_param k_orientation = {"orientation", "mean orientation (deg, regionprops)",
+                                          p_orientation};
+static const an_ch_param k_eccentricity = {"eccentricity", "mean eccentricity (regionprops)",
+                                           p_eccentricity};
+static const an_ch_param k_fractal = {"fractal", "box-counting dimension (appendix C.4)",
+                                      p_fractal};
 
 const an_ch_param *const an_ch_params[] = {
-    &k_number, &k_porosity, &k_diameter, &k_distance, &k_orientation, &k_eccentricity, &k_fractal,
-    NULL,
+    &k_number,      &k_porosity,     &k_diameter, &k_distance,
+    &k_orientation, &k_eccentricity, &k_fractal,  NULL,
 };
 
 const an_ch_param *an_ch_param_find(const char *name)

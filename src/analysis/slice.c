@@ -15,20 +15,20 @@
 #include <string.h>
 
 typedef struct an_inst {
-    double u, v, a, r;   /* image column axis, row axis, section axis; radius */
+    double u, v, a, r; /* image column axis, row axis, section axis; radius */
 } an_inst;
 
 struct an_slicer {
     const an_packing *p;
     an_grid g;
     an_slice_options opt;
-    int ax, au, av;      /* section axis, column axis, row axis */
+    int ax, au, av; /* section axis, column axis, row axis */
     int nk, w, h;
     an_inst *inst;
     size_t ninst;
-    int32_t *start;      /* nk + 1 */
+    int32_t *start; /* nk + 1 */
     int32_t *list;
-    uint8_t *fine;       /* supersampling buffer */
+    uint8_t *fine; /* supersampling buffer */
 };
 
 static void axes_of(int axis, int *au, int *av)
@@ -170,7 +170,10 @@ fail:
     return rc;
 }
 
-int an_slicer_count(const an_slicer *s) { return s->nk; }
+int an_slicer_count(const an_slicer *s)
+{
+    return s->nk;
+}
 
 void an_slicer_size(const an_slicer *s, int *w, int *h)
 {
@@ -191,7 +194,8 @@ static void fill_disks(const an_slicer *s, const int32_t *ids, size_t n, int all
         if (rc2 < 0)
             continue;
         double rc = sqrt(rc2);
-        int j0 = (int)ceil((in->v - rc - v0) / hs - 0.5), j1 = (int)floor((in->v + rc - v0) / hs - 0.5);
+        int j0 = (int)ceil((in->v - rc - v0) / hs - 0.5),
+            j1 = (int)floor((in->v + rc - v0) / hs - 0.5);
         if (j0 < 0)
             j0 = 0;
         if (j1 > H - 1)
@@ -201,7 +205,8 @@ static void fill_disks(const an_slicer *s, const int32_t *ids, size_t n, int all
             if (hw2 < 0)
                 continue;
             double hw = sqrt(hw2);
-            int i0 = (int)ceil((in->u - hw - u0) / hs - 0.5), i1 = (int)floor((in->u + hw - u0) / hs - 0.5);
+            int i0 = (int)ceil((in->u - hw - u0) / hs - 0.5),
+                i1 = (int)floor((in->u + hw - u0) / hs - 0.5);
             if (i0 < 0)
                 i0 = 0;
             if (i1 > W - 1)
@@ -255,8 +260,8 @@ int an_slicer_render(an_slicer *s, int k, an_image *img, core_error *err)
     if (k < 0 || k >= s->nk)
         return core_error_set(err, CORE_ERANGE, "layer %d is outside 0..%d", k, s->nk - 1);
     double c = s->g.lo[s->ax] + (k + 0.5) * s->g.h;
-    return render(s, s->list + s->start[k], (size_t)(s->start[k + 1] - s->start[k]), 0, c, img, NULL,
-                  err);
+    return render(s, s->list + s->start[k], (size_t)(s->start[k + 1] - s->start[k]), 0, c, img,
+                  NULL, err);
 }
 
 int an_slicer_render_at(an_slicer *s, double c, an_image *img, core_error *err)
@@ -269,8 +274,8 @@ int an_slicer_render_coverage(an_slicer *s, int k, uint8_t *cov, core_error *err
     if (k < 0 || k >= s->nk)
         return core_error_set(err, CORE_ERANGE, "layer %d is outside 0..%d", k, s->nk - 1);
     double c = s->g.lo[s->ax] + (k + 0.5) * s->g.h;
-    return render(s, s->list + s->start[k], (size_t)(s->start[k + 1] - s->start[k]), 0, c, NULL, cov,
-                  err);
+    return render(s, s->list + s->start[k], (size_t)(s->start[k + 1] - s->start[k]), 0, c, NULL,
+                  cov, err);
 }
 
 int an_slicer_layers(const an_slicer *s, double spacing, int *k, int cap, int *count)

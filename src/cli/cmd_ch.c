@@ -15,48 +15,50 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim ch IMAGE [--particles bright|dark] [--threshold T|otsu]\n"
-            "                  [--max-div N] [--params LIST] [--compat matlab] [--conn 4|8]\n"
-            "                  [--min-area PX] [--fill-holes] [--json]\n\n"
-            "Coefficient of homogeneity C_H of a PNG image (Salehi Sadaghiani 2016, sec. 5.5,\n"
-            "appendix C.3), for j x j sub-images, j = 1..N.\n\n"
-            "  --particles P    bright (default; suffsim's own sections) or dark (the MATLAB\n"
-            "                   program's polarity: particles dark on a bright background)\n"
-            "  --threshold T    grey level in [0,1] (default 0.5, im2bw) or 'otsu'\n"
-            "  --max-div N      largest division u (default 5)\n"
-            "  --params LIST    comma-separated C_H parameters (default number,porosity,diameter);\n"
-            "                   known: number porosity diameter distance orientation\n"
-            "                   eccentricity fractal\n"
-            "  --compat matlab  reproduce the MATLAB program's quirks (docs/analysis.md)\n"
-            "  --conn 4|8       pixel connectivity (default 8)\n"
-            "  --min-area PX    remove particles of fewer pixels (bwareaopen; C.2 used 140/400)\n"
-            "  --fill-holes     fill pores enclosed by a particle (imfill 'holes')\n"
-            "  --json           one JSON object (docs/analysis.md) instead of a table\n\n"
-            "usage: suffsim ch --packing FILE [--scale S] [--axis x|y|z] [--px-per-dmax N | --px N]\n"
-            "                  [--spacing-mm MM] [--fractions LIST] [--supersample S]\n"
-            "                  [--sections-dir DIR] [--cells] [C_H options] [--json]\n\n"
-            "C_H of the sections of a sphere packing (thesis sec. 5.5): sections every\n"
-            "D_max/2 (or --spacing-mm), C_H per section and division, mean and COV of C_H over\n"
-            "the sections with the quality class of Table 5.1 (Phoon 2008).\n\n"
-            "  --packing FILE   a LIGGGHTS/LAMMPS dump (ITEM: ATOMS ... x y z ... radius; the\n"
-            "                   last snapshot, BOX BOUNDS pp = periodic) or lines 'x y z r [F]'\n"
-            "  --scale S        multiply the file's lengths by S to get metres (default 1;\n"
-            "                   0.001 for mm)\n"
-            "  --axis A         sections perpendicular to x, y or z (default z)\n"
-            "  --px-per-dmax N  resolution in pixels per D_max (default 20); --px N instead\n"
-            "                   gives N pixels across the box (the thesis used 100)\n"
-            "  --fractions LIST only these fractions (1-based, e.g. 1,2,3 = skeleton F1..3)\n"
-            "  --supersample S  S x S samples per pixel, solid by majority\n"
-            "  --sections-dir D write every section as D/section_<axis><layer>.png (1-bit)\n"
-            "  --cells          add the Laguerre (radical) cell porosity and its COV\n");
+    fprintf(
+        out,
+        "usage: suffsim ch IMAGE [--particles bright|dark] [--threshold T|otsu]\n"
+        "                  [--max-div N] [--params LIST] [--compat matlab] [--conn 4|8]\n"
+        "                  [--min-area PX] [--fill-holes] [--json]\n\n"
+        "Coefficient of homogeneity C_H of a PNG image (Salehi Sadaghiani 2016, sec. 5.5,\n"
+        "appendix C.3), for j x j sub-images, j = 1..N.\n\n"
+        "  --particles P    bright (default; suffsim's own sections) or dark (the MATLAB\n"
+        "                   program's polarity: particles dark on a bright background)\n"
+        "  --threshold T    grey level in [0,1] (default 0.5, im2bw) or 'otsu'\n"
+        "  --max-div N      largest division u (default 5)\n"
+        "  --params LIST    comma-separated C_H parameters (default number,porosity,diameter);\n"
+        "                   known: number porosity diameter distance orientation\n"
+        "                   eccentricity fractal\n"
+        "  --compat matlab  reproduce the MATLAB program's quirks (docs/analysis.md)\n"
+        "  --conn 4|8       pixel connectivity (default 8)\n"
+        "  --min-area PX    remove particles of fewer pixels (bwareaopen; C.2 used 140/400)\n"
+        "  --fill-holes     fill pores enclosed by a particle (imfill 'holes')\n"
+        "  --json           one JSON object (docs/analysis.md) instead of a table\n\n"
+        "usage: suffsim ch --packing FILE [--scale S] [--axis x|y|z] [--px-per-dmax N | --px N]\n"
+        "                  [--spacing-mm MM] [--fractions LIST] [--supersample S]\n"
+        "                  [--sections-dir DIR] [--cells] [C_H options] [--json]\n\n"
+        "C_H of the sections of a sphere packing (thesis sec. 5.5): sections every\n"
+        "D_max/2 (or --spacing-mm), C_H per section and division, mean and COV of C_H over\n"
+        "the sections with the quality class of Table 5.1 (Phoon 2008).\n\n"
+        "  --packing FILE   a LIGGGHTS/LAMMPS dump (ITEM: ATOMS ... x y z ... radius; the\n"
+        "                   last snapshot, BOX BOUNDS pp = periodic) or lines 'x y z r [F]'\n"
+        "  --scale S        multiply the file's lengths by S to get metres (default 1;\n"
+        "                   0.001 for mm)\n"
+        "  --axis A         sections perpendicular to x, y or z (default z)\n"
+        "  --px-per-dmax N  resolution in pixels per D_max (default 20); --px N instead\n"
+        "                   gives N pixels across the box (the thesis used 100)\n"
+        "  --fractions LIST only these fractions (1-based, e.g. 1,2,3 = skeleton F1..3)\n"
+        "  --supersample S  S x S samples per pixel, solid by majority\n"
+        "  --sections-dir D write every section as D/section_<axis><layer>.png (1-bit)\n"
+        "  --cells          add the Laguerre (radical) cell porosity and its COV\n");
 }
 
 typedef struct ch_args {
     const char *file;
     const char *packing, *sections_dir;
     double scale, spacing_mm, px_per_dmax;
-    int px, axis, supersample, cells;
+    int px, axis, supersample, cells, cube, cylinder;
+    double cyl[3];   /* centre x, y and radius, mm */
     uint64_t fractions;
     int json, otsu;
     an_binarize_options bin;
@@ -84,6 +86,10 @@ static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, i
         a->packing = v;
     } else if (strcmp(o, "--sections-dir") == 0) {
         a->sections_dir = v;
+    } else if (strcmp(o, "--cylinder-mm") == 0) {
+        if (sscanf(v, "%lf,%lf,%lf", &a->cyl[0], &a->cyl[1], &a->cyl[2]) != 3 || !(a->cyl[2] > 0))
+            *ex = cli_usage_error("ch", "--cylinder-mm: CX,CY,R in mm, not '%s'", v);
+        a->cylinder = 1;
     } else if (strcmp(o, "--scale") == 0) {
         a->scale = strtod(v, &end);
         if (*end || !(a->scale > 0))
@@ -146,6 +152,8 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->bin.fill_holes = 1;
         } else if (strcmp(o, "--cells") == 0) {
             a->cells = 1;
+        } else if (strcmp(o, "--cube") == 0) {
+            a->cube = 1;
         } else if (o[0] == '-' && o[1] && v && parse_packing_opt(a, o, v, &i, &ex)) {
             if (ex != CLI_EXIT_OK)
                 return ex;
@@ -163,12 +171,14 @@ static int parse_args(int argc, char **argv, ch_args *a)
             } else {
                 a->bin.level = strtod(v, &end);
                 if (*end || !(a->bin.level >= 0 && a->bin.level <= 1))
-                    return cli_usage_error("ch", "--threshold: a level in [0,1] or 'otsu', not '%s'", v);
+                    return cli_usage_error("ch",
+                                           "--threshold: a level in [0,1] or 'otsu', not '%s'", v);
             }
             i++;
         } else if (strcmp(o, "--max-div") == 0) {
             if (parse_int(v, 1, AN_CH_MAX_DIV, &n))
-                return cli_usage_error("ch", "--max-div: an integer 1..%d, not '%s'", AN_CH_MAX_DIV, v);
+                return cli_usage_error("ch", "--max-div: an integer 1..%d, not '%s'", AN_CH_MAX_DIV,
+                                       v);
             a->ch.max_div = (int)n;
             i++;
         } else if (strcmp(o, "--conn") == 0) {
@@ -298,8 +308,9 @@ static void print_text(const ch_args *a, const an_gray *g, const an_image *img,
                        const an_ch_result *res)
 {
     printf("image: %s, %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
-           a->file, g->w, g->h, g->maxval == 65535 ? 16 : 8, a->bin.particles_dark ? "dark" : "bright",
-           a->bin.level, a->otsu ? "otsu" : "global", an_image_solid_fraction(img));
+           a->file, g->w, g->h, g->maxval == 65535 ? 16 : 8,
+           a->bin.particles_dark ? "dark" : "bright", a->bin.level, a->otsu ? "otsu" : "global",
+           an_image_solid_fraction(img));
     printf("C_H (%s mode, %d-connectivity, parameters:", an_ch_mode_name(res->mode), res->conn);
     for (int p = 0; p < a->ch.nparams; p++)
         printf(" %s", a->ch.params[p]);
@@ -309,8 +320,8 @@ static void print_text(const ch_args *a, const an_gray *g, const an_image *img,
         if (d->defined)
             printf("  %3d %10d %10d %12.4f\n", d->j, d->j * d->j, d->side_px, d->ch);
         else
-            printf("  %3d %10d %10d    undefined (%s is 0 in every sub-image)\n", d->j,
-                   d->j * d->j, d->side_px, a->ch.params[d->undefined_param]);
+            printf("  %3d %10d %10d    undefined (%s is 0 in every sub-image)\n", d->j, d->j * d->j,
+                   d->side_px, a->ch.params[d->undefined_param]);
     }
 }
 
@@ -359,12 +370,16 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     if (!a->json) {
         printf("packing: %s, %zu spheres, D_max %.6g mm, box %.6g x %.6g x %.6g mm%s\n", a->packing,
                p->n, ss->dmax * mm, (p->hi[0] - p->lo[0]) * mm, (p->hi[1] - p->lo[1]) * mm,
-               (p->hi[2] - p->lo[2]) * mm, p->periodic[0] || p->periodic[1] || p->periodic[2] ? " (periodic)" : "");
-        printf("grid: %d x %d x %d voxels of %.6g mm (%.4g px per D_max); %zu sections perpendicular "
-               "to %c, mean section porosity %.4f\n", ss->grid.n[0], ss->grid.n[1], ss->grid.n[2],
-               ss->grid.h * mm, ss->dmax / ss->grid.h, ss->n, 'x' + ss->axis, ss->mean_porosity);
+               (p->hi[2] - p->lo[2]) * mm,
+               p->periodic[0] || p->periodic[1] || p->periodic[2] ? " (periodic)" : "");
+        printf(
+            "grid: %d x %d x %d voxels of %.6g mm (%.4g px per D_max); %zu sections perpendicular "
+            "to %c, mean section porosity %.4f\n",
+            ss->grid.n[0], ss->grid.n[1], ss->grid.n[2], ss->grid.h * mm, ss->dmax / ss->grid.h,
+            ss->n, 'x' + ss->axis, ss->mean_porosity);
         printf("C_H over sections (%s mode):\n  %3s %9s %10s %12s %10s  %s\n",
-               an_ch_mode_name(a->ch.mode), "j", "side[px]", "side[mm]", "mean C_H[%]", "COV[%]", "quality");
+               an_ch_mode_name(a->ch.mode), "j", "side[px]", "side[mm]", "mean C_H[%]", "COV[%]",
+               "quality");
         for (int k = 0; k < ss->ndiv; k++) {
             int side = ss->s[0].ch.div[k].side_px;
             if (ss->stats_rc[k] == CORE_OK)
@@ -407,6 +422,13 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++)
         io_json_bool(&j, p->periodic[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "region");
+    io_json_string(&j, !a->cylinder ? "box" : a->cube ? "cube in cylinder" : "square prism in cylinder");
+    io_json_key(&j, "region_lo_mm");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++)
+        io_json_number(&j, ss->grid.lo[k] * mm);
     io_json_end_array(&j);
     io_json_key(&j, "axis");
     char ax[2] = {(char)('x' + ss->axis), 0};
@@ -528,7 +550,13 @@ static int run_packing(ch_args *a)
         so.on_section = write_section;
         so.ctx = a;
     }
-    if ((rc = an_sections_ch(&p, NULL, NULL, &so, &ss, &err)))
+    double lo[3], hi[3];
+    an_region_box(&p, lo, hi);
+    if (a->cylinder &&
+        (rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p.lo[2], p.hi[2],
+                                 a->cube, lo, hi, &err)))
+        goto out;
+    if ((rc = an_sections_ch(&p, lo, hi, &so, &ss, &err)))
         goto out;
     if (a->cells) {
         if ((rc = an_laguerre_cells(&p, &cells, &err)))

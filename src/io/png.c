@@ -107,7 +107,7 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
     if (type == PNG_COLOR_TYPE_GRAY && depth < 8)
         png_set_expand_gray_1_2_4_to_8(png);
     if (depth == 16)
-        png_set_swap(png);   /* host order on little-endian hosts; see below */
+        png_set_swap(png); /* host order on little-endian hosts; see below */
     png_set_strip_alpha(png);
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
@@ -129,12 +129,12 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
     for (png_uint_32 y = 0; y < height; y++) {
         const png_bytep r = row + (size_t)y * rowbytes;
         for (png_uint_32 x = 0; x < width; x++) {
-            unsigned v[3];
+            unsigned v[3] = {0, 0, 0};
             for (int c = 0; c < channels && c < 3; c++) {
                 const png_bytep p = r + ((size_t)x * channels + c) * bytes;
                 if (bytes == 2) {
                     uint16_t s;
-                    memcpy(&s, p, 2);   /* png_set_swap gave little-endian */
+                    memcpy(&s, p, 2); /* png_set_swap gave little-endian */
                     v[c] = s;
                 } else {
                     v[c] = p[0];
@@ -167,7 +167,7 @@ static void pack_bits(const uint8_t *src, int w, png_bytep out)
     for (; x + 8 <= w; x += 8) {
         uint64_t v;
         memcpy(&v, src + x, 8);
-        uint64_t nz = (((v & lo7) + lo7) | v) & hi;   /* 0x80 where nonzero */
+        uint64_t nz = (((v & lo7) + lo7) | v) & hi; /* 0x80 where nonzero */
         out[x >> 3] = (png_byte)(((nz >> 7) * 0x8040201008040201ull) >> 56);
     }
 #endif

@@ -238,26 +238,30 @@ TEST(ch_equals_python_transcription_of_appendix_c3)
     enum { NIMG = 11 };
     an_image imgs[NIMG];
     core_error err;
-    const int size[NIMG][2] = {{100, 100}, {131, 97}, {97, 131}, {64, 64}, {100, 100}, {100, 100},
+    const int size[NIMG][2] = {{100, 100}, {131, 97}, {97, 131},  {64, 64}, {100, 100}, {100, 100},
                                {60, 60},   {60, 60},  {200, 200}, {73, 73}, {100, 100}};
     for (int i = 0; i < NIMG; i++)
         CHECK(an_image_create(&imgs[i], size[i][0], size[i][1], &err) == 0);
-    random_particles(&imgs[0], 1, 2, 9, 0.5, 1);    /* the thesis's 100 px sections */
-    random_particles(&imgs[1], 2, 2, 7, 0.4, 1);    /* wide */
-    random_particles(&imgs[2], 3, 2, 7, 0.4, 1);    /* tall: matlab gets truncated sub-images */
-    random_noise(&imgs[3], 4, 0.45);                /* many tiny 8-connected components */
-    draw_ellipse(&imgs[4], 30, 60, 6, 6, 0);        /* one particle: quirk (b) */
-    draw_ellipse(&imgs[5], 10, 10, 5, 5, 0);        /* a few particles, empty sub-images */
+    random_particles(&imgs[0], 1, 2, 9, 0.5, 1); /* the thesis's 100 px sections */
+    random_particles(&imgs[1], 2, 2, 7, 0.4, 1); /* wide */
+    random_particles(&imgs[2], 3, 2, 7, 0.4, 1); /* tall: matlab gets truncated sub-images */
+    random_noise(&imgs[3], 4, 0.45);             /* many tiny 8-connected components */
+    draw_ellipse(&imgs[4], 30, 60, 6, 6, 0);     /* one particle: quirk (b) */
+    draw_ellipse(&imgs[5], 10, 10, 5, 5, 0);     /* a few particles, empty sub-images */
     draw_ellipse(&imgs[5], 80, 75, 7, 3, 0.5);
     draw_ellipse(&imgs[5], 50, 12, 4, 4, 0);
     /* imgs[6] blank: 0/0 everywhere (quirk f) */
-    memset(imgs[7].px, 1, 60 * 60);                 /* all solid: porosity 0/0 */
+    memset(imgs[7].px, 1, 60 * 60);                  /* all solid: porosity 0/0 */
     random_particles(&imgs[8], 5, 3, 12, 0.55, 2.5); /* elongated, for orientation */
     random_particles(&imgs[9], 6, 1, 4, 0.3, 1);
-    random_particles(&imgs[10], 7, 8, 20, 0.2, 1);  /* sparse skeleton-like */
+    random_particles(&imgs[10], 7, 8, 20, 0.2, 1); /* sparse skeleton-like */
     const char *psets[] = {"number,porosity,diameter",
                            "number,porosity,diameter,distance,orientation,eccentricity,fractal",
-                           "porosity", "fractal,number", "distance", "orientation", "eccentricity"};
+                           "porosity",
+                           "fractal,number",
+                           "distance",
+                           "orientation",
+                           "eccentricity"};
     char manifest[1200], path[1200];
     snprintf(manifest, sizeof manifest, "%s/manifest.txt", th_tmp_dir());
     FILE *mf = fopen(manifest, "w");
@@ -270,7 +274,8 @@ TEST(ch_equals_python_transcription_of_appendix_c3)
         for (int m = 0; m < 2; m++)
             for (int p = 0; p < 7; p++) {
                 int u = (i == 0 && p == 0) ? 9 : 5;
-                cases[ncase] = (oracle_case){imgs[i], m ? AN_CH_MATLAB : AN_CH_CORRECTED, u, psets[p]};
+                cases[ncase] =
+                    (oracle_case){imgs[i], m ? AN_CH_MATLAB : AN_CH_CORRECTED, u, psets[p]};
                 fprintf(mf, "%s %s %d %s\n", path, m ? "matlab" : "corrected", u, psets[p]);
                 ncase++;
             }
@@ -336,7 +341,7 @@ TEST(ch_matlab_crop_shrinks_cumulatively)
     const int want_m[5] = {100, 50, 33, 24, 19}, want_c[5] = {100, 50, 33, 25, 20};
     for (int j = 0; j < 5; j++)
         CHECK_EQ_INT(res.div[j].side_px, want_m[j]);
-    CHECK_NEAR(res.div[0].ch, 100.0, 0);   /* quirk (e) */
+    CHECK_NEAR(res.div[0].ch, 100.0, 0); /* quirk (e) */
     CHECK_EQ_INT(res.mode, AN_CH_MATLAB);
     opt.mode = AN_CH_CORRECTED;
     CHECK(an_ch_compute(&img, &opt, &res, &err) == 0);
@@ -354,7 +359,7 @@ TEST(ch_blank_image_is_undefined_not_nan)
     CHECK(an_ch_compute(&img, NULL, &res, &err) == 0);
     for (int j = 0; j < res.ndiv; j++) {
         CHECK(!res.div[j].defined);
-        CHECK_EQ_INT(res.div[j].undefined_param, 0);  /* number: max 0 */
+        CHECK_EQ_INT(res.div[j].undefined_param, 0); /* number: max 0 */
         CHECK(res.div[j].ch == 0.0);
     }
     an_image_destroy(&img);
@@ -381,7 +386,7 @@ TEST(ch_rejects_bad_options)
     CHECK(an_image_create(&img, 4, 4, &err) == 0);
     an_ch_options opt = AN_CH_OPTIONS_INIT;
     an_ch_result res;
-    CHECK(an_ch_compute(&img, &opt, &res, &err) == CORE_ERANGE);   /* 4 px < 5 divisions */
+    CHECK(an_ch_compute(&img, &opt, &res, &err) == CORE_ERANGE); /* 4 px < 5 divisions */
     CHECK_CONTAINS(err.msg, "too small");
     opt.max_div = 2;
     opt.params[1] = "porocity";
@@ -423,18 +428,18 @@ TEST(fractal_dimension_of_line_plane_and_point)
     CHECK(an_image_create(&img, 64, 64, &err) == 0);
     memset(img.px, 1, 64 * 64);
     CHECK(an_fractal_dimension(&img, 0, 0, 64, 64, &d, &err) == 0);
-    CHECK_NEAR(d, 2.0, 1e-12);           /* a filled square */
+    CHECK_NEAR(d, 2.0, 1e-12); /* a filled square */
     memset(img.px, 0, 64 * 64);
     for (int x = 0; x < 64; x++)
         img.px[5 * 64 + x] = 1;
     CHECK(an_fractal_dimension(&img, 0, 0, 64, 64, &d, &err) == 0);
-    CHECK_NEAR(d, 1.0, 1e-12);           /* a line */
+    CHECK_NEAR(d, 1.0, 1e-12); /* a line */
     memset(img.px, 0, 64 * 64);
     CHECK(an_fractal_dimension(&img, 0, 0, 64, 64, &d, &err) == CORE_EUNDEF);
     img.px[0] = 1;
     CHECK(an_fractal_dimension(&img, 0, 0, 1, 1, &d, &err) == CORE_EUNDEF);
     CHECK(an_fractal_dimension(&img, 0, 0, 64, 64, &d, &err) == 0);
-    CHECK_NEAR(d, 0.0, 1e-12);           /* a point */
+    CHECK_NEAR(d, 0.0, 1e-12); /* a point */
     an_image_destroy(&img);
 }
 

@@ -51,7 +51,8 @@ static int voro_volumes(const an_packing *p, int periodic, double *vol)
     for (size_t i = 0; i < p->n; i++)
         fprintf(f, "%zu %.17g %.17g %.17g %.17g\n", i + 1, p->x[i], p->y[i], p->z[i], p->r[i]);
     fclose(f);
-    snprintf(cmd, sizeof cmd, "voro++ -r %s -c '%%i %%v' 0 1 0 1 0 1 '%s'", periodic ? "-p" : "", in);
+    snprintf(cmd, sizeof cmd, "voro++ -r %s -c '%%i %%v' 0 1 0 1 0 1 '%s'", periodic ? "-p" : "",
+             in);
     if (system(cmd) != 0)
         return -1;
     snprintf(outp, sizeof outp, "%s.vol", in);
@@ -101,9 +102,11 @@ static void compare_with_voro(int periodic)
         if (in_ulps > worst_ulp)
             worst_ulp = in_ulps;
         within_1e6 += rel <= 1e-6;
-        CHECK_MSG(in_ulps <= 1.0 + 1e-6, "cell %zu: %.9g vs voro++ %.6g", i + 1, cells.volume[i], vv[i]);
+        CHECK_MSG(in_ulps <= 1.0 + 1e-6, "cell %zu: %.9g vs voro++ %.6g", i + 1, cells.volume[i],
+                  vv[i]);
     }
-    fprintf(stderr, "%s: 1000 cells in %.3f s; max relative difference to voro++ %.3g "
+    fprintf(stderr,
+            "%s: 1000 cells in %.3f s; max relative difference to voro++ %.3g "
             "(%.2f of its half last digit), %zu of 1000 within 1e-6\n",
             periodic ? "periodic" : "walls", t1 - t0, worst, worst_ulp, within_1e6);
     CHECK_NEAR(cells.total_volume, 1.0, 1e-12);
@@ -132,7 +135,8 @@ TEST(laguerre_cells_of_a_simple_cubic_lattice_are_cubes)
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             for (int k = 0; k < n; k++)
-                CHECK(an_packing_add(&p, (i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d, d / 2, 0, &err) == 0);
+                CHECK(an_packing_add(&p, (i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d, d / 2, 0,
+                                     &err) == 0);
     for (int a = 0; a < 3; a++) {
         p.lo[a] = 0;
         p.hi[a] = 1;
@@ -198,8 +202,8 @@ TEST(laguerre_cells_of_a_coarse_grain_among_fines_equal_voro_plus_plus)
     CHECK(voro_volumes(&p, 0, vv) == 0);
     for (size_t i = 0; i < p.n; i++) {
         double half_ulp = 0.5 * pow(10.0, floor(log10(vv[i])) - 5);
-        CHECK_MSG(fabs(c.volume[i] - vv[i]) <= half_ulp * (1 + 1e-6), "cell %zu: %.9g vs %.6g", i + 1,
-                  c.volume[i], vv[i]);
+        CHECK_MSG(fabs(c.volume[i] - vv[i]) <= half_ulp * (1 + 1e-6), "cell %zu: %.9g vs %.6g",
+                  i + 1, c.volume[i], vv[i]);
     }
     CHECK_NEAR(c.total_volume, 1.0, 1e-12);
     an_cells_free(&c);

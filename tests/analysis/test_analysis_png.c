@@ -92,7 +92,7 @@ static int make_images(void)
     disks(s, 120, 80, 3, 230, 20);
     CHECK(write_png(g_path[k++], 120, 80, PNG_COLOR_TYPE_RGB, 8, s, 3) == 0);
     snprintf(g_path[k], sizeof g_path[k], "%s/gray16.png", d);
-    disks(s, 120, 80, 1, 40000, 30000);   /* both sides of 0.5 * 65535 */
+    disks(s, 120, 80, 1, 40000, 30000); /* both sides of 0.5 * 65535 */
     CHECK(write_png(g_path[k++], 120, 80, PNG_COLOR_TYPE_GRAY, 16, s, 1) == 0);
     snprintf(g_path[k], sizeof g_path[k], "%s/palette.png", d);
     disks(s, 120, 80, 1, 1, 0);
@@ -128,7 +128,8 @@ TEST(png_read_converts_every_colour_type_to_the_same_binary_image)
     an_image ref = {0, 0, NULL};
     for (int i = 3; i <= 6; i++) {
         an_gray g = {0, 0, NULL, 0};
-        CHECK_MSG(io_png_read_gray(g_path[i], &g.w, &g.h, &g.px, &g.maxval, &err) == 0, "%s", err.msg);
+        CHECK_MSG(io_png_read_gray(g_path[i], &g.w, &g.h, &g.px, &g.maxval, &err) == 0, "%s",
+                  err.msg);
         CHECK_EQ_INT(g.w, 120);
         CHECK_EQ_INT(g.h, 80);
         CHECK_EQ_INT(g.maxval, i == 4 ? 65535 : 255);
@@ -139,7 +140,8 @@ TEST(png_read_converts_every_colour_type_to_the_same_binary_image)
             ref = img;
             CHECK(an_image_solid_fraction(&ref) > 0.05);
         } else {
-            CHECK_MSG(memcmp(ref.px, img.px, 120 * 80) == 0, "%s differs from the RGB image", g_path[i]);
+            CHECK_MSG(memcmp(ref.px, img.px, 120 * 80) == 0, "%s differs from the RGB image",
+                      g_path[i]);
             an_image_destroy(&img);
         }
         an_gray_destroy(&g);
@@ -242,7 +244,7 @@ static void check_cli_on_images(int valgrind)
         if (i == 2)
             CHECK_CONTAINS(out, "too small");
         if (i >= 3 && i <= 6) {
-            CHECK_CONTAINS(out, "\"side_px\": 16");   /* 80 px / 5 */
+            CHECK_CONTAINS(out, "\"side_px\": 16"); /* 80 px / 5 */
             CHECK_CONTAINS(out, "\"mode\": \"corrected\"");
         }
         if (i == 7)
@@ -254,8 +256,8 @@ TEST(cli_ch_handles_awkward_pngs)
 {
     check_cli_on_images(0);
     static char out[20000];
-    CHECK(run_ch(g_path[3], "--compat matlab --params number,porosity,fractal --threshold otsu",
-                 0, out, sizeof out) == 0);
+    CHECK(run_ch(g_path[3], "--compat matlab --params number,porosity,fractal --threshold otsu", 0,
+                 out, sizeof out) == 0);
     CHECK_CONTAINS(out, "\"mode\": \"matlab\"");
     CHECK_CONTAINS(out, "\"threshold_method\": \"otsu\"");
     CHECK_CONTAINS(out, "\"fractal\"");
@@ -312,15 +314,17 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     for (int i = 0; i < 5; i++)
         for (int j = 0; j < 5; j++)
             for (int k = 0; k < 5; k++)
-                fprintf(f, "%g %g %g 5 %d\n", (i + 0.5) * 10, (j + 0.5) * 10, (k + 0.5) * 10, 1 + (i + j + k) % 3);
+                fprintf(f, "%g %g %g 5 %d\n", (i + 0.5) * 10, (j + 0.5) * 10, (k + 0.5) * 10,
+                        1 + (i + j + k) % 3);
     fclose(f);
     CHECK(mkdir(dir, 0755) == 0);
     static char out[200000];
     char extra[1400];
-    snprintf(extra, sizeof extra, "--scale 0.001 --px 100 --compat matlab --cells --sections-dir '%s'", dir);
+    snprintf(extra, sizeof extra,
+             "--scale 0.001 --px 100 --compat matlab --cells --sections-dir '%s'", dir);
     const char *bin = getenv("SUFFSIM_BINARY") ? getenv("SUFFSIM_BINARY") : SUFFSIM_BINARY;
-    snprintf(cmd, sizeof cmd, "%s ch --packing '%s' --json %s > '%s/pk.json' 2>&1", bin, file, extra,
-             th_tmp_dir());
+    snprintf(cmd, sizeof cmd, "%s ch --packing '%s' --json %s > '%s/pk.json' 2>&1", bin, file,
+             extra, th_tmp_dir());
     CHECK(system(cmd) == 0);
     snprintf(cmd, sizeof cmd, "%s/pk.json", th_tmp_dir());
     f = fopen(cmd, "r");
@@ -329,7 +333,7 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     out[len] = 0;
     fclose(f);
     CHECK_CONTAINS(out, "\"format\": \"suffsim.ch-packing/1\"");
-    CHECK_CONTAINS(out, "\"side_px\": 24");          /* the thesis's 24 px sub-images */
+    CHECK_CONTAINS(out, "\"side_px\": 24"); /* the thesis's 24 px sub-images */
     CHECK_CONTAINS(out, "\"quality\": \"excellent\"");
     CHECK_CONTAINS(out, "\"mode\": \"matlab\"");
     const char *c = strstr(out, "\"laguerre_cells\"");
@@ -350,6 +354,22 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     an_gray_destroy(&g);
     snprintf(cmd, sizeof cmd, "test $(ls '%s' | wc -l) -eq 10", dir);
     CHECK(system(cmd) == 0);
+    /* the largest cube in a cylinder of radius 20 mm: side 28.28 mm = 28 px at 1 mm */
+    snprintf(cmd, sizeof cmd,
+             "%s ch --packing '%s' --scale 0.001 --px-per-dmax 10 --cylinder-mm 25,25,20 --cube "
+             "--json > '%s/cyl.json' 2>&1",
+             bin, file, th_tmp_dir());
+    CHECK(system(cmd) == 0);
+    snprintf(cmd, sizeof cmd, "%s/cyl.json", th_tmp_dir());
+    f = fopen(cmd, "r");
+    CHECK(f != NULL);
+    if (f) {
+        len = fread(out, 1, sizeof out - 1, f);
+        out[len] = 0;
+        fclose(f);
+    }
+    CHECK_CONTAINS(out, "\"region\": \"cube in cylinder\"");
+    CHECK_CONTAINS(out, "\"grid\": [\n    28,\n    28,\n    28\n  ]");
     /* a missing file is an I/O failure (exit 1); IMAGE and --packing together
      * are a usage error (exit 2) */
     snprintf(cmd, sizeof cmd, "%s ch --packing /nonexistent/p.txt 2>/dev/null", bin);

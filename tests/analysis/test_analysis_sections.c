@@ -16,7 +16,8 @@ static void sc_lattice(an_packing *p, int n, double d)
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             for (int k = 0; k < n; k++)
-                CHECK(an_packing_add(p, (i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d, d / 2, 0, &err) == 0);
+                CHECK(an_packing_add(p, (i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d, d / 2, 0,
+                                     &err) == 0);
     for (int a = 0; a < 3; a++) {
         p->lo[a] = 0;
         p->hi[a] = n * d;
@@ -89,7 +90,8 @@ TEST(fcc_periodic_porosity_uses_periodic_images)
     an_packing p;
     fcc_lattice(&p, 2, 0.01);
     const double exact = 1 - M_PI / (3 * sqrt(2.0));
-    double e16 = fabs(grid_porosity(&p, 16, 1) - exact), e48 = fabs(grid_porosity(&p, 48, 1) - exact);
+    double e16 = fabs(grid_porosity(&p, 16, 1) - exact),
+           e48 = fabs(grid_porosity(&p, 48, 1) - exact);
     fprintf(stderr, "FCC periodic porosity error: %.3g at 16 px/D, %.3g at 48 px/D\n", e16, e48);
     CHECK(e48 < 2e-3);
     CHECK(e48 < e16 + 1e-4);
@@ -156,12 +158,14 @@ TEST(supersampled_coverage_gives_area_exact_sections)
     sc_lattice(&p, 4, 0.01);
     double e1 = 0, e8 = 0;
     for (int t = 0; t < 6; t++) {
-        int px = 21 + 6 * t;   /* 5.25 .. 12.75 px per D: not aligned with the lattice */
+        int px = 21 + 6 * t; /* 5.25 .. 12.75 px per D: not aligned with the lattice */
         e1 += layer_coverage(&p, px, 1, 3);
         e8 += layer_coverage(&p, px, 8, 3);
     }
-    fprintf(stderr, "mean section area error at 5..14 px/D: %.3g centre-sampled, %.3g with 8x8 "
-            "coverage\n", e1 / 6, e8 / 6);
+    fprintf(stderr,
+            "mean section area error at 5..14 px/D: %.3g centre-sampled, %.3g with 8x8 "
+            "coverage\n",
+            e1 / 6, e8 / 6);
     CHECK(e8 < e1 / 2);
     CHECK(e8 / 6 < 3e-3);
     an_packing_free(&p);
@@ -215,15 +219,17 @@ TEST(sc_lattice_ch_is_near_the_thesis_value_with_cov_below_1_percent)
     int side;
     for (int px = 100; px <= 400; px *= 2) {
         sc_ch(5, px, AN_CH_MATLAB, 4, &mean, &cov, &side);
-        fprintf(stderr, "SC 5^3 lattice, %d px, matlab, %d px sub-images: C_H %.4f %%, COV %.4f %%\n",
-                px, side, mean, cov);
+        fprintf(stderr,
+                "SC 5^3 lattice, %d px, matlab, %d px sub-images: C_H %.4f %%, COV %.4f %%\n", px,
+                side, mean, cov);
         if (px == 100) {
             CHECK_EQ_INT(side, 24);
             CHECK_MSG(fabs(mean - 92.58) < 4.0, "C_H %g far from the thesis's 92.58", mean);
         }
         CHECK_MSG(cov < 1.0, "COV %g at %d px", cov, px);
         sc_ch(5, px, AN_CH_CORRECTED, 4, &mean, &cov, &side);
-        fprintf(stderr, "SC 5^3 lattice, %d px, corrected, %d px sub-images: C_H %.4f %%, COV %.4f %%\n",
+        fprintf(stderr,
+                "SC 5^3 lattice, %d px, corrected, %d px sub-images: C_H %.4f %%, COV %.4f %%\n",
                 px, side, mean, cov);
         CHECK_MSG(fabs(mean - 92.58) < 4.0, "corrected C_H %g at %d px", mean, px);
         CHECK_MSG(cov < 1.0, "corrected COV %g at %d px", cov, px);
