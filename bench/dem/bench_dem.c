@@ -163,8 +163,9 @@ int main(int argc, char **argv)
     o.threads = threads;
     /* LIGGGHTS has no overlap check: with E = 5e6 Pa a falling 10 mm sphere
      * can press a 1.5 mm fine deep into its neighbour (dem-benchmarks.md:
-     * fines are squeezed out and thrown up); only stop at full overlap */
-    o.overlap_limit = 1.0;
+     * fines are squeezed out and thrown up); only stop when a fine is
+     * entirely inside its neighbour */
+    o.overlap_limit = 2.0;
     dem_world *w;
     if (dem_world_create(&w, &o, &e))
         die("create", &e);

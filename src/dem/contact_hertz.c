@@ -17,7 +17,7 @@
 /* sqrt(5/6), normal_model_hertz.h */
 #define DEM_SQRT_5_6 0.91287092917527685576
 
-static void hertz_history_eval(const dem_contact_in *in, double hist[3], double rhist[3],
+static inline __attribute__((always_inline)) void hertz_history_eval(const dem_contact_in *in, double hist[3], double rhist[3],
                                dem_contact_out *out)
 {
     const dem_pair_props *pp = in->pp;
@@ -32,7 +32,7 @@ static void hertz_history_eval(const dem_contact_in *in, double hist[3], double 
     const double kt = St;
     /* gamma = -2 sqrt(5/6) beta sqrt(S m*), beta = ln e / sqrt(ln^2 e + pi^2) */
     const double gn = -2.0 * DEM_SQRT_5_6 * pp->beta * sqrt(Sn * in->meff);
-    const double gt = -2.0 * DEM_SQRT_5_6 * pp->beta * sqrt(St * in->meff);
+    const double gt = gn * pp->sqrt_st_sn; /* sqrt(S_t m*) = sqrt(S_n m*) sqrt(S_t / S_n) */
 
     /* normal: F_n = k_n d - gamma_n v_n, v_n = v_rel . n (negative approaching);
      * an attractive F_n is not clipped (LIGGGHTS default). */
@@ -54,16 +54,16 @@ static void hertz_history_eval(const dem_contact_in *in, double hist[3], double 
     const double rsht = dem_dot(hist, n);
     for (int k = 0; k < 3; k++)
         hist[k] -= rsht * n[k];
-    const double shrmag = sqrt(dem_dot(hist, hist));
+    const double shr2 = dem_dot(hist, hist);
     double Ft[3];
     for (int k = 0; k < 3; k++)
         Ft[k] = -kt * hist[k];
-    const double Ft_shear = kt * shrmag;
+    /* Ft_shear = k_t |xi| > Ft_friction = mu |F_n|, compared squared */
     const double Ft_friction = pp->mu * fabs(Fn);
-    if (Ft_shear > Ft_friction) {
+    if (kt * kt * shr2 > Ft_friction * Ft_friction) {
         /* sliding: scale to mu |F_n|, reset the spring, no damping */
-        if (shrmag != 0.0) {
-            const double ratio = Ft_friction / Ft_shear;
+        if (shr2 != 0.0) {
+            const double ratio = Ft_friction / (kt * sqrt(shr2));
             for (int k = 0; k < 3; k++) {
                 Ft[k] *= ratio;
                 hist[k] = -Ft[k] / kt;
@@ -79,8 +79,6 @@ static void hertz_history_eval(const dem_contact_in *in, double hist[3], double 
         out->f[k] = Fn * n[k] + Ft[k];
     dem_cross(n, Ft, out->t_arm);
     out->fn = Fn;
-    /* stored energy: Hertz potential + tangential spring 1/2 k_t xi^2 */
-    out->energy = dem_hertz_energy(pp->Y, in->reff, delta) + 0.5 * kt * dem_dot(hist, hist);
 
     /* rolling_model_epsd2.h: k_r = 2.25 k_n mu_r^2 R*^2, the rolling torque
      * accumulates -k_r (w_rel dt) (tangential part), capped at mu_r R* |F_n|. */
@@ -108,8 +106,12 @@ static void hertz_history_eval(const dem_contact_in *in, double hist[3], double 
     }
 }
 
+#define DEM_EVAL hertz_history_eval
+#define DEM_FORCES_NAME hertz_history_forces
+#include "forces_impl.h"
+
 static const dem_contact_law kLaws[] = {
-    {"hertz_history", hertz_history_eval},
+    {"hertz_history", hertz_history_eval, hertz_history_forces},
 };
 
 const dem_contact_law *dem_contact_law_find(const char *name)

@@ -64,7 +64,9 @@ typedef struct dem_options {
     double skin;              /* Verlet skin, m; 0 = the smallest radius */
     double v_impact;          /* largest expected impact speed for the Hertz time, m/s (2) */
     double overlap_limit;     /* instability: overlap above this fraction of the smaller
-                                 radius stops the run (0.4) */
+                                 radius stops the run (0.4; at most 2: above 1 a small
+                                 sphere may be pressed into a big one, as LIGGGHTS,
+                                 which has no such check, lets happen) */
     int energy_check;         /* steps between energy-growth checks, 0 = off (1000) */
     int allow_unsafe_dt;      /* accept a dt above the safe limit (for tests) */
     const char *contact_law;  /* registry name, NULL = "hertz_history" */

@@ -36,6 +36,7 @@ typedef struct dem_pair_props {
     double mu;     /* Coulomb friction */
     double mu_r;   /* epsd2 rolling friction */
     double e;      /* restitution */
+    double sqrt_st_sn; /* sqrt(S_t / S_n) = sqrt(4 G* / Y*) */
 } dem_pair_props;
 
 typedef struct dem_wall {
@@ -64,14 +65,15 @@ typedef struct dem_contact_out {
     double t_arm[3];     /* n x F_t: torque on i is -r_i t_arm, on j -r_j t_arm */
     double t_roll[3];    /* rolling torque on i (on j: minus) */
     double fn;           /* normal force (signed) */
-    double energy;       /* elastic energy stored in the contact */
 } dem_contact_out;
 
 typedef void (*dem_contact_eval_fn)(const dem_contact_in *in, double hist[3], double rhist[3],
                                     dem_contact_out *out);
+typedef struct dem_world dem_world;
 typedef struct dem_contact_law {
     const char *name;
-    dem_contact_eval_fn eval;
+    dem_contact_eval_fn eval;                      /* one contact */
+    int (*forces)(dem_world *w, core_error *err);  /* all forces of a step (forces_impl.h) */
 } dem_contact_law;
 const dem_contact_law *dem_contact_law_find(const char *name);
 
@@ -139,7 +141,7 @@ struct dem_world {
     int32_t *pi, *pj;
     double (*hist)[3], (*rhist)[3];
     double (*pf)[3], (*pta)[3], (*ptr)[3];  /* per-pair outputs */
-    double *pfn, *pen;                     /* normal force, elastic energy */
+    double *pfn;                           /* normal force */
     unsigned char *pcontact;               /* in contact this step */
     size_t *row;                           /* n + 1 */
     size_t *rev_start;                     /* n + 1 */
@@ -147,9 +149,8 @@ struct dem_world {
     size_t rcap;
 
     dem_grid grid;
-    double *wblk;          /* per block x wall: force, power, elastic energy */
+    double *wblk;          /* per block x wall: force, power */
     size_t wblk_cap;
-    double wall_elastic;   /* elastic energy in wall contacts, last force evaluation */
     int forces_valid;
     int need_rebuild;
     double skin;
@@ -200,6 +201,26 @@ static inline void dem_min_image(const dem_world *w, double d[3])
             double L = w->box_len[k];
             d[k] -= L * nearbyint(d[k] / L);
         }
+}
+
+/* Overlap of a sphere with a wall, for the hot loop: the built-in types
+ * (wall.c's table: 0 plane, 1 cylinder) inline with an early exit when far
+ * from the wall; any other type through the registry.  Returns 1 and fills
+ * delta > 0 and n only when in contact. */
+static inline int dem_wall_contact(const dem_wall *wl, const double x[3], double r, double *delta,
+                                   double n[3])
+{
+    if (wl->type == 0) {
+        double d[3] = {x[0] - wl->p[0], x[1] - wl->p[1], x[2] - wl->p[2]};
+        double h = d[0] * wl->n[0] + d[1] * wl->n[1] + d[2] * wl->n[2];
+        if (h >= r)
+            return 0;
+    } else if (wl->type == 1) {
+        double dx = x[0] - wl->p[0], dy = x[1] - wl->p[1], R = wl->spec.radius - r;
+        if (R > 0.0 && dx * dx + dy * dy <= R * R)
+            return 0;
+    }
+    return dem_wall_type_get(wl->type)->overlap(wl, x, r, delta, n) && *delta > 0.0;
 }
 
 /* step.c */

@@ -92,11 +92,9 @@ int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err)
     GROWP(pta);
     GROWP(ptr);
     GROWP(pfn);
-    GROWP(pen);
     GROWP(pcontact);
     GROWP(rev);
 #undef GROWP
-    memset(w->pen, 0, cap * sizeof *w->pen);
     w->pcap = cap;
     return CORE_OK;
 }
@@ -503,7 +501,6 @@ int dem_neighbours_build(dem_world *w, core_error *err)
             w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
             w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
             w->pcontact[p] = 0;
-            w->pen[p] = 0.0;
             w->pfn[p] = 0.0;
         }
     if (dem_neighbours_index(w)) {

@@ -18,10 +18,34 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
         e->kinetic_rot += 0.5 * I * dem_dot(w->w[i], w->w[i]);
         e->potential -= w->m[i] * dem_dot(w->opt.gravity, w->x[i]);
     }
-    for (size_t p = 0; p < w->npairs; p++)
-        if (w->pcontact[p])
-            e->elastic += w->pen[p];
-    e->elastic += w->wall_elastic;
+    /* elastic: Hertz potential (8/15) Y* sqrt(R*) d^(5/2) and the tangential
+     * spring 1/2 k_t xi^2, k_t = 8 G* sqrt(R* d), from the current geometry */
+    for (size_t p = 0; p < w->npairs; p++) {
+        if (!w->pcontact[p])
+            continue;
+        size_t i = (size_t)w->pi[p], j = (size_t)w->pj[p];
+        double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
+        dem_min_image(w, d);
+        double cut = w->r[i] + w->r[j], delta = cut - sqrt(dem_dot(d, d));
+        if (delta <= 0.0)
+            continue;
+        const dem_pair_props *pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
+        double reff = w->r[i] * w->r[j] / cut;
+        e->elastic += dem_hertz_energy(pp->Y, reff, delta) +
+                      4.0 * pp->G * sqrt(reff * delta) * dem_dot(w->hist[p], w->hist[p]);
+    }
+    for (size_t i = 0; i < w->n; i++)
+        for (int k = 0; k < w->nwalls; k++) {
+            const dem_wall *wl = &w->walls[k];
+            double delta, nrm[3];
+            if (!dem_wall_type_get(wl->type)->overlap(wl, w->x[i], w->r[i], &delta, nrm) ||
+                delta <= 0.0)
+                continue;
+            const dem_pair_props *pp = &w->pp[w->mat_of[i]][wl->spec.material];
+            const double *h = w->whist[i * DEM_MAX_WALLS + k];
+            e->elastic += dem_hertz_energy(pp->Y, w->r[i], delta) +
+                          4.0 * pp->G * sqrt(w->r[i] * delta) * dem_dot(h, h);
+        }
     for (int k = 0; k < w->nwalls; k++)
         e->wall_work += w->walls[k].work;
 }

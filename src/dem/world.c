@@ -23,8 +23,8 @@ int dem_world_create(dem_world **out, const dem_options *opt, core_error *err)
     if (!(opt->dt_fraction > 0.0 && opt->dt_fraction <= 1.0))
         return core_error_set(err, CORE_EINVAL, "dt_fraction must be in (0, 1] (found %g)",
                               opt->dt_fraction);
-    if (!(opt->overlap_limit > 0.0 && opt->overlap_limit <= 1.0))
-        return core_error_set(err, CORE_EINVAL, "overlap_limit must be in (0, 1] (found %g)",
+    if (!(opt->overlap_limit > 0.0 && opt->overlap_limit <= 2.0))
+        return core_error_set(err, CORE_EINVAL, "overlap_limit must be in (0, 2] (found %g)",
                               opt->overlap_limit);
     if (opt->skin < 0.0 || opt->dt < 0.0 || !(opt->v_impact > 0.0))
         return core_error_set(err, CORE_EINVAL, "skin and dt must be >= 0 and v_impact > 0");
@@ -56,7 +56,7 @@ static void free_arrays(dem_world *w)
     void *arrays[] = {w->x,  w->v,    w->w,     w->f,      w->t,   w->xref, w->r,    w->m,
                       w->inv_m, w->inv_I, w->mat_of, w->group, w->id, w->whist, w->wrhist,
                       w->pi, w->pj,   w->hist,  w->rhist,  w->pf,  w->pta,  w->ptr,  w->pfn,
-                      w->pen, w->pcontact, w->row, w->rev_start, w->rev, w->wblk};
+                      w->pcontact, w->row, w->rev_start, w->rev, w->wblk};
     for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
         core_free(arrays[i]);
 }
@@ -97,6 +97,7 @@ void dem_pair_props_update(dem_world *w)
                 p->mu_r = 0.5 * (A->rolling_friction + B->rolling_friction);
             }
             p->beta = beta_of(p->e);
+            p->sqrt_st_sn = sqrt(4.0 * p->G / p->Y);
             if (p->mu_r > 0.0)
                 w->rolling = 1;
         }
@@ -566,7 +567,7 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
     w->whist = w->wrhist = NULL;
     w->pi = w->pj = NULL;
     w->hist = w->rhist = w->pf = w->pta = w->ptr = NULL;
-    w->pfn = w->pen = NULL;
+    w->pfn = NULL;
     w->pcontact = NULL;
     w->row = w->rev_start = NULL;
     w->rev = NULL;

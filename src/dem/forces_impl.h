@@ -1,0 +1,189 @@
+/*
+ * forces_impl.h - the force evaluation of one step, as a template: a contact
+ * law's file defines DEM_EVAL (its static evaluation function) and
+ * DEM_FORCES_NAME and includes this, so the law is inlined into the loops.
+ *
+ * Determinism: the pair loop writes each pair's force into the pair's own
+ * slot; each particle then sums its pairs in list order (owned pairs, then
+ * the pairs where it is the partner).  The wall reactions are summed per
+ * fixed block of DEM_BLOCK particles and the blocks in order.  No atomics on
+ * floating point, so any thread count gives the same bits.
+ */
+#include <string.h>
+
+#ifndef DEM_EVAL
+#error "define DEM_EVAL and DEM_FORCES_NAME before including forces_impl.h"
+#endif
+
+static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
+{
+    size_t need = nblk * (size_t)(w->nwalls + 1) * 5;
+    if (need <= w->wblk_cap)
+        return CORE_OK;
+    double *q = core_realloc(w->wblk, need * sizeof *q);
+    if (!q)
+        return core_error_set(err, CORE_ENOMEM, "out of memory for wall reductions");
+    w->wblk = q;
+    w->wblk_cap = need;
+    return CORE_OK;
+}
+
+static int DEM_FORCES_NAME(dem_world *w, core_error *err)
+{
+    const size_t n = w->n, np = w->npairs;
+    const int nt = DEM_NT(w);
+    const double dt = w->dt;
+    const double lim = w->opt.overlap_limit;
+    const int rolling = w->rolling;
+    size_t bad_pair = SIZE_MAX;
+
+    /* 1. pair forces into pair slots */
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_pair) if (n > DEM_PAR_MIN)
+    for (size_t p = 0; p < np; p++) {
+        const int32_t i = w->pi[p], j = w->pj[p];
+        double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
+        dem_min_image(w, d);
+        const double cut = w->r[i] + w->r[j];
+        const double d2 = dem_dot(d, d);
+        if (d2 >= cut * cut) {
+            if (w->pcontact[p]) {
+                w->pcontact[p] = 0;
+                w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
+                w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
+                w->pfn[p] = 0.0;
+            }
+            continue;
+        }
+        const double dist = sqrt(d2);
+        dem_contact_in in;
+        in.delta = cut - dist;
+        const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
+        for (int k = 0; k < 3; k++) {
+            in.n[k] = d[k] * inv;
+            in.vr[k] = w->v[i][k] - w->v[j][k];
+            in.wr[k] = w->r[i] * w->w[i][k] + w->r[j] * w->w[j][k];
+            in.wroll[k] = w->w[i][k] - w->w[j][k];
+        }
+        in.reff = w->r[i] * w->r[j] / cut;
+        in.meff = w->m[i] * w->m[j] / (w->m[i] + w->m[j]);
+        in.pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
+        in.dt = dt;
+        dem_contact_out out;
+        DEM_EVAL(&in, w->hist[p], rolling ? w->rhist[p] : NULL, &out);
+        for (int k = 0; k < 3; k++) {
+            w->pf[p][k] = out.f[k];
+            w->pta[p][k] = out.t_arm[k];
+            w->ptr[p][k] = out.t_roll[k];
+        }
+        w->pfn[p] = out.fn;
+        w->pcontact[p] = 1;
+        if (in.delta > lim * fmin(w->r[i], w->r[j]) && p < bad_pair)
+            bad_pair = p;
+    }
+    if (bad_pair != SIZE_MAX) {
+        size_t i = (size_t)w->pi[bad_pair], j = (size_t)w->pj[bad_pair];
+        double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
+        dem_min_image(w, d);
+        double delta = w->r[i] + w->r[j] - sqrt(dem_dot(d, d));
+        return core_error_set(err, CORE_EFAIL,
+                              "unstable: at step %llu particles %llu and %llu (r = %.4g, %.4g m) "
+                              "overlap by %.4g m, %.3g of the smaller radius (limit %.3g), dt = "
+                              "%.4g s (safe limit %.4g s)",
+                              (unsigned long long)w->step, (unsigned long long)w->id[i],
+                              (unsigned long long)w->id[j], w->r[i], w->r[j], delta,
+                              delta / fmin(w->r[i], w->r[j]), lim, dt, w->dt_limit);
+    }
+
+    /* 2. per particle: sum pairs in list order, walls, gravity */
+    const size_t nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK;
+    const int nw = w->nwalls;
+    const size_t stride = (size_t)(nw + 1) * 5;
+    int rc = dem_wblk_reserve(w, nblk > 0 ? nblk : 1, err);
+    if (rc)
+        return rc;
+    size_t bad_wall = SIZE_MAX;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_wall) if (nblk > 1)
+    for (size_t b = 0; b < nblk; b++) {
+        double *acc = &w->wblk[b * stride];
+        memset(acc, 0, stride * sizeof *acc);
+        size_t i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
+        for (size_t i = b * DEM_BLOCK; i < i1; i++) {
+            double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+            const double ri = w->r[i];
+            for (size_t p = w->row[i]; p < w->row[i + 1]; p++) {
+                if (!w->pcontact[p])
+                    continue;
+                for (int k = 0; k < 3; k++) {
+                    F[k] += w->pf[p][k];
+                    T[k] += -ri * w->pta[p][k] + w->ptr[p][k];
+                }
+            }
+            for (size_t q = w->rev_start[i]; q < w->rev_start[i + 1]; q++) {
+                size_t p = w->rev[q];
+                if (!w->pcontact[p])
+                    continue;
+                for (int k = 0; k < 3; k++) {
+                    F[k] -= w->pf[p][k];
+                    T[k] += -ri * w->pta[p][k] - w->ptr[p][k];
+                }
+            }
+            for (int k = 0; k < nw; k++) {
+                const dem_wall *wl = &w->walls[k];
+                double *h = w->whist[i * DEM_MAX_WALLS + k];
+                double *rh = w->wrhist[i * DEM_MAX_WALLS + k];
+                dem_contact_in in;
+                if (!dem_wall_contact(wl, w->x[i], ri, &in.delta, in.n)) {
+                    /* no contact: the history is cleared (written only when set) */
+                    if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0)
+                        h[0] = h[1] = h[2] = 0.0;
+                    if (rolling)
+                        rh[0] = rh[1] = rh[2] = 0.0;
+                    continue;
+                }
+                for (int c = 0; c < 3; c++) {
+                    in.vr[c] = w->v[i][c] - wl->v[c];
+                    in.wr[c] = ri * w->w[i][c];
+                    in.wroll[c] = w->w[i][c];
+                }
+                in.reff = ri;
+                in.meff = w->m[i];
+                in.pp = &w->pp[w->mat_of[i]][wl->spec.material];
+                in.dt = dt;
+                dem_contact_out out;
+                DEM_EVAL(&in, h, rolling ? rh : NULL, &out);
+                for (int c = 0; c < 3; c++) {
+                    F[c] += out.f[c];
+                    T[c] += -ri * out.t_arm[c] + out.t_roll[c];
+                    acc[k * 5 + c] -= out.f[c];
+                }
+                acc[k * 5 + 3] += dem_dot(out.f, wl->v); /* power on the particles */
+                if (in.delta > lim * ri && i < bad_wall)
+                    bad_wall = i;
+            }
+            const double mi = w->m[i];
+            for (int k = 0; k < 3; k++) {
+                w->f[i][k] = F[k] + mi * w->opt.gravity[k];
+                w->t[i][k] = T[k];
+            }
+        }
+    }
+    /* 3. wall reactions, blocks in order */
+    for (int k = 0; k < nw; k++) {
+        double s[5] = {0, 0, 0, 0, 0};
+        for (size_t b = 0; b < nblk; b++)
+            for (int c = 0; c < 5; c++)
+                s[c] += w->wblk[b * stride + (size_t)k * 5 + c];
+        for (int c = 0; c < 3; c++)
+            w->walls[k].force[c] = s[c];
+        w->walls[k].work += s[3] * dt;
+    }
+    if (bad_wall != SIZE_MAX)
+        return core_error_set(err, CORE_EFAIL,
+                              "unstable: at step %llu particle %llu (r = %.4g m) overlaps a wall "
+                              "by more than %.3g of its radius, dt = %.4g s (safe limit %.4g s)",
+                              (unsigned long long)w->step, (unsigned long long)w->id[bad_wall],
+                              w->r[bad_wall], lim, dt, w->dt_limit);
+    w->forces_valid = 1;
+    return CORE_OK;
+}
+
