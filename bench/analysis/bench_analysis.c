@@ -110,9 +110,10 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
         p.hi[a] = 1;
     }
     double *t = malloc(sizeof *t * (size_t)reps), *tw = malloc(sizeof *tw * (size_t)reps);
+    double *tc = malloc(sizeof *tc * (size_t)reps);
     double solid = 0;
     for (int r = 0; r < reps; r++) {
-        double t0 = core_time_wall(), wsum = 0;
+        double t0 = core_time_wall(), c0 = core_time_cpu(), wsum = 0;
         an_grid g;
         an_slicer *s;
         an_image img;
@@ -122,11 +123,11 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
             fprintf(stderr, "voxels: %s\n", err.msg);
             return 1;
         }
-        solid = 0;
         for (int k = 0; k < an_slicer_count(s); k++) {
             char path[1200];
             an_slicer_render(s, k, &img, &err);
-            solid += an_image_solid_fraction(&img);
+            if (r == 0 && k == an_slicer_count(s) / 2) /* one layer, outside the hot path */
+                solid = an_image_solid_fraction(&img);
             snprintf(path, sizeof path, "%s/z%04d.png", dir, k);
             double w0 = core_time_wall();
             if (io_png_write_gray(path, img.w, img.h, img.px, 1, 1, &err)) {
@@ -138,12 +139,15 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
         an_image_destroy(&img);
         an_slicer_destroy(s);
         t[r] = core_time_wall() - t0;
+        tc[r] = core_time_cpu() - c0;
         tw[r] = wsum;
     }
     *sec = median(t, reps);
+    double cpu = median(tc, reps);
     printf("voxels: %zu spheres -> %d^3 voxels, %d z sections written as 1-bit PNG: median %.3f s "
-           "wall, of which PNG writing %.3f s (solid fraction %.3f)\n",
-           nsph, nvox, nvox, *sec, median(tw, reps), solid / nvox);
+           "wall (%.3f s CPU), of which PNG writing %.3f s wall (mid-layer solid fraction %.3f)\n",
+           nsph, nvox, nvox, *sec, cpu, median(tw, reps), solid);
+    free(tc);
     free(t);
     free(tw);
     an_packing_free(&p);
