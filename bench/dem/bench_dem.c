@@ -8,6 +8,11 @@
  *
  *   suffsim_dem_bench --case A|B|C [--smoke] [--threads N] [--data FILE]
  *                     [--steps N] [--mass KG]
+ *   suffsim_dem_bench --scale N [--steps S] [--threads T]
+ *
+ * --scale: the linear-scaling measurement: N spheres of the B soil (PSD2
+ * after F4) placed at random at solid fraction 0.30 in a periodic cube (as
+ * problem D), no gravity, random velocities of 0.1 m/s, S steps (200).
  */
 #include "dem.h"
 
@@ -123,12 +128,83 @@ static void die(const char *what, const core_error *e)
     exit(1);
 }
 
+static int scale_run(size_t n, uint64_t steps, int threads)
+{
+    bcase c;
+    make_case("B", 0, &c);
+    c.mass = 1e9; /* shares only */
+    /* radii with the B shares by mass: draw fraction by its number share */
+    double num[4], tot = 0;
+    for (int k = 0; k < 4; k++) {
+        double rm = 0.5 * (c.f[k].rmin + c.f[k].rmax);
+        num[k] = c.f[k].share / (rm * rm * rm);
+        tot += num[k];
+    }
+    double *r = malloc(n * sizeof *r), vol = 0;
+    core_rng rng;
+    core_rng_init(&rng, 2016, 5);
+    for (size_t i = 0; i < n; i++) {
+        double u = core_rng_uniform(&rng) * tot;
+        int k = 0;
+        while (k < 3 && u > num[k]) {
+            u -= num[k];
+            k++;
+        }
+        r[i] = c.f[k].rmin == c.f[k].rmax ? c.f[k].rmin
+                                          : core_rng_range(&rng, c.f[k].rmin, c.f[k].rmax);
+        vol += 4.0 / 3.0 * M_PI * r[i] * r[i] * r[i];
+    }
+    double L = cbrt(vol / 0.30);
+    core_error e;
+    core_error_clear(&e);
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    o.threads = threads;
+    for (int k = 0; k < 3; k++) {
+        o.periodic[k] = 1;
+        o.box_hi[k] = L;
+    }
+    dem_world *w;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.density = 2520;
+    if (dem_world_create(&w, &o, &e) || dem_world_add_material(w, &m, NULL, &e))
+        die("create", &e);
+    dem_insert_spec ins = {DEM_REGION_BOX, {0, 0, 0}, {L, L, L}, {0, 0}, 0, 42, 2, 100000};
+    double t0 = core_time_wall();
+    if (dem_world_insert(w, &ins, n, r, NULL, NULL, NULL, &e))
+        die("insert", &e);
+    double t_ins = core_time_wall() - t0;
+    for (uint64_t id = 0; id < n; id++) {
+        double v[3];
+        for (int k = 0; k < 3; k++)
+            v[k] = core_rng_range(&rng, -0.1, 0.1);
+        if (dem_world_set_velocity(w, id, v, NULL, &e))
+            die("velocity", &e);
+    }
+    if (dem_world_step(w, 1, &e))
+        die("step", &e);
+    t0 = core_time_wall();
+    if (dem_world_step(w, steps, &e))
+        die("step", &e);
+    double loop = core_time_wall() - t0;
+    dem_contact_stats cs;
+    dem_world_get_contact_stats(w, &cs);
+    printf("scale particles=%zu steps=%llu seconds=%.3f pps=%.6g box=%.4g contacts=%zu "
+           "insert_seconds=%.3f threads=%d\n",
+           n, (unsigned long long)steps, loop, (double)n * steps / loop, L, cs.contacts, t_ins,
+           threads);
+    free(r);
+    dem_world_destroy(w);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *cname = "A", *data = NULL;
     int smoke = 0, threads = 1;
     long long steps_opt = -1;
     double mass_opt = 0;
+    size_t scale = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--case") == 0 && i + 1 < argc)
             cname = argv[++i];
@@ -142,12 +218,16 @@ int main(int argc, char **argv)
             steps_opt = atoll(argv[++i]);
         else if (strcmp(argv[i], "--mass") == 0 && i + 1 < argc)
             mass_opt = atof(argv[++i]);
+        else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc)
+            scale = (size_t)atoll(argv[++i]);
         else {
             fprintf(stderr, "usage: suffsim_dem_bench --case A|B|C [--smoke] [--threads N] "
                             "[--data FILE] [--steps N] [--mass KG]\n");
             return 2;
         }
     }
+    if (scale)
+        return scale_run(scale, steps_opt > 0 ? (uint64_t)steps_opt : 200, threads);
     bcase c;
     if (make_case(cname, smoke, &c)) {
         fprintf(stderr, "suffsim_dem_bench: unknown case '%s'\n", cname);

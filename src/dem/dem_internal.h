@@ -105,6 +105,7 @@ typedef struct dem_grid {
     uint64_t *sort_key;               /* spatial sort scratch */
     size_t *perm;
     void *scratch;                    /* permutation scratch, 3 doubles per particle */
+    size_t scratch_cap;               /* doubles in scratch */
     size_t *at;                       /* id -> index */
     size_t atcap;
 } dem_grid;
@@ -133,7 +134,8 @@ struct dem_world {
     int *mat_of, *group;
     uint64_t *id;
     uint64_t next_id;
-    double (*whist)[3];    /* wall tangential history, n * DEM_MAX_WALLS */
+    double (*whist)[3];    /* wall tangential history, n * wstride */
+    int wstride;           /* wall history slots per particle (>= nwalls) */
     double (*wrhist)[3];   /* wall rolling history */
 
     /* pairs (half list, CSR by owner) */
@@ -176,6 +178,8 @@ struct dem_world {
 
 /* world.c */
 int dem_world_reserve(dem_world *w, size_t n, core_error *err);
+/* Make room for `slots` walls' history per particle. */
+int dem_world_wall_slots(dem_world *w, int slots, core_error *err);
 void dem_pair_props_update(dem_world *w);
 int dem_world_ensure_timestep(dem_world *w, core_error *err);
 

@@ -28,6 +28,51 @@ static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
     return CORE_OK;
 }
 
+#define DEM_CAT2(a, b) a##b
+#define DEM_CAT(a, b) DEM_CAT2(a, b)
+
+/* One pair: 1 and its force when in contact; a pair that has separated
+ * loses its history. */
+static inline __attribute__((always_inline)) int DEM_CAT(DEM_FORCES_NAME, _pair)(
+    dem_world *w, size_t p, int rolling, dem_contact_out *out, double *delta)
+{
+    const int32_t i = w->pi[p], j = w->pj[p];
+    double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
+    dem_min_image(w, d);
+    const double cut = w->r[i] + w->r[j];
+    const double d2 = dem_dot(d, d);
+    if (d2 >= cut * cut) {
+        if (w->pcontact[p]) {
+            w->pcontact[p] = 0;
+            w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
+            w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
+            w->pfn[p] = 0.0;
+        }
+        return 0;
+    }
+    const double dist = sqrt(d2);
+    dem_contact_in in;
+    in.delta = cut - dist;
+    const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
+    for (int k = 0; k < 3; k++) {
+        in.n[k] = d[k] * inv;
+        in.vr[k] = w->v[i][k] - w->v[j][k];
+        in.wr[k] = w->r[i] * w->w[i][k] + w->r[j] * w->w[j][k];
+        in.wroll[k] = w->w[i][k] - w->w[j][k];
+    }
+    in.reff = w->r[i] * w->r[j] / cut;
+    in.meff = w->m[i] * w->m[j] / (w->m[i] + w->m[j]);
+    in.pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
+    in.dt = w->dt;
+    DEM_EVAL(&in, w->hist[p], rolling ? w->rhist[p] : NULL, out);
+    for (int k = 0; k < 3; k++)
+        w->pf[p][k] = out->f[k];
+    w->pfn[p] = out->fn;
+    w->pcontact[p] = 1;
+    *delta = in.delta;
+    return 1;
+}
+
 static int DEM_FORCES_NAME(dem_world *w, core_error *err)
 {
     const size_t n = w->n, np = w->npairs;
@@ -35,50 +80,46 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     const double dt = w->dt;
     const double lim = w->opt.overlap_limit;
     const int rolling = w->rolling;
+    /* one thread: accumulate in the pair loop, in pair order; several: pair
+     * slots, then each particle merges its owned and partner pairs in pair
+     * order - the same additions in the same order, so the same bits */
+    const int serial = nt == 1 || n <= DEM_PAR_MIN;
     size_t bad_pair = SIZE_MAX;
 
-    /* 1. pair forces into pair slots */
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_pair) if (n > DEM_PAR_MIN)
-    for (size_t p = 0; p < np; p++) {
-        const int32_t i = w->pi[p], j = w->pj[p];
-        double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
-        dem_min_image(w, d);
-        const double cut = w->r[i] + w->r[j];
-        const double d2 = dem_dot(d, d);
-        if (d2 >= cut * cut) {
-            if (w->pcontact[p]) {
-                w->pcontact[p] = 0;
-                w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
-                w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
-                w->pfn[p] = 0.0;
+    /* 1. pair forces */
+    if (serial) {
+        memset(w->f, 0, n * sizeof *w->f);
+        memset(w->t, 0, n * sizeof *w->t);
+        for (size_t p = 0; p < np; p++) {
+            dem_contact_out out;
+            double delta;
+            if (!DEM_CAT(DEM_FORCES_NAME, _pair)(w, p, rolling, &out, &delta))
+                continue;
+            const int32_t i = w->pi[p], j = w->pj[p];
+            const double ri = w->r[i], rj = w->r[j];
+            for (int k = 0; k < 3; k++) {
+                w->f[i][k] += out.f[k];
+                w->f[j][k] -= out.f[k];
+                w->t[i][k] += -ri * out.t_arm[k] + out.t_roll[k];
+                w->t[j][k] += -rj * out.t_arm[k] - out.t_roll[k];
             }
-            continue;
+            if (delta > lim * fmin(ri, rj) && p < bad_pair)
+                bad_pair = p;
         }
-        const double dist = sqrt(d2);
-        dem_contact_in in;
-        in.delta = cut - dist;
-        const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
-        for (int k = 0; k < 3; k++) {
-            in.n[k] = d[k] * inv;
-            in.vr[k] = w->v[i][k] - w->v[j][k];
-            in.wr[k] = w->r[i] * w->w[i][k] + w->r[j] * w->w[j][k];
-            in.wroll[k] = w->w[i][k] - w->w[j][k];
+    } else {
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_pair)
+        for (size_t p = 0; p < np; p++) {
+            dem_contact_out out;
+            double delta;
+            if (!DEM_CAT(DEM_FORCES_NAME, _pair)(w, p, rolling, &out, &delta))
+                continue;
+            for (int k = 0; k < 3; k++) {
+                w->pta[p][k] = out.t_arm[k];
+                w->ptr[p][k] = out.t_roll[k];
+            }
+            if (delta > lim * fmin(w->r[w->pi[p]], w->r[w->pj[p]]) && p < bad_pair)
+                bad_pair = p;
         }
-        in.reff = w->r[i] * w->r[j] / cut;
-        in.meff = w->m[i] * w->m[j] / (w->m[i] + w->m[j]);
-        in.pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
-        in.dt = dt;
-        dem_contact_out out;
-        DEM_EVAL(&in, w->hist[p], rolling ? w->rhist[p] : NULL, &out);
-        for (int k = 0; k < 3; k++) {
-            w->pf[p][k] = out.f[k];
-            w->pta[p][k] = out.t_arm[k];
-            w->ptr[p][k] = out.t_roll[k];
-        }
-        w->pfn[p] = out.fn;
-        w->pcontact[p] = 1;
-        if (in.delta > lim * fmin(w->r[i], w->r[j]) && p < bad_pair)
-            bad_pair = p;
     }
     if (bad_pair != SIZE_MAX) {
         size_t i = (size_t)w->pi[bad_pair], j = (size_t)w->pj[bad_pair];
@@ -94,7 +135,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                               delta / fmin(w->r[i], w->r[j]), lim, dt, w->dt_limit);
     }
 
-    /* 2. per particle: sum pairs in list order, walls, gravity */
+    /* 2. per particle: pair sums, walls, gravity */
     const size_t nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK;
     const int nw = w->nwalls;
     const size_t stride = (size_t)(nw + 1) * 5;
@@ -102,7 +143,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     if (rc)
         return rc;
     size_t bad_wall = SIZE_MAX;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_wall) if (nblk > 1)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_wall) if (!serial && nblk > 1)
     for (size_t b = 0; b < nblk; b++) {
         double *acc = &w->wblk[b * stride];
         memset(acc, 0, stride * sizeof *acc);
@@ -110,27 +151,38 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
         for (size_t i = b * DEM_BLOCK; i < i1; i++) {
             double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
             const double ri = w->r[i];
-            for (size_t p = w->row[i]; p < w->row[i + 1]; p++) {
-                if (!w->pcontact[p])
-                    continue;
+            if (serial) {
                 for (int k = 0; k < 3; k++) {
-                    F[k] += w->pf[p][k];
-                    T[k] += -ri * w->pta[p][k] + w->ptr[p][k];
+                    F[k] = w->f[i][k];
+                    T[k] = w->t[i][k];
                 }
-            }
-            for (size_t q = w->rev_start[i]; q < w->rev_start[i + 1]; q++) {
-                size_t p = w->rev[q];
-                if (!w->pcontact[p])
-                    continue;
-                for (int k = 0; k < 3; k++) {
-                    F[k] -= w->pf[p][k];
-                    T[k] += -ri * w->pta[p][k] - w->ptr[p][k];
+            } else {
+                size_t a = w->row[i], ae = w->row[i + 1];
+                size_t q = w->rev_start[i], qe = w->rev_start[i + 1];
+                while (a < ae || q < qe) {
+                    if (q >= qe || (a < ae && a < w->rev[q])) {
+                        size_t p = a++;
+                        if (!w->pcontact[p])
+                            continue;
+                        for (int k = 0; k < 3; k++) {
+                            F[k] += w->pf[p][k];
+                            T[k] += -ri * w->pta[p][k] + w->ptr[p][k];
+                        }
+                    } else {
+                        size_t p = w->rev[q++];
+                        if (!w->pcontact[p])
+                            continue;
+                        for (int k = 0; k < 3; k++) {
+                            F[k] -= w->pf[p][k];
+                            T[k] += -ri * w->pta[p][k] - w->ptr[p][k];
+                        }
+                    }
                 }
             }
             for (int k = 0; k < nw; k++) {
                 const dem_wall *wl = &w->walls[k];
-                double *h = w->whist[i * DEM_MAX_WALLS + k];
-                double *rh = w->wrhist[i * DEM_MAX_WALLS + k];
+                double *h = w->whist[i * (size_t)w->wstride + k];
+                double *rh = w->wrhist[i * (size_t)w->wstride + k];
                 dem_contact_in in;
                 if (!dem_wall_contact(wl, w->x[i], ri, &in.delta, in.n)) {
                     /* no contact: the history is cleared (written only when set) */

@@ -201,8 +201,8 @@ static int spatial_sort(dem_world *w, double cell, core_error *err)
     PERMUTE(mat_of, int, 1);
     PERMUTE(group, int, 1);
     PERMUTE(id, uint64_t, 1);
-    PERMUTE(whist, double, 3 * DEM_MAX_WALLS);
-    PERMUTE(wrhist, double, 3 * DEM_MAX_WALLS);
+    PERMUTE(whist, double, 3 * (size_t)w->wstride);
+    PERMUTE(wrhist, double, 3 * (size_t)w->wstride);
     return CORE_OK;
 }
 
@@ -217,7 +217,8 @@ static int grid_alloc(dem_world *w, core_error *err)
 {
     dem_grid *g = &w->grid;
     size_t n = w->n;
-    if (n > g->cap) {
+    size_t sneed = (n + n / 2 + 16) * 3 * (size_t)(w->wstride > 1 ? w->wstride : 1);
+    if (n > g->cap || g->scratch_cap < n * 3 * (size_t)(w->wstride > 1 ? w->wstride : 1)) {
         size_t cap = n + n / 2 + 16;
         core_free(g->level);
         core_free(g->next);
@@ -228,7 +229,8 @@ static int grid_alloc(dem_world *w, core_error *err)
         g->next = core_malloc(cap * sizeof *g->next);
         g->sort_key = core_malloc(cap * sizeof *g->sort_key);
         g->perm = core_malloc(cap * sizeof *g->perm);
-        g->scratch = core_malloc(cap * 3 * DEM_MAX_WALLS * sizeof(double));
+        g->scratch = core_malloc(sneed * sizeof(double));
+        g->scratch_cap = sneed;
         if (!g->level || !g->next || !g->sort_key || !g->perm || !g->scratch) {
             g->cap = 0;
             return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");

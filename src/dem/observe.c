@@ -42,7 +42,7 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
                 delta <= 0.0)
                 continue;
             const dem_pair_props *pp = &w->pp[w->mat_of[i]][wl->spec.material];
-            const double *h = w->whist[i * DEM_MAX_WALLS + k];
+            const double *h = w->whist[i * (size_t)w->wstride + k];
             e->elastic += dem_hertz_energy(pp->Y, w->r[i], delta) +
                           4.0 * pp->G * sqrt(w->r[i] * delta) * dem_dot(h, h);
         }

@@ -102,6 +102,8 @@ int dem_world_add_wall(dem_world *w, const dem_wall_spec *spec, int *id, core_er
     int rc = kWallTypes[type].check(spec, err);
     if (rc)
         return rc;
+    if ((rc = dem_world_wall_slots(w, w->nwalls + 1, err)))
+        return rc;
     if (spec->motion == DEM_WALL_SERVO && !(spec->servo_gain > 0.0 && spec->servo_vmax > 0.0))
         return core_error_set(err, CORE_EINVAL, "servo plate: servo_gain and servo_vmax must be > 0");
     dem_wall *wl = &w->walls[w->nwalls];

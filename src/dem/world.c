@@ -183,8 +183,10 @@ int dem_world_reserve(dem_world *w, size_t n, core_error *err)
     GROW(mat_of, cap);
     GROW(group, cap);
     GROW(id, cap);
-    GROW(whist, cap * DEM_MAX_WALLS);
-    GROW(wrhist, cap * DEM_MAX_WALLS);
+    if (w->wstride < 1)
+        w->wstride = w->nwalls > 0 ? w->nwalls : 1;
+    GROW(whist, cap * (size_t)w->wstride);
+    GROW(wrhist, cap * (size_t)w->wstride);
     GROW(row, cap + 1);
     GROW(rev_start, cap + 1);
 #undef GROW
@@ -230,8 +232,8 @@ int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int
     w->group[i] = group;
     w->id[i] = w->next_id++;
     set_mass(w, i);
-    memset(&w->whist[i * DEM_MAX_WALLS], 0, DEM_MAX_WALLS * sizeof *w->whist);
-    memset(&w->wrhist[i * DEM_MAX_WALLS], 0, DEM_MAX_WALLS * sizeof *w->wrhist);
+    memset(&w->whist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->whist);
+    memset(&w->wrhist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->wrhist);
     if (id)
         *id = w->id[i];
     w->need_rebuild = 1;
@@ -240,21 +242,35 @@ int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int
     return CORE_OK;
 }
 
+static size_t index_of(const dem_world *w, uint64_t id)
+{
+    /* before the first sort ids are indices; after a build the grid maps them */
+    if (id < w->n && w->id[id] == id)
+        return (size_t)id;
+    const dem_grid *g = &w->grid;
+    if (g->at && id < g->atcap && g->at[id] < w->n && w->id[g->at[id]] == id)
+        return g->at[id];
+    for (size_t i = 0; i < w->n; i++)
+        if (w->id[i] == id)
+            return i;
+    return SIZE_MAX;
+}
+
 int dem_world_set_velocity(dem_world *w, uint64_t id, const double v[3], const double omega[3],
                            core_error *err)
 {
-    for (size_t i = 0; i < w->n; i++)
-        if (w->id[i] == id) {
-            for (int k = 0; k < 3; k++) {
-                if (v)
-                    w->v[i][k] = v[k];
-                if (omega)
-                    w->w[i][k] = omega[k];
-            }
-            w->forces_valid = 0;
-            w->e_ref_set = 0;
-            return CORE_OK;
+    size_t i = index_of(w, id);
+    if (i != SIZE_MAX) {
+        for (int k = 0; k < 3; k++) {
+            if (v)
+                w->v[i][k] = v[k];
+            if (omega)
+                w->w[i][k] = omega[k];
         }
+        w->forces_valid = 0;
+        w->e_ref_set = 0;
+        return CORE_OK;
+    }
     return core_error_set(err, CORE_EINVAL, "no particle with id %llu", (unsigned long long)id);
 }
 
@@ -291,6 +307,36 @@ int dem_world_scale_box(dem_world *w, const double factor[3], core_error *err)
     }
     w->need_rebuild = 1;
     w->e_ref_set = 0;
+    return CORE_OK;
+}
+
+int dem_world_wall_slots(dem_world *w, int slots, core_error *err)
+{
+    if (slots <= w->wstride || w->cap == 0) {
+        if (w->cap == 0 && slots > w->wstride)
+            w->wstride = slots;
+        return CORE_OK;
+    }
+    /* re-lay the wall histories with the wider stride */
+    size_t cap = w->cap, os = (size_t)w->wstride, ns = (size_t)slots;
+    double(*h)[3] = core_calloc(cap * ns, sizeof *h);
+    double(*rh)[3] = core_calloc(cap * ns, sizeof *rh);
+    if (!h || !rh) {
+        core_free(h);
+        core_free(rh);
+        return core_error_set(err, CORE_ENOMEM, "out of memory for wall contact history");
+    }
+    for (size_t i = 0; i < w->n; i++)
+        for (size_t k = 0; k < os; k++)
+            for (int c = 0; c < 3; c++) {
+                h[i * ns + k][c] = w->whist[i * os + k][c];
+                rh[i * ns + k][c] = w->wrhist[i * os + k][c];
+            }
+    core_free(w->whist);
+    core_free(w->wrhist);
+    w->whist = h;
+    w->wrhist = rh;
+    w->wstride = slots;
     return CORE_OK;
 }
 
@@ -504,8 +550,8 @@ int dem_world_save(const dem_world *w, void **buf, size_t *len, core_error *err)
     put(&b, w->mat_of, n * sizeof *w->mat_of);
     put(&b, w->group, n * sizeof *w->group);
     put(&b, w->id, n * sizeof *w->id);
-    put(&b, w->whist, n * DEM_MAX_WALLS * sizeof *w->whist);
-    put(&b, w->wrhist, n * DEM_MAX_WALLS * sizeof *w->wrhist);
+    put(&b, w->whist, n * (size_t)w->wstride * sizeof *w->whist);
+    put(&b, w->wrhist, n * (size_t)w->wstride * sizeof *w->wrhist);
     put(&b, w->pi, np * sizeof *w->pi);
     put(&b, w->pj, np * sizeof *w->pj);
     put(&b, w->hist, np * sizeof *w->hist);
@@ -593,8 +639,8 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
               get(&b, w->t, n * sizeof *w->t) | get(&b, w->xref, n * sizeof *w->xref) |
               get(&b, w->r, n * sizeof *w->r) | get(&b, w->mat_of, n * sizeof *w->mat_of) |
               get(&b, w->group, n * sizeof *w->group) | get(&b, w->id, n * sizeof *w->id) |
-              get(&b, w->whist, n * DEM_MAX_WALLS * sizeof *w->whist) |
-              get(&b, w->wrhist, n * DEM_MAX_WALLS * sizeof *w->wrhist) |
+              get(&b, w->whist, n * (size_t)w->wstride * sizeof *w->whist) |
+              get(&b, w->wrhist, n * (size_t)w->wstride * sizeof *w->wrhist) |
               get(&b, w->pi, np * sizeof *w->pi) | get(&b, w->pj, np * sizeof *w->pj) |
               get(&b, w->hist, np * sizeof *w->hist) | get(&b, w->rhist, np * sizeof *w->rhist) |
               get(&b, w->pf, np * sizeof *w->pf) | get(&b, w->pfn, np * sizeof *w->pfn) |

@@ -512,3 +512,26 @@ TEST(verify_unknown_group_is_an_error)
     CHECK_EQ_INT(dem_verify_run("nosuch", 0, NULL, NULL, &failed, &e), CORE_EINVAL);
     CHECK_CONTAINS(e.msg, "impact");
 }
+
+TEST(wall_added_after_particles_keeps_their_wall_history)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.energy_check = 0;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT, cy = DEM_WALL_SPEC_INIT;
+    cy.type = "cylinder";
+    cy.radius = 0.01;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    double x[3] = {0, 0, 0.002 - 1e-6}, v[3] = {0.05, 0, 0};
+    CHECK(dem_world_add_particle(w, x, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_set_velocity(w, 0, v, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 20, &e) == 0);
+    double h0[3] = {w->whist[0][0], w->whist[0][1], w->whist[0][2]};
+    CHECK(h0[0] != 0.0);
+    CHECK(dem_world_add_wall(w, &cy, NULL, &e) == 0);
+    CHECK(w->wstride >= 2);
+    CHECK(w->whist[0][0] == h0[0] && w->whist[0][1] == h0[1] && w->whist[0][2] == h0[2]);
+    CHECK(dem_world_step(w, 20, &e) == 0);
+    dem_world_destroy(w);
+}
