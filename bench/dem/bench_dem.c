@@ -184,15 +184,16 @@ static int scale_run(size_t n, uint64_t steps, int threads)
     if (dem_world_step(w, 1, &e))
         die("step", &e);
     t0 = core_time_wall();
+    double c0 = core_time_cpu();
     if (dem_world_step(w, steps, &e))
         die("step", &e);
-    double loop = core_time_wall() - t0;
+    double loop = core_time_wall() - t0, cpu = core_time_cpu() - c0;
     dem_contact_stats cs;
     dem_world_get_contact_stats(w, &cs);
-    printf("scale particles=%zu steps=%llu seconds=%.3f pps=%.6g box=%.4g contacts=%zu "
-           "insert_seconds=%.3f threads=%d\n",
-           n, (unsigned long long)steps, loop, (double)n * steps / loop, L, cs.contacts, t_ins,
-           threads);
+    printf("scale particles=%zu steps=%llu seconds=%.3f pps=%.6g cpu_seconds=%.3f cpu_pps=%.6g "
+           "box=%.4g contacts=%zu insert_seconds=%.3f threads=%d\n",
+           n, (unsigned long long)steps, loop, (double)n * steps / loop, cpu,
+           (double)n * steps / cpu, L, cs.contacts, t_ins, threads);
     free(r);
     dem_world_destroy(w);
     return 0;
@@ -279,6 +280,7 @@ int main(int argc, char **argv)
     uint64_t steps = 0;
     int settled = 1;
     t0 = core_time_wall();
+    double c0 = core_time_cpu();
     if (c.fixed_steps) {
         if (dem_world_step(w, c.fixed_steps, &e))
             die("step", &e);
@@ -291,7 +293,7 @@ int main(int argc, char **argv)
         else if (rc)
             die("settle", &e);
     }
-    double loop = core_time_wall() - t0;
+    double loop = core_time_wall() - t0, cpu = core_time_cpu() - c0;
     double dmax = 0.0;
     dem_particles p;
     dem_world_get_particles(w, &p);
@@ -301,10 +303,12 @@ int main(int argc, char **argv)
     double por = H > 0 ? 1.0 - dem_world_solid_volume(w) / (M_PI * c.R * c.R * H) : NAN;
     dem_contact_stats cs;
     dem_world_get_contact_stats(w, &cs);
-    printf("case=%s particles=%zu steps=%llu dt=%.6g seconds=%.3f pps=%.6g settled=%d "
+    printf("case=%s particles=%zu steps=%llu dt=%.6g seconds=%.3f pps=%.6g cpu_seconds=%.3f "
+           "cpu_pps=%.6g settled=%d "
            "bed_height=%.6g porosity=%.6g coordination=%.4g insert_seconds=%.3f threads=%d R=%.6g "
            "d_max=%.6g fixed=%llu t_min=%.6g\n",
-           c.name, p.n, (unsigned long long)steps, ti.dt, loop, (double)p.n * steps / loop, settled,
+           c.name, p.n, (unsigned long long)steps, ti.dt, loop, (double)p.n * steps / loop, cpu,
+           (double)p.n * steps / cpu, settled,
            H, por, cs.coordination, t_ins, threads, c.R, dmax, (unsigned long long)c.fixed_steps,
            smoke ? 0.0 : c.t_min);
     free(radii);
