@@ -235,11 +235,18 @@ TEST(ch_equals_python_transcription_of_appendix_c3)
         fprintf(stderr, "SKIPPED: /usr/bin/python3 lacks numpy or scikit-image\n");
         return;
     }
-    enum { NIMG = 11 };
+    enum { NIMG = 17 };
     an_image imgs[NIMG];
     core_error err;
-    const int size[NIMG][2] = {{100, 100}, {131, 97}, {97, 131},  {64, 64}, {100, 100}, {100, 100},
-                               {60, 60},   {60, 60},  {200, 200}, {73, 73}, {100, 100}};
+    /* the last six: random sizes 20..150 and fills (a property sweep) */
+    int size[NIMG][2] = {{100, 100}, {131, 97}, {97, 131}, {64, 64}, {100, 100}, {100, 100},
+                         {60, 60},   {60, 60},  {200, 200}, {73, 73}, {100, 100}};
+    core_rng srng;
+    core_rng_init(&srng, 55, 5);
+    for (int i = 11; i < NIMG; i++) {
+        size[i][0] = 20 + (int)core_rng_below(&srng, 131);
+        size[i][1] = 20 + (int)core_rng_below(&srng, 131);
+    }
     for (int i = 0; i < NIMG; i++)
         CHECK(an_image_create(&imgs[i], size[i][0], size[i][1], &err) == 0);
     random_particles(&imgs[0], 1, 2, 9, 0.5, 1); /* the thesis's 100 px sections */
@@ -255,6 +262,10 @@ TEST(ch_equals_python_transcription_of_appendix_c3)
     random_particles(&imgs[8], 5, 3, 12, 0.55, 2.5); /* elongated, for orientation */
     random_particles(&imgs[9], 6, 1, 4, 0.3, 1);
     random_particles(&imgs[10], 7, 8, 20, 0.2, 1); /* sparse skeleton-like */
+    for (int i = 11; i < NIMG; i++)
+        random_particles(&imgs[i], 100 + i, 1 + core_rng_uniform(&srng) * 3,
+                         4 + core_rng_uniform(&srng) * 10, core_rng_range(&srng, 0.05, 0.8),
+                         1 + core_rng_uniform(&srng) * 2);
     const char *psets[] = {"number,porosity,diameter",
                            "number,porosity,diameter,distance,orientation,eccentricity,fractal",
                            "porosity",
@@ -266,7 +277,7 @@ TEST(ch_equals_python_transcription_of_appendix_c3)
     snprintf(manifest, sizeof manifest, "%s/manifest.txt", th_tmp_dir());
     FILE *mf = fopen(manifest, "w");
     CHECK(mf != NULL);
-    oracle_case cases[200];
+    oracle_case cases[7 * 2 * NIMG + 8];
     int ncase = 0;
     for (int i = 0; i < NIMG; i++) {
         snprintf(path, sizeof path, "%s/img%d.raw", th_tmp_dir(), i);
