@@ -306,14 +306,38 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     if (o.compaction_stress > 0) {
         double target = o.compaction_stress * M_PI * R * R;
         dem_wall_spec plate = DEM_WALL_SPEC_INIT;
-        plate.point[2] = top_of_bed(w) + 0.5 * rmax;
+        plate.point[2] = top_of_bed(w); /* touching the highest particle */
         plate.normal[2] = -1.0;
         plate.radius = R;
         plate.material = mid;
         plate.motion = DEM_WALL_SERVO;
         plate.target_force = target;
         plate.servo_vmax = o.plate_speed;
-        plate.servo_gain = o.plate_speed / target;
+        /* Servo gain g (m/s per N): full speed at zero force for large
+         * targets, but stable.  The plate force answers the plate speed at
+         * once through the contact damping gamma_n, so g gamma_n < 1 or the
+         * servo flips sign every step; and g k dt < 0.2 for the contact
+         * stiffness k.  Both at the target force on the largest particle
+         * (Hertz F = K d^1.5, K = 4/3 E* sqrt(r); S_n = 2 E* sqrt(r d);
+         * gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m), the LIGGGHTS damping),
+         * k shared by about N = (R / r_max)^2 top particles. */
+        double estar = o.material.youngs / (2.0 * (1.0 - o.material.poisson * o.material.poisson));
+        double K = 4.0 / 3.0 * estar * sqrt(rmax);
+        double ntop = (R / rmax) * (R / rmax);
+        if (ntop < 1)
+            ntop = 1;
+        double k_est = 1.5 * pow(K, 2.0 / 3.0) * cbrt(target) * pow(ntop, 2.0 / 3.0);
+        double d_t = pow(target / K, 2.0 / 3.0);
+        double s_n = 2.0 * estar * sqrt(rmax * d_t);
+        double le = log(o.material.restitution);
+        double beta = fabs(le) / sqrt(le * le + M_PI * M_PI);
+        double mmax = p->density * 4.0 / 3.0 * M_PI * rmax * rmax * rmax;
+        double gamma = 2.0 * sqrt(5.0 / 6.0) * beta * sqrt(s_n * mmax);
+        double g = o.plate_speed / target;
+        g = fmin(g, 0.2 / (k_est * res->dt));
+        if (gamma > 0)
+            g = fmin(g, 0.3 / gamma);
+        plate.servo_gain = g;
         int pid;
         if ((rc = dem_world_add_wall(w, &plate, &pid, err)))
             goto out;

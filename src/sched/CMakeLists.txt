@@ -4,7 +4,7 @@ add_library(suffsim_sched STATIC ${SUFFSIM_SCHED_SOURCES})
 add_dependencies(suffsim_sched suffsim_version_header)
 target_include_directories(suffsim_sched PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(suffsim_sched PUBLIC suffsim_io suffsim_psd suffsim_core m)
+target_link_libraries(suffsim_sched PUBLIC suffsim_pack suffsim_analysis suffsim_dem suffsim_io suffsim_psd suffsim_core m)
 # Study archives (src/io/archive.c) are gzip-compressed: zlib is linked here,
 # into suffsim_io's interface, so the top-level CMakeLists stays as it is.
 find_package(ZLIB REQUIRED)

@@ -9,10 +9,18 @@
 
 extern const sched_job_type sched_job_synthetic;
 extern const sched_job_type sched_job_criteria;
+extern const sched_job_type sched_job_pa;
+extern const sched_job_type sched_job_sft;
+extern const sched_job_type sched_job_mfba;
+extern const sched_job_type sched_job_lattice;
 
 const sched_job_type *const sched_job_types[] = {
     &sched_job_synthetic,
     &sched_job_criteria,
+    &sched_job_pa,
+    &sched_job_sft,
+    &sched_job_mfba,
+    &sched_job_lattice,
     NULL,
 };
 

@@ -1,0 +1,346 @@
+/*
+ * job_dem.c - shared reading and recording of the DEM-based job types.
+ */
+#include "job_dem.h"
+
+#include "analysis.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static double num(const io_node *root, const char *path, double def)
+{
+    return io_num(io_path_get(root, path), def);
+}
+
+int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *err)
+{
+    io_psd_extra extra;
+    core_errlist errs;
+    core_errlist_init(&errs);
+    int rc = io_psd_read(ctx->doc, io_map_get(ctx->params, "psd"), "psd", p, &extra, &errs);
+    if (rc) {
+        char buf[1400];
+        core_error_set(err, rc, "%s",
+                       errs.count ? core_error_format(&errs.items[0], buf, sizeof buf) : "bad psd");
+        core_errlist_free(&errs);
+        return rc;
+    }
+    core_errlist_free(&errs);
+    *mass_kg = extra.total_mass_kg;
+    return CORE_OK;
+}
+
+void jd_read_material(const io_node *root, const psd *p, dem_material *m, double *stress_factor)
+{
+    dem_material d = DEM_MATERIAL_INIT;
+    d.youngs = num(root, "material.youngs_modulus", d.youngs);
+    d.poisson = num(root, "material.poisson", d.poisson);
+    d.restitution = num(root, "material.restitution", d.restitution);
+    d.friction = num(root, "material.friction", d.friction);
+    d.rolling_friction = num(root, "material.rolling_friction", d.rolling_friction);
+    d.density = p->density;
+    *m = d;
+    double eref = num(root, "material.reference_youngs_modulus", 5e10);
+    const char *mode = io_str(io_path_get(root, "material.stresses"), "keep_ratio");
+    *stress_factor = strcmp(mode, "absolute") == 0 ? 1.0 : d.youngs / eref;
+}
+
+int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o, sched_sink *sink,
+                    core_error *err)
+{
+    const io_node *root = ctx->params;
+    pack_pour_options d = PACK_POUR_OPTIONS_INIT;
+    double sf;
+    jd_read_material(root, p, &d.material, &sf);
+    const io_node *dia = io_path_get(root, "container.diameter");
+    const io_node *diad = io_path_get(root, "container.diameter_dmax");
+    if (dia)
+        d.container_diameter = 1e-3 * dia->num;
+    else if (diad)
+        d.container_diameter = 1e-3 * diad->num * psd_dmax(p);
+    else
+        return core_error_set(err, CORE_EINVAL,
+                              "container: give diameter (mm) or diameter_dmax (x D_max)");
+    d.insertion_fraction = num(root, "dem.insertion_fraction", d.insertion_fraction);
+    d.settle_speed = num(root, "dem.settle_speed", d.settle_speed);
+    d.settle_tmin = num(root, "dem.settle_tmin", d.settle_tmin);
+    d.max_time = num(root, "dem.max_time", d.max_time);
+    d.dt_fraction = num(root, "dem.dt_fraction", d.dt_fraction);
+    d.overlap_limit = num(root, "dem.overlap_limit", d.overlap_limit);
+    d.threads = (int)num(root, "dem.threads", 1);
+    double stress_kpa = num(root, "compaction.stress", 0.0);
+    d.compaction_stress = 1e3 * stress_kpa * sf;
+    d.plate_speed = num(root, "compaction.plate_speed", d.plate_speed);
+    d.stress_tolerance = num(root, "compaction.tolerance", d.stress_tolerance);
+    d.layers = (int)num(root, "measure.layers", d.layers);
+    d.annp_gap = 1e-3 * num(root, "measure.annp_gap", 1e3 * d.annp_gap);
+    d.seed = ctx->seed;
+    d.stream = 1;
+    sched_sink_metric(sink, "compaction.stress_asked", 1e3 * stress_kpa, "Pa");
+    sched_sink_metric(sink, "compaction.stress_applied", d.compaction_stress, "Pa");
+    sched_sink_metric(sink, "material.youngs_modulus", d.material.youngs, "Pa");
+    sched_sink_metric(sink, "container.diameter", d.container_diameter, "m");
+    *o = d;
+    return CORE_OK;
+}
+
+/* ---- series --------------------------------------------------------------- */
+
+#define JD_MAX_SERIES 8
+
+struct jd_series {
+    sched_sink *sink;
+    int n;
+    struct {
+        char name[32];
+        double *tv;
+        size_t len, cap;
+    } s[JD_MAX_SERIES];
+    int failed;
+};
+
+jd_series *jd_series_create(sched_sink *sink)
+{
+    jd_series *s = core_calloc(1, sizeof *s);
+    if (s)
+        s->sink = sink;
+    return s;
+}
+
+static int mon_stop(void *ctx)
+{
+    jd_series *s = ctx;
+    return sched_sink_should_stop(s->sink);
+}
+
+static void mon_progress(void *ctx, double f)
+{
+    jd_series *s = ctx;
+    sched_sink_progress(s->sink, f);
+}
+
+static void mon_series(void *ctx, const char *name, double t, double v)
+{
+    jd_series *s = ctx;
+    int k;
+    for (k = 0; k < s->n; k++)
+        if (strcmp(s->s[k].name, name) == 0)
+            break;
+    if (k == s->n) {
+        if (s->n == JD_MAX_SERIES)
+            return;
+        snprintf(s->s[k].name, sizeof s->s[k].name, "%s", name);
+        s->n++;
+    }
+    if (core_grow((void **)&s->s[k].tv, &s->s[k].cap, 2 * (s->s[k].len + 1), sizeof(double))) {
+        s->failed = 1;
+        return;
+    }
+    s->s[k].tv[2 * s->s[k].len] = t;
+    s->s[k].tv[2 * s->s[k].len + 1] = v;
+    s->s[k].len++;
+}
+
+void jd_series_monitor(jd_series *s, pack_monitor *m)
+{
+    m->ctx = s;
+    m->should_stop = mon_stop;
+    m->progress = mon_progress;
+    m->series = mon_series;
+}
+
+int jd_series_flush(jd_series *s, const char *prefix)
+{
+    for (int k = 0; k < s->n; k++) {
+        char path[128];
+        size_t dims[2] = {s->s[k].len, 2};
+        snprintf(path, sizeof path, "/series/%s%s", prefix, s->s[k].name);
+        int rc = sched_sink_dataset(s->sink, path, 2, dims, s->s[k].tv);
+        if (rc)
+            return rc;
+        s->s[k].len = 0;
+    }
+    return CORE_OK;
+}
+
+void jd_series_destroy(jd_series *s)
+{
+    if (!s)
+        return;
+    for (int k = 0; k < s->n; k++)
+        core_free(s->s[k].tv);
+    core_free(s);
+}
+
+/* ---- recording ---------------------------------------------------------------- */
+
+int jd_frame(sched_sink *sink, const pack_spheres *s, double time)
+{
+    double *pos = core_malloc((s->n ? s->n : 1) * 3 * sizeof *pos);
+    if (!pos)
+        return CORE_ENOMEM;
+    for (size_t i = 0; i < s->n; i++) {
+        pos[3 * i] = s->x[i];
+        pos[3 * i + 1] = s->y[i];
+        pos[3 * i + 2] = s->z[i];
+    }
+    sched_frame f = {time, s->n, pos, s->r, s->fraction, NULL, NULL};
+    int rc = sched_sink_frame(sink, &f);
+    core_free(pos);
+    return rc;
+}
+
+void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const pack_pour_result *r)
+{
+    char name[96];
+#define M(key, value, unit)                                                                        \
+    do {                                                                                           \
+        snprintf(name, sizeof name, "%s%s", prefix, key);                                          \
+        sched_sink_metric(sink, name, value, unit);                                                \
+    } while (0)
+    M("porosity", r->porosity, "1");
+    M("bed_height", r->bed_height, "m");
+    M("porosity_poured", r->porosity_poured, "1");
+    M("bed_height_poured", r->bed_height_poured, "m");
+    M("layer_porosity_cov", r->layer_porosity_cov, "%");
+    M("annp", r->annp, "1");
+    M("coordination", r->coordination, "1");
+    M("plate_stress", r->plate_stress, "Pa");
+    M("particles", (double)r->n, "1");
+    M("mass", r->mass_kg, "kg");
+    M("steps", (double)r->steps, "1");
+    M("dt", r->dt, "s");
+    M("rayleigh_time", r->t_rayleigh, "s");
+    M("particle_steps", r->particle_steps, "1");
+    for (size_t f = 0; f < p->n; f++) {
+        char key[64];
+        snprintf(key, sizeof key, "annp.%s", p->f[f].name);
+        M(key, r->annp_fraction[f], "1");
+        snprintf(key, sizeof key, "coordination.%s", p->f[f].name);
+        M(key, r->coordination_fraction[f], "1");
+        snprintf(key, sizeof key, "count.%s", p->f[f].name);
+        M(key, (double)r->count[f], "1");
+    }
+    for (int k = 0; k < r->layers; k++) {
+        char key[64];
+        snprintf(key, sizeof key, "layer%d.porosity", k + 1);
+        M(key, r->layer_porosity[k], "1");
+    }
+#undef M
+}
+
+int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
+                double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err)
+{
+    const io_node *sec = io_path_get(ctx->params, "measure.sections");
+    if (!sec || (io_map_get(sec, "enabled") && !io_map_get(sec, "enabled")->bval))
+        return CORE_OK;
+    an_packing ap;
+    an_slicer *sl = NULL;
+    an_image img = {0, 0, NULL};
+    int rc = CORE_OK;
+    an_packing_init(&ap);
+    const io_node *fr = io_map_get(sec, "fractions");
+    uint64_t mask = 0;
+    for (size_t i = 0; fr && i < fr->count; i++)
+        mask |= 1ull << ((int)fr->items[i]->num - 1);
+    for (size_t i = 0; i < s->n; i++)
+        if ((rc = an_packing_add(&ap, s->x[i], s->y[i], s->z[i], s->r[i], s->fraction[i], err)))
+            goto out;
+    double lo[3], hi[3], dmax = 1e-3 * psd_dmax(p);
+    if (cyl_r > 0) {
+        if ((rc = an_region_cylinder(0.0, 0.0, cyl_r, 0.0, z_top, 0, lo, hi, err)))
+            goto out;
+    } else {
+        for (int a = 0; a < 3; a++) {
+            lo[a] = s->box_lo[a];
+            hi[a] = s->box_hi[a];
+            ap.lo[a] = lo[a];
+            ap.hi[a] = hi[a];
+            ap.periodic[a] = s->periodic[a];
+        }
+    }
+    an_grid g;
+    double ppd = io_num(io_map_get(sec, "px_per_dmax"), 20);
+    if ((rc = an_grid_make(lo, hi, dmax, ppd, 0, &g, err)))
+        goto out;
+    an_slice_options so = AN_SLICE_OPTIONS_INIT;
+    so.axis = 2;
+    so.fractions = mask;
+    if ((rc = an_slicer_create(&ap, &g, &so, &sl, err)))
+        goto out;
+    int w, h;
+    an_slicer_size(sl, &w, &h);
+    if ((rc = an_image_create(&img, w, h, err)))
+        goto out;
+    int layers[4096], nl = 0;
+    double spacing = dmax * io_num(io_map_get(sec, "spacing_dmax"), 0.5);
+    an_slicer_layers(sl, spacing, layers, 4096, &nl);
+    an_ch_options co = AN_CH_OPTIONS_INIT;
+    co.max_div = (int)io_num(io_map_get(sec, "max_div"), 5);
+    co.mode = strcmp(io_str(io_map_get(sec, "compat"), "corrected"), "matlab") == 0
+                  ? AN_CH_MATLAB
+                  : AN_CH_CORRECTED;
+    static double chv[AN_CH_MAX_DIV][4096];
+    static int chd[AN_CH_MAX_DIV][4096];
+    int ndiv = 0;
+    for (int k = 0; k < nl; k++) {
+        if ((rc = an_slicer_render(sl, layers[k], &img, err)))
+            goto out;
+        an_ch_result res;
+        if ((rc = an_ch_compute(&img, &co, &res, err)))
+            goto out;
+        ndiv = res.ndiv;
+        double zc = g.lo[2] + (layers[k] + 0.5) * g.h;
+        for (int j = 0; j < res.ndiv; j++) {
+            long row = (*row0)++;
+            char tbl[64];
+            snprintf(tbl, sizeof tbl, "ch_sections");
+            sched_sink_cell(sink, tbl, row, "section", zc, NULL);
+            sched_sink_cell(sink, tbl, row, "division", res.div[j].j, NULL);
+            sched_sink_cell(sink, tbl, row, "side_px", res.div[j].side_px, NULL);
+            sched_sink_cell(sink, tbl, row, "solid_fraction", an_image_solid_fraction(&img), NULL);
+            if (res.div[j].defined)
+                sched_sink_cell(sink, tbl, row, "ch", res.div[j].ch, NULL);
+            else
+                sched_sink_cell(sink, tbl, row, "ch", 0, "undefined");
+            if (prefix[0])
+                sched_sink_cell(sink, tbl, row, "step", 0, prefix);
+            chv[j][k] = res.div[j].ch;
+            chd[j][k] = res.div[j].defined;
+        }
+    }
+    char name[96];
+    snprintf(name, sizeof name, "%ssections", prefix);
+    sched_sink_metric(sink, name, nl, "1");
+    snprintf(name, sizeof name, "%ssection_px", prefix);
+    sched_sink_metric(sink, name, w, "px");
+    for (int j = 0; j < ndiv; j++) {
+        an_ch_stats st;
+        core_error e2;
+        core_error_clear(&e2);
+        if (an_ch_stats_compute(chv[j], chd[j], (size_t)nl, &st, &e2) != CORE_OK)
+            continue; /* undefined: recorded as absent, never NaN */
+        snprintf(name, sizeof name, "%sch.j%d.mean", prefix, j + 1);
+        sched_sink_metric(sink, name, st.mean, "%");
+        snprintf(name, sizeof name, "%sch.j%d.cov", prefix, j + 1);
+        sched_sink_metric(sink, name, st.cov, "%");
+        if (j + 1 == ndiv) {
+            snprintf(name, sizeof name, "%sch", prefix);
+            sched_sink_metric(sink, name, st.mean, "%");
+            snprintf(name, sizeof name, "%sch_cov", prefix);
+            sched_sink_metric(sink, name, st.cov, "%");
+            snprintf(name, sizeof name, "%sch_quality", prefix);
+            sched_sink_metric(sink, name, st.quality, "class");
+        }
+    }
+    snprintf(name, sizeof name, "%sch_mode", prefix);
+    sched_sink_metric(sink, name, co.mode, "mode");
+out:
+    an_image_destroy(&img);
+    an_slicer_destroy(sl);
+    an_packing_free(&ap);
+    return rc;
+}

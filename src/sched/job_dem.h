@@ -1,0 +1,43 @@
+/*
+ * job_dem.h - what the DEM-based job types (pa, sft, mfba, lattice) share:
+ * reading the material, engine, container and compaction blocks of a job
+ * into pack options (with the stiffness scaling of stresses), sections and
+ * C_H of a final packing into the sink, frames and time series.
+ * Private to src/sched.
+ */
+#ifndef SUFFSIM_SCHED_JOB_DEM_H
+#define SUFFSIM_SCHED_JOB_DEM_H
+
+#include "pack.h"
+#include "sched.h"
+
+/* The job's psd block, and its total mass (kg: total_mass x mass_scale). */
+int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *err);
+/* The material and the factor stresses are multiplied by: E / E_ref when
+ * `stiffness.stresses` is keep_ratio (the default), 1 when absolute.  The
+ * metrics record both the stress asked for and the one applied. */
+void jd_read_material(const io_node *root, const psd *p, dem_material *m, double *stress_factor);
+/* Pour options from material, dem, container, compaction and measure. */
+int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o, sched_sink *sink,
+                    core_error *err);
+/* The monitor: stop requests and progress go to the sink; series samples
+ * are collected and written as /series/<name> (n x 2: t, value) by
+ * jd_series_flush. */
+typedef struct jd_series jd_series;
+jd_series *jd_series_create(sched_sink *sink);
+void jd_series_monitor(jd_series *s, pack_monitor *m);
+int jd_series_flush(jd_series *s, const char *prefix);
+void jd_series_destroy(jd_series *s);
+
+/* Sections perpendicular to z (the `measure.sections` block) of a packing,
+ * C_H per section and division into the table ch_sections and per-division
+ * mean / COV metrics; region: the largest square inside the cylinder of
+ * radius cyl_r (> 0), or the box of the spheres.  row0 numbers the rows. */
+int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
+                double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err);
+/* A frame of the final packing. */
+int jd_frame(sched_sink *sink, const pack_spheres *s, double time);
+/* Record pour results as metrics with the given prefix ("" or "step3."). */
+void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const pack_pour_result *r);
+
+#endif

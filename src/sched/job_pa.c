@@ -1,0 +1,43 @@
+/*
+ * job_pa.c - the `pa` job type: one pour of the job's PSD and mass into a
+ * cylinder, with compaction (thesis section 4.3, appendix B.1); bed height,
+ * porosity (metric `porosity`), layers and their COV, ANNP and coordination
+ * per fraction, plate history, final frame, and sections with C_H.
+ */
+#include "job_dem.h"
+
+static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+{
+    psd p;
+    double mass;
+    int rc = jd_read_psd(ctx, &p, &mass, err);
+    if (rc)
+        return rc;
+    if (!(mass > 0))
+        return core_error_set(err, CORE_EINVAL, "psd.total_mass (kg) is needed for a pour");
+    pack_pour_options o;
+    if ((rc = jd_pour_options(ctx, &p, &o, sink, err)))
+        return rc;
+    jd_series *ser = jd_series_create(sink);
+    if (!ser)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    jd_series_monitor(ser, &o.monitor);
+    pack_pour_result r;
+    if ((rc = pack_pour(&p, mass, &o, &r, err)))
+        goto out;
+    jd_pour_metrics(sink, "", &p, &r);
+    sched_sink_counts(sink, (long long)r.n, (long long)r.steps);
+    if ((rc = jd_series_flush(ser, "")) || (rc = jd_frame(sink, &r.final, r.sim_time)))
+        goto out_r;
+    long row = 0;
+    rc = jd_sections(ctx, &r.final, &p, 0.5 * o.container_diameter, r.bed_height, "", &row, sink,
+                     err);
+out_r:
+    pack_pour_result_free(&r);
+out:
+    jd_series_destroy(ser);
+    return rc;
+}
+
+const sched_job_type sched_job_pa = {"pa", "pouring algorithm: pour and compact a PSD in a cylinder",
+                                     "pa", run};

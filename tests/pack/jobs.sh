@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The packing job types through `suffsim run`: tiny pa, sft and mfba jobs and
+# the lattice job each land in the database with a `porosity` metric; every
+# job file in jobs/ validates and plans.
+. "$SUFFSIM_SOURCE_DIR/tests/cli/lib.sh"
+for f in "$SRC"/jobs/*.yaml "$SRC"/jobs/examples/*.yaml; do
+    run "$S" validate "$f"
+    expect_rc 0 "validate $f"
+    run "$S" run "$f" --dry-run
+    expect_rc 0 "dry-run $f"
+done
+db="$T/s.db"
+for j in "$SRC"/tests/data/jobs/pa-tiny.yaml "$SRC"/tests/data/jobs/sft-tiny.yaml \
+         "$SRC"/tests/data/jobs/mfba-tiny.yaml "$SRC"/jobs/lattice-ch.yaml; do
+    run "$S" run "$j" --db "$db" --results "$T/results" -j 2 --progress off
+    expect_rc 0 "run $j"
+done
+run "$S" query --db "$db" --csv "SELECT r.study, count(*) FROM runs r JOIN metrics m ON m.run_id = r.id WHERE m.name = 'porosity' AND r.status = 'done' GROUP BY r.study ORDER BY r.study"
+expect_rc 0 "query porosity"
+for st in lattice-ch mfba-tiny pa-tiny sft-tiny; do
+    grep -q "^$st," "$T/out" || fail "$st recorded no porosity: $(cat "$T/out")"
+done
+grep -q '^lattice-ch,3$' "$T/out" || fail "lattice-ch: expected 3 runs with porosity"
+# The simple-cubic lattice: porosity 1 - pi/6 = 0.47640 exactly.
+run "$S" query --db "$db" --csv "SELECT m.value FROM metrics m JOIN metrics k ON k.run_id = m.run_id WHERE m.name = 'porosity' AND k.name = 'porosity_exact' AND abs(k.value - 0.4764012244017) < 1e-12"
+/usr/bin/env python3 - "$T/out" <<'PY' || fail "simple-cubic porosity"
+import math, sys
+v = float(open(sys.argv[1]).read().split()[1])
+assert abs(v - (1 - math.pi / 6)) < 1e-12, v
+PY
+# The SFT recorded its steps and the separation point.
+run "$S" query --db "$db" --csv "SELECT step, fractions, height FROM sft_curve WHERE study = 'sft-tiny' ORDER BY step"
+[ "$(grep -c '^[0-9]' "$T/out")" -eq 3 ] || fail "sft-tiny: expected 3 SFT steps: $(cat "$T/out")"
+# The pour wrote its particles and plate history to the HDF5 file.
+h5=$(ls "$T"/results/pa-tiny/*.h5 | head -1)
+if command -v h5dump >/dev/null 2>&1; then
+    h5dump -n "$h5" | grep -q "/series/plate_force" || fail "no plate history in $h5"
+    h5dump -n "$h5" | grep -q "/frames/000000/position" || fail "no frame in $h5"
+fi
+finish
