@@ -295,6 +295,10 @@ TEST(cli_ch_json_matches_the_library)
 
 TEST(cli_ch_awkward_pngs_under_valgrind)
 {
+#ifdef __SANITIZE_ADDRESS__
+    fprintf(stderr, "SKIPPED: an AddressSanitizer build cannot run under valgrind\n");
+    return;
+#endif
     if (system("valgrind --version >/dev/null 2>&1") != 0) {
         fprintf(stderr, "SKIPPED: valgrind is not installed\n");
         return;
