@@ -438,8 +438,8 @@ static int drop(dem_verify_ctx *c, const char *name, double E, double big, doubl
     if ((rc = bound_result(c, nm, "max overlap / radius", finite ? omax : NAN, bound, note)))
         goto out;
     snprintf(nm, sizeof nm, "%s.energy_bounded", name);
-    rc = bound_result(c, nm, "E_end - E_start (J)", finite ? E1 - E0 : NAN, 1e-12 * fabs(E0) + 1e-15,
-                      "total energy must not grow (gravity + contacts, walls fixed)");
+    rc = bound_result(c, nm, "E_end / E_start", finite ? E1 / E0 : NAN, 1.0 + 1e-12,
+                      "total energy (kinetic + gravity + elastic) must not grow: walls are fixed");
 out:
     core_free(radii);
     dem_world_destroy(w);
