@@ -33,6 +33,8 @@ typedef struct an_labeller {
     size_t acc_cap;
     int64_t *p1, *p2; /* prefix sums of x and x^2, x = 0..pcap */
     int pcap;
+    int area_only; /* set: only the area (and first pixel) of regions is filled,
+                    * centroid and moments are 0 (see an_ch_param.needs) */
 } an_labeller;
 
 void an_labeller_init(an_labeller *lb);

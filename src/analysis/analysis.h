@@ -131,10 +131,15 @@ typedef struct an_subimage {
 /* A C_H parameter: per sub-image value (before normalisation by the maximum
  * over the sub-images).  Found by name; adding one is one file and one line
  * in the table of params.c. */
+enum {
+    AN_NEED_AREA = 0,   /* the parameter reads only n and r[].area (fast path) */
+    AN_NEED_MOMENTS = 1 /* it reads centroids or second moments too */
+};
 typedef struct an_ch_param {
     const char *name; /* "number", "porosity", "diameter", ... */
     const char *summary;
     int (*value)(const an_subimage *s, double *out, core_error *err);
+    int needs; /* AN_NEED_AREA or AN_NEED_MOMENTS */
 } an_ch_param;
 
 const an_ch_param *an_ch_param_find(const char *name);

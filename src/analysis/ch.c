@@ -192,6 +192,10 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
     int rc = an_runs_build(img, &ws->runs, err);
     if (rc)
         return rc;
+    ws->lb.area_only = 1;
+    for (int p = 0; p < opt->nparams; p++)
+        if (par[p]->needs != AN_NEED_AREA)
+            ws->lb.area_only = 0;
     size_t need = (size_t)opt->max_div * (size_t)opt->max_div * (size_t)opt->nparams;
     if (need > ws->vals_cap) {
         double *v = core_realloc(ws->vals, need * sizeof *v);

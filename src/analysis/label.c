@@ -333,6 +333,7 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
     }
     int64_t *acc = lb->acc;
     const int64_t *p1 = lb->p1, *p2 = lb->p2;
+    const int area_only = lb->area_only;
     size_t nreg = 0;
     for (int yy = 0; yy < h; yy++) {
         const int64_t yv = yy + 1;
@@ -350,8 +351,11 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
             }
             lb->lab[i] = l;
             /* columns S+1 .. E (1-based) */
-            int64_t n = E[i] - S[i], sx = p1[E[i]] - p1[S[i]];
+            int64_t n = E[i] - S[i];
             a[0] += n;
+            if (area_only)
+                continue;
+            int64_t sx = p1[E[i]] - p1[S[i]];
             a[1] += sx;
             a[2] += n * yv;
             a[3] += p2[E[i]] - p2[S[i]];
@@ -364,6 +368,10 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
         an_region *r = &out->r[l];
         double A = (double)a[0], A2 = A * A;
         r->area = A;
+        if (area_only) {
+            r->cx = r->cy = r->mxx = r->myy = r->mxy = 0.0;
+            continue;
+        }
         r->cx = (double)a[1] / A;
         r->cy = (double)a[2] / A;
         /* exact integer central moments: (A Sxx - Sx^2) / A^2 */
