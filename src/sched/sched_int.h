@@ -7,6 +7,8 @@
 
 #include "sched.h"
 
+#include <sys/types.h>
+
 typedef struct plan_run {
     char id[SCHED_ID_LEN + 1];   /* shortened SHA-256 of json */
     char cell[SCHED_ID_LEN + 1]; /* the same without `seed`: runs that differ only in seed */
@@ -81,6 +83,25 @@ struct sched_sink {
     int error;            /* first bulk-write failure, reported at the end */
     core_error h5err;
 };
+
+/* The fork server (forkserver.c): forks one worker per run on request. */
+typedef void (*sched_fs_child_fn)(void *ctx, size_t run, int event_fd); /* never returns */
+typedef void (*sched_fs_event_fn)(void *ctx, char kind, size_t run, const char *arg);
+typedef struct sched_fs {
+    pid_t pid;
+    int cmd_fd; /* commands to the server */
+    int ev_fd;  /* events from the server and the workers (non-blocking) */
+    char buf[4096];
+    size_t blen;
+} sched_fs;
+/* close_fd (>= 0) is closed in the server: the scheduler's lock file. */
+int sched_fs_start(sched_fs *fs, int close_fd, sched_fs_child_fn child, void *ctx, core_error *err);
+int sched_fs_launch(sched_fs *fs, size_t run, core_error *err);
+/* Handle every complete event line available; -1 when the pipe is at EOF. */
+int sched_fs_read(sched_fs *fs, sched_fs_event_fn fn, void *ctx);
+void sched_fs_stop(sched_fs *fs);
+/* The run index the worker's progress lines carry (worker.c). */
+extern long sched_worker_progress_run;
 
 /* Create the directories of a path (mkdir -p of its dirname when file). */
 int sched_mkdirs(const char *path, int is_file, core_error *err);

@@ -4,7 +4,8 @@
  * The scheduler is the database's only writer (a lock file beside the
  * database keeps a second scheduler out).  Per run:
  *   1. delete a stale result file, mark the run running (one commit);
- *   2. fork a worker, which runs it (worker.c) and writes its result file;
+ *   2. have the fork server (forkserver.c) fork a worker, which runs it
+ *      (worker.c) and writes its result file;
  *   3. when the worker ends, merge the result file, or, when there is none,
  *      record the crash, in one transaction.
  * A scheduler killed between 1 and 3 leaves runs marked running: the next
@@ -15,8 +16,8 @@
  * Signals: SIGINT/SIGTERM stop the scheduler cleanly (no new runs, SIGTERM
  * to the workers, which stop and report interrupted; a second signal kills
  * them).  Workers ignore SIGINT (a terminal's Ctrl-C reaches the whole
- * process group; the scheduler decides) and die with the scheduler
- * (PR_SET_PDEATHSIG on Linux).
+ * process group; the scheduler decides) and die with the fork server, which
+ * dies with the scheduler (PR_SET_PDEATHSIG on Linux).
  */
 #include "sched_int.h"
 #include "suffsim_version.h"
@@ -32,9 +33,6 @@
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#ifdef __linux__
-#include <sys/prctl.h>
-#endif
 
 extern volatile int sched_worker_stop;
 extern int sched_worker_progress_fd;
@@ -54,13 +52,11 @@ static void on_worker_term(int sig)
 }
 
 typedef struct slot {
-    pid_t pid;  /* 0: free */
+    int active; /* launched and not yet ended */
+    pid_t pid;  /* 0 until the fork server says it started */
     size_t run; /* plan index */
-    int fd;     /* progress pipe, read end */
     double t0;
     double fraction; /* last progress reported, < 0 none */
-    char buf[128];
-    size_t blen;
 } slot;
 
 typedef struct sched_state {
@@ -73,6 +69,7 @@ typedef struct sched_state {
     double t0;
     double last_report;
     unsigned char *tried; /* per plan index: started before (may have left files) */
+    sched_fs fs;          /* forks the workers */
 } sched_state;
 
 static int ncores(void)
@@ -141,11 +138,9 @@ static void count_status(sched_state *s, const char *status)
 }
 
 /* A worker ended: merge its result file or record what happened to it. */
-/* A worker closed its end of the pipe (it is exiting).  With a complete
- * result file the run is merged at once and the process is reaped later
- * (*reaped = 0: its teardown need not hold up the next launch); without one
- * its exit status tells what happened. */
-static int reap(sched_state *s, slot *sl, int *reaped, core_error *err)
+/* A worker ended (wstatus from waitpid): merge its result file or record
+ * what happened to it. */
+static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
 {
     const plan_run *run = &s->plan->runs[sl->run];
     char res[1024], logp[1024];
@@ -154,19 +149,7 @@ static int reap(sched_state *s, slot *sl, int *reaped, core_error *err)
     sched_result r;
     core_error e;
     core_error_clear(&e);
-    int rc, wstatus = 0;
-    *reaped = 0;
-    if (sched_result_read(res, &r, &e) == CORE_OK) {
-        rc = merge_result(s, sl->run, &r, res, err);
-        if (!rc)
-            count_status(s, r.status);
-        sched_result_free(&r);
-        return rc;
-    }
-    while (waitpid(sl->pid, &wstatus, 0) < 0 && errno == EINTR)
-        ;
-    *reaped = 1;
-    /* The result file may have been renamed into place just before exit. */
+    int rc;
     if (sched_result_read(res, &r, &e) == CORE_OK) {
         rc = merge_result(s, sl->run, &r, res, err);
         if (!rc)
@@ -226,7 +209,7 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
     p->long_fraction = -1;
     p->long_elapsed_s = 0;
     for (int k = 0; k < nslots; k++) {
-        if (!slots[k].pid)
+        if (!slots[k].active)
             continue;
         p->running++;
         double el = now - slots[k].t0;
@@ -242,38 +225,16 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
     s->opt->progress(p, s->opt->progress_ctx);
 }
 
-static void read_progress(slot *sl)
+/* A worker, forked by the fork server: never returns. */
+static void worker_main(void *ctx, size_t i, int event_fd)
 {
-    ssize_t n = read(sl->fd, sl->buf + sl->blen, sizeof sl->buf - 1 - sl->blen);
-    if (n <= 0)
-        return;
-    sl->blen += (size_t)n;
-    sl->buf[sl->blen] = '\0';
-    char *last = NULL;
-    for (char *p = sl->buf; (p = strchr(p, '\n')); p++)
-        last = p;
-    if (!last)
-        return;
-    *last = '\0';
-    char *start = strrchr(sl->buf, '\n');
-    sl->fraction = strtod(start ? start + 1 : sl->buf, NULL);
-    sl->blen = 0;
-}
-
-/* The child side of a fork: never returns. */
-static void worker_main(const sched_state *s, size_t i, int fd, pid_t parent)
-{
+    const sched_state *s = ctx;
     signal(SIGINT, SIG_IGN);
     signal(SIGPIPE, SIG_IGN);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_worker_term;
     sigaction(SIGTERM, &sa, NULL);
-#ifdef __linux__
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-#endif
-    if (getppid() != parent)
-        _exit(3);
     char logp[1024];
     sched_run_path(s->opt->results_dir, s->plan->study, s->plan->runs[i].id, ".log", logp,
                    sizeof logp);
@@ -288,7 +249,8 @@ static void worker_main(const sched_state *s, size_t i, int fd, pid_t parent)
         dup2(nul, 0);
         close(nul);
     }
-    sched_worker_progress_fd = fd;
+    sched_worker_progress_fd = event_fd;
+    sched_worker_progress_run = (long)i;
     core_error e;
     core_error_clear(&e);
     int rc = sched_run_one(s->plan, i, s->opt->results_dir, &e);
@@ -320,24 +282,9 @@ static int launch(sched_state *s, slot *sl, size_t i, core_error *err)
                                 logp, err);
     if (rc)
         return rc;
-    int p[2];
-    if (pipe(p) != 0)
-        return core_error_set(err, CORE_EIO, "pipe: %s", strerror(errno));
-    fflush(NULL);
-    pid_t parent = getpid();
-    pid_t pid = fork();
-    if (pid < 0) {
-        close(p[0]);
-        close(p[1]);
-        return core_error_set(err, CORE_EIO, "fork: %s", strerror(errno));
-    }
-    if (pid == 0) {
-        close(p[0]);
-        worker_main(s, i, p[1], parent);
-    }
-    close(p[1]);
-    fcntl(p[0], F_SETFL, O_NONBLOCK);
-    *sl = (slot){pid, i, p[0], core_time_wall(), -1.0, {0}, 0};
+    if ((rc = sched_fs_launch(&s->fs, i, err)))
+        return rc;
+    *sl = (slot){1, 0, i, core_time_wall(), -1.0};
     return CORE_OK;
 }
 
@@ -435,85 +382,106 @@ static int lock_db(const char *db_path, int *fd, core_error *err)
     return CORE_OK;
 }
 
+typedef struct loop_ctx {
+    sched_state *s;
+    slot *slots;
+    int nslots;
+    int running;
+    int signalled;
+    int rc;
+    core_error *err;
+} loop_ctx;
+
+static slot *slot_of(loop_ctx *c, size_t run)
+{
+    for (int k = 0; k < c->nslots; k++)
+        if (c->slots[k].active && c->slots[k].run == run)
+            return &c->slots[k];
+    return NULL;
+}
+
+static void on_event(void *vctx, char kind, size_t run, const char *arg)
+{
+    loop_ctx *c = vctx;
+    slot *sl = slot_of(c, run);
+    if (!sl)
+        return;
+    if (kind == 'S') {
+        sl->pid = (pid_t)strtol(arg, NULL, 10);
+        if (c->signalled && sl->pid > 0)
+            kill(sl->pid, c->signalled > 1 ? SIGKILL : SIGTERM);
+    } else if (kind == 'P') {
+        sl->fraction = strtod(arg, NULL);
+    } else if (kind == 'X') {
+        int r2 = reap(c->s, sl, (int)strtol(arg, NULL, 10), c->err);
+        if (r2 && !c->rc)
+            c->rc = r2;
+        sl->active = 0;
+        c->running--;
+    }
+}
+
 /* The main loop: keep `nslots` workers busy until the queue is empty. */
 static int loop(sched_state *s, const size_t *queue, size_t nqueue, int nslots, core_error *err)
 {
     slot slots[256];
-    struct pollfd pfd[256];
     memset(slots, 0, sizeof slots);
+    loop_ctx c = {s, slots, nslots, 0, 0, CORE_OK, err};
     size_t next = 0;
-    int running = 0, rc = CORE_OK, signalled = 0;
-    pid_t exiting[1024];
-    int nexiting = 0;
-    while (next < nqueue || running > 0) {
+    while (next < nqueue || c.running > 0) {
         if (g_stop_requests && !s->sum->stopped) {
             s->sum->stopped = 1;
+            c.signalled = 1;
             for (int k = 0; k < nslots; k++)
-                if (slots[k].pid)
+                if (slots[k].active && slots[k].pid > 0)
                     kill(slots[k].pid, SIGTERM);
-            signalled = 1;
         }
-        if (g_stop_requests > 1 && signalled == 1) {
+        if (g_stop_requests > 1 && c.signalled == 1) {
+            c.signalled = 2;
             for (int k = 0; k < nslots; k++)
-                if (slots[k].pid)
+                if (slots[k].active && slots[k].pid > 0)
                     kill(slots[k].pid, SIGKILL);
-            signalled = 2;
         }
-        while (!s->sum->stopped && !rc && next < nqueue && running < nslots) {
+        while (!s->sum->stopped && !c.rc && next < nqueue && c.running < nslots) {
             int k = 0;
-            while (slots[k].pid)
+            while (slots[k].active)
                 k++;
-            if ((rc = launch(s, &slots[k], queue[next], err)))
+            if ((c.rc = launch(s, &slots[k], queue[next], err)))
                 break;
             next++;
-            running++;
+            c.running++;
             report(s, slots, nslots, 0);
         }
-        if (rc && running == 0)
+        if ((c.rc || s->sum->stopped) && c.running == 0)
             break;
-        if (s->sum->stopped && running == 0)
-            break;
-        int np = 0, map[256];
-        for (int k = 0; k < nslots; k++)
-            if (slots[k].pid) {
-                pfd[np] = (struct pollfd){slots[k].fd, POLLIN, 0};
-                map[np++] = k;
-            }
-        int pr = poll(pfd, (nfds_t)np, 200);
+        struct pollfd pfd = {s->fs.ev_fd, POLLIN, 0};
+        int pr = poll(&pfd, 1, 200);
         if (pr < 0 && errno != EINTR) {
-            rc = core_error_set(err, CORE_EIO, "poll: %s", strerror(errno));
+            c.rc = core_error_set(err, CORE_EIO, "poll: %s", strerror(errno));
             break;
         }
-        for (int q = 0; pr > 0 && q < np; q++) {
-            slot *sl = &slots[map[q]];
-            if (pfd[q].revents & POLLIN)
-                read_progress(sl);
-            if (pfd[q].revents & (POLLHUP | POLLERR | POLLNVAL)) {
-                int reaped;
-                close(sl->fd);
-                int r2 = reap(s, sl, &reaped, err);
-                if (r2 && !rc)
-                    rc = r2;
-                if (!reaped && nexiting < (int)(sizeof exiting / sizeof *exiting))
-                    exiting[nexiting++] = sl->pid;
-                else if (!reaped)
-                    waitpid(sl->pid, NULL, 0);
-                sl->pid = 0;
-                running--;
-            }
-        }
-        for (int k = 0; k < nexiting;) { /* reap exited workers without waiting */
-            if (waitpid(exiting[k], NULL, WNOHANG) != 0)
-                exiting[k] = exiting[--nexiting];
-            else
-                k++;
+        int eof = pr > 0 ? sched_fs_read(&s->fs, on_event, &c) : 0;
+        int fs_status;
+        if (eof || waitpid(s->fs.pid, &fs_status, WNOHANG) == s->fs.pid) {
+            /* The fork server is gone (killed from outside): its workers died
+             * with it.  Record them and stop. */
+            sched_fs_read(&s->fs, on_event, &c);
+            for (int k = 0; k < nslots; k++)
+                if (slots[k].active) {
+                    int r2 = reap(s, &slots[k], SIGKILL, err);
+                    if (r2 && !c.rc)
+                        c.rc = r2;
+                    slots[k].active = 0;
+                    c.running--;
+                }
+            s->fs.pid = 0;
+            if (!c.rc)
+                c.rc = core_error_set(err, CORE_EINTR, "the worker fork server was killed");
+            break;
         }
         report(s, slots, nslots, 0);
     }
-    for (int k = 0; k < nexiting; k++)
-        while (waitpid(exiting[k], NULL, 0) < 0 && errno == EINTR)
-            ;
-    return rc;
+    return c.rc;
 }
 
 int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *sum, core_error *err)
@@ -564,7 +532,14 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
     g_stop_requests = 0;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
-    rc = loop(&s, queue, nqueue, nslots, err);
+    if (nqueue > 0 && (rc = sched_fs_start(&s.fs, lock_fd, worker_main, &s, err))) {
+        sigaction(SIGINT, &old_int, NULL);
+        sigaction(SIGTERM, &old_term, NULL);
+        goto out_close;
+    }
+    rc = nqueue > 0 ? loop(&s, queue, nqueue, nslots, err) : CORE_OK;
+    if (nqueue > 0)
+        sched_fs_stop(&s.fs);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     report(&s, NULL, 0, 1);

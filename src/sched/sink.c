@@ -97,7 +97,10 @@ void sched_sink_progress(sched_sink *s, double fraction)
         return;
     s->last_progress = now;
     char line[64];
-    int n = snprintf(line, sizeof line, "%.4f\n", fraction < 0 ? 0 : fraction > 1 ? 1 : fraction);
+    int n = snprintf(line, sizeof line, "P %ld %.4f\n", sched_worker_progress_run,
+                     fraction < 0   ? 0
+                     : fraction > 1 ? 1
+                                    : fraction);
     if (write(s->progress_fd, line, (size_t)n) < 0) {
         /* the scheduler is gone or slow: progress is best effort */
     }

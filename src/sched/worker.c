@@ -22,6 +22,7 @@ void sched_run_path(const char *results_dir, const char *study, const char *id, 
 volatile int sched_worker_stop;
 /* The write end of the worker's progress pipe, -1 in run-task. */
 int sched_worker_progress_fd = -1;
+long sched_worker_progress_run = -1;
 
 int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, core_error *err)
 {

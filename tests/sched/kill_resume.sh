@@ -19,17 +19,21 @@ RANDOM=$seed
 echo "kill moments drawn with seed $seed (KILL_SEED=$seed reproduces them)"
 kills=0
 for round in $(seq 1 14); do
-    "$S" run job.yaml -j 2 --progress off >/dev/null 2>&1 &
+    "$S" run job.yaml -j 2 --progress off >/dev/null 2>round.err &
     pid=$!
     # 20 .. 420 ms into the session: planning, merging, running, finishing.
     sleep "0.$(printf '%03d' $((20 + RANDOM % 400)))"
     if [ $((round % 3)) = 0 ]; then
-        # now and then a worker dies first (the scheduler records it interrupted)
-        for w in $(ps -o pid= --ppid "$pid" 2>/dev/null | head -1); do kill -9 "$w" 2>/dev/null; done
+        # now and then a worker dies first (the scheduler records it interrupted);
+        # workers are children of the scheduler's fork server
+        for fsrv in $(ps -o pid= --ppid "$pid" 2>/dev/null); do
+            for w in $(ps -o pid= --ppid "$fsrv" 2>/dev/null | head -1); do kill -9 "$w" 2>/dev/null; done
+        done
         sleep 0.05
     fi
     if kill -9 "$pid" 2>/dev/null; then kills=$((kills + 1)); fi
     wait "$pid" 2>/dev/null
+    ! grep -q "another \`suffsim run\` is using" round.err || fail "round $round: the killed scheduler's lock outlived it"
     ok=$("$S" query --db results/suffsim.db "PRAGMA integrity_check" 2>/dev/null | sed -n 2p)
     [ -z "$ok" ] || expect_eq "$ok" ok "integrity_check after kill $round"
     echo "round $round: $(q "SELECT count(*) FROM runs WHERE status = 'done'" 2>/dev/null) done"
