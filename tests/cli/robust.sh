@@ -22,7 +22,8 @@ declare -A want=(
   [laughs]="cannot tell what this document is"
 )
 vg=""
-if command -v valgrind >/dev/null 2>&1; then
+if [ -n "${SUFFSIM_NO_VALGRIND:-}" ]; then echo "SUFFSIM_NO_VALGRIND set (sanitizer build): running without valgrind" >&2; fi
+if [ -z "${SUFFSIM_NO_VALGRIND:-}" ] && command -v valgrind >/dev/null 2>&1; then
     vg="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --show-leak-kinds=definite,indirect,possible"
 else
     echo "valgrind not installed: running without it" >&2
