@@ -433,6 +433,8 @@ int io_store_query(io_store *st, const char *sql, int nparams, const char *const
     sqlite3_stmt *s = NULL;
     const char *tail = NULL;
     int rc = sqlite3_prepare_v2(st->db, sql, -1, &s, &tail);
+    if (rc == SQLITE_ERROR)   /* SQL that does not compile: the caller's input */
+        return core_error_set(err, CORE_EINVAL, "query: %s", sqlite3_errmsg(st->db));
     if (rc)
         return sql_err(st, err, rc, "query");
     if (!s)

@@ -53,5 +53,8 @@ for sql in "DELETE FROM runs" "UPDATE runs SET status = 'done'" "DROP TABLE metr
     grep -qi "refused\|one statement\|readonly\|read-only" err.txt || { cat err.txt; fail "'$sql': no clear refusal"; }
 done
 expect_eq "$(q "SELECT count(*) FROM runs")" "$before" "runs after refused writes"
+"$S" query "SELEC nonsense" >/dev/null 2>err.txt
+expect_eq "$?" 2 "exit status of SQL that does not compile"
+grep -q "syntax error" err.txt || { cat err.txt; fail "no message for bad SQL"; }
 expect_eq "$(q "PRAGMA user_version")" 1 "schema version"
 echo ok
