@@ -18,7 +18,7 @@
  * as in the thesis.  The radius factor at the end says how far the grown
  * radii are from the soil's.
  */
-#include "pack.h"
+#include "pack_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -33,18 +33,6 @@ static double mean_pressure(const dem_world *w)
     double s[9];
     dem_world_get_stress(w, 0.0, s);
     return (s[0] + s[4] + s[8]) / 3.0;
-}
-
-static double veq(const dem_world *w)
-{
-    dem_energy e;
-    dem_particles p;
-    dem_world_get_energy(w, &e);
-    dem_world_get_particles(w, &p);
-    double m = 0;
-    for (size_t i = 0; i < p.n; i++)
-        m += p.mass[i];
-    return m > 0 ? sqrt(2.0 * (e.kinetic_trans + e.kinetic_rot) / m) : 0.0;
 }
 
 int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
@@ -169,7 +157,7 @@ int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
         if ((rc = dem_world_step(w, every, err)))
             goto out;
         steps += every;
-        if (veq(w) < o.settle_speed)
+        if (pack_veq(w) < o.settle_speed)
             break;
     }
     res->pressure = mean_pressure(w);

@@ -6,7 +6,7 @@
  * stress; bed height, porosity of the bed and of horizontal layers, ANNP and
  * coordination per fraction.
  */
-#include "pack.h"
+#include "pack_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -87,11 +87,7 @@ static void series(const pack_monitor *m, const char *name, double t, double v)
         m->series(m->ctx, name, t, v);
 }
 
-/* The settling speed v_eq = sqrt(2 KE_trans / M).  Rotational energy is
- * left out: the Hertz-Mindlin law has no twisting resistance, so a sphere
- * resting on the floor can spin about the vertical axis for ever and keep a
- * bed from ever "settling" by the rotational part alone. */
-static double v_eq(const dem_world *w)
+double pack_veq(const dem_world *w)
 {
     dem_energy e;
     dem_particles p;
@@ -193,7 +189,7 @@ static int settle_phase(dem_world *w, const pack_pour_options *o, double max_tim
             return rc;
         *steps += every;
         double t = dem_world_get_time(w);
-        double v = v_eq(w);
+        double v = pack_veq(w);
         series(&o->monitor, "v_eq", t, v);
         if (t - t0 >= o->settle_tmin && v < o->settle_speed)
             return CORE_OK;
@@ -357,7 +353,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
             double t = dem_world_get_time(w);
             series(&o.monitor, "plate_force", t, fc);
             series(&o.monitor, "plate_z", t, -z); /* position along -z normal: z = -(p.n) */
-            double v = v_eq(w);
+            double v = pack_veq(w);
             if (t - t0 >= o.settle_tmin && fabs(fc - target) < o.stress_tolerance * target &&
                 v < o.settle_speed) {
                 res->plate_stress = fc / (M_PI * R * R);
