@@ -52,6 +52,12 @@ int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
     memset(r, 0, sizeof *r);
     if (p->n == 0)
         return core_error_set(err, CORE_EINVAL, "the PSD has no fractions");
+    double mass = 0.0;
+    for (size_t i = 0; i < p->n; i++)
+        mass += p->f[i].mass;
+    if (!(mass > 0.0))
+        return core_error_set(err, CORE_EINVAL, "the PSD has no mass (the shares sum to %g %%)",
+                              mass);
     if (!(o.rev_width_dmax > 0.0) || !(o.rows > 0.0))
         return core_error_set(err, CORE_EINVAL, "REV width and rows must be positive");
     r->n = p->n;
@@ -172,8 +178,10 @@ int psd_kenney_lau(const psd *p, psd_kl_result *r)
             r->at_d = ds[i];
         }
     }
-    if (!isfinite(r->min_hf))
-        return CORE_OK; /* no part of the curve below F_max */
+    if (!isfinite(r->min_hf)) {
+        r->min_hf = 0.0; /* no part of the curve below F_max: undefined, not Inf */
+        return CORE_OK;
+    }
     r->verdict = r->min_hf >= 1.3 ? PSD_STABLE : r->min_hf >= 1.0 ? PSD_MARGINAL : PSD_UNSTABLE;
     return CORE_OK;
 }
@@ -204,8 +212,10 @@ int psd_kezdi(const psd *p, psd_kezdi_result *r)
             r->at_p = pp;
         }
     }
-    if (!isfinite(r->max_ratio))
+    if (!isfinite(r->max_ratio)) {
+        r->max_ratio = 0.0; /* no split with mass on both sides: undefined, not -Inf */
         return CORE_OK;
+    }
     r->verdict = r->max_ratio <= 4.0 ? PSD_STABLE : PSD_UNSTABLE;
     return CORE_OK;
 }
@@ -248,6 +258,13 @@ int psd_burenkova(const psd *p, psd_burenkova_result *r)
     r->lower = 0.76 * log10(r->h2) + 1.0;
     r->upper = 1.86 * log10(r->h2) + 1.0;
     if (!isfinite(r->h1) || !isfinite(r->h2)) {
+        memset(r, 0, sizeof *r); /* no NaN in a result */
+        r->verdict = PSD_UNDEFINED;
+        return CORE_OK;
+    }
+    if (!(r->lower < r->upper)) {
+        /* h'' = 1 (D90 = D15, one diameter): the stable band is empty, the
+         * criterion says nothing (it would call a uniform soil unstable) */
         r->verdict = PSD_UNDEFINED;
         return CORE_OK;
     }
@@ -269,6 +286,7 @@ int psd_wan_fell(const psd *p, psd_wanfell_result *r)
     r->h1 = d90 / d60;
     r->h2 = d90 / d15;
     if (!isfinite(r->h1) || !isfinite(r->h2)) {
+        memset(r, 0, sizeof *r);
         r->verdict = PSD_UNDEFINED;
         return CORE_OK;
     }
@@ -288,6 +306,7 @@ int psd_istomina(const psd *p, psd_istomina_result *r)
     memset(r, 0, sizeof *r);
     r->cu = psd_cu(p);
     if (!isfinite(r->cu)) {
+        r->cu = 0.0;
         r->verdict = PSD_UNDEFINED;
         return CORE_OK;
     }

@@ -219,7 +219,8 @@ double psd_dx(const psd *p, double x)
 {
     double d[2 * PSD_MAX_FRACTIONS], q[2 * PSD_MAX_FRACTIONS];
     size_t k = psd_curve(p, d, q, 2 * PSD_MAX_FRACTIONS);
-    if (k == 0)
+    /* undefined without fractions or without mass (the curve never rises) */
+    if (k == 0 || !(q[k - 1] > 0.0))
         return NAN;
     if (x <= 0.0 || q[0] >= x - 1e-12)
         return d[0];

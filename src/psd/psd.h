@@ -79,7 +79,10 @@ size_t psd_curve(const psd *p, double *d, double *pass, size_t max);
 /* % passing at diameter d. */
 double psd_passing(const psd *p, double d);
 /* D_x: the smallest diameter with at least x % passing (0 < x <= 100),
- * log-linear between curve points.  x <= 0 gives the smallest diameter. */
+ * log-linear between curve points.  x <= 0 gives the smallest diameter.
+ * NaN (and so C_U, C_C) for a PSD without fractions or without mass, which
+ * psd_check reports; the criteria then give PSD_UNDEFINED or CORE_EINVAL,
+ * and their result fields are 0, never NaN or Inf. */
 double psd_dx(const psd *p, double x);
 double psd_cu(const psd *p);   /* D60/D10 */
 double psd_cc(const psd *p);   /* D30^2/(D10 D60) */
@@ -192,7 +195,8 @@ typedef struct psd_sherard_result {
 int psd_sherard(const psd *p, double split_mm, psd_sherard_result *r);
 
 /* Burenkova (1993): h' = D90/D60, h'' = D90/D15; stable when
- * 0.76 log10(h'') + 1 < h' < 1.86 log10(h'') + 1. */
+ * 0.76 log10(h'') + 1 < h' < 1.86 log10(h'') + 1; undefined when h'' = 1
+ * (one diameter: the band is empty). */
 typedef struct psd_burenkova_result {
     double h1, h2, lower, upper;
     psd_verdict verdict;
