@@ -14,6 +14,8 @@ extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query, cli_cmd_arc
 extern const cli_command cli_cmd_verify;
 /* analysis, issue 5: */
 extern const cli_command cli_cmd_ch;
+/* campaigns, issue 7: */
+extern const cli_command cli_cmd_report;
 
 const cli_command *const cli_commands[] = {
     &cli_cmd_validate,
@@ -24,5 +26,7 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_verify,
     /* analysis, issue 5: */
     &cli_cmd_ch,
+    /* campaigns, issue 7: */
+    &cli_cmd_report,
     NULL,
 };

@@ -182,6 +182,8 @@ typedef struct io_psd_extra {
     double mass_scale;
     double separation_mm;
     char source_file[512];   /* the soil file read, "" for an inline PSD */
+    int truncated;           /* `truncate` applied: full is the psd before it */
+    psd full;
 } io_psd_extra;
 int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *out,
                 io_psd_extra *extra, core_errlist *errs);
@@ -216,6 +218,29 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
 int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bits, int zlevel,
                       core_error *err);
 
+
+/* ---- SVG charts (plot.c), for `suffsim report` ------------------------- */
+
+/* A chart: x-y series (lines and/or markers, optional log x axis, shaded
+ * horizontal bands), or bars over named categories, or a category map (a
+ * grid of cells coloured by a 0/1 value, NaN = empty).  Non-finite points
+ * are not drawn.  io_plot_svg appends a standalone <svg> element. */
+typedef struct io_plot io_plot;
+enum { IO_PLOT_LINES = 1, IO_PLOT_MARKERS = 2 };
+io_plot *io_plot_create(const char *title, const char *xlabel, const char *ylabel);
+void io_plot_destroy(io_plot *p);
+void io_plot_logx(io_plot *p, int on);
+void io_plot_yrange(io_plot *p, double lo, double hi);
+int io_plot_xy(io_plot *p, const char *name, size_t n, const double *x, const double *y,
+               int style);
+int io_plot_band(io_plot *p, double y0, double y1, const char *label);
+int io_plot_bars(io_plot *p, size_t n, const char *const *labels, const double *values);
+/* v and text (may be NULL) are ny x nx, row 0 drawn at the bottom; legend0
+ * and legend1 name the values 0 and 1. */
+int io_plot_map(io_plot *p, size_t nx, const char *const *xlabels, size_t ny,
+                const char *const *ylabels, const double *v, const char *const *text,
+                const char *legend0, const char *legend1);
+int io_plot_svg(const io_plot *p, core_buf *out);
 
 /* ---- SQLite results store and HDF5 run files (owned by the run engine, issue 3) */
 

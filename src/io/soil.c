@@ -239,6 +239,10 @@ int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *o
             rc = CORE_EINVAL;
             goto out;
         }
+        if (extra) {
+            extra->truncated = 1;
+            extra->full = *out;
+        }
         *out = cut;
     }
     if (extra) {

@@ -7,6 +7,7 @@
  * delta_ra_percent, suffusive, mobile).
  */
 #include "sched.h"
+#include "sched_int.h"
 
 #include <stdio.h>
 
@@ -15,7 +16,7 @@ static void verdict(sched_sink *s, const char *name, psd_verdict v)
     sched_sink_metric(s, name, (double)v, "verdict");
 }
 
-static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
     const io_node *root = ctx->params;
     psd p;
@@ -31,6 +32,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return rc;
     }
     core_errlist_free(&errs);
+    /* A simulation's truncation of the soil is not the soil's: assess the
+     * psd as given. */
+    if (extra.truncated)
+        p = extra.full;
     psd_pm_options opt = PSD_PM_OPTIONS_INIT;
     const io_node *pm = io_path_get(root, "criteria.packing_model");
     opt.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), opt.rev_width_dmax);
@@ -95,6 +100,11 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
             sched_sink_metric(sink, "ch_exp", chx, "1");
     }
     return CORE_OK;
+}
+
+static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+{
+    return sched_criteria_record(ctx, sink, err);
 }
 
 const sched_job_type sched_job_criteria = {

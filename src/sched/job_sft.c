@@ -7,6 +7,7 @@
  * the last step.
  */
 #include "job_dem.h"
+#include "sched_int.h"
 
 #include <stdio.h>
 
@@ -103,6 +104,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     sched_sink_metric(sink, "rev.skeleton_formed",
                       r.separation_plateau > 1 && r.separation_plateau < r.nsteps, "bool");
     sched_sink_metric(sink, "rev.diameter_ratio", ratio, "1");
+    /* The suffusion criteria of the soil as given, when the job asks. */
+    const io_node *cr = io_map_get(ctx->params, "criteria");
+    if (cr && !cr->defaulted)
+        return sched_criteria_record(ctx, sink, err);
     return CORE_OK;
 }
 

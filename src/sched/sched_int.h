@@ -106,4 +106,10 @@ extern long sched_worker_progress_run;
 /* Create the directories of a path (mkdir -p of its dirname when file). */
 int sched_mkdirs(const char *path, int is_file, core_error *err);
 
+/* The criteria job's assessment of the run's psd as given (before any
+ * truncation for a simulation): metrics and the packing_model table
+ * (job_criteria.c).  The DEM job types call it when the job has a
+ * `criteria` block. */
+int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error *err);
+
 #endif
