@@ -117,6 +117,25 @@ static const char *next_line(lines *l)
     return l->buf;
 }
 
+/* The next line starts an ITEM (the buffer need not be NUL-terminated). */
+static int at_item(const lines *l)
+{
+    return l->end - l->s >= 5 && memcmp(l->s, "ITEM:", 5) == 0;
+}
+
+/* A 1-based LIGGGHTS type as a 0-based fraction index; the type is checked
+ * before the conversion (a huge or NaN value has no int). */
+static int type_to_fraction(double type, int *frac, int lineno, core_error *err)
+{
+    if (!(type >= 1.0 && type < 65.0)) {
+        core_error_set(err, CORE_ERANGE, "line %d: type %g is outside 1..64", lineno, type);
+        core_error_locate(err, "", lineno, 0, "");
+        return CORE_ERANGE;
+    }
+    *frac = (int)type - 1;
+    return CORE_OK;
+}
+
 /* ---- LIGGGHTS / LAMMPS dumps --------------------------------------------------- */
 
 int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing *p,
@@ -170,7 +189,7 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
                     goto fail;
                 }
             /* atom lines until the next ITEM */
-            while (l.s < l.end && strncmp(l.s, "ITEM:", 5) != 0) {
+            while (l.s < l.end && !at_item(&l)) {
                 line = next_line(&l);
                 double v[64];
                 int nv = 0;
@@ -197,7 +216,9 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
                                         l.lineno, nv, ncol);
                     goto fail;
                 }
-                int frac = col[4] >= 0 ? (int)v[col[4]] - 1 : 0;
+                int frac = 0;
+                if (col[4] >= 0 && (rc = type_to_fraction(v[col[4]], &frac, l.lineno, err)))
+                    goto fail;
                 if ((rc = an_packing_add(p, v[col[0]] * scale, v[col[1]] * scale, v[col[2]] * scale,
                                          v[col[3]] * scale, frac, err))) {
                     core_error_locate(err, "", l.lineno, 0, "");
@@ -244,7 +265,9 @@ int an_packing_parse_xyzr(const char *text, size_t len, double scale, an_packing
             core_error_locate(err, "", l.lineno, 0, "");
             goto fail;
         }
-        int frac = n == 5 ? (int)v[4] - 1 : 0;
+        int frac = 0;
+        if (n == 5 && (rc = type_to_fraction(v[4], &frac, l.lineno, err)))
+            goto fail;
         if ((rc = an_packing_add(p, v[0] * scale, v[1] * scale, v[2] * scale, v[3] * scale, frac,
                                  err))) {
             core_error_locate(err, "", l.lineno, 0, "");

@@ -347,6 +347,14 @@ int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position,
 int io_h5run_commit(io_h5run *h, core_error *err);
 /* Close and delete the temporary file; frees h. */
 void io_h5run_abort(io_h5run *h);
+/* Read a run file back (h5check.c) and check its layout: root string
+ * attributes run_id and parameters, and every /frames/<k> with position
+ * (n x 3), radius, fraction (and velocity, contacts when present) and time,
+ * each dataset read.  CORE_EINVAL "<file>: corrupt HDF5 run file: <what>"
+ * for a damaged, truncated or foreign file; CORE_EIO when unreadable.
+ * _image reads a file held in memory (name is used in messages). */
+int io_h5run_check(const char *path, core_error *err);
+int io_h5run_check_image(const char *name, const void *data, size_t len, core_error *err);
 
 /* Study archives (archive.c): a gzip-compressed POSIX ustar file.  The
  * writer adds regular files under their archive names; the reader extracts

@@ -11,6 +11,7 @@
 #include <png.h>
 #include <setjmp.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef struct png_ctx {
     char msg[256];
@@ -92,6 +93,14 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
         goto out;
     }
     png_set_user_limits(png, IO_PNG_MAX_SIDE, IO_PNG_MAX_SIDE);
+    /* Ancillary chunks are buffered whole: a header that declares a 1 GB
+     * zTXt chunk made libpng allocate and clear 1 GB (found by fuzzing).
+     * The metadata chunks are never used here, so they are skipped unread,
+     * and any other chunk buffer is capped. */
+    static const png_byte kSkip[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0tIME\0pCAL\0sCAL\0hIST\0"
+                                    "oFFs\0pHYs\0";
+    png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kSkip, (int)(sizeof kSkip / 5));
+    png_set_chunk_malloc_max(png, 8u << 20);
     png_init_io(png, f);
     png_set_sig_bytes(png, 8);
     png_read_info(png, info);
@@ -100,6 +109,18 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
     if ((uint64_t)width * height > IO_PNG_MAX_PIXELS) {
         rc = core_error_set(err, CORE_ERANGE, "%s: %u x %u pixels is more than the %u supported",
                             path, (unsigned)width, (unsigned)height, IO_PNG_MAX_PIXELS);
+        goto out;
+    }
+    /* deflate expands at most 1032:1, so a header that declares more raw
+     * data (rows with their filter bytes) than the file could hold is
+     * corrupt: refused before anything of that size is allocated. */
+    struct stat sb;
+    unsigned long long raw = (unsigned long long)height * (png_get_rowbytes(png, info) + 1);
+    if (fstat(fileno(f), &sb) == 0 && raw > 1032ull * (unsigned long long)sb.st_size + 65536) {
+        rc = core_error_set(err, CORE_EINVAL,
+                            "%s: corrupt or truncated PNG: its header declares %u x %u pixels, "
+                            "more than its %lld bytes can hold",
+                            path, (unsigned)width, (unsigned)height, (long long)sb.st_size);
         goto out;
     }
     if (type == PNG_COLOR_TYPE_PALETTE)

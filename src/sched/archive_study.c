@@ -87,8 +87,12 @@ static int on_h5_row(void *ctx, int ncol, const char *const *names, const io_val
         sched_run_path(ms->results_dir, ms->study, v[0].s, exts[k], src, sizeof src);
         if (k == 1 && access(src, R_OK) != 0)
             continue;
+        /* A damaged run file is not archived as if it were a result. */
+        int rc = k == 0 ? io_h5run_check(src, ms->err) : CORE_OK;
+        if (rc)
+            return rc;
         snprintf(name, sizeof name, "runs/%s%s", v[0].s, exts[k]);
-        int rc = add_member(ms, name, src);
+        rc = add_member(ms, name, src);
         if (rc)
             return rc;
     }
@@ -294,8 +298,12 @@ static int check_manifest(const char *dir, const names *ns, char *study, size_t 
             core_error_set(err, CORE_EINVAL, "manifest: study '%s' but directory '%s'", study, top);
         goto out_free;
     }
+    char manifest_name[300];
+    snprintf(manifest_name, sizeof manifest_name, "%s/manifest.json", top);
     for (size_t i = 0; i < ns->n; i++) {
-        int listed = strcmp(ns->v[i] + strlen(top), "/manifest.json") == 0;
+        /* (Comparing the tail after strlen(top) read past short names and
+         * let <other dir>/manifest.json through unlisted.) */
+        int listed = strcmp(ns->v[i], manifest_name) == 0;
         for (size_t k = 0; !listed && k < mem->count; k++)
             listed = strcmp(io_str(io_map_get(mem->items[k], "name"), ""), ns->v[i]) == 0;
         if (!listed) {
@@ -461,9 +469,23 @@ int sched_replay(const sched_replay_options *opt, sched_replay_fn fn, void *ctx,
     if ((rc = io_tar_extract(opt->archive, sum->dir, on_name, &ns, err)) ||
         (rc = check_manifest(sum->dir, &ns, sum->study, sizeof sum->study, top, sizeof top, err)))
         goto out_free;
+    /* The manifest proves the members are what was archived, not that they
+     * were sound: the run files and the database are checked too. */
+    for (size_t i = 0; i < ns.n; i++) {
+        size_t len = strlen(ns.v[i]);
+        snprintf(path, sizeof path, "%s/%s", sum->dir, ns.v[i]);
+        if (len > 3 && strcmp(ns.v[i] + len - 3, ".h5") == 0 && (rc = io_h5run_check(path, err)))
+            goto out_free;
+    }
     snprintf(path, sizeof path, "%s/%s/study.db", sum->dir, top);
     if ((rc = io_store_open(path, 1, &old_db, err)))
         goto out_free;
+    if ((rc = io_store_check(old_db, err))) {
+        char why[CORE_ERR_MSG];
+        snprintf(why, sizeof why, "%s", err->msg);
+        rc = core_error_set(err, CORE_EINVAL, "%s: corrupt database: %s", path, why);
+        goto out_free;
+    }
     const char *p[1] = {sum->study};
     if ((rc = io_store_query(old_db,
                              "SELECT id, params FROM runs WHERE study = ?1 AND"
