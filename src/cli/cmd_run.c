@@ -1,6 +1,7 @@
 /*
  * cmd_run.c - `suffsim run JOB`: expand a job's sweep into runs and run them
- * (src/sched), or list them with --dry-run.
+ * (src/sched) on local workers or, with --backend slurm, as a Slurm job
+ * array (src/sched/slurm.c), or list them with --dry-run.
  */
 #include "cli.h"
 #include "io.h"
@@ -15,6 +16,9 @@ static void help(FILE *out)
     fprintf(out,
             "usage: suffsim run JOB [-j N] [--db PATH] [--results DIR] [--retry-failed]\n"
             "                   [--rerun-stale] [--progress auto|live|plain|off] [--json]\n"
+            "       suffsim run JOB --backend slurm [--partition P] [--time T]\n"
+            "                   [--max-parallel K] [--no-collect-job] [--db PATH] [--results DIR]\n"
+            "                   [--retry-failed] [--rerun-stale] [--json]\n"
             "       suffsim run JOB --dry-run [--json]\n\n"
             "Run every run of the study JOB describes (its sweep: docs/run-engine.md), each in\n"
             "its own worker process, and record them in the results database.  Runs already\n"
@@ -30,7 +34,18 @@ static void help(FILE *out)
             "                   otherwise the summary as one JSON object\n"
             "  --progress MODE  live line (terminal), plain periodic lines, or off\n"
             "                   (default auto: live on a terminal, plain otherwise)\n\n"
-            "Exit status: 0 every run done, 1 a run failed or was interrupted, 2 bad input.\n");
+            "  --backend local|slurm  where runs run (default local).  slurm: one sbatch job\n"
+            "                   array of the runs that are not done (one task per run, each\n"
+            "                   `suffsim run-task`), and a dependent job running `suffsim\n"
+            "                   collect`; --results must be on a file system the nodes share\n"
+            "                   (docs/CLUSTER.md)\n"
+            "  --partition P    slurm: the partition (default: the cluster's)\n"
+            "  --time T         slurm: each task's time limit, sbatch syntax (e.g. 2:00:00); a\n"
+            "                   task stopped by it is recorded interrupted and submitted again\n"
+            "  --max-parallel K slurm: at most K tasks at once (the array's %%K)\n"
+            "  --no-collect-job slurm: no dependent collect job (run `suffsim collect` yourself)\n\n"
+            "Exit status: 0 every run done (slurm: submitted, or nothing to submit), 1 a run\n"
+            "failed or was interrupted (slurm: sbatch refused), 2 bad input.\n");
 }
 
 typedef struct progress_ctx {
@@ -126,14 +141,88 @@ static void print_summary(const sched_plan *plan, const sched_summary *s, double
     printf(" (%.1f s)\n", wall);
 }
 
+static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int json)
+{
+    sched_slurm_summary sum;
+    core_error err;
+    core_error_clear(&err);
+    int rc = sched_slurm_submit(plan, so, &sum, &err);
+    if (rc) {
+        cli_print_error(&err);
+        return rc == CORE_EEXIST || rc == CORE_EINVAL ? CLI_EXIT_FAIL : cli_exit_code(rc);
+    }
+    const sched_collect_summary *c = &sum.collected;
+    if (json) {
+        printf("{\"study\": \"%s\", \"backend\": \"slurm\", \"runs\": %zu, \"done\": %zu, "
+               "\"skipped\": %zu, \"active\": %zu, \"submitted\": %zu, \"stale\": %zu, "
+               "\"collected\": %zu, \"array_id\": \"%s\", \"collect_id\": \"%s\", "
+               "\"dir\": \"%s\"}\n",
+               sched_plan_study(plan), sum.total, sum.done, sum.skipped, sum.active,
+               sum.submitted, sum.stale, c->merged, sum.array_id, sum.collect_id, sum.dir);
+        return CLI_EXIT_OK;
+    }
+    if (c->merged || c->lost)
+        printf("collected first: %zu result file(s) merged (%zu done, %zu failed, %zu "
+               "interrupted), %zu task(s) ended without a result (interrupted)\n",
+               c->merged, c->done, c->failed, c->interrupted - c->lost, c->lost);
+    if (c->unknown)
+        fprintf(stderr, "suffsim run: %zu run(s) left as running: %s\n", c->unknown,
+                c->squeue_error);
+    printf("study %s: %zu run(s): %zu done, %zu still queued or running in Slurm, %zu failed "
+           "or stale left out, %zu submitted",
+           sched_plan_study(plan), sum.total, sum.done, sum.active, sum.skipped, sum.submitted);
+    if (sum.submitted)
+        printf(" as array job %s%s%s\n  scripts, runs file and Slurm logs: %s\n",
+               sum.array_id, sum.collect_id[0] ? ", collected by job " : "", sum.collect_id,
+               sum.dir);
+    else
+        printf(" (nothing to submit)\n");
+    if (sum.skipped)
+        fprintf(stderr, "suffsim run: failed runs are submitted with --retry-failed, stale ones "
+                        "with --rerun-stale\n");
+    return CLI_EXIT_OK;
+}
+
 static int run(int argc, char **argv)
 {
-    const char *job = NULL, *mode = "auto";
+    const char *job = NULL, *mode = "auto", *backend = "local", *slurm_only = NULL,
+               *local_only = NULL;
     int dry = 0, json = 0;
     sched_options opt = SCHED_OPTIONS_INIT;
+    sched_slurm_options so = SCHED_SLURM_OPTIONS_INIT;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (strcmp(a, "--dry-run") == 0) {
+        if (strcmp(a, "--backend") == 0 && i + 1 < argc) {
+            backend = argv[++i];
+            if (strcmp(backend, "local") && strcmp(backend, "slurm"))
+                return cli_usage_error("run", "--backend: local or slurm, not '%s'", backend);
+        } else if (strcmp(a, "--partition") == 0 && i + 1 < argc) {
+            so.partition = argv[++i];
+            slurm_only = a;
+            if (!*so.partition)
+                return cli_usage_error("run", "--partition: empty partition name");
+        } else if (strcmp(a, "--time") == 0 && i + 1 < argc) {
+            so.time_limit = argv[++i];
+            slurm_only = a;
+            if (!*so.time_limit || strspn(so.time_limit, "0123456789:-") != strlen(so.time_limit))
+                return cli_usage_error("run",
+                                       "--time: a Slurm time limit (MM, HH:MM:SS, D-HH:MM ...), "
+                                       "not '%s'",
+                                       so.time_limit);
+        } else if (strcmp(a, "--max-parallel") == 0 && i + 1 < argc) {
+            const char *v = argv[++i];
+            char *end;
+            long n = strtol(v, &end, 10);
+            slurm_only = a;
+            if (!*v || *end || n < 1 || n > 1000000)
+                return cli_usage_error("run", "--max-parallel: expected a positive count, found "
+                                              "'%s'",
+                                       v);
+            so.max_parallel = (int)n;
+        } else if (strcmp(a, "--no-collect-job") == 0) {
+            so.collect_job = 0;
+            slurm_only = a;
+        } else if (strcmp(a, "--dry-run") == 0) {
             dry = 1;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
@@ -144,6 +233,7 @@ static int run(int argc, char **argv)
         } else if (((strcmp(a, "-j") == 0 || strcmp(a, "--jobs") == 0) && i + 1 < argc) ||
                    (strncmp(a, "-j", 2) == 0 && a[2])) {
             const char *v = a[2] && a[1] == 'j' ? a + 2 : argv[++i];
+            local_only = "-j";
             char *end;
             long n = strtol(v, &end, 10);
             if (*end || n < 1 || n > 256)
@@ -169,6 +259,13 @@ static int run(int argc, char **argv)
     }
     if (!job)
         return cli_usage_error("run", "no JOB given");
+    int slurm = strcmp(backend, "slurm") == 0;
+    if (slurm_only && !slurm)
+        return cli_usage_error("run", "%s needs --backend slurm", slurm_only);
+    if (slurm && local_only)
+        return cli_usage_error("run", "%s is for --backend local (--max-parallel limits the Slurm "
+                                      "tasks running at once)",
+                               local_only);
     core_errlist errs;
     core_errlist_init(&errs);
     sched_plan *plan = NULL;
@@ -183,6 +280,15 @@ static int run(int argc, char **argv)
         dry_run(plan, json);
         sched_plan_free(plan);
         return CLI_EXIT_OK;
+    }
+    if (slurm) {
+        so.db_path = opt.db_path;
+        so.results_dir = opt.results_dir;
+        so.retry_failed = opt.retry_failed;
+        so.rerun_stale = opt.rerun_stale;
+        rc = submit_slurm(plan, &so, json);
+        sched_plan_free(plan);
+        return rc;
     }
     progress_ctx pc = {0, 10.0, -1e9, 0};
     if (strcmp(mode, "off") != 0) {

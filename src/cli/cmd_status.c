@@ -2,10 +2,13 @@
  * cmd_status.c - `suffsim status [STUDY]`: what the results database holds
  * about a study (or every study): runs by status, time spent, runs made by
  * another suffsim version or commit (stale), and failures with the first
- * line of their error.
+ * line of their error; for a study submitted to Slurm (`suffsim run
+ * --backend slurm`), where its submitted runs are: queued or running (squeue),
+ * ended (sacct, when accounting is on) and result files not yet collected.
  */
 #include "cli.h"
 #include "io.h"
+#include "sched.h"
 #include "suffsim_version.h"
 
 #include <stdlib.h>
@@ -15,15 +18,20 @@ static void help(FILE *out)
 {
     fprintf(
         out,
-        "usage: suffsim status [STUDY] [--db PATH] [--json] [--failures N]\n\n"
+        "usage: suffsim status [STUDY] [--db PATH] [--results DIR] [--json] [--failures N]\n\n"
         "Summarise a study (default: every study in the database): runs by status\n"
         "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
         "by another suffsim version or commit than this one (stale: re-run them with\n"
         "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
-        "their error (at most N, default 10).\n\n"
+        "their error (at most N, default 10).  For a study submitted to Slurm: its runs\n"
+        "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
+        "result files waiting for `suffsim collect`.\n\n"
         "  --db PATH   results database (default results/suffsim.db)\n"
+        "  --results DIR  run files and Slurm submissions (default results)\n"
         "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
-        "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}]}]}\n");
+        "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}],\n"
+        "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
+        "              \"queued\", \"running\", \"ended\", \"uncollected\"}}]}\n");
 }
 
 typedef struct study_info {
@@ -92,9 +100,25 @@ static int on_failure(void *vctx, int ncol, const char *const *names, const io_v
     return 0;
 }
 
+static void print_slurm(const sched_slurm_state *ss, const char *study)
+{
+    printf("  slurm: array job %s (%zu submission(s)): %zu run(s) submitted and not yet "
+           "collected: %zu queued, %zu running, %zu ended",
+           ss->last_array[0] ? ss->last_array : "-", ss->submissions, ss->submitted, ss->queued,
+           ss->running, ss->ended);
+    if (ss->sacct_completed + ss->sacct_timeout + ss->sacct_other)
+        printf(" (sacct: %zu completed, %zu timeout, %zu other)", ss->sacct_completed,
+               ss->sacct_timeout, ss->sacct_other);
+    printf("\n");
+    if (ss->uncollected)
+        printf("  %zu result file(s) wait for `suffsim collect %s`\n", ss->uncollected, study);
+    if (!ss->squeue_ok)
+        printf("  squeue could not be asked: %s\n", ss->squeue_error);
+}
+
 static int run(int argc, char **argv)
 {
-    const char *db = "results/suffsim.db", *study = NULL;
+    const char *db = "results/suffsim.db", *study = NULL, *results = "results";
     int json = 0;
     long nfail = 10;
     for (int i = 1; i < argc; i++) {
@@ -102,6 +126,8 @@ static int run(int argc, char **argv)
             json = 1;
         else if (strcmp(argv[i], "--db") == 0 && i + 1 < argc)
             db = argv[++i];
+        else if (strcmp(argv[i], "--results") == 0 && i + 1 < argc)
+            results = argv[++i];
         else if (strcmp(argv[i], "--failures") == 0 && i + 1 < argc)
             nfail = strtol(argv[++i], NULL, 10);
         else if (argv[i][0] == '-' && argv[i][1])
@@ -153,6 +179,9 @@ static int run(int argc, char **argv)
         for (int q = 0; q < 5; q++)
             total += s->counts[q];
         const char *p[2] = {s->name, lim};
+        sched_slurm_state ss;
+        if ((rc = sched_slurm_status(st, results, s->name, &ss, &err)))
+            break;
         if (json) {
             io_json_begin_object(&j);
             io_json_key(&j, "study");
@@ -183,6 +212,8 @@ static int run(int argc, char **argv)
                 printf("  %ld done run(s) are stale (made by another suffsim version or commit "
                        "than %s %s); `suffsim run JOB --rerun-stale` re-runs them\n",
                        s->stale, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT);
+            if (ss.submissions)
+                print_slurm(&ss, s->name);
         }
         fctx f = {json ? &j : NULL};
         rc = io_store_query(st,
@@ -192,6 +223,19 @@ static int run(int argc, char **argv)
                             2, p, on_failure, &f, &err);
         if (json) {
             io_json_end_array(&j);
+            if (ss.submissions) {
+                io_json_key(&j, "slurm");
+                io_json_begin_object(&j);
+                io_json_key(&j, "array_id");
+                io_json_string(&j, ss.last_array);
+                const char *keys[5] = {"submitted", "queued", "running", "ended", "uncollected"};
+                size_t vals[5] = {ss.submitted, ss.queued, ss.running, ss.ended, ss.uncollected};
+                for (int q = 0; q < 5; q++) {
+                    io_json_key(&j, keys[q]);
+                    io_json_int(&j, (long long)vals[q]);
+                }
+                io_json_end_object(&j);
+            }
             io_json_end_object(&j);
         }
     }

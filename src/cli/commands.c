@@ -10,6 +10,8 @@ extern const cli_command cli_cmd_criteria;
 /* run engine (sched), issue 3: */
 extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query, cli_cmd_archive, cli_cmd_replay,
     cli_cmd_run_task;
+/* Slurm back end, issue 8: */
+extern const cli_command cli_cmd_collect;
 /* dem, issue 4: */
 extern const cli_command cli_cmd_verify;
 /* analysis, issue 5: */
@@ -22,6 +24,8 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_criteria,
     /* run engine (sched), issue 3: */
     &cli_cmd_run, &cli_cmd_status, &cli_cmd_query, &cli_cmd_archive, &cli_cmd_replay, &cli_cmd_run_task,
+    /* Slurm back end, issue 8: */
+    &cli_cmd_collect,
     /* dem, issue 4: */
     &cli_cmd_verify,
     /* analysis, issue 5: */

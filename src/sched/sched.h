@@ -201,6 +201,101 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
 void sched_run_path(const char *results_dir, const char *study, const char *id, const char *ext,
                     char *buf, size_t size);
 
+/* Ask a sched_run_one in progress in this process to stop, as the worker's
+ * SIGTERM does: the job type sees sched_sink_should_stop and the run is
+ * recorded interrupted.  Async-signal-safe (for `suffsim run-task`'s
+ * handler: Slurm sends SIGTERM at a task's time limit). */
+void sched_run_one_stop(void);
+
+/* A plan of one run, read from a Slurm submission's runs file (slurm.c:
+ * line k = the array's task k, "<run id> TAB <canonical parameters JSON>"):
+ * the run at 0-based line `index` (id NULL), or the run `id` (a unique
+ * prefix of at least 6 characters; index ignored).  The parameters must
+ * hash to the id. */
+int sched_plan_load_runs_file(const char *study, const char *path, long index, const char *id,
+                              sched_plan **out, core_error *err);
+
+/* ---- the Slurm back end (slurm.c, collect.c; docs/CLUSTER.md) ---------------------- */
+
+/* What `suffsim collect` did (and what the submission's own collect did). */
+typedef struct sched_collect_summary {
+    size_t merged;                    /* result files merged now */
+    size_t done, failed, interrupted; /* their outcomes */
+    size_t lost;                      /* tasks that ended without a result: interrupted */
+    size_t queued, running;           /* runs whose tasks Slurm still has */
+    size_t unknown;                   /* running runs whose task Slurm could not be asked about */
+    char squeue_error[256];           /* why, when unknown > 0 */
+} sched_collect_summary;
+
+/* Merge the result files of a study's submitted (running) runs into the
+ * database, idempotently: a run is merged once, when its result file is
+ * there; a run whose Slurm task has ended without one (time limit, scancel,
+ * node failure) is recorded interrupted; a run whose task is still queued
+ * or running stays running.  array_done (NULL: none) names an array job
+ * known to have ended (the dependent collect job's own dependency), so its
+ * tasks are not asked about.  Waits up to wait_s seconds for the
+ * database's lock. */
+int sched_collect(const char *db_path, const char *results_dir, const char *study,
+                  const char *array_done, double wait_s, sched_collect_summary *sum,
+                  core_error *err);
+
+typedef struct sched_slurm_options {
+    const char *db_path;     /* results/suffsim.db */
+    const char *results_dir; /* results */
+    const char *partition;   /* NULL: the cluster's default */
+    const char *time_limit;  /* per task, sbatch --time syntax; NULL: the partition's */
+    int max_parallel;        /* the array's %K throttle; 0: none */
+    int retry_failed;        /* submit failed runs too */
+    int rerun_stale;         /* submit done runs of another version/commit */
+    int collect_job;         /* also submit the dependent `suffsim collect` job */
+    const char *suffsim;     /* the binary tasks run; NULL: this one (/proc/self/exe) */
+} sched_slurm_options;
+#define SCHED_SLURM_OPTIONS_INIT                                                                   \
+    {                                                                                              \
+        "results/suffsim.db", "results", NULL, NULL, 0, 0, 0, 1, NULL                              \
+    }
+
+typedef struct sched_slurm_summary {
+    size_t total;     /* runs in the plan */
+    size_t done;      /* already done (not submitted) */
+    size_t skipped;   /* failed (without retry_failed) or stale (without rerun_stale) */
+    size_t active;    /* still queued or running from an earlier submission */
+    size_t submitted; /* tasks of the new array */
+    size_t stale;     /* done runs of another version (skipped or submitted) */
+    sched_collect_summary collected; /* what was merged before submitting */
+    char array_id[32];   /* "" when nothing was submitted */
+    char collect_id[32]; /* the dependent collect job, "" when none */
+    char dir[1024];      /* the submission's directory (scripts, runs file, Slurm logs) */
+} sched_slurm_summary;
+
+/* Submit the plan's runs that are not done as one Slurm job array: record
+ * the study and its runs (as sched_run does), collect what earlier
+ * submissions left, write <results>/<study>/slurm/<NNN>/{runs.tsv, task.sh,
+ * collect.sh}, mark the runs running and `sbatch` them (argument vectors,
+ * never a shell).  Nothing to submit is not an error (sum->submitted 0).
+ * CORE_EINVAL when sbatch is missing or refuses the job (its message). */
+int sched_slurm_submit(const sched_plan *plan, const sched_slurm_options *opt,
+                       sched_slurm_summary *sum, core_error *err);
+
+/* What Slurm says about a study's submitted runs (for `suffsim status`). */
+typedef struct sched_slurm_state {
+    size_t submissions;      /* submission directories */
+    size_t submitted;        /* runs the database has as running (submitted, not collected) */
+    size_t queued, running;  /* of those, what squeue says */
+    size_t ended;            /* of those, tasks that are over (not in squeue) */
+    size_t uncollected;      /* of those, with a result file waiting for `suffsim collect` */
+    size_t sacct_completed;  /* of the ended ones, as sacct reports them (when it can) */
+    size_t sacct_timeout, sacct_other;
+    int squeue_ok;           /* 0: squeue could not be asked (squeue_error says why) */
+    char squeue_error[256];
+    char last_array[32];     /* the newest submission's array job id */
+} sched_slurm_state;
+
+/* Read-only: the database through st (opened read-only is fine), the
+ * submissions under results_dir, squeue and sacct. */
+int sched_slurm_status(io_store *st, const char *results_dir, const char *study,
+                       sched_slurm_state *out, core_error *err);
+
 /* ---- study archives and replay (archive_study.c) ------------------------------------ */
 
 /* Write a study archive: <study>/manifest.json (SHA-256 and size of every

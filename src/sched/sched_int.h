@@ -69,6 +69,65 @@ int sched_result_add_cell(sched_result *r, const char *table, long row, const ch
 int sched_result_write(const sched_result *r, const char *path, core_error *err);
 int sched_result_read(const char *path, sched_result *r, core_error *err);
 
+/* Merge a result file's content into the store as run id's outcome (one
+ * transaction: its earlier metrics and cells replaced); res_path is
+ * recorded as runs.result_path (scheduler.c). */
+int sched_result_merge(io_store *st, const char *id, const sched_result *r, const char *res_path,
+                       core_error *err);
+/* Record the plan's study and runs (new runs pending), one transaction. */
+int sched_plan_record(io_store *st, const sched_plan *plan, core_error *err);
+/* Take the database's lock file PATH.lock (flock, non-blocking): CORE_EEXIST
+ * when another process holds it.  *fd is closed to release it. */
+int sched_db_lock(const char *db_path, int *fd, core_error *err);
+
+/* Run argv (argv[0] looked up on PATH) with stdin from /dev/null, its
+ * stdout and stderr captured (NUL-terminated, each cut at about 64 KiB);
+ * *status is its waitpid status.  CORE_EINVAL when argv[0] is not found,
+ * CORE_EIO when it could not be started (spawn.c). */
+int sched_spawn_capture(char *const argv[], core_buf *out, core_buf *errout, int *status,
+                        core_error *err);
+
+/* ---- the Slurm back end's submissions (collect.c) ---- */
+
+/* One submission: <results>/<study>/slurm/<NNN>/ with runs.tsv (line k:
+ * the run of task k), array_id (written once sbatch accepted the array). */
+typedef struct sched_slurm_sub {
+    int num;
+    char array_id[32]; /* "" when it never reached Slurm */
+    char dir[1024];
+    /* squeue's answer, asked once per collect/status */
+    int asked, ok;
+    long *tasks;        /* task indices Slurm still has */
+    char (*states)[16]; /* their states (PENDING, RUNNING, ...) */
+    size_t ntasks;
+} sched_slurm_sub;
+
+/* Where a run was last submitted. */
+typedef struct sched_slurm_ref {
+    char id[SCHED_ID_LEN + 1];
+    size_t sub; /* index into subs */
+    long task;
+} sched_slurm_ref;
+
+typedef struct sched_slurm_index {
+    sched_slurm_sub *subs; /* ascending num */
+    size_t nsubs;
+    sched_slurm_ref *refs; /* sorted by id; the newest submission per id */
+    size_t nrefs;
+    char squeue_error[256];
+} sched_slurm_index;
+
+int sched_slurm_index_load(const char *results_dir, const char *study, sched_slurm_index *ix,
+                           core_error *err);
+const sched_slurm_ref *sched_slurm_index_find(const sched_slurm_index *ix, const char *id);
+/* State of a task as squeue tells it: "" when Slurm no longer has it, NULL
+ * when squeue could not be asked (ix->squeue_error says why). */
+const char *sched_slurm_task_state(sched_slurm_index *ix, size_t sub, long task);
+void sched_slurm_index_free(sched_slurm_index *ix);
+/* sched_collect with the lock held and the store open. */
+int sched_collect_locked(io_store *st, const char *results_dir, const char *study,
+                         const char *array_done, sched_collect_summary *sum, core_error *err);
+
 /* The sink a worker hands to the job type. */
 struct sched_sink {
     sched_result *result;

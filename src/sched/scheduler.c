@@ -95,9 +95,10 @@ static void log_tail(const char *path, core_buf *out)
         core_buf_printf(out, "\nlog tail (%s):\n%s", path, buf);
 }
 
-/* Merge a run's result file into the database. */
-static int merge_result(sched_state *s, size_t i, const sched_result *r, const char *res_path,
-                        core_error *err)
+/* Merge a run's result file into the database (one transaction; shared
+ * with `suffsim collect`, slurm.c). */
+int sched_result_merge(io_store *st, const char *id, const sched_result *r, const char *res_path,
+                       core_error *err)
 {
     io_store_metric *m = core_calloc(r->nmetrics + 1, sizeof *m);
     io_store_cell *c = core_calloc(r->ncells + 1, sizeof *c);
@@ -115,11 +116,17 @@ static int merge_result(sched_state *s, size_t i, const sched_result *r, const c
     io_store_finish f = {
         r->status, r->error,   r->start_epoch, r->end_epoch, r->wall_s, r->cpu_s,  r->particles,
         r->steps,  r->h5_path, res_path,       r->nmetrics,  m,         r->ncells, c};
-    rc = io_store_run_finish(s->st, s->plan->runs[i].id, &f, err);
+    rc = io_store_run_finish(st, id, &f, err);
 out_free:
     core_free(m);
     core_free(c);
     return rc;
+}
+
+static int merge_result(sched_state *s, size_t i, const sched_result *r, const char *res_path,
+                        core_error *err)
+{
+    return sched_result_merge(s->st, s->plan->runs[i].id, r, res_path, err);
 }
 
 static void count_status(sched_state *s, const char *status)
@@ -343,28 +350,27 @@ static int triage(sched_state *s, size_t *queue, size_t *nqueue, core_error *err
     return CORE_OK;
 }
 
-static int record_plan(sched_state *s, core_error *err)
+int sched_plan_record(io_store *st, const sched_plan *plan, core_error *err)
 {
-    const sched_plan *plan = s->plan;
-    int rc = io_store_begin(s->st, err);
+    int rc = io_store_begin(st, err);
     if (rc)
         return rc;
-    rc = io_store_study_put(s->st, plan->study, plan->job_path ? plan->job_path : "",
+    rc = io_store_study_put(st, plan->study, plan->job_path ? plan->job_path : "",
                             plan->job_text ? plan->job_text : "", plan->job_hash, err);
     for (size_t i = 0; !rc && i < plan->n; i++) {
         const plan_run *r = &plan->runs[i];
         io_store_run run = {r->id,   plan->study,        r->type->name, r->cell,
                             r->json, (long long)r->seed, (long)i};
-        rc = io_store_run_put(s->st, &run, err);
+        rc = io_store_run_put(st, &run, err);
     }
     if (rc) {
-        io_store_rollback(s->st);
+        io_store_rollback(st);
         return rc;
     }
-    return io_store_commit(s->st, err);
+    return io_store_commit(st, err);
 }
 
-static int lock_db(const char *db_path, int *fd, core_error *err)
+int sched_db_lock(const char *db_path, int *fd, core_error *err)
 {
     char path[1100];
     snprintf(path, sizeof path, "%s.lock", db_path);
@@ -503,11 +509,11 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
     snprintf(study_dir, sizeof study_dir, "%s/%s", opt->results_dir, plan->study);
     if ((rc = sched_mkdirs(study_dir, 0, err)))
         return rc;
-    if ((rc = lock_db(opt->db_path, &lock_fd, err)))
+    if ((rc = sched_db_lock(opt->db_path, &lock_fd, err)))
         return rc;
     if ((rc = io_store_open(opt->db_path, 0, &s.st, err)))
         goto out_unlock;
-    if ((rc = record_plan(&s, err)))
+    if ((rc = sched_plan_record(s.st, plan, err)))
         goto out_close;
     sum->total = opt->only ? opt->nonly : plan->n;
     queue = core_malloc((plan->n + 1) * sizeof *queue);

@@ -108,3 +108,8 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
         core_error_set(err, run_rc, "%s", e.msg);
     return run_rc;
 }
+
+void sched_run_one_stop(void)
+{
+    sched_worker_stop = 1;
+}

@@ -1,0 +1,135 @@
+# The Slurm back end for real: a single-node Slurm on localhost
+# (slurm_cluster.sh), a 24-run study submitted as one job array, two of its
+# tasks killed (scancel: SIGTERM, the run records itself interrupted; and
+# SIGKILL: no result file, collect records it interrupted), collected by the
+# dependent job, re-submitted (only those two), and the database compared
+# with a local `suffsim run` of the same job: same run ids, same statuses,
+# same metrics and cells bit for bit.  A re-submission of the finished study
+# submits nothing.  Skipped (exit 77) when Slurm cannot start here.
+. "$(dirname "$0")/common.sh"
+. "$(dirname "$0")/slurm_cluster.sh"
+trap 'slurm_cluster_stop; rm -rf "$T"' EXIT
+skip() { echo "SKIP: $*"; exit 77; }
+t_start=$(date +%s)
+slurm_cluster_start "$T/cluster" || skip "no single-node Slurm here (see above)"
+
+# Wait until squeue lists no job (or $1 seconds pass).
+wait_idle() {
+    local k
+    for k in $(seq 1 $(($1 * 2))); do
+        [ -z "$(squeue -h -o %i 2>/dev/null)" ] && return 0
+        sleep 0.5
+    done
+    squeue >&2
+    fail "Slurm still has jobs after $1 s"
+}
+# task_state ARRAY TASK: its squeue state ("" once it has ended)
+task_state() { squeue -h -j "$1_$2" -o %T 2>/dev/null | head -1; }
+wait_running() {
+    local k
+    for k in $(seq 1 240); do
+        [ "$(task_state "$1" "$2")" = RUNNING ] && return 0
+        sleep 0.5
+    done
+    fail "task $1_$2 never ran"
+}
+
+# 24 runs: 22 short ones and two (tasks 22 and 23) long enough to be killed.
+durations=$(printf '0.05, %.0s' $(seq 1 22))
+cat > job.yaml <<YAML
+study: slurm-demo
+type: synthetic
+synthetic: {duration: 0.05, samples: 1000, particles: 20, frames: 1}
+sweep:
+  combine: zip
+  parameters:
+    seed: [$(seq -s ', ' 1 24)]
+    synthetic.duration: [${durations}12, 12]
+YAML
+"$S" run job.yaml -j 2 --db local/suffsim.db --results local --progress off >local.txt 2>&1 ||
+    { cat local.txt; fail "the local reference run failed"; }
+
+"$S" run job.yaml --backend slurm --max-parallel 4 --time 5 >submit.txt 2>&1 ||
+    { cat submit.txt; fail "the first submission failed"; }
+grep -q "24 submitted as array job" submit.txt || { cat submit.txt; fail "not 24 tasks submitted"; }
+sub=results/slurm-demo/slurm/001
+A=$(cat $sub/array_id)
+grep -q -- "--array=0-23%4" $sub/task.sh || { cat $sub/task.sh; fail "no %4 throttle in the array"; }
+grep -q -- "--time=5" $sub/task.sh || fail "no --time in the submission"
+expect_eq "$(wc -l < $sub/runs.tsv)" 24 "lines of the runs file"
+scontrol show job "$A" | grep -q 'ArrayTaskThrottle=4' || fail "Slurm does not have the array's throttle"
+expect_eq "$(q "SELECT count(*) FROM runs WHERE status = 'running' AND host = 'slurm'")" 24 \
+    "runs marked running at submission"
+
+# While the array is in Slurm, a re-submission submits nothing.
+"$S" run job.yaml --backend slurm >resub.txt 2>&1 || { cat resub.txt; fail "re-submission failed"; }
+grep -q ", 0 submitted (nothing to submit)" resub.txt || { cat resub.txt; fail "re-submitted active runs"; }
+[ ! -e results/slurm-demo/slurm/002 ] || fail "a submission directory for nothing"
+
+"$S" status slurm-demo >status.txt || fail "status failed"
+grep -q "slurm: array job $A" status.txt || { cat status.txt; fail "status shows no Slurm state"; }
+
+# Kill the two long tasks: one as scancel does (SIGTERM), one with SIGKILL.
+wait_running "$A" 22
+wait_running "$A" 23
+sleep 1
+scancel "${A}_22"
+scancel --batch --signal=KILL "${A}_23"
+wait_idle 120
+[ -s $sub/collect.out ] || fail "the dependent collect job left no output"
+id22=$(sed -n 23p $sub/runs.tsv | cut -f1)
+id23=$(sed -n 24p $sub/runs.tsv | cut -f1)
+expect_eq "$(q "SELECT count(*) FROM runs WHERE status = 'done'")" 22 "done after the first array"
+expect_eq "$(q "SELECT status FROM runs WHERE id = '$id22'")" interrupted "the scancel'ed run"
+expect_eq "$(q "SELECT status FROM runs WHERE id = '$id23'")" interrupted "the SIGKILL'ed run"
+err23=$(q "SELECT error FROM runs WHERE id = '$id23'")
+case "$err23" in *"ended without a result file"*) ;;
+    *) fail "the killed run's error does not say its task ended without a result: $err23" ;; esac
+"$S" status slurm-demo >status.txt || fail "status failed"
+grep -q "22 done, 0 failed, 2 interrupted" status.txt || { cat status.txt; fail "status after the array"; }
+
+# Collecting again changes nothing.
+before=$(sqlite3 results/suffsim.db "SELECT count(*), total(attempts) FROM runs; SELECT count(*) FROM metrics")
+"$S" collect slurm-demo >collect.txt 2>&1 || { cat collect.txt; fail "collect failed"; }
+grep -q "0 result file(s) merged" collect.txt || { cat collect.txt; fail "collect merged again"; }
+expect_eq "$(sqlite3 results/suffsim.db "SELECT count(*), total(attempts) FROM runs; SELECT count(*) FROM metrics")" \
+    "$before" "database after a second collect"
+
+# The re-submission runs the two interrupted runs only.
+"$S" run job.yaml --backend slurm --json >resub.json 2>&1 || { cat resub.json; fail "re-submission failed"; }
+expect_eq "$($PY -c 'import json; print(json.load(open("resub.json"))["submitted"])')" 2 "runs re-submitted"
+expect_eq "$(cut -f1 results/slurm-demo/slurm/002/runs.tsv | sort | tr '\n' ' ')" \
+    "$(printf '%s\n' "$id22" "$id23" | sort | tr '\n' ' ')" "the re-submitted runs"
+wait_idle 120
+expect_eq "$(q "SELECT count(*) FROM runs WHERE status = 'done'")" 24 "done after the re-submission"
+
+# The database equals the local run's: ids, statuses, metrics, cells.
+sqlite3 results/suffsim.db >diff.txt <<'SQL'
+ATTACH 'local/suffsim.db' AS l;
+SELECT 'runs only here', * FROM (SELECT id, study, idx, cell, status, params FROM main.runs
+                                 EXCEPT SELECT id, study, idx, cell, status, params FROM l.runs);
+SELECT 'runs only local', * FROM (SELECT id, study, idx, cell, status, params FROM l.runs
+                                  EXCEPT SELECT id, study, idx, cell, status, params FROM main.runs);
+SELECT 'metric differs', * FROM (SELECT run_id, name, value, unit, rel_tol FROM main.metrics
+                                 EXCEPT SELECT run_id, name, value, unit, rel_tol FROM l.metrics);
+SELECT 'metric differs (local)', * FROM (SELECT run_id, name, value, unit, rel_tol FROM l.metrics
+                                 EXCEPT SELECT run_id, name, value, unit, rel_tol FROM main.metrics);
+SELECT 'cell differs', * FROM (SELECT run_id, tbl, row, col, value, text FROM main.cells
+                               EXCEPT SELECT run_id, tbl, row, col, value, text FROM l.cells);
+SELECT 'cell differs (local)', * FROM (SELECT run_id, tbl, row, col, value, text FROM l.cells
+                               EXCEPT SELECT run_id, tbl, row, col, value, text FROM main.cells);
+SQL
+[ ! -s diff.txt ] || { head -20 diff.txt; fail "the Slurm database differs from the local one"; }
+nm=$(q "SELECT count(*) FROM metrics")
+[ "$nm" -gt 100 ] || fail "only $nm metrics: the comparison compared nothing"
+expect_eq "$nm" "$(DB=local/suffsim.db q "SELECT count(*) FROM metrics")" "metric count"
+expect_eq "$(q "SELECT count(*) FROM runs WHERE h5_path IS NOT NULL")" 24 "runs with an HDF5 file"
+
+# Finished: a re-submission submits nothing and calls no sbatch.
+"$S" run job.yaml --backend slurm >resub.txt 2>&1 || { cat resub.txt; fail "last re-submission failed"; }
+grep -q "24 done, 0 still queued or running in Slurm, 0 failed or stale left out, 0 submitted" resub.txt ||
+    { cat resub.txt; fail "a finished study was re-submitted"; }
+[ ! -e results/slurm-demo/slurm/003 ] || fail "a third submission directory"
+[ -z "$(squeue -h -o %i)" ] || fail "jobs in the queue after a re-submission of nothing"
+echo "slurm test: 24 runs submitted, 2 killed and re-submitted, collected, database equal to a" \
+    "local run ($nm metrics); $(($(date +%s) - t_start)) s"
