@@ -161,10 +161,12 @@ typedef struct pack_pour_options {
     uint64_t seed, stream;
     int threads;
     pack_monitor monitor;
+    double dt;                  /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
+                                   refused above the engine's safe limit */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
     {DEM_MATERIAL_INIT, 0.1, 0.3, 1e-3, 0.3, 1000, 30.0, 0.0, 0.1, 0.05, 0.2, 0.4, 4, 0.002, 1, 0, \
-     0, {NULL, NULL, NULL, NULL}}
+     0, {NULL, NULL, NULL, NULL}, 0.0}
 
 #define PACK_MAX_LAYERS 32
 

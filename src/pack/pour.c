@@ -285,6 +285,10 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     dem_timestep_info ti;
     if ((rc = dem_world_timestep(w, &ti, err)))
         goto out;
+    if (o.dt > 0) {
+        if ((rc = dem_world_set_dt(w, o.dt, err)) || (rc = dem_world_timestep(w, &ti, err)))
+            goto out;
+    }
     res->dt = ti.dt;
     res->t_rayleigh = ti.rayleigh;
 

@@ -68,6 +68,7 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     d.settle_tmin = num(root, "dem.settle_tmin", d.settle_tmin);
     d.max_time = num(root, "dem.max_time", d.max_time);
     d.dt_fraction = num(root, "dem.dt_fraction", d.dt_fraction);
+    d.dt = num(root, "dem.dt", 0.0);
     d.overlap_limit = num(root, "dem.overlap_limit", d.overlap_limit);
     d.threads = (int)num(root, "dem.threads", 1);
     double stress_kpa = num(root, "compaction.stress", 0.0);

@@ -153,6 +153,65 @@ static int set_path(io_doc *doc, io_node *root, const char *path, const io_node 
     return core_error_set(err, CORE_EINVAL, "empty sweep path");
 }
 
+/* The job's chosen fidelity (`fidelity: NAME`): its profile in
+ * `fidelities.NAME` maps parameter paths to values, set in every run before
+ * the sweep's (so a sweep can still vary them); a null value removes the
+ * key (e.g. psd.truncate: null runs every fraction).  `fidelities` is
+ * dropped from the runs' parameters, the name stays. */
+static int apply_fidelity(io_doc *doc, io_node *base, const io_node *root, core_errlist *errs)
+{
+    const io_node *name = io_map_get(root, "fidelity");
+    const io_node *all = io_map_get(root, "fidelities");
+    map_remove(base, "fidelities");
+    if (!name || name->defaulted)
+        return CORE_OK;
+    const io_node *prof = io_map_get(all, name->str);
+    if (!prof || prof->kind != IO_MAP) {
+        char have[512] = "";
+        size_t len = 0;
+        for (size_t i = 0; all && all->kind == IO_MAP && i < all->count && len < 400; i++)
+            len += (size_t)snprintf(have + len, sizeof have - len, "%s%s", i ? ", " : "",
+                                    all->pairs[i].key->str);
+        push_err(errs, doc, name, "fidelity", CORE_EINVAL,
+                 "no profile '%s' under fidelities (the job defines: %s)", name->str,
+                 have[0] ? have : "none");
+        return CORE_EINVAL;
+    }
+    for (size_t i = 0; i < prof->count; i++) {
+        const char *path = prof->pairs[i].key->str;
+        const io_node *v = prof->pairs[i].value;
+        char where[300];
+        snprintf(where, sizeof where, "fidelities.%s.%s", name->str, path);
+        if (strncmp(path, "fidelit", 7) == 0 || strcmp(path, "study") == 0 ||
+            strcmp(path, "type") == 0 || strncmp(path, "sweep", 5) == 0) {
+            push_err(errs, doc, prof->pairs[i].key, where, CORE_EINVAL,
+                     "'%s' cannot be set by a fidelity profile%s", path, "");
+            return CORE_EINVAL;
+        }
+        if (v->kind == IO_NULL) {
+            char parent[256];
+            snprintf(parent, sizeof parent, "%s", path);
+            char *dot = strrchr(parent, '.');
+            if (dot) {
+                *dot = 0;
+                map_remove(io_path_get(base, parent), dot + 1);
+            } else {
+                map_remove(base, parent);
+            }
+            continue;
+        }
+        core_error e;
+        core_error_clear(&e);
+        int rc = set_path(doc, base, path, v, &e);
+        if (rc) {
+            io_error_at(&e, doc, prof->pairs[i].key, where);
+            core_errlist_push(errs, &e);
+            return rc;
+        }
+    }
+    return CORE_OK;
+}
+
 /* Replace psd.file by the soil file's content: the job's own psd keys win
  * over the soil's, except those only filled in as defaults. */
 static int inline_psd(io_doc *doc, io_node *run, const char *job_dir, core_errlist *errs)
@@ -372,6 +431,8 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
     copy_marks(base, root);
     map_remove(base, "sweep");
     map_remove(base, "description");
+    if ((rc = apply_fidelity(plan->doc, base, root, errs)))
+        goto out_free_plan;
     for (size_t r = 0; r < sw.runs; r++) {
         plan_run *run = &plan->runs[r];
         if (!(run->params = io_doc_copy(plan->doc, base))) {
