@@ -17,7 +17,9 @@
  *   4. removes the runs' old result files, `sbatch --array=0-(n-1)%K`s the
  *      script (an argument vector, never a shell), writes the array's id to
  *      array_id, marks the runs running, and submits collect.sh (`suffsim
- *      collect S --array-done ID`) with --dependency=afterany:ID.
+ *      collect S --array-done ID`) with --dependency=afterany:ID (its id in
+ *      collect_id; Slurm's output of the tasks in task-<k>.out, of the
+ *      collect job in collect.out).
  * A task writes its run's HDF5 file and result file and never opens the
  * database: SQLite's locking is not safe over the network file systems
  * clusters share, and a thousand writers would serialise on it anyway.
@@ -392,6 +394,12 @@ static int submit_collect(const sched_plan *plan, const sched_slurm_options *opt
                           argv, words, err);
     if (!rc)
         rc = sbatch(argv, sum->collect_id, sizeof sum->collect_id, err);
+    if (!rc) {
+        char path[1100], text[40];
+        snprintf(path, sizeof path, "%s/collect_id", p->dir);
+        snprintf(text, sizeof text, "%s\n", sum->collect_id);
+        rc = write_file(path, text, 0644, err);
+    }
     return rc;
 }
 

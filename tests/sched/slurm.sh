@@ -5,7 +5,10 @@
 # dependent job, re-submitted (only those two), and the database compared
 # with a local `suffsim run` of the same job: same run ids, same statuses,
 # same metrics and cells bit for bit.  A re-submission of the finished study
-# submits nothing.  Skipped (exit 77) when Slurm cannot start here.
+# submits nothing.  Beside it, a one-run study whose task outlives its
+# one-minute --time: Slurm stops it (TIMEOUT), it is recorded interrupted and
+# the next submission submits it again.  Skipped (exit 77) when Slurm cannot
+# start here.
 . "$(dirname "$0")/common.sh"
 . "$(dirname "$0")/slurm_cluster.sh"
 trap 'slurm_cluster_stop; rm -rf "$T"' EXIT
@@ -13,15 +16,17 @@ skip() { echo "SKIP: $*"; exit 77; }
 t_start=$(date +%s)
 slurm_cluster_start "$T/cluster" || skip "no single-node Slurm here (see above)"
 
-# Wait until squeue lists no job (or $1 seconds pass).
-wait_idle() {
-    local k
-    for k in $(seq 1 $(($1 * 2))); do
-        [ -z "$(squeue -h -o %i 2>/dev/null)" ] && return 0
+# wait_gone SECONDS JOBID...: until Slurm has none of these jobs left.
+wait_gone() {
+    local k t=$1 ids
+    shift
+    ids=$(echo "$@" | tr ' ' ,)
+    for k in $(seq 1 $((t * 2))); do
+        [ -z "$(squeue -h -j "$ids" -o %i 2>/dev/null)" ] && return 0
         sleep 0.5
     done
     squeue >&2
-    fail "Slurm still has jobs after $1 s"
+    fail "Slurm still has job(s) $ids after $t s"
 }
 # task_state ARRAY TASK: its squeue state ("" once it has ended)
 task_state() { squeue -h -j "$1_$2" -o %T 2>/dev/null | head -1; }
@@ -46,6 +51,17 @@ sweep:
     seed: [$(seq -s ', ' 1 24)]
     synthetic.duration: [${durations}12, 12]
 YAML
+# The time-limit study first: its task needs a minute before Slurm stops it.
+cat > slow.yaml <<'YAML'
+study: slurm-timeout
+type: synthetic
+synthetic: {duration: 900}
+YAML
+"$S" run slow.yaml --backend slurm --db timeout.db --time 1 --no-collect-job >slow.txt 2>&1 ||
+    { cat slow.txt; fail "the time-limit study's submission failed"; }
+TA=$(cat results/slurm-timeout/slurm/001/array_id)
+[ ! -e results/slurm-timeout/slurm/001/collect.sh ] || fail "a collect job despite --no-collect-job"
+
 "$S" run job.yaml -j 2 --db local/suffsim.db --results local --progress off >local.txt 2>&1 ||
     { cat local.txt; fail "the local reference run failed"; }
 
@@ -58,7 +74,7 @@ grep -q -- "--array=0-23%4" $sub/task.sh || { cat $sub/task.sh; fail "no %4 thro
 grep -q -- "--time=5" $sub/task.sh || fail "no --time in the submission"
 expect_eq "$(wc -l < $sub/runs.tsv)" 24 "lines of the runs file"
 scontrol show job "$A" | grep -q 'ArrayTaskThrottle=4' || fail "Slurm does not have the array's throttle"
-expect_eq "$(q "SELECT count(*) FROM runs WHERE status = 'running' AND host = 'slurm'")" 24 \
+expect_eq "$(q "SELECT count(*) FROM runs WHERE study = 'slurm-demo' AND status = 'running' AND host = 'slurm'")" 24 \
     "runs marked running at submission"
 
 # While the array is in Slurm, a re-submission submits nothing.
@@ -71,11 +87,14 @@ grep -q "slurm: array job $A" status.txt || { cat status.txt; fail "status shows
 
 # Kill the two long tasks: one as scancel does (SIGTERM), one with SIGKILL.
 wait_running "$A" 22
-wait_running "$A" 23
 sleep 1
 scancel "${A}_22"
+wait_running "$A" 23
+sleep 1
 scancel --batch --signal=KILL "${A}_23"
-wait_idle 120
+C=$(cat $sub/collect_id) || fail "no collect job"
+grep -q "collected by job $C" submit.txt || fail "the submission does not name its collect job"
+wait_gone 120 "$A" "$C"
 [ -s $sub/collect.out ] || fail "the dependent collect job left no output"
 id22=$(sed -n 23p $sub/runs.tsv | cut -f1)
 id23=$(sed -n 24p $sub/runs.tsv | cut -f1)
@@ -96,11 +115,13 @@ expect_eq "$(sqlite3 results/suffsim.db "SELECT count(*), total(attempts) FROM r
     "$before" "database after a second collect"
 
 # The re-submission runs the two interrupted runs only.
-"$S" run job.yaml --backend slurm --json >resub.json 2>&1 || { cat resub.json; fail "re-submission failed"; }
+"$S" run job.yaml --backend slurm --json >resub.json || { cat resub.json; fail "re-submission failed"; }
 expect_eq "$($PY -c 'import json; print(json.load(open("resub.json"))["submitted"])')" 2 "runs re-submitted"
 expect_eq "$(cut -f1 results/slurm-demo/slurm/002/runs.tsv | sort | tr '\n' ' ')" \
     "$(printf '%s\n' "$id22" "$id23" | sort | tr '\n' ' ')" "the re-submitted runs"
-wait_idle 120
+A2=$($PY -c 'import json; print(json.load(open("resub.json"))["array_id"])')
+C2=$($PY -c 'import json; print(json.load(open("resub.json"))["collect_id"])')
+wait_gone 120 "$A2" "$C2"
 expect_eq "$(q "SELECT count(*) FROM runs WHERE status = 'done'")" 24 "done after the re-submission"
 
 # The database equals the local run's: ids, statuses, metrics, cells.
@@ -130,6 +151,20 @@ expect_eq "$(q "SELECT count(*) FROM runs WHERE h5_path IS NOT NULL")" 24 "runs 
 grep -q "24 done, 0 still queued or running in Slurm, 0 failed or stale left out, 0 submitted" resub.txt ||
     { cat resub.txt; fail "a finished study was re-submitted"; }
 [ ! -e results/slurm-demo/slurm/003 ] || fail "a third submission directory"
-[ -z "$(squeue -h -o %i)" ] || fail "jobs in the queue after a re-submission of nothing"
+[ -z "$(squeue -h -o %i -n suffsim-slurm-demo)" ] || fail "jobs in the queue after a re-submission of nothing"
+
+# The time limit: Slurm stopped the task (SIGTERM at the limit, which the
+# run records as interrupted); collect merges that, the next submission
+# submits it again.
+wait_gone 150 "$TA"
+scontrol show job "$TA" | grep -q "JobState=TIMEOUT" ||
+    { scontrol show job "$TA"; fail "the time-limit task did not end by its time limit"; }
+"$S" collect slurm-timeout --db timeout.db >collect.txt 2>&1 || { cat collect.txt; fail "collect of the time-limit study"; }
+expect_eq "$(DB=timeout.db q "SELECT status FROM runs WHERE study = 'slurm-timeout'")" interrupted "the timed-out run"
+"$S" run slow.yaml --backend slurm --db timeout.db --time 1 --no-collect-job --json >slow.json ||
+    fail "re-submission of the timed-out run failed"
+expect_eq "$($PY -c 'import json; print(json.load(open("slow.json"))["submitted"])')" 1 \
+    "the timed-out run re-submitted"
 echo "slurm test: 24 runs submitted, 2 killed and re-submitted, collected, database equal to a" \
-    "local run ($nm metrics); $(($(date +%s) - t_start)) s"
+    "local run ($nm metrics); a run stopped by its time limit recorded interrupted and" \
+    "re-submitted; $(($(date +%s) - t_start)) s"
