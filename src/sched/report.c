@@ -42,6 +42,7 @@ typedef struct rrun {
     char series[160];      /* the first varying parameter's value */
     char group[400];       /* the other varying parameters */
     char soil[64];         /* psd.name */
+    char error[200];       /* first line of runs.error */
 } rrun;
 
 typedef struct report {
@@ -206,7 +207,7 @@ static int on_run(void *ctx, int ncol, const char *const *names, const io_value 
 {
     (void)names;
     report *R = ctx;
-    if (ncol < 7)
+    if (ncol < 8)
         return CORE_EINVAL;
     if (core_grow((void **)&R->run, &R->cap, R->nrun + 1, sizeof *R->run))
         return CORE_ENOMEM;
@@ -219,6 +220,8 @@ static int on_run(void *ctx, int ncol, const char *const *names, const io_value 
     u->particles = v[4].type == IO_VAL_NULL ? -1 : v[4].i;
     u->steps = v[5].type == IO_VAL_NULL ? -1 : v[5].i;
     const char *params = v[6].s ? v[6].s : "{}";
+    snprintf(u->error, sizeof u->error, "%s", v[7].s ? v[7].s : "");
+    u->error[strcspn(u->error, "\n")] = 0;
     core_errlist errs;
     core_errlist_init(&errs);
     int rc = io_yaml_load_string(u->id, params, strlen(params), &u->doc, &errs);
@@ -690,6 +693,157 @@ static int fig_criterion(report *R)
     return rc;
 }
 
+/* The speed/accuracy trade (jobs/tradeoff.yaml): runs labelled by
+ * tradeoff.knob, each compared with the run whose knob is its
+ * tradeoff.reference: cost (wall s, particle-steps) against the relative
+ * error of bed height, porosity, ANNP of the last step, and the C_H and COV
+ * differences (percentage points). */
+static const char *knob(const rrun *u, const char *key)
+{
+    return io_str(io_path_get(io_doc_root(u->doc), key), NULL);
+}
+
+static double last_step_metric(report *R, const rrun *u, const char *what)
+{
+    double v = NAN;
+    for (int k = 1; k <= PSD_MAX_FRACTIONS; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "step%d.%s", k, what);
+        double x = metric(R, u, name);
+        if (!isfinite(x))
+            break;
+        v = x;
+    }
+    return v;
+}
+
+static double particle_steps(report *R, const rrun *u)
+{
+    const char *p[1] = {u->id};
+    one_value o = {0, NAN, ""};
+    core_error e;
+    core_error_clear(&e);
+    io_store_query(R->st,
+                   "SELECT sum(value) FROM metrics WHERE run_id = ?1 AND name GLOB "
+                   "'step*.particle_steps'",
+                   1, p, on_value, &o, &e);
+    return o.found ? o.v : NAN;
+}
+
+enum { NTR = 5 };
+static const char *const kTrName[NTR] = {"bed height", "porosity", "ANNP", "C_H", "COV of C_H"};
+
+static void tr_values(report *R, const rrun *u, double v[NTR])
+{
+    v[0] = last_step_metric(R, u, "bed_height");
+    v[1] = metric(R, u, "porosity");
+    v[2] = last_step_metric(R, u, "annp");
+    v[3] = metric(R, u, "ch");
+    v[4] = metric(R, u, "ch_cov");
+}
+
+/* Relative error (%) for the first three, difference in points for C_H and
+ * its COV (already percentages). */
+static double tr_error(int k, double v, double ref)
+{
+    if (!isfinite(v) || !isfinite(ref))
+        return NAN;
+    if (k >= 3)
+        return v - ref;
+    return ref != 0 ? 100.0 * (v - ref) / fabs(ref) : NAN;
+}
+
+static int fig_tradeoff(report *R)
+{
+    int n = 0;
+    for (size_t r = 0; r < R->nrun; r++)
+        n += knob(&R->run[r], "tradeoff.knob") != NULL;
+    if (!n)
+        return CORE_OK;
+    core_buf_puts(&R->html,
+                  "<h2>Speed against accuracy</h2>\n<p>Each run cheapens one fidelity knob; "
+                  "errors are against its reference run: relative (%) for bed height, porosity "
+                  "and ANNP of the last step, in percentage points for C_H and its COV. Cost: "
+                  "wall seconds and particle-steps (particles x time steps, summed over the "
+                  "steps).</p>\n<table><tr><th>knob</th><th>reference</th><th>status</th>"
+                  "<th>wall (s)</th><th>particle-steps</th><th>cost / reference</th>");
+    for (int k = 0; k < NTR; k++)
+        core_buf_printf(&R->html, "<th>%s %s</th>", kTrName[k], k >= 3 ? "(points)" : "(%)");
+    core_buf_puts(&R->html, "</tr>\n");
+    io_plot *pl = io_plot_create("Cost against error", "wall time / reference wall time",
+                                 "largest |error| (% or points)");
+    if (!pl)
+        return core_error_set(R->err, CORE_ENOMEM, "out of memory");
+    io_plot_logx(pl, 1);
+    int npts = 0;
+    for (size_t r = 0; r < R->nrun; r++) {
+        const rrun *u = &R->run[r];
+        const char *kn = knob(u, "tradeoff.knob"), *rn = knob(u, "tradeoff.reference");
+        if (!kn)
+            continue;
+        const rrun *ref = NULL;
+        for (size_t q = 0; q < R->nrun && rn; q++) {
+            const char *k2 = knob(&R->run[q], "tradeoff.knob");
+            if (k2 && strcmp(k2, rn) == 0)
+                ref = &R->run[q];
+        }
+        double v[NTR], vr[NTR];
+        tr_values(R, u, v);
+        if (ref)
+            tr_values(R, ref, vr);
+        double ps = particle_steps(R, u);
+        core_buf_puts(&R->html, "<tr><td>");
+        esc(&R->html, kn);
+        core_buf_puts(&R->html, "</td><td>");
+        esc(&R->html, rn ? rn : "");
+        core_buf_printf(&R->html, "</td><td class=\"%s\"", u->status);
+        if (u->error[0]) {
+            core_buf_puts(&R->html, " title=\"");
+            esc(&R->html, u->error);
+            core_buf_puts(&R->html, "\"");
+        }
+        core_buf_printf(&R->html, ">%s</td>", u->status);
+        double ratio = ref && isfinite(u->wall_s) && ref->wall_s > 0 ? u->wall_s / ref->wall_s : NAN;
+        if (isfinite(u->wall_s))
+            core_buf_printf(&R->html, "<td>%.1f</td>", u->wall_s);
+        else
+            core_buf_puts(&R->html, "<td></td>");
+        if (isfinite(ps))
+            core_buf_printf(&R->html, "<td>%.3g</td>", ps);
+        else
+            core_buf_puts(&R->html, "<td></td>");
+        if (isfinite(ratio))
+            core_buf_printf(&R->html, "<td>%.3g</td>", ratio);
+        else
+            core_buf_puts(&R->html, "<td></td>");
+        double worst = 0;
+        int any = 0;
+        for (int k = 0; k < NTR; k++) {
+            double e = ref && strcmp(u->status, "done") == 0 ? tr_error(k, v[k], vr[k]) : NAN;
+            if (isfinite(e)) {
+                core_buf_printf(&R->html, "<td>%+.2f</td>", e);
+                worst = fmax(worst, fabs(e));
+                any = 1;
+            } else {
+                core_buf_puts(&R->html, "<td></td>");
+            }
+        }
+        core_buf_puts(&R->html, "</tr>\n");
+        if (any && isfinite(ratio) && ref != u) {
+            io_plot_xy(pl, kn, 1, &ratio, &worst, IO_PLOT_MARKERS);
+            npts++;
+        }
+    }
+    core_buf_puts(&R->html, "</table>\n");
+    if (!npts) {
+        io_plot_destroy(pl);
+        return CORE_OK;
+    }
+    return figure(R, pl, "tradeoff",
+                  "The cost of each cheapened run relative to its reference against its largest "
+                  "error over bed height, porosity, ANNP, C_H and COV of C_H (docs/FIDELITY.md).");
+}
+
 /* ---- tables */
 
 static const char *const kKeyMetrics[][2] = {
@@ -808,7 +962,7 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
         goto out;
     }
     if ((rc = io_store_query(R.st,
-                             "SELECT id, idx, status, wall_s, particles, steps, params FROM runs "
+                             "SELECT id, idx, status, wall_s, particles, steps, params, error FROM runs "
                              "WHERE study = ?1 ORDER BY idx, id",
                              1, p, on_run, &R, err)))
         goto out;
@@ -842,7 +996,7 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
         core_buf_puts(&R.html, ".</p>\n");
     }
     if ((rc = fig_psd(&R)) || (rc = fig_criterion(&R)) || (rc = fig_sft(&R)) ||
-        (rc = fig_rev_map(&R)) || (rc = fig_ch(&R)))
+        (rc = fig_rev_map(&R)) || (rc = fig_ch(&R)) || (rc = fig_tradeoff(&R)))
         goto out;
     table_runs(&R);
     core_buf_puts(&R.html, "<h2>Job file</h2>\n<pre>");
