@@ -16,3 +16,4 @@ suffsim_add_script_test(sched.h5files ${CMAKE_CURRENT_SOURCE_DIR}/h5files.sh LAB
 # (root, slurm-wlm and munge); exit 77 (skipped) where Slurm cannot start.
 suffsim_add_script_test(sched.slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh LABELS "sched;slurm" TIMEOUT 600)
 set_tests_properties(sched.slurm PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+suffsim_add_script_test(sched.slurm_cli ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cli.sh LABELS sched TIMEOUT 60)
