@@ -9,6 +9,7 @@
 #include "job_dem.h"
 #include "sched_int.h"
 
+#include <math.h>
 #include <stdio.h>
 
 typedef struct sft_ctx {
@@ -67,6 +68,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     if (rc)
         return rc;
     long long particles = 0, nsteps = 0;
+    double sq_err = 0;
+    size_t n_meas = 0;
     for (size_t k = 0; k < r.nsteps; k++) {
         const pack_sft_step *s = &r.step[k];
         char frac[32];
@@ -81,10 +84,26 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         sched_sink_cell(sink, "sft_steps", row, "coordination", s->coordination, NULL);
         sched_sink_cell(sink, "sft_steps", row, "particles", (double)s->n, NULL);
         sched_sink_cell(sink, "sft_steps", row, "d_min_mm", p.f[k].d_min, NULL);
+        const io_node *mh = io_path_get(ctx->params, "sft.measured_height_cm");
+        if (mh && mh->kind == IO_SEQ && k < mh->count) {
+            /* The laboratory's height of this step and how far the
+             * simulation is from it (relative, %). */
+            double hm = 1e-2 * io_num(mh->items[k], NAN);
+            char name[64];
+            sched_sink_cell(sink, "sft_steps", row, "measured_height", hm, NULL);
+            snprintf(name, sizeof name, "step%zu.height_measured", s->k);
+            sched_sink_metric(sink, name, hm, "m");
+            snprintf(name, sizeof name, "step%zu.height_error", s->k);
+            sched_sink_metric(sink, name, 100.0 * (s->height - hm) / hm, "%");
+            sq_err += pow((s->height - hm) / hm, 2);
+            n_meas++;
+        }
         particles += (long long)s->n;
         nsteps += (long long)s->steps;
     }
     sched_sink_counts(sink, particles, nsteps);
+    if (n_meas)
+        sched_sink_metric(sink, "sft.height_error_rms", 100.0 * sqrt(sq_err / (double)n_meas), "%");
     const pack_sft_step *last = &r.step[r.nsteps - 1];
     sched_sink_metric(sink, "porosity", last->porosity, "1");
     sched_sink_metric(sink, "height_max", last->height / last->relative_height, "m");

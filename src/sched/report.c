@@ -269,7 +269,7 @@ static double metric(report *R, const rrun *u, const char *name)
 
 typedef struct rows {
     size_t n, cap;
-    double (*v)[4];
+    double (*v)[5];
 } rows;
 
 static int on_rows(void *ctx, int ncol, const char *const *names, const io_value *v)
@@ -278,7 +278,7 @@ static int on_rows(void *ctx, int ncol, const char *const *names, const io_value
     rows *r = ctx;
     if (core_grow((void **)&r->v, &r->cap, r->n + 1, sizeof *r->v))
         return CORE_ENOMEM;
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 5; k++)
         r->v[r->n][k] = k < ncol && (v[k].type == IO_VAL_REAL || v[k].type == IO_VAL_INT)
                             ? (v[k].type == IO_VAL_INT ? (double)v[k].i : v[k].d)
                             : NAN;
@@ -370,7 +370,9 @@ static int fig_psd(report *R)
 static int fig_sft(report *R)
 {
     static const char *const kSql =
-        "SELECT h.row, h.value, a.value, c.value FROM cells h "
+        "SELECT h.row, h.value, a.value, c.value, m.value FROM cells h "
+        "LEFT JOIN cells m ON m.run_id = h.run_id AND m.tbl = h.tbl AND m.row = h.row AND "
+        "m.col = 'measured_height' "
         "LEFT JOIN cells a ON a.run_id = h.run_id AND a.tbl = h.tbl AND a.row = h.row AND "
         "a.col = 'annp' "
         "LEFT JOIN cells c ON c.run_id = h.run_id AND c.tbl = h.tbl AND c.row = h.row AND "
@@ -416,6 +418,21 @@ static int fig_sft(report *R)
                 an[k] = rw.v[k][2];
             }
             io_plot_xy(ph, R->run[r].series, n, x, hr, 0);
+            /* the laboratory's SFT, when the job gives it: h / its own h_max */
+            double hm[PSD_MAX_FRACTIONS], hmax = 0;
+            int nm = 0;
+            for (size_t k = 0; k < n; k++)
+                if (isfinite(rw.v[k][4])) {
+                    hmax = fmax(hmax, rw.v[k][4]);
+                    nm++;
+                }
+            if (nm && hmax > 0) {
+                for (size_t k = 0; k < n; k++)
+                    hm[k] = rw.v[k][4] / hmax;
+                char lab[200];
+                snprintf(lab, sizeof lab, "%s (laboratory)", R->run[r].series);
+                io_plot_xy(ph, lab, n, x, hm, IO_PLOT_MARKERS);
+            }
             io_plot_xy(pa, R->run[r].series, n, x, an, 0);
             nser++;
         }
