@@ -45,7 +45,7 @@ function(suffsim_add_script_test name script)
 endfunction()
 
 
-foreach(mod core psd io dem analysis pack sched cli fuzz extremes report)
+foreach(mod core psd io dem analysis pack sched cli fuzz extremes report faults)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
     add_subdirectory(${mod})
   endif()

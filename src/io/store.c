@@ -111,13 +111,20 @@ static const char *const kMigrations[] = {
 };
 #define N_MIGRATIONS ((int)(sizeof kMigrations / sizeof *kMigrations))
 
+/* The database's file, for messages ("" when not known). */
+static const char *db_name(io_store *st)
+{
+    const char *f = st && st->db ? sqlite3_db_filename(st->db, "main") : NULL;
+    return f ? f : "";
+}
+
 static int sql_err(io_store *st, core_error *err, int rc, const char *what)
 {
     int code = (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) ? CORE_EEXIST
                : rc == SQLITE_NOMEM                       ? CORE_ENOMEM
                : rc == SQLITE_CONSTRAINT                  ? CORE_EINVAL
                                                           : CORE_EIO;
-    return core_error_set(err, code, "%s: %s", what,
+    return core_error_set(err, code, "database %s: %s: %s", db_name(st), what,
                           st && st->db ? sqlite3_errmsg(st->db) : sqlite3_errstr(rc));
 }
 
@@ -126,8 +133,8 @@ static int exec(io_store *st, const char *sql, core_error *err)
     char *msg = NULL;
     int rc = sqlite3_exec(st->db, sql, NULL, NULL, &msg);
     if (rc != SQLITE_OK) {
-        core_error_set(err, rc == SQLITE_BUSY ? CORE_EEXIST : CORE_EIO, "database: %s",
-                       msg ? msg : sqlite3_errstr(rc));
+        core_error_set(err, rc == SQLITE_BUSY ? CORE_EEXIST : CORE_EIO, "database %s: %s",
+                       db_name(st), msg ? msg : sqlite3_errstr(rc));
         sqlite3_free(msg);
         return err ? err->code : CORE_EIO;
     }
@@ -206,6 +213,10 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
             (rc = migrate(st, err)))
             goto out_close;
     } else {
+        /* Read-only means no other file either: no ATTACH, and the schema
+         * cannot be made writable (SQLITE_DBCONFIG_DEFENSIVE). */
+        sqlite3_limit(st->db, SQLITE_LIMIT_ATTACHED, 0);
+        sqlite3_db_config(st->db, SQLITE_DBCONFIG_DEFENSIVE, 1, (int *)NULL);
         int v;
         if ((rc = user_version(st, &v, err)))
             goto out_close;
@@ -553,7 +564,8 @@ int io_store_check(io_store *st, core_error *err)
     core_buf_init(&b);
     int rc = io_store_query(st, "PRAGMA integrity_check", 0, NULL, check_row, &b, err);
     if (!rc && (!b.data || strcmp(b.data, "ok") != 0))
-        rc = core_error_set(err, CORE_EFAIL, "integrity_check: %s", b.data ? b.data : "no answer");
+        rc = core_error_set(err, CORE_EFAIL, "database %s: integrity_check: %s", db_name(st),
+                            b.data ? b.data : "no answer");
     core_buf_free(&b);
     return rc;
 }
