@@ -10,16 +10,18 @@
 # sample satisfies the REV rule of eqs. 4.3/4.4; `suffsim report rev-campaign`
 # draws the REV map, the curves and C_H against REV size.
 #
-#   suffsim run jobs/rev-campaign.yaml -j 2      # default fidelity: ~30 min on 2 cores
+#   suffsim run jobs/rev-campaign.yaml -j 2      # default fidelity
 #   suffsim report rev-campaign
 #
 # Fidelity.  `default` makes the campaign fit one workstation: E = 5e7 Pa
-# (1/1000 of the thesis's 50 GPa, time step 32x longer), and the fractions
-# below 4 mm (F4..F6, 17.9 % of the mass) lumped into F3 as extra 5 mm
-# particles, so each SFT has 3 steps (F1, F1..2, F1..3).  `paper` runs the
-# thesis's own settings (E = 50 GPa, dt = 1e-7 s, every fraction; appendix
-# B.1): days of CPU per run, for a cluster (docs/CLUSTER.md).  What each
-# knob costs in accuracy is measured in docs/FIDELITY.md.
+# (1/1000 of the thesis's 50 GPa, time step 32x longer) and the first three
+# steps of the SFT, F1, F1..2, F1..3, each with exactly the fractions' masses
+# of the sample (the finer fractions are never poured: an SFT step does not
+# contain them, so nothing is lumped or rescaled).  `skeleton` adds step 4
+# (F1..F4, the thesis's skeleton, ~10^4 particles of 3 mm at M: about 3x the
+# cost).  `paper` runs the thesis's own settings (E = 50 GPa, dt = 1e-7 s,
+# every step; appendix B.1): days of CPU per run, for a cluster
+# (docs/CLUSTER.md).  What each knob costs in accuracy: docs/FIDELITY.md.
 study: rev-campaign
 type: sft
 description: the REV campaign of chapter 4, SFT over mass x cylinder diameter, PSD2 and PSD3
@@ -35,12 +37,13 @@ fidelity: default
 fidelities:
   default:
     material.youngs_modulus: 5.0e+7
-    dem.dt_fraction: 0.2
-    psd.truncate: {below: 4.0, rule: lump}
+    sft.steps: 3
+  skeleton:
+    material.youngs_modulus: 5.0e+7
+    sft.steps: 4
   paper:
     material.youngs_modulus: 5.0e+10
     dem.dt: 1.0e-7
-    psd.truncate: null
 sweep:
   parameters:
     psd.file: [soils/psd2.yaml, soils/psd3.yaml]
