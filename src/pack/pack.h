@@ -271,4 +271,76 @@ void pack_mfba_result_free(pack_mfba_result *r);
 int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
               core_error *err);
 
+/* ---- layered sample preparations (the suffusion tests, thesis 6.4, Table 6.3) ---- */
+
+/* How a sample is built in the cylinder (Table 6.3, Fig. 6.14):
+ *  AT_ONCE     the whole sample poured in one go and compacted (ST-B1);
+ *  LAYERS      n layers of the full PSD, each of 1/n of the mass, each
+ *              poured onto the previous one and compacted (ST-A1..A3);
+ *  SUBLAYERS   as LAYERS, each layer poured as `sublayers` pours (2 for
+ *              ST-C1: "divided in 2 sublayers", 8 placements in all),
+ *              compacted once per layer;
+ *  DESCENDING  in each layer the fractions are placed one after the other,
+ *              coarsest first, so that the sizes descend from the bottom of
+ *              the layer to its top (ST-D1, Fig. 6.14-a; the thesis's
+ *              images of ST-D1 show "fines on the top of each layer",
+ *              Figs. 6.17/6.18); with descending_whole the whole sample is
+ *              one such sequence, every fraction's full mass at once, one
+ *              band per fraction ("each of layers represents one fraction",
+ *              6.4.1, Fig. 6.9; our reading of ST-D2, Fig. 6.14-b).
+ * Between placements the plate (if any) is lifted off: the particles are
+ * carried at rest into a new world (no plate, no contact history) and the
+ * next placement is inserted above the bed, between its top and the height
+ * that holds the new particles at the insertion solid fraction. */
+typedef enum pack_prep_kind {
+    PACK_PREP_AT_ONCE = 0,
+    PACK_PREP_LAYERS,
+    PACK_PREP_SUBLAYERS,
+    PACK_PREP_DESCENDING
+} pack_prep_kind;
+
+/* Name <-> kind: "at_once", "layers", "sublayers", "descending". */
+int pack_prep_from_name(const char *name, pack_prep_kind *kind);
+const char *pack_prep_name(pack_prep_kind kind);
+
+typedef struct pack_layered_options {
+    pack_pour_options pour;     /* container, material, engine, compaction after each layer,
+                                   seed; pour.layers is not used */
+    pack_prep_kind preparation;
+    int layers;                 /* the sample's layers n, 1..PACK_MAX_LAYERS (Table 6.4: 4) */
+    int sublayers;              /* pours per layer for SUBLAYERS (2) */
+    int descending_whole;       /* DESCENDING: the whole sample as one sequence (ST-D2) */
+} pack_layered_options;
+#define PACK_LAYERED_OPTIONS_INIT {PACK_POUR_OPTIONS_INIT, PACK_PREP_LAYERS, 4, 2, 0}
+
+typedef struct pack_layered_layer {
+    size_t n;            /* particles of this layer */
+    double mass_kg;
+    double z_top;        /* m, in the final sample: the bed height of layers 1..k
+                            (mean over D_max cells of the highest z + r); for a sample
+                            placed in one go (AT_ONCE, descending_whole) k H / n */
+    double z_top_placed; /* m, the bed height right after the layer was placed */
+    double porosity;     /* of the slab z_top(k-1)..z_top(k) in the final sample */
+    double z_min;        /* m, the lowest particle centre of this layer (final) */
+} pack_layered_layer;
+
+typedef struct pack_layered_result {
+    pack_pour_result pour;   /* the final sample as pack_pour reports one; pour.layers and
+                                layer_porosity are the n equal slabs of H / n */
+    int layers;
+    pack_layered_layer layer[PACK_MAX_LAYERS];
+    int *layer_of;           /* per sphere of pour.final: its layer 0..n-1 (core_free'd by
+                                pack_layered_result_free) */
+    size_t placements;       /* pours made */
+    size_t compactions;
+} pack_layered_result;
+
+void pack_layered_result_free(pack_layered_result *r);
+/* Build the sample of the PSD for total_mass_kg by the preparation; every
+ * layer's fractions have their share of the layer's mass (drawn as
+ * pack_psd_particles with the layer's own sub-stream).  Deterministic for a
+ * seed. */
+int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options *opt,
+                 pack_layered_result *res, core_error *err);
+
 #endif /* SUFFSIM_PACK_H */

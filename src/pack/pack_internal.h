@@ -12,4 +12,30 @@
  * packing from ever "settling" by the rotational part alone. */
 double pack_veq(const dem_world *w);
 
+/* Non-zero when the monitor asks to stop. */
+int pack_stop_requested(const pack_monitor *m);
+/* The highest z + r of the world's particles (0 without any). */
+double pack_top_of_bed(const dem_world *w);
+/* Copy the world's particles into s (fraction = group, box = bounds). */
+int pack_spheres_of_world(const dem_world *w, pack_spheres *s, core_error *err);
+/* A world for the pour options: their engine settings, one material of the
+ * given density (id in *mid), the floor z = 0 and the container cylinder. */
+int pack_world_open(const pack_pour_options *o, double density, dem_world **w, int *mid,
+                    core_error *err);
+/* The time step: the engine's default, or o->dt when set. */
+int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *ti,
+                  core_error *err);
+/* Step until settled (v_eq < settle_speed after settle_tmin more seconds);
+ * fails after max_time simulated seconds.  *steps is increased. */
+int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err);
+/* Compaction: a disc plate placed on the highest particle, servo-held at
+ * o->compaction_stress until the stress is within the tolerance and the bed
+ * settled (pack_pour's step 4).  The plate stays in the world. */
+int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
+                 double *plate_stress, uint64_t *steps, core_error *err);
+/* The end of a pour: sim_time, bed height, porosity, layer porosities and
+ * their COV, the final spheres, ANNP and coordination into res. */
+int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
+                      pack_pour_result *res, core_error *err);
+
 #endif

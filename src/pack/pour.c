@@ -76,7 +76,7 @@ void pack_pour_result_free(pack_pour_result *r)
     pack_spheres_free(&r->final);
 }
 
-static int stop_requested(const pack_monitor *m)
+int pack_stop_requested(const pack_monitor *m)
 {
     return m->should_stop && m->should_stop(m->ctx);
 }
@@ -99,7 +99,7 @@ double pack_veq(const dem_world *w)
     return m > 0 ? sqrt(2.0 * e.kinetic_trans / m) : 0.0;
 }
 
-static double top_of_bed(const dem_world *w)
+double pack_top_of_bed(const dem_world *w)
 {
     dem_particles p;
     dem_world_get_particles(w, &p);
@@ -110,8 +110,7 @@ static double top_of_bed(const dem_world *w)
     return top;
 }
 
-/* Copy the world's particles into a pack_spheres (fraction = group). */
-static int spheres_of(const dem_world *w, pack_spheres *s, core_error *err)
+int pack_spheres_of_world(const dem_world *w, pack_spheres *s, core_error *err)
 {
     dem_particles p;
     dem_world_get_particles(w, &p);
@@ -174,15 +173,12 @@ out:
     return rc;
 }
 
-/* Step until settled (v_eq < speed after t_min more seconds), reporting
- * progress; fails after max_time simulated seconds. */
-static int settle_phase(dem_world *w, const pack_pour_options *o, double max_time,
-                        uint64_t *steps, core_error *err)
+int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
 {
     double t0 = dem_world_get_time(w);
     uint64_t every = o->settle_every ? o->settle_every : 1000;
     for (;;) {
-        if (stop_requested(&o->monitor))
+        if (pack_stop_requested(&o->monitor))
             return core_error_set(err, CORE_EINTR, "stopped on request");
         int rc = dem_world_step(w, every, err);
         if (rc)
@@ -193,12 +189,151 @@ static int settle_phase(dem_world *w, const pack_pour_options *o, double max_tim
         series(&o->monitor, "v_eq", t, v);
         if (t - t0 >= o->settle_tmin && v < o->settle_speed)
             return CORE_OK;
-        if (t - t0 > max_time)
+        if (t - t0 > o->max_time)
             return core_error_set(err, CORE_EFAIL,
                                   "the bed did not settle within %g s of simulated time (v_eq = "
                                   "%.3g m/s, threshold %.3g m/s)",
-                                  max_time, v, o->settle_speed);
+                                  o->max_time, v, o->settle_speed);
     }
+}
+
+int pack_world_open(const pack_pour_options *o, double density, dem_world **out, int *mid,
+                    core_error *err)
+{
+    dem_world *w = NULL;
+    dem_options dopt = DEM_OPTIONS_INIT;
+    dopt.dt_fraction = o->dt_fraction;
+    dopt.threads = o->threads;
+    if (o->overlap_limit > 0)
+        dopt.overlap_limit = o->overlap_limit;
+    int rc = dem_world_create(&w, &dopt, err);
+    if (rc)
+        return rc;
+    dem_material m = o->material;
+    m.density = density;
+    if ((rc = dem_world_add_material(w, &m, mid, err)))
+        goto fail;
+    dem_wall_spec floor_ = DEM_WALL_SPEC_INIT;
+    floor_.material = *mid;
+    if ((rc = dem_world_add_wall(w, &floor_, NULL, err)))
+        goto fail;
+    dem_wall_spec cyl = DEM_WALL_SPEC_INIT;
+    cyl.type = "cylinder";
+    cyl.radius = 0.5 * o->container_diameter;
+    cyl.material = *mid;
+    if ((rc = dem_world_add_wall(w, &cyl, NULL, err)))
+        goto fail;
+    *out = w;
+    return CORE_OK;
+fail:
+    dem_world_destroy(w);
+    return rc;
+}
+
+int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *ti, core_error *err)
+{
+    int rc = dem_world_timestep(w, ti, err);
+    if (!rc && o->dt > 0 && !(rc = dem_world_set_dt(w, o->dt, err)))
+        rc = dem_world_timestep(w, ti, err);
+    return rc;
+}
+
+int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
+                 double *plate_stress, uint64_t *steps, core_error *err)
+{
+    const double R = 0.5 * o->container_diameter;
+    double target = o->compaction_stress * M_PI * R * R;
+    dem_wall_spec plate = DEM_WALL_SPEC_INIT;
+    plate.point[2] = pack_top_of_bed(w); /* touching the highest particle */
+    plate.normal[2] = -1.0;
+    plate.radius = R;
+    plate.material = mid;
+    plate.motion = DEM_WALL_SERVO;
+    plate.target_force = target;
+    plate.servo_vmax = o->plate_speed;
+    /* Servo gain g (m/s per N): full speed at zero force for large
+     * targets, but stable.  The plate force answers the plate speed at
+     * once through the contact damping gamma_n, so g gamma_n < 1 or the
+     * servo flips sign every step; and g k dt < 0.2 for the contact
+     * stiffness k.  Both at the target force on the largest particle
+     * (Hertz F = K d^1.5, K = 4/3 E* sqrt(r); S_n = 2 E* sqrt(r d);
+     * gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m), the LIGGGHTS damping),
+     * k shared by about N = (R / r_max)^2 top particles. */
+    double estar = o->material.youngs / (2.0 * (1.0 - o->material.poisson * o->material.poisson));
+    double K = 4.0 / 3.0 * estar * sqrt(rmax);
+    double ntop = (R / rmax) * (R / rmax);
+    if (ntop < 1)
+        ntop = 1;
+    double k_est = 1.5 * pow(K, 2.0 / 3.0) * cbrt(target) * pow(ntop, 2.0 / 3.0);
+    double d_t = pow(target / K, 2.0 / 3.0);
+    double s_n = 2.0 * estar * sqrt(rmax * d_t);
+    double le = log(o->material.restitution);
+    double beta = fabs(le) / sqrt(le * le + M_PI * M_PI);
+    double mmax = density * 4.0 / 3.0 * M_PI * rmax * rmax * rmax;
+    double gamma = 2.0 * sqrt(5.0 / 6.0) * beta * sqrt(s_n * mmax);
+    double g = o->plate_speed / target;
+    g = fmin(g, 0.2 / (k_est * dem_world_get_dt(w)));
+    if (gamma > 0)
+        g = fmin(g, 0.3 / gamma);
+    plate.servo_gain = g;
+    int pid, rc;
+    if ((rc = dem_world_add_wall(w, &plate, &pid, err)))
+        return rc;
+    double t0 = dem_world_get_time(w);
+    uint64_t every = o->settle_every ? o->settle_every : 1000;
+    for (;;) {
+        if (pack_stop_requested(&o->monitor))
+            return core_error_set(err, CORE_EINTR, "stopped on request");
+        if ((rc = dem_world_step(w, every, err)))
+            return rc;
+        *steps += every;
+        double f[3], z;
+        dem_world_get_wall(w, pid, f, &z, NULL);
+        double fc = f[2]; /* particles push the plate up: +z */
+        double t = dem_world_get_time(w);
+        series(&o->monitor, "plate_force", t, fc);
+        series(&o->monitor, "plate_z", t, -z); /* position along -z normal: z = -(p.n) */
+        double v = pack_veq(w);
+        if (t - t0 >= o->settle_tmin && fabs(fc - target) < o->stress_tolerance * target &&
+            v < o->settle_speed) {
+            *plate_stress = fc / (M_PI * R * R);
+            return CORE_OK;
+        }
+        if (t - t0 > o->max_time)
+            return core_error_set(err, CORE_EFAIL,
+                                  "compaction did not reach %g Pa within %g s (plate stress %g "
+                                  "Pa, v_eq %.3g m/s)",
+                                  o->compaction_stress, o->max_time, fc / (M_PI * R * R), v);
+    }
+}
+
+int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
+                      pack_pour_result *res, core_error *err)
+{
+    const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
+    double dmax = 1e-3 * psd_dmax(p);
+    res->sim_time = dem_world_get_time(w);
+    res->bed_height = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+    res->porosity = 1.0 - dem_world_solid_volume(w) / (area * res->bed_height);
+    res->layers = o->layers;
+    double sf[PACK_MAX_LAYERS];
+    dem_world_solid_fraction_profile(w, 0.0, res->bed_height / o->layers, (size_t)o->layers, area,
+                                     sf);
+    double mean = 0, sd = 0;
+    for (int k = 0; k < o->layers; k++) {
+        res->layer_porosity[k] = 1.0 - sf[k];
+        mean += res->layer_porosity[k];
+    }
+    mean /= o->layers;
+    for (int k = 0; k < o->layers; k++)
+        sd += (res->layer_porosity[k] - mean) * (res->layer_porosity[k] - mean);
+    sd = o->layers > 1 ? sqrt(sd / (o->layers - 1)) : 0.0;
+    res->layer_porosity_cov = mean > 0 ? 100.0 * sd / mean : 0.0;
+    int rc = pack_spheres_of_world(w, &res->final, err);
+    if (rc)
+        return rc;
+    return neighbour_stats(&res->final, o->annp_gap, p->n, &res->annp, res->annp_fraction,
+                           &res->coordination, res->coordination_fraction, err);
 }
 
 int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
@@ -240,28 +375,8 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
                             1e3 * o.container_diameter, 2e3 * rmax);
         goto out;
     }
-
-    dem_options dopt = DEM_OPTIONS_INIT;
-    dopt.dt_fraction = o.dt_fraction;
-    dopt.threads = o.threads;
-    if (o.overlap_limit > 0)
-        dopt.overlap_limit = o.overlap_limit;
-    if ((rc = dem_world_create(&w, &dopt, err)))
-        goto out;
-    dem_material m = o.material;
-    m.density = p->density;
     int mid;
-    if ((rc = dem_world_add_material(w, &m, &mid, err)))
-        goto out;
-    dem_wall_spec floor_ = DEM_WALL_SPEC_INIT;
-    floor_.material = mid;
-    if ((rc = dem_world_add_wall(w, &floor_, NULL, err)))
-        goto out;
-    dem_wall_spec cyl = DEM_WALL_SPEC_INIT;
-    cyl.type = "cylinder";
-    cyl.radius = R;
-    cyl.material = mid;
-    if ((rc = dem_world_add_wall(w, &cyl, NULL, err)))
+    if ((rc = pack_world_open(&o, p->density, &w, &mid, err)))
         goto out;
 
     /* The insertion cloud: the whole cylinder up to the height that holds
@@ -283,18 +398,14 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     if ((rc = dem_world_insert(w, &ins, n, radii, mats, frac, NULL, err)))
         goto out;
     dem_timestep_info ti;
-    if ((rc = dem_world_timestep(w, &ti, err)))
+    if ((rc = pack_world_dt(w, &o, &ti, err)))
         goto out;
-    if (o.dt > 0) {
-        if ((rc = dem_world_set_dt(w, o.dt, err)) || (rc = dem_world_timestep(w, &ti, err)))
-            goto out;
-    }
     res->dt = ti.dt;
     res->t_rayleigh = ti.rayleigh;
 
     /* Pour. */
     uint64_t steps = 0;
-    if ((rc = settle_phase(w, &o, o.max_time, &steps, err)))
+    if ((rc = pack_settle(w, &o, &steps, err)))
         goto out;
     if (o.monitor.progress)
         o.monitor.progress(o.monitor.ctx, o.compaction_stress > 0 ? 0.5 : 1.0);
@@ -303,102 +414,15 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     res->porosity_poured = 1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_poured);
 
     /* Compaction: a disc plate from above, servo-held at the target force. */
-    if (o.compaction_stress > 0) {
-        double target = o.compaction_stress * M_PI * R * R;
-        dem_wall_spec plate = DEM_WALL_SPEC_INIT;
-        plate.point[2] = top_of_bed(w); /* touching the highest particle */
-        plate.normal[2] = -1.0;
-        plate.radius = R;
-        plate.material = mid;
-        plate.motion = DEM_WALL_SERVO;
-        plate.target_force = target;
-        plate.servo_vmax = o.plate_speed;
-        /* Servo gain g (m/s per N): full speed at zero force for large
-         * targets, but stable.  The plate force answers the plate speed at
-         * once through the contact damping gamma_n, so g gamma_n < 1 or the
-         * servo flips sign every step; and g k dt < 0.2 for the contact
-         * stiffness k.  Both at the target force on the largest particle
-         * (Hertz F = K d^1.5, K = 4/3 E* sqrt(r); S_n = 2 E* sqrt(r d);
-         * gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m), the LIGGGHTS damping),
-         * k shared by about N = (R / r_max)^2 top particles. */
-        double estar = o.material.youngs / (2.0 * (1.0 - o.material.poisson * o.material.poisson));
-        double K = 4.0 / 3.0 * estar * sqrt(rmax);
-        double ntop = (R / rmax) * (R / rmax);
-        if (ntop < 1)
-            ntop = 1;
-        double k_est = 1.5 * pow(K, 2.0 / 3.0) * cbrt(target) * pow(ntop, 2.0 / 3.0);
-        double d_t = pow(target / K, 2.0 / 3.0);
-        double s_n = 2.0 * estar * sqrt(rmax * d_t);
-        double le = log(o.material.restitution);
-        double beta = fabs(le) / sqrt(le * le + M_PI * M_PI);
-        double mmax = p->density * 4.0 / 3.0 * M_PI * rmax * rmax * rmax;
-        double gamma = 2.0 * sqrt(5.0 / 6.0) * beta * sqrt(s_n * mmax);
-        double g = o.plate_speed / target;
-        g = fmin(g, 0.2 / (k_est * res->dt));
-        if (gamma > 0)
-            g = fmin(g, 0.3 / gamma);
-        plate.servo_gain = g;
-        int pid;
-        if ((rc = dem_world_add_wall(w, &plate, &pid, err)))
-            goto out;
-        double t0 = dem_world_get_time(w);
-        uint64_t every = o.settle_every ? o.settle_every : 1000;
-        for (;;) {
-            if (stop_requested(&o.monitor)) {
-                rc = core_error_set(err, CORE_EINTR, "stopped on request");
-                goto out;
-            }
-            if ((rc = dem_world_step(w, every, err)))
-                goto out;
-            steps += every;
-            double f[3], z;
-            dem_world_get_wall(w, pid, f, &z, NULL);
-            double fc = f[2]; /* particles push the plate up: +z */
-            double t = dem_world_get_time(w);
-            series(&o.monitor, "plate_force", t, fc);
-            series(&o.monitor, "plate_z", t, -z); /* position along -z normal: z = -(p.n) */
-            double v = pack_veq(w);
-            if (t - t0 >= o.settle_tmin && fabs(fc - target) < o.stress_tolerance * target &&
-                v < o.settle_speed) {
-                res->plate_stress = fc / (M_PI * R * R);
-                break;
-            }
-            if (t - t0 > o.max_time) {
-                rc = core_error_set(err, CORE_EFAIL,
-                                    "compaction did not reach %g Pa within %g s (plate stress %g "
-                                    "Pa, v_eq %.3g m/s)",
-                                    o.compaction_stress, o.max_time, fc / (M_PI * R * R), v);
-                goto out;
-            }
-        }
-    }
+    if (o.compaction_stress > 0 &&
+        (rc = pack_compact(w, &o, mid, rmax, p->density, &res->plate_stress, &steps, err)))
+        goto out;
     if (o.monitor.progress)
         o.monitor.progress(o.monitor.ctx, 1.0);
 
     res->steps = steps;
-    res->sim_time = dem_world_get_time(w);
     res->particle_steps = (double)steps * (double)n;
-    res->bed_height = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
-    double area = M_PI * R * R;
-    res->porosity = 1.0 - dem_world_solid_volume(w) / (area * res->bed_height);
-    res->layers = o.layers;
-    double sf[PACK_MAX_LAYERS];
-    dem_world_solid_fraction_profile(w, 0.0, res->bed_height / o.layers, (size_t)o.layers, area,
-                                     sf);
-    double mean = 0, sd = 0;
-    for (int k = 0; k < o.layers; k++) {
-        res->layer_porosity[k] = 1.0 - sf[k];
-        mean += res->layer_porosity[k];
-    }
-    mean /= o.layers;
-    for (int k = 0; k < o.layers; k++)
-        sd += (res->layer_porosity[k] - mean) * (res->layer_porosity[k] - mean);
-    sd = o.layers > 1 ? sqrt(sd / (o.layers - 1)) : 0.0;
-    res->layer_porosity_cov = mean > 0 ? 100.0 * sd / mean : 0.0;
-    if ((rc = spheres_of(w, &res->final, err)))
-        goto out;
-    rc = neighbour_stats(&res->final, o.annp_gap, p->n, &res->annp, res->annp_fraction,
-                         &res->coordination, res->coordination_fraction, err);
+    rc = pack_pour_measure(w, p, &o, res, err);
 out:
     dem_world_destroy(w);
     core_free(radii);
