@@ -153,12 +153,32 @@ static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int jso
     }
     const sched_collect_summary *c = &sum.collected;
     if (json) {
-        printf("{\"study\": \"%s\", \"backend\": \"slurm\", \"runs\": %zu, \"done\": %zu, "
-               "\"skipped\": %zu, \"active\": %zu, \"submitted\": %zu, \"stale\": %zu, "
-               "\"collected\": %zu, \"array_id\": \"%s\", \"collect_id\": \"%s\", "
-               "\"dir\": \"%s\"}\n",
-               sched_plan_study(plan), sum.total, sum.done, sum.skipped, sum.active,
-               sum.submitted, sum.stale, c->merged, sum.array_id, sum.collect_id, sum.dir);
+        core_buf b;
+        core_buf_init(&b);
+        io_json j;
+        io_json_init(&j, &b, 0);
+        io_json_begin_object(&j);
+        io_json_key(&j, "study");
+        io_json_string(&j, sched_plan_study(plan));
+        io_json_key(&j, "backend");
+        io_json_string(&j, "slurm");
+        const char *keys[7] = {"runs", "done", "skipped", "active", "submitted", "stale",
+                               "collected"};
+        size_t vals[7] = {sum.total,     sum.done,  sum.skipped, sum.active,
+                          sum.submitted, sum.stale, c->merged};
+        for (int k = 0; k < 7; k++) {
+            io_json_key(&j, keys[k]);
+            io_json_int(&j, (long long)vals[k]);
+        }
+        io_json_key(&j, "array_id");
+        io_json_string(&j, sum.array_id);
+        io_json_key(&j, "collect_id");
+        io_json_string(&j, sum.collect_id);
+        io_json_key(&j, "dir");
+        io_json_string(&j, sum.dir);
+        io_json_end_object(&j);
+        printf("%s\n", b.data ? b.data : "{}");
+        core_buf_free(&b);
         return CLI_EXIT_OK;
     }
     if (c->merged || c->lost)
@@ -204,7 +224,10 @@ static int run(int argc, char **argv)
         } else if (strcmp(a, "--time") == 0 && i + 1 < argc) {
             so.time_limit = argv[++i];
             slurm_only = a;
-            if (!*so.time_limit || strspn(so.time_limit, "0123456789:-") != strlen(so.time_limit))
+            int word = strcmp(so.time_limit, "UNLIMITED") == 0 ||
+                       strcmp(so.time_limit, "INFINITE") == 0;
+            if (!word && (!*so.time_limit ||
+                          strspn(so.time_limit, "0123456789:-") != strlen(so.time_limit)))
                 return cli_usage_error("run",
                                        "--time: a Slurm time limit (MM, HH:MM:SS, D-HH:MM ...), "
                                        "not '%s'",

@@ -12,6 +12,7 @@
 . "$(dirname "$0")/common.sh"
 . "$(dirname "$0")/slurm_cluster.sh"
 trap 'slurm_cluster_stop; rm -rf "$T"' EXIT
+trap 'exit 143' TERM INT HUP   # so that the EXIT trap stops the daemons then too
 skip() { echo "SKIP: $*"; exit 77; }
 t_start=$(date +%s)
 slurm_cluster_start "$T/cluster" || skip "no single-node Slurm here (see above)"
