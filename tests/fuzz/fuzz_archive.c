@@ -39,10 +39,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char path[64];
     int fd = fuzz_memfile(data, size, path, sizeof path);
-    char parent[] = "/tmp/suffsim-fuzz-tar-XXXXXX";
+    /* TMPDIR=/dev/shm keeps the disk out of it (several times faster). */
+    char parent[512];
+    const char *tmp = getenv("TMPDIR");
+    snprintf(parent, sizeof parent, "%s/suffsim-fuzz-tar-XXXXXX", tmp && *tmp ? tmp : "/tmp");
     if (!mkdtemp(parent))
         abort();
-    char dir[64];
+    char dir[600];
     snprintf(dir, sizeof dir, "%s/x", parent);
     core_error e;
     core_error_clear(&e);
