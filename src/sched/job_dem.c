@@ -232,66 +232,116 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
 #undef M
 }
 
+/* What rendering the sections of one packing needs (the measure.sections
+ * block applied to it). */
+typedef struct jd_sec {
+    an_packing ap;
+    an_slicer *sl;
+    an_image img;
+    an_grid g;
+    an_ch_options co;
+    int w, h;
+} jd_sec;
+
+static void sec_close(jd_sec *x)
+{
+    an_image_destroy(&x->img);
+    an_slicer_destroy(x->sl);
+    an_packing_free(&x->ap);
+}
+
+static int sec_open(const io_node *sec, const pack_spheres *s, const psd *p, double cyl_r,
+                    double z_top, jd_sec *x, core_error *err)
+{
+    int rc = CORE_OK;
+    memset(x, 0, sizeof *x);
+    an_packing_init(&x->ap);
+    const io_node *fr = io_map_get(sec, "fractions");
+    uint64_t mask = 0;
+    for (size_t i = 0; fr && i < fr->count; i++)
+        mask |= 1ull << ((int)fr->items[i]->num - 1);
+    for (size_t i = 0; i < s->n; i++)
+        if ((rc = an_packing_add(&x->ap, s->x[i], s->y[i], s->z[i], s->r[i], s->fraction[i], err)))
+            return rc;
+    double lo[3], hi[3], dmax = 1e-3 * psd_dmax(p);
+    if (cyl_r > 0) {
+        if ((rc = an_region_cylinder(0.0, 0.0, cyl_r, 0.0, z_top, 0, lo, hi, err)))
+            return rc;
+    } else {
+        for (int a = 0; a < 3; a++) {
+            lo[a] = s->box_lo[a];
+            hi[a] = s->box_hi[a];
+            x->ap.lo[a] = lo[a];
+            x->ap.hi[a] = hi[a];
+            x->ap.periodic[a] = s->periodic[a];
+        }
+    }
+    double ppd = io_num(io_map_get(sec, "px_per_dmax"), 20);
+    if ((rc = an_grid_make(lo, hi, dmax, ppd, 0, &x->g, err)))
+        return rc;
+    an_slice_options so = AN_SLICE_OPTIONS_INIT;
+    so.axis = 2;
+    so.fractions = mask;
+    if ((rc = an_slicer_create(&x->ap, &x->g, &so, &x->sl, err)))
+        return rc;
+    an_slicer_size(x->sl, &x->w, &x->h);
+    if ((rc = an_image_create(&x->img, x->w, x->h, err)))
+        return rc;
+    an_ch_options co = AN_CH_OPTIONS_INIT;
+    co.max_div = (int)io_num(io_map_get(sec, "max_div"), 5);
+    co.mode = strcmp(io_str(io_map_get(sec, "compat"), "corrected"), "matlab") == 0
+                  ? AN_CH_MATLAB
+                  : AN_CH_CORRECTED;
+    x->co = co;
+    return CORE_OK;
+}
+
+int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
+             double z_top, const double *z, int nz, double *ch, int *defined, double *solid,
+             core_error *err)
+{
+    const io_node *sec = io_path_get(ctx->params, "measure.sections");
+    jd_sec x;
+    int rc = sec_open(sec, s, p, cyl_r, z_top, &x, err);
+    for (int k = 0; k < nz && !rc; k++) {
+        an_ch_result res;
+        if ((rc = an_slicer_render_at(x.sl, z[k], &x.img, err)) ||
+            (rc = an_ch_compute(&x.img, &x.co, &res, err)))
+            break;
+        ch[k] = res.ndiv ? res.div[res.ndiv - 1].ch : 0.0;
+        defined[k] = res.ndiv ? res.div[res.ndiv - 1].defined : 0;
+        if (solid)
+            solid[k] = an_image_solid_fraction(&x.img);
+    }
+    sec_close(&x);
+    return rc;
+}
+
 int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
                 double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err)
 {
     const io_node *sec = io_path_get(ctx->params, "measure.sections");
     if (!sec || (io_map_get(sec, "enabled") && !io_map_get(sec, "enabled")->bval))
         return CORE_OK;
-    an_packing ap;
-    an_slicer *sl = NULL;
-    an_image img = {0, 0, NULL};
-    int rc = CORE_OK;
-    an_packing_init(&ap);
-    const io_node *fr = io_map_get(sec, "fractions");
-    uint64_t mask = 0;
-    for (size_t i = 0; fr && i < fr->count; i++)
-        mask |= 1ull << ((int)fr->items[i]->num - 1);
-    for (size_t i = 0; i < s->n; i++)
-        if ((rc = an_packing_add(&ap, s->x[i], s->y[i], s->z[i], s->r[i], s->fraction[i], err)))
-            goto out;
-    double lo[3], hi[3], dmax = 1e-3 * psd_dmax(p);
-    if (cyl_r > 0) {
-        if ((rc = an_region_cylinder(0.0, 0.0, cyl_r, 0.0, z_top, 0, lo, hi, err)))
-            goto out;
-    } else {
-        for (int a = 0; a < 3; a++) {
-            lo[a] = s->box_lo[a];
-            hi[a] = s->box_hi[a];
-            ap.lo[a] = lo[a];
-            ap.hi[a] = hi[a];
-            ap.periodic[a] = s->periodic[a];
-        }
-    }
-    an_grid g;
-    double ppd = io_num(io_map_get(sec, "px_per_dmax"), 20);
-    if ((rc = an_grid_make(lo, hi, dmax, ppd, 0, &g, err)))
+    jd_sec x;
+    int rc = sec_open(sec, s, p, cyl_r, z_top, &x, err);
+    if (rc)
         goto out;
-    an_slice_options so = AN_SLICE_OPTIONS_INIT;
-    so.axis = 2;
-    so.fractions = mask;
-    if ((rc = an_slicer_create(&ap, &g, &so, &sl, err)))
-        goto out;
-    int w, h;
-    an_slicer_size(sl, &w, &h);
-    if ((rc = an_image_create(&img, w, h, err)))
-        goto out;
+    double dmax = 1e-3 * psd_dmax(p);
+    an_grid g = x.g;
+    int w = x.w;
     int layers[4096], nl = 0;
     double spacing = dmax * io_num(io_map_get(sec, "spacing_dmax"), 0.5);
-    an_slicer_layers(sl, spacing, layers, 4096, &nl);
-    an_ch_options co = AN_CH_OPTIONS_INIT;
-    co.max_div = (int)io_num(io_map_get(sec, "max_div"), 5);
-    co.mode = strcmp(io_str(io_map_get(sec, "compat"), "corrected"), "matlab") == 0
-                  ? AN_CH_MATLAB
-                  : AN_CH_CORRECTED;
+    an_slicer_layers(x.sl, spacing, layers, 4096, &nl);
+    an_ch_options co = x.co;
     static double chv[AN_CH_MAX_DIV][4096];
     static int chd[AN_CH_MAX_DIV][4096];
     int ndiv = 0;
     for (int k = 0; k < nl; k++) {
-        if ((rc = an_slicer_render(sl, layers[k], &img, err)))
+        if ((rc = an_slicer_render(x.sl, layers[k], &x.img, err)))
             goto out;
         an_ch_result res;
-        if ((rc = an_ch_compute(&img, &co, &res, err)))
+        if ((rc = an_ch_compute(&x.img, &co, &res, err)))
             goto out;
         ndiv = res.ndiv;
         double zc = g.lo[2] + (layers[k] + 0.5) * g.h;
@@ -302,7 +352,7 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
             sched_sink_cell(sink, tbl, row, "section", zc, NULL);
             sched_sink_cell(sink, tbl, row, "division", res.div[j].j, NULL);
             sched_sink_cell(sink, tbl, row, "side_px", res.div[j].side_px, NULL);
-            sched_sink_cell(sink, tbl, row, "solid_fraction", an_image_solid_fraction(&img), NULL);
+            sched_sink_cell(sink, tbl, row, "solid_fraction", an_image_solid_fraction(&x.img), NULL);
             if (res.div[j].defined)
                 sched_sink_cell(sink, tbl, row, "ch", res.div[j].ch, NULL);
             else
@@ -340,8 +390,6 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     snprintf(name, sizeof name, "%sch_mode", prefix);
     sched_sink_metric(sink, name, co.mode, "mode");
 out:
-    an_image_destroy(&img);
-    an_slicer_destroy(sl);
-    an_packing_free(&ap);
+    sec_close(&x);
     return rc;
 }

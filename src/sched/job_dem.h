@@ -35,6 +35,12 @@ void jd_series_destroy(jd_series *s);
  * radius cyl_r (> 0), or the box of the spheres.  row0 numbers the rows. */
 int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
                 double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err);
+/* C_H (j = u of measure.sections) of the sections at heights z[0..nz-1] (m)
+ * over the same region as jd_sections; defined[k] 0 where undefined;
+ * solid (may be NULL) the sections' solid fractions. */
+int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
+             double z_top, const double *z, int nz, double *ch, int *defined, double *solid,
+             core_error *err);
 /* A frame of the final packing. */
 int jd_frame(sched_sink *sink, const pack_spheres *s, double time);
 /* Record pour results as metrics with the given prefix ("" or "step3."). */

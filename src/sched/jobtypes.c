@@ -13,6 +13,7 @@ extern const sched_job_type sched_job_pa;
 extern const sched_job_type sched_job_sft;
 extern const sched_job_type sched_job_mfba;
 extern const sched_job_type sched_job_lattice;
+extern const sched_job_type sched_job_st;
 
 const sched_job_type *const sched_job_types[] = {
     &sched_job_synthetic,
@@ -21,6 +22,7 @@ const sched_job_type *const sched_job_types[] = {
     &sched_job_sft,
     &sched_job_mfba,
     &sched_job_lattice,
+    &sched_job_st,
     NULL,
 };
 

@@ -11,13 +11,14 @@ for f in "$SRC"/jobs/*.yaml "$SRC"/jobs/examples/*.yaml; do
 done
 db="$T/s.db"
 for j in "$SRC"/tests/data/jobs/pa-tiny.yaml "$SRC"/tests/data/jobs/sft-tiny.yaml \
-         "$SRC"/tests/data/jobs/mfba-tiny.yaml "$SRC"/jobs/lattice-ch.yaml; do
+         "$SRC"/tests/data/jobs/mfba-tiny.yaml "$SRC"/tests/data/jobs/st-tiny.yaml \
+         "$SRC"/jobs/lattice-ch.yaml; do
     run "$S" run "$j" --db "$db" --results "$T/results" -j 2 --progress off
     expect_rc 0 "run $j"
 done
 run "$S" query --db "$db" --csv "SELECT r.study, count(*) FROM runs r JOIN metrics m ON m.run_id = r.id WHERE m.name = 'porosity' AND r.status = 'done' GROUP BY r.study ORDER BY r.study"
 expect_rc 0 "query porosity"
-for st in lattice-ch mfba-tiny pa-tiny sft-tiny; do
+for st in lattice-ch mfba-tiny pa-tiny sft-tiny st-tiny; do
     grep -q "^$st," "$T/out" || fail "$st recorded no porosity: $(cat "$T/out")"
 done
 grep -q '^lattice-ch,3$' "$T/out" || fail "lattice-ch: expected 3 runs with porosity"
@@ -31,6 +32,14 @@ PY
 # The SFT recorded its steps and the separation point.
 run "$S" query --db "$db" --csv "SELECT step, fractions, height FROM sft_curve WHERE study = 'sft-tiny' ORDER BY step"
 [ "$(grep -c '^[0-9]' "$T/out")" -eq 3 ] || fail "sft-tiny: expected 3 SFT steps: $(cat "$T/out")"
+# The ST case recorded each layer's surface C_H, their COV and the soil's
+# fractions (9: assessed before the truncation to F1..F5).
+run "$S" query --db "$db" --csv "SELECT c.row, c.value FROM cells c JOIN runs r ON r.id = c.run_id WHERE r.study = 'st-tiny' AND c.tbl = 'st_layers' AND c.col = 'z_top' ORDER BY c.row"
+[ "$(grep -c '^[0-9]' "$T/out")" -eq 2 ] || fail "st-tiny: expected 2 layers: $(cat "$T/out")"
+run "$S" query --db "$db" --csv "SELECT count(*) FROM cells c JOIN runs r ON r.id = c.run_id WHERE r.study = 'st-tiny' AND c.tbl = 'st_fractions' AND c.col = 'predicted_suffusive'"
+grep -q '^9$' "$T/out" || fail "st-tiny: expected 9 fractions: $(cat "$T/out")"
+run "$S" query --db "$db" --csv "SELECT count(*) FROM metrics m JOIN runs r ON r.id = m.run_id WHERE r.study = 'st-tiny' AND m.name IN ('st.ch_cov_simulated', 'st.porosity_simulated', 'st.porosity_measured', 'st.layers', 'packing_model.verdict')"
+grep -q '^5$' "$T/out" || fail "st-tiny: st metrics missing: $(cat "$T/out")"
 # The pour wrote its particles and plate history to the HDF5 file.
 h5=$(ls "$T"/results/pa-tiny/*.h5 | head -1)
 if command -v h5dump >/dev/null 2>&1; then

@@ -1,0 +1,188 @@
+/*
+ * job_st.c - the `st` job type: one suffusion-test validation case (thesis
+ * 6.4, Table 6.3): the sample built by the case's preparation
+ * (pack_layered: at once, layers, sublayers, descending), the C_H of a
+ * section image near each layer's top surface and their COV (Table 6.3's
+ * measure of homogeneity), the packing model's verdict and its suffusive
+ * and mobile fractions of the soil as given (before any truncation), next
+ * to the thesis's measured data for the case from the job file.
+ *
+ * Metrics: st.ch_cov_simulated, st.ch_mean_simulated (%), st.ch_cov_measured
+ * (%, when given), st.washout_measured (%), st.porosity_simulated,
+ * st.porosity_measured (1, when given), st.permeability_measured (m/s, when
+ * given), st.layers, st.placements, st.compactions, the pour metrics of the
+ * final sample (porosity, bed_height, ...) and those of sched_criteria_record.
+ * Tables: st_layers (row = layer 1..n: ch or the text "undefined",
+ * porosity, z_top, z_section, particles, mass) and st_fractions (row =
+ * fraction index 0.. of the soil as given, as table packing_model: fraction,
+ * predicted_suffusive, predicted_mobile, measured_moved and
+ * measured_suffusive 0/1 when the job gives them).
+ */
+#include "analysis.h"
+#include "job_dem.h"
+#include "sched_int.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static double num(const io_node *root, const char *path, double def)
+{
+    return io_num(io_path_get(root, path), def);
+}
+
+/* Non-zero when the sequence of fraction names holds name. */
+static int listed(const io_node *seq, const char *name)
+{
+    for (size_t i = 0; seq && i < seq->count; i++)
+        if (seq->items[i]->str && strcmp(seq->items[i]->str, name) == 0)
+            return 1;
+    return 0;
+}
+
+/* The packing model on the soil as given (as sched_criteria_record). */
+static int soil_model(const sched_run_ctx *ctx, psd *full, psd_pm_result *r, core_error *err)
+{
+    io_psd_extra extra;
+    core_errlist errs;
+    core_errlist_init(&errs);
+    int rc = io_psd_read(ctx->doc, io_map_get(ctx->params, "psd"), "psd", full, &extra, &errs);
+    core_errlist_free(&errs);
+    if (rc)
+        return core_error_set(err, rc, "bad psd");
+    if (extra.truncated)
+        *full = extra.full;
+    psd_pm_options opt = PSD_PM_OPTIONS_INIT;
+    const io_node *pm = io_path_get(ctx->params, "criteria.packing_model");
+    opt.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), opt.rev_width_dmax);
+    opt.rows = io_num(io_map_get(pm, "rows"), opt.rows);
+    opt.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
+    opt.separation_mm = extra.separation_mm;
+    return psd_packing_model(full, &opt, r, err);
+}
+
+static int record_fractions(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+{
+    psd full;
+    psd_pm_result r;
+    int rc = soil_model(ctx, &full, &r, err);
+    if (rc)
+        return rc;
+    const io_node *moved = io_path_get(ctx->params, "st.measured.moved");
+    const io_node *suff = io_path_get(ctx->params, "st.measured.suffusive");
+    for (size_t i = 0; i < full.n; i++) {
+        long row = (long)i;
+        sched_sink_cell(sink, "st_fractions", row, "fraction", 0, full.f[i].name);
+        sched_sink_cell(sink, "st_fractions", row, "predicted_suffusive", r.suffusive[i], NULL);
+        sched_sink_cell(sink, "st_fractions", row, "predicted_mobile", r.mobile[i], NULL);
+        if (moved)
+            sched_sink_cell(sink, "st_fractions", row, "measured_moved",
+                            listed(moved, full.f[i].name), NULL);
+        if (suff)
+            sched_sink_cell(sink, "st_fractions", row, "measured_suffusive",
+                            listed(suff, full.f[i].name), NULL);
+    }
+    return CORE_OK;
+}
+
+static void record_measured(const io_node *root, sched_sink *sink)
+{
+    const io_node *m = io_path_get(root, "st.measured");
+    const io_node *v;
+    if ((v = io_map_get(m, "ch_cov")))
+        sched_sink_metric(sink, "st.ch_cov_measured", v->num, "%");
+    if ((v = io_map_get(m, "porosity")))
+        sched_sink_metric(sink, "st.porosity_measured", 1e-2 * v->num, "1");
+    if ((v = io_map_get(m, "permeability")))
+        sched_sink_metric(sink, "st.permeability_measured", v->num, "m/s");
+    if ((v = io_map_get(m, "washout")))
+        sched_sink_metric(sink, "st.washout_measured", v->num, "%");
+}
+
+static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+{
+    const io_node *root = ctx->params;
+    psd p;
+    double mass;
+    int rc = jd_read_psd(ctx, &p, &mass, err);
+    if (rc)
+        return rc;
+    if (!(mass > 0))
+        return core_error_set(err, CORE_EINVAL, "psd.total_mass (kg) is needed for an ST sample");
+    pack_layered_options o = PACK_LAYERED_OPTIONS_INIT;
+    if ((rc = jd_pour_options(ctx, &p, &o.pour, sink, err)))
+        return rc;
+    const char *prep = io_str(io_path_get(root, "st.preparation"), "layers");
+    if (pack_prep_from_name(prep, &o.preparation))
+        return core_error_set(err, CORE_EINVAL,
+                              "st.preparation: unknown '%s' (at_once, layers, sublayers, "
+                              "descending)", prep);
+    o.layers = (int)num(root, "st.layers", 4);
+    o.sublayers = (int)num(root, "st.sublayers", 2);
+    o.descending_whole =
+        strcmp(io_str(io_path_get(root, "st.descending"), "per_layer"), "whole_sample") == 0;
+    jd_series *ser = jd_series_create(sink);
+    if (!ser)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    jd_series_monitor(ser, &o.pour.monitor);
+    pack_layered_result r;
+    rc = pack_layered(&p, mass, &o, &r, err);
+    if (!rc)
+        rc = jd_series_flush(ser, "");
+    jd_series_destroy(ser);
+    if (rc)
+        return rc;
+    const int n = r.layers;
+    const double R = 0.5 * o.pour.container_diameter, dmax = 1e-3 * psd_dmax(&p);
+    jd_pour_metrics(sink, "", &p, &r.pour);
+    sched_sink_counts(sink, (long long)r.pour.n, (long long)r.pour.steps);
+    if ((rc = jd_frame(sink, &r.pour.final, r.pour.sim_time)))
+        goto out;
+
+    /* The surface of each layer: a section D_max/2 (section_depth_dmax)
+     * below its top, as the thesis's images of each layer's surface. */
+    double z[PACK_MAX_LAYERS], ch[PACK_MAX_LAYERS];
+    int def[PACK_MAX_LAYERS];
+    double depth = dmax * num(root, "st.section_depth_dmax", 0.5);
+    for (int k = 0; k < n; k++) {
+        double zlo = k ? r.layer[k - 1].z_top : 0.0;
+        z[k] = r.layer[k].z_top - depth;
+        if (z[k] < zlo)
+            z[k] = 0.5 * (zlo + r.layer[k].z_top); /* a layer thinner than the depth */
+    }
+    if ((rc = jd_ch_at(ctx, &r.pour.final, &p, R, r.pour.bed_height, z, n, ch, def, NULL, err)))
+        goto out;
+    for (int k = 0; k < n; k++) {
+        long row = k + 1;
+        if (def[k])
+            sched_sink_cell(sink, "st_layers", row, "ch", ch[k], NULL);
+        else
+            sched_sink_cell(sink, "st_layers", row, "ch", 0, "undefined");
+        sched_sink_cell(sink, "st_layers", row, "porosity", r.layer[k].porosity, NULL);
+        sched_sink_cell(sink, "st_layers", row, "z_top", r.layer[k].z_top, NULL);
+        sched_sink_cell(sink, "st_layers", row, "z_section", z[k], NULL);
+        sched_sink_cell(sink, "st_layers", row, "particles", (double)r.layer[k].n, NULL);
+        sched_sink_cell(sink, "st_layers", row, "mass", r.layer[k].mass_kg, NULL);
+    }
+    an_ch_stats st;
+    core_error e2;
+    core_error_clear(&e2);
+    if (an_ch_stats_compute(ch, def, (size_t)n, &st, &e2) == CORE_OK) {
+        sched_sink_metric(sink, "st.ch_cov_simulated", st.cov, "%");
+        sched_sink_metric(sink, "st.ch_mean_simulated", st.mean, "%");
+    }
+    sched_sink_metric(sink, "st.porosity_simulated", r.pour.porosity, "1");
+    sched_sink_metric(sink, "st.layers", n, "1");
+    sched_sink_metric(sink, "st.placements", (double)r.placements, "1");
+    sched_sink_metric(sink, "st.compactions", (double)r.compactions, "1");
+    record_measured(root, sink);
+    if ((rc = record_fractions(ctx, sink, err)))
+        goto out;
+    rc = sched_criteria_record(ctx, sink, err);
+out:
+    pack_layered_result_free(&r);
+    return rc;
+}
+
+const sched_job_type sched_job_st = {
+    "st", "suffusion-test validation case: a layered sample preparation and its layers' C_H",
+    "st", run};
