@@ -13,39 +13,40 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim run JOB [-j N] [--db PATH] [--results DIR] [--retry-failed]\n"
-            "                   [--rerun-stale] [--progress auto|live|plain|off] [--json]\n"
-            "       suffsim run JOB --backend slurm [--partition P] [--time T]\n"
-            "                   [--max-parallel K] [--no-collect-job] [--db PATH] [--results DIR]\n"
-            "                   [--retry-failed] [--rerun-stale] [--json]\n"
-            "       suffsim run JOB --dry-run [--json]\n\n"
-            "Run every run of the study JOB describes (its sweep: docs/run-engine.md), each in\n"
-            "its own worker process, and record them in the results database.  Runs already\n"
-            "done are skipped; interrupted ones are run again; failed ones only with\n"
-            "--retry-failed; runs done by another suffsim version or commit only with\n"
-            "--rerun-stale.  Ctrl-C stops cleanly (running runs are recorded interrupted).\n\n"
-            "  -j N             worker processes (default: all cores)\n"
-            "  --db PATH        results database (default results/suffsim.db)\n"
-            "  --results DIR    run files: DIR/<study>/<run-id>.{h5,xdmf,log,result}\n"
-            "                   (default results)\n"
-            "  --dry-run        list the runs (id and parameters) without running anything\n"
-            "  --json           with --dry-run: a JSON array of {\"id\", \"parameters\"};\n"
-            "                   otherwise the summary as one JSON object\n"
-            "  --progress MODE  live line (terminal), plain periodic lines, or off\n"
-            "                   (default auto: live on a terminal, plain otherwise)\n\n"
-            "  --backend local|slurm  where runs run (default local).  slurm: one sbatch job\n"
-            "                   array of the runs that are not done (one task per run, each\n"
-            "                   `suffsim run-task`), and a dependent job running `suffsim\n"
-            "                   collect`; --results must be on a file system the nodes share\n"
-            "                   (docs/CLUSTER.md)\n"
-            "  --partition P    slurm: the partition (default: the cluster's)\n"
-            "  --time T         slurm: each task's time limit, sbatch syntax (e.g. 2:00:00); a\n"
-            "                   task stopped by it is recorded interrupted and submitted again\n"
-            "  --max-parallel K slurm: at most K tasks at once (the array's %%K)\n"
-            "  --no-collect-job slurm: no dependent collect job (run `suffsim collect` yourself)\n\n"
-            "Exit status: 0 every run done (slurm: submitted, or nothing to submit), 1 a run\n"
-            "failed or was interrupted (slurm: sbatch refused), 2 bad input.\n");
+    fprintf(
+        out,
+        "usage: suffsim run JOB [-j N] [--db PATH] [--results DIR] [--retry-failed]\n"
+        "                   [--rerun-stale] [--progress auto|live|plain|off] [--json]\n"
+        "       suffsim run JOB --backend slurm [--partition P] [--time T]\n"
+        "                   [--max-parallel K] [--no-collect-job] [--db PATH] [--results DIR]\n"
+        "                   [--retry-failed] [--rerun-stale] [--json]\n"
+        "       suffsim run JOB --dry-run [--json]\n\n"
+        "Run every run of the study JOB describes (its sweep: docs/run-engine.md), each in\n"
+        "its own worker process, and record them in the results database.  Runs already\n"
+        "done are skipped; interrupted ones are run again; failed ones only with\n"
+        "--retry-failed; runs done by another suffsim version or commit only with\n"
+        "--rerun-stale.  Ctrl-C stops cleanly (running runs are recorded interrupted).\n\n"
+        "  -j N             worker processes (default: all cores)\n"
+        "  --db PATH        results database (default results/suffsim.db)\n"
+        "  --results DIR    run files: DIR/<study>/<run-id>.{h5,xdmf,log,result}\n"
+        "                   (default results)\n"
+        "  --dry-run        list the runs (id and parameters) without running anything\n"
+        "  --json           with --dry-run: a JSON array of {\"id\", \"parameters\"};\n"
+        "                   otherwise the summary as one JSON object\n"
+        "  --progress MODE  live line (terminal), plain periodic lines, or off\n"
+        "                   (default auto: live on a terminal, plain otherwise)\n\n"
+        "  --backend local|slurm  where runs run (default local).  slurm: one sbatch job\n"
+        "                   array of the runs that are not done (one task per run, each\n"
+        "                   `suffsim run-task`), and a dependent job running `suffsim\n"
+        "                   collect`; --results must be on a file system the nodes share\n"
+        "                   (docs/CLUSTER.md)\n"
+        "  --partition P    slurm: the partition (default: the cluster's)\n"
+        "  --time T         slurm: each task's time limit, sbatch syntax (e.g. 2:00:00); a\n"
+        "                   task stopped by it is recorded interrupted and submitted again\n"
+        "  --max-parallel K slurm: at most K tasks at once (the array's %%K)\n"
+        "  --no-collect-job slurm: no dependent collect job (run `suffsim collect` yourself)\n\n"
+        "Exit status: 0 every run done (slurm: submitted, or nothing to submit), 1 a run\n"
+        "failed or was interrupted (slurm: sbatch refused), 2 bad input.\n");
 }
 
 typedef struct progress_ctx {
@@ -162,8 +163,8 @@ static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int jso
         io_json_string(&j, sched_plan_study(plan));
         io_json_key(&j, "backend");
         io_json_string(&j, "slurm");
-        const char *keys[7] = {"runs", "done", "skipped", "active", "submitted", "stale",
-                               "collected"};
+        const char *keys[7] = {"runs",      "done",  "skipped",  "active",
+                               "submitted", "stale", "collected"};
         size_t vals[7] = {sum.total,     sum.done,  sum.skipped, sum.active,
                           sum.submitted, sum.stale, c->merged};
         for (int k = 0; k < 7; k++) {
@@ -192,9 +193,8 @@ static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int jso
            "or stale left out, %zu submitted",
            sched_plan_study(plan), sum.total, sum.done, sum.active, sum.skipped, sum.submitted);
     if (sum.submitted)
-        printf(" as array job %s%s%s\n  scripts, runs file and Slurm logs: %s\n",
-               sum.array_id, sum.collect_id[0] ? ", collected by job " : "", sum.collect_id,
-               sum.dir);
+        printf(" as array job %s%s%s\n  scripts, runs file and Slurm logs: %s\n", sum.array_id,
+               sum.collect_id[0] ? ", collected by job " : "", sum.collect_id, sum.dir);
     else
         printf(" (nothing to submit)\n");
     if (sum.skipped)
@@ -224,10 +224,10 @@ static int run(int argc, char **argv)
         } else if (strcmp(a, "--time") == 0 && i + 1 < argc) {
             so.time_limit = argv[++i];
             slurm_only = a;
-            int word = strcmp(so.time_limit, "UNLIMITED") == 0 ||
-                       strcmp(so.time_limit, "INFINITE") == 0;
-            if (!word && (!*so.time_limit ||
-                          strspn(so.time_limit, "0123456789:-") != strlen(so.time_limit)))
+            int word =
+                strcmp(so.time_limit, "UNLIMITED") == 0 || strcmp(so.time_limit, "INFINITE") == 0;
+            if (!word &&
+                (!*so.time_limit || strspn(so.time_limit, "0123456789:-") != strlen(so.time_limit)))
                 return cli_usage_error("run",
                                        "--time: a Slurm time limit (MM, HH:MM:SS, D-HH:MM ...), "
                                        "not '%s'",
@@ -238,8 +238,9 @@ static int run(int argc, char **argv)
             long n = strtol(v, &end, 10);
             slurm_only = a;
             if (!*v || *end || n < 1 || n > 1000000)
-                return cli_usage_error("run", "--max-parallel: expected a positive count, found "
-                                              "'%s'",
+                return cli_usage_error("run",
+                                       "--max-parallel: expected a positive count, found "
+                                       "'%s'",
                                        v);
             so.max_parallel = (int)n;
         } else if (strcmp(a, "--no-collect-job") == 0) {
@@ -286,8 +287,9 @@ static int run(int argc, char **argv)
     if (slurm_only && !slurm)
         return cli_usage_error("run", "%s needs --backend slurm", slurm_only);
     if (slurm && local_only)
-        return cli_usage_error("run", "%s is for --backend local (--max-parallel limits the Slurm "
-                                      "tasks running at once)",
+        return cli_usage_error("run",
+                               "%s is for --backend local (--max-parallel limits the Slurm "
+                               "tasks running at once)",
                                local_only);
     core_errlist errs;
     core_errlist_init(&errs);

@@ -77,8 +77,9 @@ static int run(int argc, char **argv)
             char *end;
             index = strtol(v, &end, 10);
             if (!*v || *end || index < 0)
-                return cli_usage_error("run-task", "--index: expected a task index >= 0, found "
-                                                   "'%s' (is SLURM_ARRAY_TASK_ID set?)",
+                return cli_usage_error("run-task",
+                                       "--index: expected a task index >= 0, found "
+                                       "'%s' (is SLURM_ARRAY_TASK_ID set?)",
                                        v);
         } else if (strcmp(argv[i], "--log") == 0) {
             log = 1;

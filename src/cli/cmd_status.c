@@ -16,22 +16,21 @@
 
 static void help(FILE *out)
 {
-    fprintf(
-        out,
-        "usage: suffsim status [STUDY] [--db PATH] [--results DIR] [--json] [--failures N]\n\n"
-        "Summarise a study (default: every study in the database): runs by status\n"
-        "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
-        "by another suffsim version or commit than this one (stale: re-run them with\n"
-        "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
-        "their error (at most N, default 10).  For a study submitted to Slurm: its runs\n"
-        "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
-        "result files waiting for `suffsim collect`.\n\n"
-        "  --db PATH   results database (default results/suffsim.db)\n"
-        "  --results DIR  run files and Slurm submissions (default results)\n"
-        "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
-        "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}],\n"
-        "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
-        "              \"queued\", \"running\", \"ended\", \"uncollected\"}}]}\n");
+    fprintf(out,
+            "usage: suffsim status [STUDY] [--db PATH] [--results DIR] [--json] [--failures N]\n\n"
+            "Summarise a study (default: every study in the database): runs by status\n"
+            "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
+            "by another suffsim version or commit than this one (stale: re-run them with\n"
+            "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
+            "their error (at most N, default 10).  For a study submitted to Slurm: its runs\n"
+            "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
+            "result files waiting for `suffsim collect`.\n\n"
+            "  --db PATH   results database (default results/suffsim.db)\n"
+            "  --results DIR  run files and Slurm submissions (default results)\n"
+            "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
+            "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}],\n"
+            "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
+            "              \"queued\", \"running\", \"ended\", \"uncollected\"}}]}\n");
 }
 
 typedef struct study_info {

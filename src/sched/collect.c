@@ -97,9 +97,9 @@ int sched_slurm_index_load(const char *results_dir, const char *study, sched_slu
     snprintf(base, sizeof base, "%s/%s/slurm", results_dir, study);
     DIR *d = opendir(base);
     if (!d)
-        return errno == ENOENT ? CORE_OK
-                               : core_error_set(err, CORE_EIO, "cannot read %s: %s", base,
-                                                strerror(errno));
+        return errno == ENOENT
+                   ? CORE_OK
+                   : core_error_set(err, CORE_EIO, "cannot read %s: %s", base, strerror(errno));
     size_t cap = 0, rcap = 0;
     int rc = CORE_OK;
     struct dirent *e;
@@ -243,8 +243,8 @@ static void sacct_state(const char *array_id, long task, char *buf, size_t size)
     buf[0] = '\0';
     char jobs[80];
     snprintf(jobs, sizeof jobs, "--jobs=%s_%ld", array_id, task);
-    char *argv[] = {"sacct",  "--noheader", "--parsable2", "--allocations",
-                    jobs,     "--format=State", NULL};
+    char *argv[] = {"sacct", "--noheader",     "--parsable2", "--allocations",
+                    jobs,    "--format=State", NULL};
     core_buf out, eout;
     core_buf_init(&out);
     core_buf_init(&eout);
@@ -279,8 +279,9 @@ static int running_ids(io_store *st, const char *study, idlist *l, core_error *e
 {
     const char *p[1] = {study};
     memset(l, 0, sizeof *l);
-    return io_store_query(st, "SELECT id FROM runs WHERE study = ?1 AND status = 'running' ORDER BY idx",
-                          1, p, on_id, l, err);
+    return io_store_query(
+        st, "SELECT id FROM runs WHERE study = ?1 AND status = 'running' ORDER BY idx", 1, p, on_id,
+        l, err);
 }
 
 static void count_outcome(sched_collect_summary *sum, const char *status)
@@ -383,8 +384,7 @@ int sched_collect_locked(io_store *st, const char *results_dir, const char *stud
             snprintf(msg, sizeof msg,
                      "CORE_EINTR: Slurm task %s_%ld ended without a result file%s%s%s (time "
                      "limit, scancel or node failure); the next submission runs it again",
-                     s->array_id, ref->task, acct[0] ? " (sacct: " : "", acct,
-                     acct[0] ? ")" : "");
+                     s->array_id, ref->task, acct[0] ? " (sacct: " : "", acct, acct[0] ? ")" : "");
         }
         if ((rc = io_store_run_mark(st, id, "interrupted", msg, err)))
             break;
@@ -421,14 +421,13 @@ int sched_collect(const char *db_path, const char *results_dir, const char *stud
 {
     memset(sum, 0, sizeof *sum);
     if (!valid_study_name(study))
-        return core_error_set(err, CORE_EINVAL,
-                              "'%s' is not a study name (letters, digits, _ . -)", study);
+        return core_error_set(err, CORE_EINVAL, "'%s' is not a study name (letters, digits, _ . -)",
+                              study);
     if (access(db_path, F_OK) != 0)
         return core_error_set(err, CORE_EINVAL, "no database %s: %s", db_path, strerror(errno));
     int fd = -1, rc;
     double t0 = core_time_wall();
-    while ((rc = sched_db_lock(db_path, &fd, err)) == CORE_EEXIST &&
-           core_time_wall() - t0 < wait_s)
+    while ((rc = sched_db_lock(db_path, &fd, err)) == CORE_EEXIST && core_time_wall() - t0 < wait_s)
         usleep(200000);
     if (rc)
         return rc;
@@ -455,7 +454,7 @@ static void sacct_counts(const sched_slurm_sub *s, const long *tasks, size_t n,
 {
     char jobs[64];
     snprintf(jobs, sizeof jobs, "--jobs=%s", s->array_id);
-    char *argv[] = {"sacct", "--noheader", "--parsable2", "--allocations",
+    char *argv[] = {"sacct", "--noheader",           "--parsable2", "--allocations",
                     jobs,    "--format=JobID,State", NULL};
     core_buf o, eo;
     core_buf_init(&o);

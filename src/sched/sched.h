@@ -263,9 +263,9 @@ typedef struct sched_slurm_summary {
     size_t submitted; /* tasks of the new array */
     size_t stale;     /* done runs of another version (skipped or submitted) */
     sched_collect_summary collected; /* what was merged before submitting */
-    char array_id[32];   /* "" when nothing was submitted */
-    char collect_id[32]; /* the dependent collect job, "" when none */
-    char dir[1024];      /* the submission's directory (scripts, runs file, Slurm logs) */
+    char array_id[32];               /* "" when nothing was submitted */
+    char collect_id[32];             /* the dependent collect job, "" when none */
+    char dir[1024]; /* the submission's directory (scripts, runs file, Slurm logs) */
 } sched_slurm_summary;
 
 /* Submit the plan's runs that are not done as one Slurm job array: record
@@ -279,16 +279,16 @@ int sched_slurm_submit(const sched_plan *plan, const sched_slurm_options *opt,
 
 /* What Slurm says about a study's submitted runs (for `suffsim status`). */
 typedef struct sched_slurm_state {
-    size_t submissions;      /* submission directories */
-    size_t submitted;        /* runs the database has as running (submitted, not collected) */
-    size_t queued, running;  /* of those, what squeue says */
-    size_t ended;            /* of those, tasks that are over (not in squeue) */
-    size_t uncollected;      /* of those, with a result file waiting for `suffsim collect` */
-    size_t sacct_completed;  /* of the ended ones, as sacct reports them (when it can) */
+    size_t submissions;     /* submission directories */
+    size_t submitted;       /* runs the database has as running (submitted, not collected) */
+    size_t queued, running; /* of those, what squeue says */
+    size_t ended;           /* of those, tasks that are over (not in squeue) */
+    size_t uncollected;     /* of those, with a result file waiting for `suffsim collect` */
+    size_t sacct_completed; /* of the ended ones, as sacct reports them (when it can) */
     size_t sacct_timeout, sacct_other;
-    int squeue_ok;           /* 0: squeue could not be asked (squeue_error says why) */
+    int squeue_ok; /* 0: squeue could not be asked (squeue_error says why) */
     char squeue_error[256];
-    char last_array[32];     /* the newest submission's array job id */
+    char last_array[32]; /* the newest submission's array job id */
 } sched_slurm_state;
 
 /* Read-only: the database through st (opened read-only is fine), the

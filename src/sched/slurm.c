@@ -54,8 +54,8 @@ int sched_plan_load_runs_file(const char *study, const char *path, long index, c
         if (line[n - 1] == '\n')
             line[n - 1] = '\0';
         char *tab = strchr(line, '\t');
-        int hit = id ? tab && (size_t)(tab - line) >= idlen && strncmp(line, id, idlen) == 0
-                     : k == index;
+        int hit =
+            id ? tab && (size_t)(tab - line) >= idlen && strncmp(line, id, idlen) == 0 : k == index;
         k++;
         if (!hit)
             continue;
@@ -73,8 +73,8 @@ int sched_plan_load_runs_file(const char *study, const char *path, long index, c
         goto out_free;
     if (!found || !strchr(found, '\t')) {
         rc = id ? core_error_set(err, CORE_EINVAL, "no run '%s' in %s", id, path)
-                : core_error_set(err, CORE_EINVAL, "%s has no task %ld (%ld line(s))", path,
-                                 index, k);
+                : core_error_set(err, CORE_EINVAL, "%s has no task %ld (%ld line(s))", path, index,
+                                 k);
         goto out_free;
     }
     if (id && (idlen < 6 || nmatch > 1)) {
@@ -189,8 +189,8 @@ static int sbatch(char *const argv[], char *id, size_t size, core_error *err)
         while (n && (e[n - 1] == '\n' || e[n - 1] == ' '))
             n--;
         rc = core_error_set(err, CORE_EINVAL, "sbatch refused the job (exit %d): %.*s",
-                            WIFEXITED(status) ? WEXITSTATUS(status) : -1,
-                            (int)(n > 600 ? 600 : n), n ? e : "(no message)");
+                            WIFEXITED(status) ? WEXITSTATUS(status) : -1, (int)(n > 600 ? 600 : n),
+                            n ? e : "(no message)");
         goto out_free;
     }
     size_t n = strspn(o, "0123456789");
@@ -291,8 +291,7 @@ static int triage(io_store *st, const sched_plan *plan, const sched_slurm_option
 
 /* Remove a run's old result file and the temporary files of killed attempts
  * (none of its tasks is alive: it is not running in the database). */
-static int clear_run_files(const char *results, const char *study, const char *id,
-                           core_error *err)
+static int clear_run_files(const char *results, const char *study, const char *id, core_error *err)
 {
     char res[1024], pat[1100];
     sched_run_path(results, study, id, ".result", res, sizeof res);
@@ -313,8 +312,8 @@ typedef struct sub_paths {
     char runs[1100], task[1100], collect[1100], task_out[1100], collect_out[1100];
 } sub_paths;
 
-static int write_runs_file(const sched_plan *plan, const size_t *queue, size_t n,
-                           const char *path, core_error *err)
+static int write_runs_file(const sched_plan *plan, const size_t *queue, size_t n, const char *path,
+                           core_error *err)
 {
     core_buf b;
     core_buf_init(&b);
@@ -386,11 +385,12 @@ static int submit_collect(const sched_plan *plan, const sched_slurm_options *opt
     argv[n++] = outp;
     argv[n++] = (char *)p->collect;
     argv[n] = NULL;
-    char *words[] = {(char *)p->bin,     "collect",     plan->study,   "--db",
-                     (char *)p->db,      "--results",   (char *)p->results,
-                     "--array-done",     sum->array_id, NULL};
-    int rc = write_script(p->collect, "suffsim: merge the study's result files into its database "
-                                      "once its array has ended.",
+    char *words[] = {(char *)p->bin, "collect",   plan->study,        "--db",
+                     (char *)p->db,  "--results", (char *)p->results, "--array-done",
+                     sum->array_id,  NULL};
+    int rc = write_script(p->collect,
+                          "suffsim: merge the study's result files into its database "
+                          "once its array has ended.",
                           argv, words, err);
     if (!rc)
         rc = sbatch(argv, sum->collect_id, sizeof sum->collect_id, err);
@@ -481,11 +481,12 @@ int sched_slurm_submit(const sched_plan *plan, const sched_slurm_options *opt,
     argv[n++] = outp;
     argv[n++] = p->task;
     argv[n] = NULL;
-    char *words[] = {p->bin,      "run-task", "--study", plan->study, "--runs",
-                     p->runs,     "--index",  "$SLURM_ARRAY_TASK_ID", "--results",
-                     p->results,  "--log",    NULL};
-    if ((rc = write_script(p->task, "suffsim: task k of this array runs line k+1 of runs.tsv; it "
-                                    "writes the run's files, never the database.",
+    char *words[] = {p->bin,      "run-task", "--study", plan->study,
+                     "--runs",    p->runs,    "--index", "$SLURM_ARRAY_TASK_ID",
+                     "--results", p->results, "--log",   NULL};
+    if ((rc = write_script(p->task,
+                           "suffsim: task k of this array runs line k+1 of runs.tsv; it "
+                           "writes the run's files, never the database.",
                            argv, words, err)))
         goto out_close;
     for (size_t k = 0; k < nqueue; k++)
@@ -519,8 +520,9 @@ int sched_slurm_submit(const sched_plan *plan, const sched_slurm_options *opt,
         core_error_clear(&ce);
         if (submit_collect(plan, opt, p, sum, &ce)) {
             /* The array is in; only the automatic merge is missing. */
-            core_log(CORE_LOG_WARN, "the collect job was not submitted (%s); run `suffsim collect "
-                                    "%s` once the array has ended",
+            core_log(CORE_LOG_WARN,
+                     "the collect job was not submitted (%s); run `suffsim collect "
+                     "%s` once the array has ended",
                      ce.msg, plan->study);
             sum->collect_id[0] = '\0';
         }

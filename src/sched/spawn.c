@@ -93,8 +93,8 @@ int sched_spawn_capture(char *const argv[], core_buf *out, core_buf *errout, int
     while ((got = read(ex[0], &e, sizeof e)) < 0 && errno == EINTR)
         ;
     if (got == (ssize_t)sizeof e)
-        rc = core_error_set(err, e == ENOENT ? CORE_EINVAL : CORE_EIO, "cannot run %s: %s",
-                            argv[0], e == ENOENT ? "not found on PATH" : strerror(e));
+        rc = core_error_set(err, e == ENOENT ? CORE_EINVAL : CORE_EIO, "cannot run %s: %s", argv[0],
+                            e == ENOENT ? "not found on PATH" : strerror(e));
 out_close:
     for (int k = 0; k < 2; k++) {
         if (po[k] >= 0)
