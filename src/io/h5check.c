@@ -97,8 +97,9 @@ static int check_dataset(h5check *c, hid_t grp, const char *frame, const char *n
     /* Never allocate more than the file holds (run files are not compressed). */
     unsigned long long count = ok ? (unsigned long long)d[0] * (rank == 2 ? 3u : 1u) : 0;
     if (ok && (d[0] > c->file_size || count * 8 > c->file_size)) {
-        snprintf(what, sizeof what, "frame %s: dataset '%s' claims %llu values, more than the file holds",
-                 frame, name, count);
+        snprintf(what, sizeof what,
+                 "frame %s: dataset '%s' claims %llu values, more than the file holds", frame, name,
+                 count);
         ok = 0;
     }
     if (ok) {
