@@ -378,13 +378,24 @@ int sched_db_lock(const char *db_path, int *fd, core_error *err)
     if (*fd < 0)
         return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
     if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+        /* The holder wrote who it is into the lock file. */
+        char who[160];
+        ssize_t n = pread(*fd, who, sizeof who - 1, 0);
+        who[n > 0 ? n : 0] = '\0';
+        who[strcspn(who, "\n")] = '\0';
         close(*fd);
         *fd = -1;
-        return core_error_set(err, CORE_EEXIST,
-                              "another `suffsim run` is using %s (lock %s held); wait for it or "
-                              "use another --db",
-                              db_path, path);
+        return core_error_set(
+            err, CORE_EEXIST,
+            "another `suffsim run` is using %s (lock %s held%s%s); wait for it or "
+            "use another --db",
+            db_path, path, who[0] ? " by " : "", who);
     }
+    char who[160], host[64] = "";
+    gethostname(host, sizeof host - 1);
+    int len = snprintf(who, sizeof who, "process %ld on %s\n", (long)getpid(), host);
+    if (ftruncate(*fd, 0) != 0 || pwrite(*fd, who, (size_t)len, 0) != len)
+        core_log(CORE_LOG_WARN, "cannot write %s: %s", path, strerror(errno));
     return CORE_OK;
 }
 

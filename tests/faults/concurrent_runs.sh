@@ -1,5 +1,5 @@
 # Two `suffsim run` of the same study at once: the second is refused at once
-# with a message saying another run holds the database; the first finishes
+# with a message saying which process holds the database; the first finishes
 # every run, once, and the database is consistent.
 . "$(dirname "$0")/common.sh"
 cat > job.yaml <<'YAML'
@@ -21,6 +21,7 @@ run "$S" run job.yaml -j 1 --progress off
 [ "$rc" -ne 0 ] || fail "a second run of the same study at once exited 0"
 not_crashed "second run"
 grep -q 'another `suffsim run`' "$T/err" || fail "no clear refusal: $(head -c 400 "$T/err")"
+grep -q "by process $first on " "$T/err" || fail "the refusal does not name the process holding the lock ($first): $(head -c 400 "$T/err")"
 names results/suffsim.db "second run"
 [ $(( $(date +%s) - t0 )) -lt 10 ] || fail "the second run waited instead of refusing"
 # the same through --results given explicitly (same database path, spelled differently)
