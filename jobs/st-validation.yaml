@@ -10,13 +10,19 @@
 # model's suffusive and mobile fractions of the soil as given (Table 6.5)
 # next to the fractions found to have moved (6.4.4).
 #
-# Truncation: below 4 mm lumped into F7 (5 mm).  F9 alone (15 %, 1.5 mm
-# beads) would be 169,000 particles and F8 another 4,900 (the whole sample
-# 176,000, with a time step 3.3 x smaller than at 5 mm): hours per case on
-# 2 cores.  Lumped, the sample is ~7,500 particles and F7 carries the fines'
-# 22.3 % as 5 mm beads, as the thesis itself built everything below F9 in as
-# F9 beads of the same mass (6.4.2).  The criteria are assessed on the psd
-# before truncation (all 9 fractions).
+# Truncation (fidelity profiles below): F9 alone (15 %, 1.5 mm beads) would
+# be 169,000 particles and F8 another 4,900 (the whole sample 176,000, with
+# a time step 5x smaller than at 8 mm): hours per case on 2 cores.  The
+# fines are lumped into the finest kept fraction as beads of its diameter,
+# as the thesis itself built everything below F9 in as F9 beads of the same
+# mass (6.4.2):
+#   default  below 6 mm lumped into F6 (8 mm, carrying 25.5 %): ~2,400
+#            particles per sample, the 7 cases in minutes on 2 cores
+#   fines    below 4 mm lumped into F7 (5 mm, 22.3 %): ~7,500 particles and a
+#            1.6x shorter step, about 5x the cost (one pour and compaction of
+#            the whole sample took 57 s of CPU)
+#   (`fidelity: fines` below selects it)
+# The criteria are assessed on the psd before truncation (all 9 fractions).
 #
 # Measured data (plain data of the thesis, per case):
 #   ch_cov        Table 6.3 (COV of the layers' surface C_H, %); ST-D1 has none
@@ -44,8 +50,14 @@ type: st
 description: the seven suffusion-test preparations of Table 6.3 on PSD1 (Table 6.4)
 psd:
   file: soils/psd1-st.yaml
-  truncate: {below: 4.0, rule: lump}
+  truncate: {below: 6.0, rule: lump}
 container: {diameter: 139}
+fidelity: default
+fidelities:
+  default:
+    psd.truncate.below: 6.0
+  fines:
+    psd.truncate.below: 4.0
 compaction: {stress: 20}
 material: {youngs_modulus: 5.0e+7}
 # settle_tmin 0.1 s: a placement's particles start at rest and fall, so the

@@ -42,6 +42,7 @@ void pack_layered_result_free(pack_layered_result *r)
 typedef struct placement {
     int layer;   /* -1: the sample is placed in one go, layers are cut by height */
     int compact;
+    int one_fraction; /* particles of one size range only */
 } placement;
 
 /* Every particle of the sample with the placement it belongs to. */
@@ -97,6 +98,7 @@ static int sample_draw(sample *s, const psd *p, double mass_kg, const pack_layer
         placement *pl = &s->pl[s->npl];
         pl->layer = layer;
         pl->compact = compact_last && k == nfr - 1;
+        pl->one_fraction = by_fraction;
         size_t before = s->n;
         for (size_t i = 0; i < n; i++)
             if (!by_fraction || f[i] == k) {
@@ -297,7 +299,11 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
         ins.region = DEM_REGION_CYLINDER;
         ins.radius = R;
         ins.lo[2] = z0;
-        ins.hi[2] = z0 + vs / (o.pour.insertion_fraction * area) + 4.0 * rm;
+        /* Equal spheres by random sequential addition jam near a solid
+         * fraction of 0.38 in a cylinder (less against its wall): a
+         * placement of one fraction gets half the insertion fraction. */
+        double fi = o.pour.insertion_fraction * (pl->one_fraction ? 0.5 : 1.0);
+        ins.hi[2] = z0 + vs / (fi * area) + 4.0 * rm;
         ins.seed = o.pour.seed;
         ins.stream = core_rng_substream(o.pour.stream, 1000 + (uint64_t)i);
         if ((rc = dem_world_insert(w, &ins, m, nr, mats, nf, NULL, err)))
