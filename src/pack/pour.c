@@ -380,8 +380,13 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
         goto out;
 
     /* The insertion cloud: the whole cylinder up to the height that holds
-     * the particles at the insertion solid fraction. */
-    double h_ins = vs / (o.insertion_fraction * M_PI * R * R) + 4.0 * rmax;
+     * the particles at the insertion solid fraction, reckoned on the
+     * cross-section the centres can reach, pi (R - r_max)^2: on the full
+     * one, equal spheres in a narrow cylinder (PSD3's 17.9 mm F1 in
+     * 3..5 x D_max) were asked for more than random sequential insertion
+     * can place, and the pour failed with "region too full". */
+    double r_acc = R - rmax;
+    double h_ins = vs / (o.insertion_fraction * M_PI * r_acc * r_acc) + 4.0 * rmax;
     dem_insert_spec ins;
     memset(&ins, 0, sizeof ins);
     ins.region = DEM_REGION_CYLINDER;
