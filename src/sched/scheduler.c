@@ -176,6 +176,12 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
         core_buf_printf(&msg, "%s: worker %s by signal %d (%s)",
                         outside ? "CORE_EINTR" : "CORE_EFAIL", outside ? "killed" : "crashed", sig,
                         strsignal(sig));
+    } else if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 5) {
+        /* It could not write its result file (disk full, read-only): run
+         * it again next time. */
+        status = "interrupted";
+        core_buf_printf(&msg, "CORE_EIO: the worker could not write its files under %s",
+                        s->opt->results_dir);
     } else {
         core_buf_printf(&msg, "CORE_EFAIL: worker exited with status %d and left no result",
                         WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
@@ -262,7 +268,7 @@ static void worker_main(void *ctx, size_t i, int event_fd)
     core_error_clear(&e);
     int rc = sched_run_one(s->plan, i, s->opt->results_dir, &e);
     fflush(NULL);
-    _exit(rc == CORE_OK ? 0 : rc == CORE_EINTR ? 4 : 1);
+    _exit(rc == CORE_OK ? 0 : rc == CORE_EINTR ? 4 : rc == CORE_EIO ? 5 : 1);
 }
 
 static int launch(sched_state *s, slot *sl, size_t i, core_error *err)

@@ -78,7 +78,11 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     if (run_rc == CORE_OK) {
         snprintf(r.status, sizeof r.status, "done");
     } else {
-        snprintf(r.status, sizeof r.status, "%s", run_rc == CORE_EINTR ? "interrupted" : "failed");
+        /* Job types open no files: CORE_EIO is the run's files that could
+         * not be written (disk full, read-only), not the run's fault, so
+         * the run is re-run next time like a stopped one. */
+        snprintf(r.status, sizeof r.status, "%s",
+                 run_rc == CORE_EINTR || run_rc == CORE_EIO ? "interrupted" : "failed");
         char msg[1400];
         if (!e.msg[0])
             snprintf(e.msg, sizeof e.msg, "%s",

@@ -17,6 +17,8 @@ run "$S" run job.yaml -j 2 --progress off --results "$R" --db "$DB"
 not_crashed "run on a full disk"
 grep -qi 'full\|no space' "$T/err" "$R"/full/*.log 2>/dev/null || fail "no message says the disk is full: $(head -c 600 "$T/err")"
 db_consistent "$DB" "$R"
+[ "$(sqlite3 -readonly "$DB" "SELECT count(*) FROM runs WHERE status = 'failed'")" = 0 ] ||
+    fail "a run that could not write its files was recorded failed (not re-run): $(sqlite3 -readonly "$DB" "SELECT substr(error, 1, 200) FROM runs WHERE status = 'failed'")"
 done1=$(sqlite3 -readonly "$DB" "SELECT count(*) FROM runs WHERE status = 'done'")
 [ "$done1" -lt 8 ] || fail "every run done on a 1 MiB disk?"
 # A second try on the still-full disk fails the same way and breaks nothing.
@@ -26,9 +28,9 @@ not_crashed "second run on a full disk"
 names "$DB" "second run on a full disk"
 db_consistent "$DB" "$R"
 # Free space (grow the tmpfs) and resume: every run done, each once.  A run
-# that failed because its files could not be written is retried.
+# whose files could not be written was recorded interrupted and is re-run.
 mount -o remount,size=32m "$T/small" || fail "cannot grow the tmpfs"
-run "$S" run job.yaml -j 2 --progress off --results "$R" --db "$DB" --retry-failed
+run "$S" run job.yaml -j 2 --progress off --results "$R" --db "$DB"
 expect_rc 0 "resume after freeing space"
 db_consistent "$DB" "$R"
 [ "$(sqlite3 -readonly "$DB" "SELECT count(*) FROM runs")" = 8 ] || fail "runs after resume: $(sqlite3 -readonly "$DB" "SELECT count(*) FROM runs")"
