@@ -3,6 +3,8 @@
 # and replay read the database) says which file is damaged and exits
 # non-zero, without a crash or a sanitizer report.
 . "$(dirname "$0")/common.sh"
+# noise N SEED: N pseudo-random bytes, the same every time (reproducible damage)
+noise() { /usr/bin/python3 -c "import random, sys; random.seed($2); sys.stdout.buffer.write(bytes(random.getrandbits(8) for _ in range($1)))"; }
 cat > job.yaml <<'YAML'
 study: dmg
 type: synthetic
@@ -23,7 +25,7 @@ damage() { # damage KIND: make $h5 a damaged copy of good.h5
     truncated) truncate -s $((size / 2)) "$h5" ;;
     empty) : > "$h5" ;;
     superblock) printf 'garbage!garbage!garbage!' | dd of="$h5" bs=1 seek=0 conv=notrunc 2>/dev/null ;;
-    metadata) head -c 1500 /dev/urandom | dd of="$h5" bs=1 seek=96 conv=notrunc 2>/dev/null ;;
+    metadata) noise 1500 1 | dd of="$h5" bs=1 seek=96 conv=notrunc 2>/dev/null ;;
     text) echo "not an HDF5 file" > "$h5" ;;
     esac
 }
@@ -66,7 +68,7 @@ for kind in truncated header pages; do
     case $kind in
     truncated) truncate -s $((dbsize / 2)) "$db" ;;
     header) printf 'This is not SQLite format 3\0' | dd of="$db" bs=1 seek=0 conv=notrunc 2>/dev/null ;;
-    pages) head -c $((dbsize - 8192)) /dev/urandom | dd of="$db" bs=1 seek=4096 conv=notrunc 2>/dev/null ;;
+    pages) noise $((dbsize - 8192)) 2 | dd of="$db" bs=1 seek=4096 conv=notrunc 2>/dev/null ;;
     esac
     for cmd in status "query" archive run; do
         case $cmd in
@@ -82,7 +84,7 @@ for kind in truncated header pages; do
 done
 # replay of an archive whose study.db is damaged (manifest made to match)
 rm -rf x && mkdir x && tar xzf good.tar.gz -C x
-head -c 2000 /dev/urandom | dd of=x/dmg/study.db bs=1 seek=4096 conv=notrunc 2>/dev/null
+noise 2000 3 | dd of=x/dmg/study.db bs=1 seek=4096 conv=notrunc 2>/dev/null
 /usr/bin/python3 - <<'PY'
 import hashlib, json, tarfile
 m = json.load(open('x/dmg/manifest.json'))
