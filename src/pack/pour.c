@@ -380,19 +380,23 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
         goto out;
 
     /* The insertion cloud: the whole cylinder up to the height that holds
-     * the particles at the insertion solid fraction, reckoned on the
-     * cross-section the centres can reach, pi (R - r_max)^2: on the full
-     * one, equal spheres in a narrow cylinder (PSD3's 17.9 mm F1 in
-     * 3..5 x D_max) were asked for more than random sequential insertion
-     * can place, and the pour failed with "region too full". */
+     * the particles at the insertion solid fraction.  Equal spheres in a
+     * narrow cylinder (PSD3's 17.9 mm F1 in 3..5 x D_max) cannot be placed
+     * at that fraction of the full cross-section, as their centres reach
+     * only pi (R - r_max)^2: when random insertion runs out of room, the
+     * pour starts again with the cloud reckoned on that cross-section.
+     * Only then, because the taller cloud drops the grains from higher
+     * (in a 3 x D_max cylinder of PSD2 at M, hard enough to overlap 5 mm
+     * grains by 0.4 r at E = 5e7 Pa). */
     double r_acc = R - rmax;
-    double h_ins = vs / (o.insertion_fraction * M_PI * r_acc * r_acc) + 4.0 * rmax;
+    double h_full = vs / (o.insertion_fraction * M_PI * R * R) + 4.0 * rmax;
+    double h_acc = vs / (o.insertion_fraction * M_PI * r_acc * r_acc) + 4.0 * rmax;
     dem_insert_spec ins;
     memset(&ins, 0, sizeof ins);
     ins.region = DEM_REGION_CYLINDER;
     ins.radius = R;
     ins.lo[2] = 0.0;
-    ins.hi[2] = h_ins;
+    ins.hi[2] = h_full;
     ins.seed = o.seed;
     ins.stream = core_rng_substream(o.stream, 1000);
     mats = core_calloc(n, sizeof *mats);
@@ -400,7 +404,18 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
         rc = core_error_set(err, CORE_ENOMEM, "out of memory");
         goto out;
     }
-    if ((rc = dem_world_insert(w, &ins, n, radii, mats, frac, NULL, err)))
+    size_t placed = 0;
+    rc = dem_world_insert(w, &ins, n, radii, mats, frac, &placed, err);
+    if (rc == CORE_EFAIL && placed < n && h_acc > h_full) {
+        dem_world_destroy(w);
+        w = NULL;
+        core_error_clear(err);
+        if ((rc = pack_world_open(&o, p->density, &w, &mid, err)))
+            goto out;
+        ins.hi[2] = h_acc;
+        rc = dem_world_insert(w, &ins, n, radii, mats, frac, NULL, err);
+    }
+    if (rc)
         goto out;
     dem_timestep_info ti;
     if ((rc = pack_world_dt(w, &o, &ti, err)))

@@ -293,13 +293,7 @@ TEST(sft_heights_rise_with_each_skeleton_fraction_and_give_a_separation_point)
     o.max_time = 5.0;
     pack_sft_result r;
     core_error e;
-    /* The bed is two F1 grains (2 cm) high: the thesis's 2 % plateau (for
-     * 20 cm samples) would be 0.4 mm here, a third of a fill grain's radius,
-     * and fill grains lying on the top surface decide it by chance of the
-     * insertion (3.2 % with the present cloud, below 2 % with the one
-     * before the insertion height counted the wall gap).  5 % (1 mm)
-     * tests the same thing at this scale. */
-    int rc = pack_sft(&p, 0.06, 3, &o, 0.05, NULL, NULL, &r, &e);
+    int rc = pack_sft(&p, 0.06, 3, &o, 0.02, NULL, NULL, &r, &e);
     CHECK_MSG(rc == CORE_OK, "%s", e.msg);
     if (rc == CORE_OK) {
         CHECK_EQ_INT(r.nsteps, 3);
