@@ -781,13 +781,14 @@ static int fig_tradeoff(report *R)
                   "<h2>Speed against accuracy</h2>\n<p>Each run cheapens one fidelity knob; "
                   "errors are against its reference run: relative (%) for bed height, porosity "
                   "and ANNP of the last step, in percentage points for C_H and its COV. Cost: "
-                  "wall seconds and particle-steps (particles x time steps, summed over the "
-                  "steps).</p>\n<table><tr><th>knob</th><th>reference</th><th>status</th>"
-                  "<th>wall (s)</th><th>particle-steps</th><th>cost / reference</th>");
+                  "wall seconds (noisy on a shared machine) and particle-steps (particles x time "
+                  "steps, summed over the SFT steps; deterministic), the ratio and the chart use "
+                  "particle-steps.</p>\n<table><tr><th>knob</th><th>reference</th><th>status</th>"
+                  "<th>wall (s)</th><th>particle-steps</th><th>particle-steps / reference</th>");
     for (int k = 0; k < NTR; k++)
         core_buf_printf(&R->html, "<th>%s %s</th>", kTrName[k], k >= 3 ? "(points)" : "(%)");
     core_buf_puts(&R->html, "</tr>\n");
-    io_plot *pl = io_plot_create("Cost against error", "wall time / reference wall time",
+    io_plot *pl = io_plot_create("Cost against error", "particle-steps / reference",
                                  "largest |error| (% or points)");
     if (!pl)
         return core_error_set(R->err, CORE_ENOMEM, "out of memory");
@@ -820,7 +821,10 @@ static int fig_tradeoff(report *R)
             core_buf_puts(&R->html, "\"");
         }
         core_buf_printf(&R->html, ">%s</td>", u->status);
-        double ratio = ref && isfinite(u->wall_s) && ref->wall_s > 0 ? u->wall_s / ref->wall_s : NAN;
+        /* Cost by particle-steps: deterministic, unlike the wall time of a
+         * shared machine. */
+        double ps_ref = ref ? particle_steps(R, ref) : NAN;
+        double ratio = isfinite(ps) && ps_ref > 0 ? ps / ps_ref : NAN;
         if (isfinite(u->wall_s))
             core_buf_printf(&R->html, "<td>%.1f</td>", u->wall_s);
         else
