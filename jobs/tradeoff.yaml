@@ -1,5 +1,5 @@
 # The speed/accuracy trade, measured (issue 7; results in docs/FIDELITY.md).
-# One small SFT of PSD2 (1/10 M in a 3 x D_max cylinder, 20 kPa scaled with
+# One small SFT of PSD2 (1/20 M in a 3 x D_max cylinder, 20 kPa scaled with
 # E) made by a reference run and by variants that each cheapen one knob:
 #   Young's modulus E / 10, / 100, / 1000  (dt grows as E^-1/2, Hertz overlaps as E^-2/3)
 #   time step 0.2, 0.35 of the Rayleigh time (reference 0.1)
@@ -18,7 +18,7 @@ type: sft
 description: speed/accuracy trade of the fidelity knobs, one small SFT of PSD2
 psd:
   file: soils/psd2.yaml
-  mass_scale: 0.1
+  mass_scale: 0.05
   truncate: {below: 2.0, rule: lump}
 container: {diameter_dmax: 3}
 compaction: {stress: 20}
