@@ -170,11 +170,42 @@ static void value_label(const char *path, const io_node *v, char *buf, size_t n)
         scalar_text(v, buf, n);
 }
 
+/* Is the parameter at path decided by the soil (the same in all runs of
+ * the same psd.name)?  Then psd.name says it: density, total_mass, ... */
+static int decided_by_soil(const report *R, const char *path)
+{
+    for (size_t a = 0; a < R->nrun; a++)
+        for (size_t b = a + 1; b < R->nrun; b++) {
+            const io_node *ra = io_doc_root(R->run[a].doc), *rb = io_doc_root(R->run[b].doc);
+            char na[160], nb[160], va[160], vb[160];
+            scalar_text(io_path_get(ra, "psd.name"), na, sizeof na);
+            scalar_text(io_path_get(rb, "psd.name"), nb, sizeof nb);
+            if (strcmp(na, nb) != 0)
+                continue;
+            scalar_text(io_path_get(ra, path), va, sizeof va);
+            scalar_text(io_path_get(rb, path), vb, sizeof vb);
+            if (strcmp(va, vb) != 0)
+                return 0;
+        }
+    return 1;
+}
+
 static void make_labels(report *R)
 {
     char path[256] = "";
     if (R->nrun > 1)
         collect_vary(R, io_doc_root(R->run[0].doc), path, 0);
+    int soil_varies = 0;
+    for (int k = 0; k < R->nvary; k++)
+        soil_varies |= strcmp(R->vary[k], "psd.name") == 0;
+    if (soil_varies && R->nrun <= 2000) {
+        int m = 0;
+        for (int k = 0; k < R->nvary; k++)
+            if (strcmp(R->vary[k], "psd.name") == 0 || strcmp(R->vary[k], "psd.file") == 0 ||
+                strncmp(R->vary[k], "psd.", 4) != 0 || !decided_by_soil(R, R->vary[k]))
+                memmove(R->vary[m++], R->vary[k], sizeof R->vary[0]);
+        R->nvary = m;
+    }
     for (size_t r = 0; r < R->nrun; r++) {
         rrun *u = &R->run[r];
         const io_node *root = io_doc_root(u->doc);
@@ -567,7 +598,8 @@ static int fig_rev_map(report *R)
     return rc;
 }
 
-static int fig_ch(report *R)
+/* C_H figures of the runs of one group (group NULL: all runs). */
+static int fig_ch_group(report *R, const char *group, int *header)
 {
     static const char *const kSql =
         "SELECT a.value, avg(s.value), avg(c.value), count(c.value) FROM cells a "
@@ -578,10 +610,13 @@ static int fig_ch(report *R)
         "WHERE a.run_id = ?1 AND a.tbl = 'ch_sections' AND a.col = 'division' AND NOT EXISTS "
         "(SELECT 1 FROM cells t WHERE t.run_id = a.run_id AND t.tbl = a.tbl AND t.row = a.row "
         "AND t.col = 'step') GROUP BY a.value ORDER BY a.value";
-    io_plot *pc = io_plot_create("C_H against REV size", "REV size (sub-image side / D_max)",
+    char t1[512], t2[512];
+    snprintf(t1, sizeof t1, "C_H against REV size%s%s", group && *group ? ": " : "",
+             group ? group : "");
+    snprintf(t2, sizeof t2, "COV of C_H%s%s", group && *group ? ": " : "", group ? group : "");
+    io_plot *pc = io_plot_create(t1, "REV size (sub-image side / D_max)",
                                  "mean C_H over the sections (%)");
-    io_plot *pv = io_plot_create("COV of C_H over the sections",
-                                 "REV size (sub-image side / D_max)", "COV of C_H (%)");
+    io_plot *pv = io_plot_create(t2, "REV size (sub-image side / D_max)", "COV of C_H (%)");
     rows rw = {0, 0, NULL};
     int rc = CORE_OK, n = 0;
     if (!pc || !pv) {
@@ -594,6 +629,8 @@ static int fig_ch(report *R)
     io_plot_band(pv, 20, 1e300, "bad");
     for (size_t r = 0; r < R->nrun && n < 24; r++) {
         const rrun *u = &R->run[r];
+        if (group && strcmp(u->group, group) != 0)
+            continue;
         if ((rc = query_rows(R, kSql, u, &rw)))
             goto out;
         if (!rw.n)
@@ -615,11 +652,12 @@ static int fig_ch(report *R)
     }
     if (!n)
         goto out;
-    core_buf_puts(&R->html,
-                  "<h2>Homogeneity</h2>\n<p>C_H of section images perpendicular to z (thesis "
-                  "5.5, eq. 5.5), each image divided into j x j sub-images; the REV size is the "
-                  "sub-image side in D_max. The COV of C_H over the sections is classed after "
-                  "Table 5.1 (Phoon 2008).</p>\n");
+    if (!(*header)++)
+        core_buf_puts(&R->html,
+                      "<h2>Homogeneity</h2>\n<p>C_H of section images perpendicular to z (thesis "
+                      "5.5, eq. 5.5), each image divided into j x j sub-images; the REV size is "
+                      "the sub-image side in D_max. The COV of C_H over the sections is classed "
+                      "after Table 5.1 (Phoon 2008).</p>\n");
     rc = figure(R, pc, "ch-rev", "Mean C_H over the sections against the REV size.");
     pc = NULL;
     if (!rc)
@@ -631,6 +669,24 @@ out:
     io_plot_destroy(pc);
     io_plot_destroy(pv);
     free(rw.v);
+    return rc;
+}
+
+/* One pair of figures for a small study, one per group of runs (as the SFT
+ * curves) for a sweep. */
+static int fig_ch(report *R)
+{
+    int header = 0;
+    if (R->nrun <= 10)
+        return fig_ch_group(R, NULL, &header);
+    int rc = CORE_OK;
+    for (size_t r0 = 0; r0 < R->nrun && !rc; r0++) {
+        size_t q = 0;
+        while (q < r0 && strcmp(R->run[q].group, R->run[r0].group) != 0)
+            q++;
+        if (q == r0) /* the first run of its group */
+            rc = fig_ch_group(R, R->run[r0].group, &header);
+    }
     return rc;
 }
 
