@@ -23,6 +23,7 @@
 #include "suffsim_version.h"
 #include "analysis.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -55,6 +56,8 @@ typedef struct report {
     core_buf html;
     int nfig;
     size_t files;
+    char written[100][64]; /* the chart files of this report (the first 100) */
+    size_t nwritten;
     core_error *err;
 } report;
 
@@ -341,6 +344,8 @@ static int figure(report *R, io_plot *pl, const char *name, const char *caption)
     if ((rc = write_atomic(path, svg.data, svg.len, R->err)))
         goto out;
     R->files++;
+    if (R->nwritten < 100)
+        snprintf(R->written[R->nwritten++], sizeof R->written[0], "fig%02d-%s.svg", R->nfig, name);
     core_buf_printf(&R->html, "<figure id=\"fig%02d-%s\">\n", R->nfig, name);
     core_buf_append(&R->html, svg.data, svg.len);
     core_buf_printf(&R->html, "<figcaption>Figure %d. ", R->nfig);
@@ -1151,6 +1156,31 @@ static const char kStyle[] =
     "pre{background:#f7f7f7;padding:.5em;overflow:auto;font-size:.8em;max-height:30em}"
     ".failed,.interrupted{color:#b00}.done{color:#070}";
 
+/* Remove the charts of an earlier report that this one did not write
+ * (figNN-*.svg with NN above the new count, or of another name). */
+static void remove_stale(const report *R)
+{
+    DIR *d = opendir(R->opt->out_dir);
+    if (!d)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        int nn = 0, len = (int)strlen(e->d_name);
+        if (strncmp(e->d_name, "fig", 3) != 0 || len < 9 || strcmp(e->d_name + len - 4, ".svg") ||
+            sscanf(e->d_name, "fig%2d-", &nn) != 1)
+            continue;
+        int keep = 0;
+        for (size_t k = 0; k < R->nwritten && !keep; k++)
+            keep = strcmp(R->written[k], e->d_name) == 0;
+        if (!keep) {
+            char path[1400];
+            snprintf(path, sizeof path, "%s/%s", R->opt->out_dir, e->d_name);
+            remove(path);
+        }
+    }
+    closedir(d);
+}
+
 int sched_report(const sched_report_options *opt, sched_report_summary *sum, core_error *err)
 {
     report R;
@@ -1223,6 +1253,8 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
     snprintf(path, sizeof path, "%s/index.html", opt->out_dir);
     if ((rc = write_atomic(path, R.html.data, R.html.len, err)))
         goto out;
+    if (R.nfig <= 100)
+        remove_stale(&R);
     sum->runs = R.nrun;
     sum->figures = (size_t)R.nfig;
     snprintf(sum->index, sizeof sum->index, "%s", path);

@@ -51,10 +51,15 @@ for f in files:
     assert root.tag.endswith("svg"), f
 PY
 fi
-# a second report replaces the first, the same charts
+# a second report replaces the first, the same charts; a chart it did not
+# write (an earlier, larger report's) is removed, other files are kept
+: >"$T/rep/fig99-old.svg"
+: >"$T/rep/notes.txt"
 run "$S" report report-test --db "$T/db/suffsim.db" -o "$T/rep"
 expect_rc 0 "report again"
-[ "$(ls "$T/rep" | wc -l)" -eq 10 ] || fail "a second report should replace the first: $(ls "$T/rep")"
+[ "$(ls "$T/rep" | wc -l)" -eq 11 ] || fail "a second report should replace the first: $(ls "$T/rep")"
+[ -e "$T/rep/fig99-old.svg" ] && fail "a stale chart was left"
+[ -e "$T/rep/notes.txt" ] || fail "a file that is not a chart was removed"
 
 # bad input
 run "$S" report no-such-study --db "$T/db/suffsim.db" -o "$T/rep2"
