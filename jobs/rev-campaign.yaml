@@ -18,8 +18,8 @@
 # steps of the SFT, F1, F1..2, F1..3, each with exactly the fractions' masses
 # of the sample (the finer fractions are never poured: an SFT step does not
 # contain them, so nothing is lumped or rescaled).  `skeleton` adds step 4
-# (F1..F4, the thesis's skeleton, ~10^4 particles of 3 mm at M: about 3x the
-# cost).  `paper` runs the thesis's own settings (E = 50 GPa, dt = 1e-7 s,
+# (F1..F4, the thesis's skeleton, ~10^4 particles of 3 mm at M) at E = 5e8:
+# at 5e7 the 3 mm grains overlap by 0.4 r when they land (jobs/rev-diameter).  `paper` runs the thesis's own settings (E = 50 GPa, dt = 1e-7 s,
 # every step; appendix B.1): days of CPU per run, for a cluster
 # (docs/CLUSTER.md).  What each knob costs in accuracy: docs/FIDELITY.md.
 study: rev-campaign
@@ -39,7 +39,7 @@ fidelities:
     material.youngs_modulus: 5.0e+7
     sft.steps: 3
   skeleton:
-    material.youngs_modulus: 5.0e+7
+    material.youngs_modulus: 5.0e+8
     sft.steps: 4
   paper:
     material.youngs_modulus: 5.0e+10
