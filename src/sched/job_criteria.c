@@ -16,14 +16,13 @@ static void verdict(sched_sink *s, const char *name, psd_verdict v)
     sched_sink_metric(s, name, (double)v, "verdict");
 }
 
-int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+int sched_soil_model(const sched_run_ctx *ctx, psd *p, psd_pm_result *r, core_error *err)
 {
     const io_node *root = ctx->params;
-    psd p;
     io_psd_extra extra;
     core_errlist errs;
     core_errlist_init(&errs);
-    int rc = io_psd_read(ctx->doc, io_map_get(root, "psd"), "psd", &p, &extra, &errs);
+    int rc = io_psd_read(ctx->doc, io_map_get(root, "psd"), "psd", p, &extra, &errs);
     if (rc) {
         char buf[1400];
         core_error_set(err, rc, "%s",
@@ -35,15 +34,23 @@ int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error
     /* A simulation's truncation of the soil is not the soil's: assess the
      * psd as given. */
     if (extra.truncated)
-        p = extra.full;
+        *p = extra.full;
     psd_pm_options opt = PSD_PM_OPTIONS_INIT;
     const io_node *pm = io_path_get(root, "criteria.packing_model");
     opt.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), opt.rev_width_dmax);
     opt.rows = io_num(io_map_get(pm, "rows"), opt.rows);
     opt.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
     opt.separation_mm = extra.separation_mm;
+    return psd_packing_model(p, &opt, r, err);
+}
+
+int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
+{
+    const io_node *root = ctx->params;
+    psd p;
     psd_pm_result r;
-    if ((rc = psd_packing_model(&p, &opt, &r, err)))
+    int rc = sched_soil_model(ctx, &p, &r, err);
+    if (rc)
         return rc;
     psd_kl_result kl;
     psd_kezdi_result kz;

@@ -39,32 +39,11 @@ static int listed(const io_node *seq, const char *name)
     return 0;
 }
 
-/* The packing model on the soil as given (as sched_criteria_record). */
-static int soil_model(const sched_run_ctx *ctx, psd *full, psd_pm_result *r, core_error *err)
-{
-    io_psd_extra extra;
-    core_errlist errs;
-    core_errlist_init(&errs);
-    int rc = io_psd_read(ctx->doc, io_map_get(ctx->params, "psd"), "psd", full, &extra, &errs);
-    core_errlist_free(&errs);
-    if (rc)
-        return core_error_set(err, rc, "bad psd");
-    if (extra.truncated)
-        *full = extra.full;
-    psd_pm_options opt = PSD_PM_OPTIONS_INIT;
-    const io_node *pm = io_path_get(ctx->params, "criteria.packing_model");
-    opt.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), opt.rev_width_dmax);
-    opt.rows = io_num(io_map_get(pm, "rows"), opt.rows);
-    opt.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
-    opt.separation_mm = extra.separation_mm;
-    return psd_packing_model(full, &opt, r, err);
-}
-
 static int record_fractions(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
     psd full;
     psd_pm_result r;
-    int rc = soil_model(ctx, &full, &r, err);
+    int rc = sched_soil_model(ctx, &full, &r, err);
     if (rc)
         return rc;
     const io_node *moved = io_path_get(ctx->params, "st.measured.moved");

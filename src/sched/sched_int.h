@@ -170,5 +170,8 @@ int sched_mkdirs(const char *path, int is_file, core_error *err);
  * (job_criteria.c).  The DEM job types call it when the job has a
  * `criteria` block. */
 int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error *err);
+/* The packing model (section 6.3) of the run's psd as given, before any
+ * truncation: *p the psd assessed (job_criteria.c). */
+int sched_soil_model(const sched_run_ctx *ctx, psd *p, psd_pm_result *r, core_error *err);
 
 #endif
