@@ -67,4 +67,21 @@ run "$S" run "$T/dt.yaml" --db "$T/e.db" --results "$T/res"
 expect_rc 1 "dt above the limit fails the run"
 run "$S" status dt --db "$T/e.db"
 grep -q "above the safe limit" "$T/out" || fail "dt above the limit: $(cat "$T/out")"
+# laboratory heights beside the simulated ones: per-step relative error and its rms
+cat >"$T/mh.yaml" <<YAML
+study: mh
+type: sft
+psd: {file: $SRC/jobs/soils/psd2.yaml, mass_scale: 0.05}
+container: {diameter_dmax: 3}
+sft: {steps: 2, measured_height_cm: [5.0, 6.0, 7.0]}
+measure: {sections: {enabled: false}}
+YAML
+run "$S" run "$T/mh.yaml" --db "$T/f.db" --results "$T/res"
+expect_rc 0 "sft with measured heights"
+run "$S" query --db "$T/f.db" --csv "SELECT count(*) FROM metrics a JOIN metrics b ON b.run_id = a.run_id
+    AND b.name = 'step' || substr(a.name, 5, 1) || '.height_error' WHERE a.name GLOB 'step[12].bed_height'
+    AND abs(b.value - 100 * (a.value - (0.04 + 0.01 * substr(a.name, 5, 1))) / (0.04 + 0.01 * substr(a.name, 5, 1))) < 1e-9"
+grep -qx 2 "$T/out" || fail "stepK.height_error must be 100 (h - h_lab) / h_lab for both steps: $(cat "$T/out" "$T/err")"
+run "$S" query --db "$T/f.db" --csv "SELECT count(*) FROM cells WHERE tbl = 'sft_steps' AND col = 'measured_height'"
+grep -qx 2 "$T/out" || fail "sft_steps.measured_height: one per simulated step"
 finish
