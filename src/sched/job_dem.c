@@ -87,6 +87,17 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     return CORE_OK;
 }
 
+int jd_read_sample(const sched_run_ctx *ctx, const char *what, psd *p, double *mass_kg,
+                   pack_pour_options *o, sched_sink *sink, core_error *err)
+{
+    int rc = jd_read_psd(ctx, p, mass_kg, err);
+    if (rc)
+        return rc;
+    if (!(*mass_kg > 0))
+        return core_error_set(err, CORE_EINVAL, "psd.total_mass (kg) is needed for %s", what);
+    return jd_pour_options(ctx, p, o, sink, err);
+}
+
 /* ---- series --------------------------------------------------------------- */
 
 #define JD_MAX_SERIES 8

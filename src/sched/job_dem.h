@@ -17,6 +17,11 @@ int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *e
  * `stiffness.stresses` is keep_ratio (the default), 1 when absolute.  The
  * metrics record both the stress asked for and the one applied. */
 void jd_read_material(const io_node *root, const psd *p, dem_material *m, double *stress_factor);
+/* The sample of a poured job (pa, sft, st): its psd, its mass (which it
+ * must have: "psd.total_mass (kg) is needed for <what>") and the pour
+ * options (jd_pour_options). */
+int jd_read_sample(const sched_run_ctx *ctx, const char *what, psd *p, double *mass_kg,
+                   pack_pour_options *o, sched_sink *sink, core_error *err);
 /* Pour options from material, dem, container, compaction and measure. */
 int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o, sched_sink *sink,
                     core_error *err);

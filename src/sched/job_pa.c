@@ -10,13 +10,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
     psd p;
     double mass;
-    int rc = jd_read_psd(ctx, &p, &mass, err);
-    if (rc)
-        return rc;
-    if (!(mass > 0))
-        return core_error_set(err, CORE_EINVAL, "psd.total_mass (kg) is needed for a pour");
     pack_pour_options o;
-    if ((rc = jd_pour_options(ctx, &p, &o, sink, err)))
+    int rc = jd_read_sample(ctx, "a pour", &p, &mass, &o, sink, err);
+    if (rc)
         return rc;
     jd_series *ser = jd_series_create(sink);
     if (!ser)

@@ -47,13 +47,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
     psd p;
     double mass;
-    int rc = jd_read_psd(ctx, &p, &mass, err);
-    if (rc)
-        return rc;
-    if (!(mass > 0))
-        return core_error_set(err, CORE_EINVAL, "psd.total_mass (kg) is needed for an SFT");
     pack_pour_options o;
-    if ((rc = jd_pour_options(ctx, &p, &o, sink, err)))
+    int rc = jd_read_sample(ctx, "an SFT", &p, &mass, &o, sink, err);
+    if (rc)
         return rc;
     size_t steps = (size_t)io_num(io_path_get(ctx->params, "sft.steps"), (double)p.n);
     double tol = io_num(io_path_get(ctx->params, "sft.plateau_tolerance"), 0.02);

@@ -82,13 +82,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     const io_node *root = ctx->params;
     psd p;
     double mass;
-    int rc = jd_read_psd(ctx, &p, &mass, err);
-    if (rc)
-        return rc;
-    if (!(mass > 0))
-        return core_error_set(err, CORE_EINVAL, "psd.total_mass (kg) is needed for an ST sample");
     pack_layered_options o = PACK_LAYERED_OPTIONS_INIT;
-    if ((rc = jd_pour_options(ctx, &p, &o.pour, sink, err)))
+    int rc = jd_read_sample(ctx, "an ST sample", &p, &mass, &o.pour, sink, err);
+    if (rc)
         return rc;
     const char *prep = io_str(io_path_get(root, "st.preparation"), "layers");
     if (pack_prep_from_name(prep, &o.preparation))
