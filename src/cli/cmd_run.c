@@ -337,6 +337,12 @@ static int run(int argc, char **argv)
                 "suffsim run: %zu run(s) failed: `suffsim status %s` shows why; "
                 "--retry-failed runs them again\n",
                 sum.failed, sched_plan_study(plan));
+    if (sum.interrupted && rc != CORE_EINTR)
+        fprintf(stderr,
+                "suffsim run: %zu run(s) interrupted: run the same command again to continue\n",
+                sum.interrupted);
+    if (sum.first_error[0] && (sum.failed || rc != CORE_EINTR))
+        fprintf(stderr, "suffsim run: the first of them: %s\n", sum.first_error);
     if (rc == CORE_EINTR)
         fprintf(stderr, "suffsim run: stopped; run the same command again to continue\n");
     sched_plan_free(plan);

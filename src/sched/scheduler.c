@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -129,8 +130,18 @@ static int merge_result(sched_state *s, size_t i, const sched_result *r, const c
     return sched_result_merge(s->st, s->plan->runs[i].id, r, res_path, err);
 }
 
-static void count_status(sched_state *s, const char *status)
+/* Count a finished run; keep the first line of the first error, so that the
+ * command can say why runs did not end done (a disk full, say) without
+ * sending the user to the database. */
+static void count_status(sched_state *s, const char *status, const char *error)
 {
+    if (strcmp(status, "done") != 0 && error && !s->sum->first_error[0]) {
+        size_t n = strcspn(error, "\n");
+        if (n >= sizeof s->sum->first_error)
+            n = sizeof s->sum->first_error - 1;
+        memcpy(s->sum->first_error, error, n);
+        s->sum->first_error[n] = '\0';
+    }
     if (strcmp(status, "done") == 0) {
         s->sum->done++;
         s->prog.done++;
@@ -160,7 +171,7 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
     if (sched_result_read(res, &r, &e) == CORE_OK) {
         rc = merge_result(s, sl->run, &r, res, err);
         if (!rc)
-            count_status(s, r.status);
+            count_status(s, r.status, r.error);
         sched_result_free(&r);
         return rc;
     }
@@ -182,6 +193,14 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
         status = "interrupted";
         core_buf_printf(&msg, "CORE_EIO: the worker could not write its files under %s",
                         s->opt->results_dir);
+        struct statvfs vfs;
+        if (statvfs(s->opt->results_dir, &vfs) == 0) {
+            double avail = (double)vfs.f_bavail * (double)vfs.f_frsize;
+            if (vfs.f_flag & ST_RDONLY)
+                core_buf_printf(&msg, " (a read-only file system)");
+            else if (avail < 1048576.0)
+                core_buf_printf(&msg, " (disk full or nearly: %.0f KiB free)", avail / 1024.0);
+        }
     } else {
         core_buf_printf(&msg, "CORE_EFAIL: worker exited with status %d and left no result",
                         WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
@@ -203,9 +222,9 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
                          0,
                          NULL};
     rc = io_store_run_finish(s->st, run->id, &f, err);
-    core_buf_free(&msg);
     if (!rc)
-        count_status(s, status);
+        count_status(s, status, msg.data);
+    core_buf_free(&msg);
     return rc;
 }
 

@@ -25,7 +25,11 @@ done1=$(sqlite3 -readonly "$DB" "SELECT count(*) FROM runs WHERE status = 'done'
 run "$S" run job.yaml -j 2 --progress off --results "$R" --db "$DB"
 [ "$rc" -ne 0 ] || fail "a second run on the full disk exited 0"
 not_crashed "second run on a full disk"
-names "$DB" "second run on a full disk"
+# Either the database cannot take the plan (the message names it) or it
+# can, and the runs that could not write their files are reported
+# interrupted, with the results directory and the full disk named.
+grep -qF "$(basename "$DB")" "$T/err" || { grep -qF "$R" "$T/err" && grep -qi 'disk full' "$T/err"; } ||
+    fail "second run on a full disk: the message names neither $DB nor $R (disk full): $(head -c 400 "$T/err")"
 db_consistent "$DB" "$R"
 # Free space (grow the tmpfs) and resume: every run done, each once.  A run
 # whose files could not be written was recorded interrupted and is re-run.
