@@ -79,6 +79,8 @@ static inline __attribute__((always_inline)) void hertz_history_eval(const dem_c
         out->f[k] = Fn * n[k] + Ft[k];
     dem_cross(n, Ft, out->t_arm);
     out->fn = Fn;
+    out->stiff = Sn;
+    out->damp = gn; /* beta < 0: gn >= 0 */
 
     /* rolling_model_epsd2.h: k_r = 2.25 k_n mu_r^2 R*^2, the rolling torque
      * accumulates -k_r (w_rel dt) (tangential part), capped at mu_r R* |F_n|. */

@@ -94,7 +94,8 @@ typedef struct dem_wall_spec {
     dem_wall_motion motion;
     double velocity[3];   /* DEM_WALL_VELOCITY, m/s */
     double target_force;  /* DEM_WALL_SERVO: compressive force wanted on the wall, N */
-    double servo_gain;    /* m/s per N of force error */
+    double servo_gain;    /* m/s per N of force error; the engine uses less when the plate's
+                             contacts (damping + stiffness dt) would make the loop oscillate */
     double servo_vmax;    /* servo speed limit, m/s */
 } dem_wall_spec;
 #define DEM_WALL_SPEC_INIT                                                                         \

@@ -46,7 +46,11 @@ typedef struct dem_wall {
     double v[3];         /* current velocity */
     double force[3];     /* force of the particles on the wall, last step */
     double work;         /* cumulative work of the wall on the particles, J */
+    double stiff, damp;  /* sums over its contacts, last step: dF_n/d delta (N/m) and the
+                            normal damping coefficient (N s/m), for the servo's gain */
 } dem_wall;
+/* Per wall and block of the force loop: force[3], power, stiff, damp. */
+#define DEM_WACC 6
 
 /* A contact law: a loop over a pair range and a particle-wall evaluation. */
 typedef struct dem_contact_in {
@@ -65,6 +69,8 @@ typedef struct dem_contact_out {
     double t_arm[3];     /* n x F_t: torque on i is -r_i t_arm, on j -r_j t_arm */
     double t_roll[3];    /* rolling torque on i (on j: minus) */
     double fn;           /* normal force (signed) */
+    double stiff;        /* dF_n/d delta of the elastic part (Hertz: S_n = 2 Y* a), N/m */
+    double damp;         /* normal damping coefficient gamma_n >= 0, N s/m */
 } dem_contact_out;
 
 typedef void (*dem_contact_eval_fn)(const dem_contact_in *in, double hist[3], double rhist[3],

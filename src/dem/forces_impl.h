@@ -17,7 +17,7 @@
 
 static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
 {
-    size_t need = nblk * (size_t)(w->nwalls + 1) * 5;
+    size_t need = nblk * (size_t)(w->nwalls + 1) * DEM_WACC;
     if (need <= w->wblk_cap)
         return CORE_OK;
     double *q = core_realloc(w->wblk, need * sizeof *q);
@@ -138,7 +138,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     /* 2. per particle: pair sums, walls, gravity */
     const size_t nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK;
     const int nw = w->nwalls;
-    const size_t stride = (size_t)(nw + 1) * 5;
+    const size_t stride = (size_t)(nw + 1) * DEM_WACC;
     int rc = dem_wblk_reserve(w, nblk > 0 ? nblk : 1, err);
     if (rc)
         return rc;
@@ -206,9 +206,11 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 for (int c = 0; c < 3; c++) {
                     F[c] += out.f[c];
                     T[c] += -ri * out.t_arm[c] + out.t_roll[c];
-                    acc[k * 5 + c] -= out.f[c];
+                    acc[k * DEM_WACC + c] -= out.f[c];
                 }
-                acc[k * 5 + 3] += dem_dot(out.f, wl->v); /* power on the particles */
+                acc[k * DEM_WACC + 3] += dem_dot(out.f, wl->v); /* power on the particles */
+                acc[k * DEM_WACC + 4] += out.stiff;             /* for the servo's gain */
+                acc[k * DEM_WACC + 5] += out.damp;
                 if (in.delta > lim * ri && i < bad_wall)
                     bad_wall = i;
             }
@@ -221,13 +223,15 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     }
     /* 3. wall reactions, blocks in order */
     for (int k = 0; k < nw; k++) {
-        double s[5] = {0, 0, 0, 0, 0};
+        double s[DEM_WACC] = {0, 0, 0, 0, 0, 0};
         for (size_t b = 0; b < nblk; b++)
-            for (int c = 0; c < 5; c++)
-                s[c] += w->wblk[b * stride + (size_t)k * 5 + c];
+            for (int c = 0; c < DEM_WACC; c++)
+                s[c] += w->wblk[b * stride + (size_t)k * DEM_WACC + c];
         for (int c = 0; c < 3; c++)
             w->walls[k].force[c] = s[c];
         w->walls[k].work += s[3] * dt;
+        w->walls[k].stiff = s[4];
+        w->walls[k].damp = s[5];
     }
     if (bad_wall != SIZE_MAX)
         return core_error_set(err, CORE_EFAIL,

@@ -3,11 +3,16 @@
  * functions and one line of kWallTypes), and the motion of walls: fixed,
  * constant velocity, or a servo that moves a plate along its normal to hold
  * a target force (a proportional controller, as LIGGGHTS fix
- * mesh/surface/stress/servo without its integral term).
+ * mesh/surface/stress/servo without its integral term, whose gain is capped
+ * by the stiffness and damping of the plate's contacts so that it cannot
+ * oscillate).
  */
 #include "dem_internal.h"
 
 #include <string.h>
+
+/* The servo's loop gain per step, g (gamma + S dt): below 1, see below. */
+#define DEM_SERVO_LOOP_GAIN 0.5
 
 static int plane_check(const dem_wall_spec *s, core_error *err)
 {
@@ -131,7 +136,21 @@ void dem_walls_move(dem_world *w, double dt)
         dem_wall *wl = &w->walls[i];
         if (wl->spec.motion == DEM_WALL_SERVO) {
             double fc = -dem_dot(wl->force, wl->n);
-            double vs = wl->spec.servo_gain * (wl->spec.target_force - fc);
+            /* The plate's force answers its speed within the step: through
+             * the contacts' damping (dF = gamma dv) and stiffness (dF = S
+             * dv dt), summed over the contacts it has now.  With the gain
+             * g, the force error obeys e_n = e_n-1 (1 - g (gamma + S dt))
+             * + g gamma e_n-2, stable without oscillation while
+             * g (gamma + S dt) <= DEM_SERVO_LOOP_GAIN < 1; a larger gain
+             * (a fixed one, reckoned for one contact, on a plate that
+             * touches fifty grains) flips the speed between +vmax and -vmax
+             * every step and the plate stalls.  So the gain asked for is
+             * the most the servo uses. */
+            double g = wl->spec.servo_gain;
+            double load = wl->damp + wl->stiff * dt;
+            if (load > 0.0 && g * load > DEM_SERVO_LOOP_GAIN)
+                g = DEM_SERVO_LOOP_GAIN / load;
+            double vs = g * (wl->spec.target_force - fc);
             if (vs > wl->spec.servo_vmax)
                 vs = wl->spec.servo_vmax;
             if (vs < -wl->spec.servo_vmax)

@@ -332,6 +332,48 @@ TEST(servo_plate_holds_its_target_force)
     dem_world_destroy(w);
 }
 
+/* A plate on 49 grains with a gain that suits one contact: the damping of
+ * all 49 answers the plate's speed within the step, and a fixed gain made
+ * the speed flip between +vmax and -vmax every step, the plate standing
+ * still with a force far from its target (the 7 x D_max SFT of PSD2 stalled
+ * at 916 Pa for 200 Pa).  The engine caps the gain by the contacts'
+ * damping and stiffness, so the force settles on the target. */
+TEST(servo_plate_on_many_grains_settles_on_its_target)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.energy_check = 0;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT, pl = DEM_WALL_SPEC_INIT;
+    pl.point[2] = 0.0102;
+    pl.normal[2] = -1;
+    pl.radius = 0.05;
+    pl.motion = DEM_WALL_SERVO;
+    pl.target_force = 1.0;
+    pl.servo_gain = 1.0;
+    pl.servo_vmax = 0.05;
+    int plate;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &pl, &plate, &e) == 0);
+    for (int i = 0; i < 7; i++)
+        for (int j = 0; j < 7; j++) {
+            double x[3] = {-0.03 + 0.01001 * i, -0.03 + 0.01001 * j, 0.005};
+            CHECK(dem_world_add_particle(w, x, 0.005, 0, 0, NULL, &e) == 0);
+        }
+    CHECK(dem_world_step(w, 20000, &e) == 0);
+    double f[3], lo = 1e30, hi = -1e30, mean = 0;
+    for (int s = 0; s < 200; s++) {
+        CHECK(dem_world_step(w, 1, &e) == 0);
+        CHECK(dem_world_get_wall(w, plate, f, NULL, &e) == 0);
+        lo = fmin(lo, f[2]);
+        hi = fmax(hi, f[2]);
+        mean += f[2] / 200;
+    }
+    CHECK_NEAR(mean, 1.0, 0.02);
+    CHECK(hi - lo < 0.05);
+    dem_world_destroy(w);
+}
+
 /* ---- observables --------------------------------------------------------- */
 
 TEST(solid_fraction_profile_integrates_to_the_solid_volume)
