@@ -347,15 +347,33 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     an_ch_options co = x.co;
     static double chv[AN_CH_MAX_DIV][4096];
     static int chd[AN_CH_MAX_DIV][4096];
+    static double zs[4096];
     int ndiv = 0;
+    /* The images go into the run's HDF5 file as /sections/[<step>/]NNNN
+     * (rows x columns, 1 solid, 0 pore; row 0 at the region's low y) with
+     * their heights in /sections/[<step>/]z (m). */
+    const io_node *imgs = io_map_get(sec, "images");
+    int keep_images = !imgs || imgs->bval;
+    char group[96];
+    size_t plen = strlen(prefix);
+    snprintf(group, sizeof group, "/sections/%.*s%s", (int)(plen ? plen - 1 : 0), prefix,
+             plen ? "/" : "");
     for (int k = 0; k < nl; k++) {
         if ((rc = an_slicer_render(x.sl, layers[k], &x.img, err)))
             goto out;
+        zs[k] = g.lo[2] + (layers[k] + 0.5) * g.h;
+        if (keep_images) {
+            char path[128];
+            size_t dims[2] = {(size_t)x.img.h, (size_t)x.img.w};
+            snprintf(path, sizeof path, "%s%04d", group, k);
+            if ((rc = sched_sink_dataset_u8(sink, path, 2, dims, x.img.px)))
+                goto out; /* the sink keeps the HDF5 error's message */
+        }
         an_ch_result res;
         if ((rc = an_ch_compute(&x.img, &co, &res, err)))
             goto out;
         ndiv = res.ndiv;
-        double zc = g.lo[2] + (layers[k] + 0.5) * g.h;
+        double zc = zs[k];
         for (int j = 0; j < res.ndiv; j++) {
             long row = (*row0)++;
             char tbl[64];
@@ -373,6 +391,13 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
             chv[j][k] = res.div[j].ch;
             chd[j][k] = res.div[j].defined;
         }
+    }
+    if (keep_images && nl > 0) {
+        char path[128];
+        size_t dims[1] = {(size_t)nl};
+        snprintf(path, sizeof path, "%sz", group);
+        if ((rc = sched_sink_dataset(sink, path, 1, dims, zs)))
+            goto out; /* the sink keeps the HDF5 error's message */
     }
     char name[96];
     snprintf(name, sizeof name, "%ssections", prefix);

@@ -60,8 +60,11 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     r.start_epoch = core_time_epoch();
     double w0 = core_time_wall(), c0 = core_time_cpu();
     int run_rc = run->type->run(&ctx, &sink, &e);
-    if (!run_rc && sink.error) {
-        run_rc = sink.error;
+    if ((!run_rc || !e.msg[0]) && sink.error) {
+        /* a bulk write failed: its message, whether or not the job type
+         * stopped at it */
+        if (!run_rc)
+            run_rc = sink.error;
         e = sink.h5err;
     }
     if (!run_rc && sink.h5) {

@@ -46,4 +46,38 @@ if command -v h5dump >/dev/null 2>&1; then
     h5dump -n "$h5" | grep -q "/series/plate_force" || fail "no plate history in $h5"
     h5dump -n "$h5" | grep -q "/frames/000000/position" || fail "no frame in $h5"
 fi
+# The section images are in the run's HDF5 file: as many as the `sections`
+# metric, at the heights and with the solid fractions of table ch_sections.
+# The simple-cubic lattice's sections through the sphere centres (every
+# tenth, z = (k + 0.5) d) hold 100 discs of the sphere's diameter.
+if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
+    /usr/bin/python3 - "$db" "$T/results" <<'PY' || fail "section images in the HDF5 file"
+import sqlite3, sys, json, h5py, numpy as np
+db = sqlite3.connect(sys.argv[1])
+runs = db.execute("SELECT id, h5_path, params FROM runs WHERE study = 'lattice-ch'").fetchall()
+assert len(runs) == 3, runs
+for rid, h5, params in runs:
+    kind = json.loads(params)['lattice']['kind']
+    n = db.execute("SELECT value FROM metrics WHERE run_id = ? AND name = 'sections'", (rid,)).fetchone()[0]
+    cells = {}
+    for row, col, v in db.execute("SELECT row, col, value FROM cells WHERE run_id = ? AND tbl = 'ch_sections' "
+                                  "AND col IN ('section', 'solid_fraction', 'division')", (rid,)):
+        cells.setdefault(row, {})[col] = v
+    first = sorted((c['section'], c['solid_fraction']) for c in cells.values() if c['division'] == 1)
+    f = h5py.File(h5, 'r')
+    names = sorted(k for k in f['sections'] if k != 'z')
+    assert len(names) == int(n) == len(first), (kind, len(names), n, len(first))
+    z = f['sections/z'][:]
+    for k, name in enumerate(names):
+        img = f['sections'][name][:]
+        assert img.dtype == np.uint8 and set(np.unique(img)) <= {0, 1}, (kind, name)
+        zc, sf = first[k]
+        assert abs(z[k] - zc) < 1e-12, (kind, k, z[k], zc)
+        assert abs(img.mean() - sf) < 1e-12, (kind, k, img.mean(), sf)
+    if kind == 'sc':
+        assert names == ['%04d' % k for k in range(100)], names[:3]
+        mid = f['sections']['0005'][:]  # z = 0.55 d: near the centres of the first layer
+        assert 0.70 < mid.mean() < 0.85, mid.mean()  # pi/4 = 0.785 at the centre plane (10 px per d: 0.80)
+PY
+fi
 finish
