@@ -10,3 +10,24 @@ add_executable(bench_analysis ${CMAKE_SOURCE_DIR}/bench/analysis/bench_analysis.
 target_link_libraries(bench_analysis PRIVATE suffsim_analysis suffsim_io suffsim_core)
 add_test(NAME bench.analysis_smoke COMMAND bench_analysis --smoke)
 set_tests_properties(bench.analysis_smoke PROPERTIES LABELS bench-smoke TIMEOUT 60)
+
+# The exact voro++ oracle of the Laguerre cell test: voro++'s library
+# (Debian voro++-dev, a test dependency) prints the cell volumes at full
+# precision.  Without it the test compares with the `voro++` command's six
+# printed digits only.
+find_path(SUFFSIM_VORO_INCLUDE voro++/voro++.hh)
+find_library(SUFFSIM_VORO_LIB voro++)
+include(CheckLanguage)
+check_language(CXX)
+if(SUFFSIM_VORO_INCLUDE AND SUFFSIM_VORO_LIB AND CMAKE_CXX_COMPILER)
+  enable_language(CXX)
+  add_executable(voro_exact voro_exact.cc)
+  # C-only warning flags and the sanitizers of the C build are not for it.
+  set_target_properties(voro_exact PROPERTIES COMPILE_OPTIONS "-O2;-Wall" LINK_OPTIONS "")
+  target_include_directories(voro_exact PRIVATE ${SUFFSIM_VORO_INCLUDE}/voro++)
+  target_link_libraries(voro_exact PRIVATE ${SUFFSIM_VORO_LIB})
+  target_compile_definitions(test_analysis_cells PRIVATE SUFFSIM_VORO_EXACT="$<TARGET_FILE:voro_exact>")
+  add_dependencies(test_analysis_cells voro_exact)
+else()
+  message(STATUS "voro++-dev or a C++ compiler not found: the Laguerre cell test compares with voro++'s printed digits only")
+endif()

@@ -125,6 +125,82 @@ TEST(laguerre_volumes_equal_voro_plus_plus_periodic)
     compare_with_voro(1);
 }
 
+/* The same cells from voro++'s library at full precision (voro_exact.cc,
+ * built when Debian's voro++-dev is there): every cell volume within 1e-6
+ * relative, the issue's criterion, which the command's six printed digits
+ * cannot show.  Returns 0 and fills vol[n], 1 when the oracle is not
+ * built (skipped; an error under CI), -1 on failure. */
+static int voro_exact_volumes(const an_packing *p, int periodic, double *vol)
+{
+#ifndef SUFFSIM_VORO_EXACT
+    (void)p, (void)periodic, (void)vol;
+    CHECK_MSG(getenv("CI") == NULL, "CI lacks voro++-dev (the exact voro++ oracle)");
+    fprintf(stderr, "SKIPPED: voro_exact not built (voro++-dev missing)\n");
+    return 1;
+#else
+    char in[1200], cmd[3000];
+    snprintf(in, sizeof in, "%s/exact%d.txt", th_tmp_dir(), periodic);
+    FILE *f = fopen(in, "w");
+    if (!f)
+        return -1;
+    for (size_t i = 0; i < p->n; i++)
+        fprintf(f, "%zu %.17g %.17g %.17g %.17g\n", i + 1, p->x[i], p->y[i], p->z[i], p->r[i]);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "'%s' %s '%s'", SUFFSIM_VORO_EXACT, periodic ? "-p" : "", in);
+    FILE *o = popen(cmd, "r");
+    if (!o)
+        return -1;
+    size_t id;
+    double v;
+    size_t got = 0;
+    while (fscanf(o, "%zu %lf", &id, &v) == 2)
+        if (id >= 1 && id <= p->n && v > 0) {
+            vol[id - 1] = v;
+            got++;
+        }
+    return pclose(o) == 0 && got == p->n ? 0 : -1;
+#endif
+}
+
+static void compare_with_voro_exact(const an_packing *p, int periodic, const char *what)
+{
+    double *vv = malloc(sizeof *vv * p->n);
+    int rc = voro_exact_volumes(p, periodic, vv);
+    CHECK(rc >= 0);
+    if (rc == 0) {
+        an_cells cells;
+        core_error err;
+        CHECK_MSG(an_laguerre_cells(p, &cells, &err) == 0, "%s", err.msg);
+        double worst = 0;
+        for (size_t i = 0; i < p->n; i++) {
+            double rel = fabs(cells.volume[i] - vv[i]) / vv[i];
+            worst = fmax(worst, rel);
+            CHECK_MSG(rel <= 1e-6, "cell %zu: %.17g vs voro++ %.17g (relative %.3g)", i + 1,
+                      cells.volume[i], vv[i], rel);
+        }
+        fprintf(stderr, "%s: %zu cells, max relative difference to voro++'s library %.3g\n", what,
+                p->n, worst);
+        an_cells_free(&cells);
+    }
+    free(vv);
+}
+
+TEST(laguerre_volumes_equal_voro_library_to_1e_6_with_walls)
+{
+    an_packing p;
+    random_packing(&p, 2016, 1000, 0);
+    compare_with_voro_exact(&p, 0, "walls");
+    an_packing_free(&p);
+}
+
+TEST(laguerre_volumes_equal_voro_library_to_1e_6_periodic)
+{
+    an_packing p;
+    random_packing(&p, 2016, 1000, 1);
+    compare_with_voro_exact(&p, 1, "periodic");
+    an_packing_free(&p);
+}
+
 TEST(laguerre_cells_of_a_simple_cubic_lattice_are_cubes)
 {
     an_packing p;
