@@ -202,6 +202,9 @@ void dem_world_get_particles(const dem_world *w, dem_particles *p);
 uint64_t dem_world_get_step(const dem_world *w);
 double dem_world_get_time(const dem_world *w);
 double dem_world_get_dt(const dem_world *w);
+/* The box: along a periodic axis the periodic box, along the others the
+ * particles' bounding box (spheres included; 0..0 without particles). */
+void dem_world_get_box(const dem_world *w, double lo[3], double hi[3], int periodic[3]);
 /* SHA-256 of the dynamic state (positions, velocities, spins, contact
  * history) in id order: equal hashes mean bit-identical states. */
 void dem_world_state_hash(const dem_world *w, char hex[65]);

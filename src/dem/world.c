@@ -468,6 +468,24 @@ uint64_t dem_world_get_step(const dem_world *w) { return w->step; }
 double dem_world_get_time(const dem_world *w) { return w->time; }
 double dem_world_get_dt(const dem_world *w) { return w->dt; }
 
+void dem_world_get_box(const dem_world *w, double lo[3], double hi[3], int periodic[3])
+{
+    for (int a = 0; a < 3; a++) {
+        periodic[a] = w->opt.periodic[a] != 0;
+        lo[a] = periodic[a] ? w->box_lo[a] : INFINITY;
+        hi[a] = periodic[a] ? w->box_hi[a] : -INFINITY;
+    }
+    for (size_t i = 0; i < w->n; i++)
+        for (int a = 0; a < 3; a++)
+            if (!periodic[a]) {
+                lo[a] = fmin(lo[a], w->x[i][a] - w->r[i]);
+                hi[a] = fmax(hi[a], w->x[i][a] + w->r[i]);
+            }
+    for (int a = 0; a < 3; a++)
+        if (!periodic[a] && !(lo[a] <= hi[a]))
+            lo[a] = hi[a] = 0.0; /* no particle */
+}
+
 void dem_world_state_hash(const dem_world *w, char hex[65])
 {
     core_sha256_ctx c;

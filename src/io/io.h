@@ -347,6 +347,27 @@ int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position,
 int io_h5run_commit(io_h5run *h, core_error *err);
 /* Close and delete the temporary file; frees h. */
 void io_h5run_abort(io_h5run *h);
+/* LIGGGHTS-style text dumps (dump.c): `dump custom` with the columns
+ * id type x y z vx vy vz radius, every frame in one file, written as
+ * <path>.tmp.<pid> and renamed into place by commit. */
+typedef struct io_dump io_dump;
+typedef struct io_dump_frame_data {
+    uint64_t step;
+    size_t n;
+    const double *position; /* 3n, m */
+    const double *velocity; /* 3n, m/s, or NULL (written as 0) */
+    const double *radius;   /* n, m */
+    const int *fraction;    /* n, 0-based (type = fraction + 1), or NULL */
+    const uint64_t *id;     /* n, 0-based (id = id + 1), or NULL (1..n) */
+    double lo[3], hi[3];    /* box bounds */
+    int periodic[3];        /* pp, else ff */
+} io_dump_frame_data;
+int io_dump_create(const char *path, io_dump **out, core_error *err);
+int io_dump_frame(io_dump *d, const io_dump_frame_data *frame, core_error *err);
+/* Flush, fsync, close and rename into place; frees d either way. */
+int io_dump_commit(io_dump *d, core_error *err);
+/* Close and delete the temporary file; frees d (NULL: nothing). */
+void io_dump_abort(io_dump *d);
 /* Read a run file back (h5check.c) and check its layout: root string
  * attributes run_id and parameters, and every /frames/<k> with position
  * (n x 3), radius, fraction (and velocity, contacts when present) and time,

@@ -104,7 +104,8 @@ int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
     ins.hi[0] = ins.hi[1] = ins.hi[2] = L;
     ins.seed = o.seed;
     ins.stream = core_rng_substream(o.stream, 1000);
-    if ((rc = dem_world_insert(w, &ins, n, radii, mats, frac, NULL, err)))
+    if ((rc = dem_world_insert(w, &ins, n, radii, mats, frac, NULL, err)) ||
+        (rc = pack_watch(w, &o.monitor, err)))
         goto out;
 
     /* Growth (appendix B.2): every grow_every steps, multiply the radii by

@@ -131,7 +131,14 @@ typedef struct pack_monitor {
     /* A time series sample: name is "plate_force", "plate_z", "kinetic",
      * "pressure", "solid_fraction" ... */
     void (*series)(void *ctx, const char *name, double t, double value);
+    /* Particle frames while the protocol runs: frame(ctx, w) every
+     * frame_every seconds of simulated time, rounded to whole steps (0 or
+     * no frame: none), from the engine's observer.  Non-zero stops the
+     * run with CORE_EINTR. */
+    double frame_every;
+    int (*frame)(void *ctx, const dem_world *w);
 } pack_monitor;
+#define PACK_MONITOR_INIT {NULL, NULL, NULL, NULL, 0.0, NULL}
 
 /* The particles of a PSD for a total mass: per fraction, radii drawn
  * uniformly in [d_min/2, d_max/2] (stream `stream` of seed, sub-stream per
@@ -166,7 +173,7 @@ typedef struct pack_pour_options {
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
     {DEM_MATERIAL_INIT, 0.1, 0.3, 1e-3, 0.3, 1000, 30.0, 0.0, 0.1, 0.05, 0.2, 0.4, 4, 0.002, 1, 0, \
-     0, {NULL, NULL, NULL, NULL}, 0.0}
+     0, PACK_MONITOR_INIT, 0.0}
 
 #define PACK_MAX_LAYERS 32
 
@@ -250,7 +257,7 @@ typedef struct pack_mfba_options {
 } pack_mfba_options;
 #define PACK_MFBA_OPTIONS_INIT                                                                     \
     {DEM_MATERIAL_INIT, 0.08, 0.35, 0.65, 1000.0, 0.05, 1000, 2000, 1e-3, 5.0, 0.2, 1, 0, 0,      \
-     {NULL, NULL, NULL, NULL}}
+     PACK_MONITOR_INIT}
 
 typedef struct pack_mfba_result {
     size_t n;

@@ -14,6 +14,9 @@ double pack_veq(const dem_world *w);
 
 /* Non-zero when the monitor asks to stop. */
 int pack_stop_requested(const pack_monitor *m);
+/* Install m's frame callback as the world's observer (every frame_every s
+ * of simulated time; nothing without one).  m must outlive the run. */
+int pack_watch(dem_world *w, const pack_monitor *m, core_error *err);
 /* The highest z + r of the world's particles (0 without any). */
 double pack_top_of_bed(const dem_world *w);
 /* Copy the world's particles into s (fraction = group, box = bounds). */

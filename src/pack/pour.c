@@ -81,6 +81,27 @@ int pack_stop_requested(const pack_monitor *m)
     return m->should_stop && m->should_stop(m->ctx);
 }
 
+static int watch_step(void *ctx, const dem_world *w, uint64_t step)
+{
+    const pack_monitor *m = ctx;
+    (void)step;
+    return m->frame(m->ctx, w);
+}
+
+int pack_watch(dem_world *w, const pack_monitor *m, core_error *err)
+{
+    if (!m->frame || !(m->frame_every > 0))
+        return CORE_OK;
+    dem_timestep_info ti;
+    int rc = dem_world_timestep(w, &ti, err);
+    if (rc)
+        return rc;
+    double k = floor(m->frame_every / ti.dt + 0.5);
+    dem_observer obs = {(void *)m, k < 1 ? 1 : (uint64_t)k, watch_step};
+    dem_world_set_observer(w, &obs);
+    return CORE_OK;
+}
+
 static void series(const pack_monitor *m, const char *name, double t, double v)
 {
     if (m->series)
@@ -235,6 +256,8 @@ int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *t
     int rc = dem_world_timestep(w, ti, err);
     if (!rc && o->dt > 0 && !(rc = dem_world_set_dt(w, o->dt, err)))
         rc = dem_world_timestep(w, ti, err);
+    if (!rc)
+        rc = pack_watch(w, &o->monitor, err);
     return rc;
 }
 

@@ -71,6 +71,7 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     d.dt = num(root, "dem.dt", 0.0);
     d.overlap_limit = num(root, "dem.overlap_limit", d.overlap_limit);
     d.threads = (int)num(root, "dem.threads", 1);
+    d.monitor.frame_every = num(root, "output.frame_every", 0.0);
     double stress_kpa = num(root, "compaction.stress", 0.0);
     d.compaction_stress = 1e3 * stress_kpa * sf;
     d.plate_speed = num(root, "compaction.plate_speed", d.plate_speed);
@@ -155,12 +156,28 @@ static void mon_series(void *ctx, const char *name, double t, double v)
     s->s[k].len++;
 }
 
+/* A frame while the engine runs (output.frame_every): the particles in the
+ * engine's current order, with their ids, velocities and the box. */
+static int mon_frame(void *ctx, const dem_world *w)
+{
+    jd_series *s = ctx;
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    double box[6];
+    int periodic[3];
+    dem_world_get_box(w, box, box + 3, periodic);
+    sched_frame f = {dem_world_get_time(w), p.n, p.n ? &p.x[0][0] : NULL, p.radius, p.group,
+                     p.n ? &p.v[0][0] : NULL, NULL, dem_world_get_step(w), p.id, box, periodic};
+    return sched_sink_frame(s->sink, &f);
+}
+
 void jd_series_monitor(jd_series *s, pack_monitor *m)
 {
     m->ctx = s;
     m->should_stop = mon_stop;
     m->progress = mon_progress;
     m->series = mon_series;
+    m->frame = mon_frame; /* used when m->frame_every > 0 */
 }
 
 int jd_series_flush(jd_series *s, const char *prefix)
@@ -188,7 +205,7 @@ void jd_series_destroy(jd_series *s)
 
 /* ---- recording ---------------------------------------------------------------- */
 
-int jd_frame(sched_sink *sink, const pack_spheres *s, double time)
+int jd_frame(sched_sink *sink, const pack_spheres *s, double time, uint64_t step)
 {
     double *pos = core_malloc((s->n ? s->n : 1) * 3 * sizeof *pos);
     if (!pos)
@@ -198,7 +215,11 @@ int jd_frame(sched_sink *sink, const pack_spheres *s, double time)
         pos[3 * i + 1] = s->y[i];
         pos[3 * i + 2] = s->z[i];
     }
-    sched_frame f = {time, s->n, pos, s->r, s->fraction, NULL, NULL};
+    int periodic = s->periodic[0] || s->periodic[1] || s->periodic[2];
+    double box[6] = {s->box_lo[0], s->box_lo[1], s->box_lo[2],
+                     s->box_hi[0], s->box_hi[1], s->box_hi[2]};
+    sched_frame f = {time, s->n, pos, s->r, s->fraction, NULL, NULL, step, NULL,
+                     periodic ? box : NULL, s->periodic};
     int rc = sched_sink_frame(sink, &f);
     core_free(pos);
     return rc;

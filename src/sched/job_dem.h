@@ -46,8 +46,9 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
 int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
              double z_top, const double *z, int nz, double *ch, int *defined, double *solid,
              core_error *err);
-/* A frame of the final packing. */
-int jd_frame(sched_sink *sink, const pack_spheres *s, double time);
+/* A frame of the final packing (step: the engine's steps, the dump's
+ * TIMESTEP). */
+int jd_frame(sched_sink *sink, const pack_spheres *s, double time, uint64_t step);
 /* Record pour results as metrics with the given prefix ("" or "step3."). */
 void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const pack_pour_result *r);
 

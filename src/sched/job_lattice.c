@@ -31,7 +31,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     sched_sink_metric(sink, "porosity_exact", 1.0 - pack_lattice_solid_fraction(kind), "1");
     sched_sink_metric(sink, "particles", (double)s.n, "1");
     sched_sink_counts(sink, (long long)s.n, 0);
-    if ((rc = jd_frame(sink, &s, 0.0)))
+    if ((rc = jd_frame(sink, &s, 0.0, 0)))
         goto out;
     psd p;
     psd_init(&p);

@@ -29,6 +29,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     o.dt_fraction = io_num(io_path_get(root, "dem.dt_fraction"), 0.2);
     o.settle_speed = io_num(io_path_get(root, "dem.settle_speed"), 1e-3);
     o.threads = (int)io_num(io_path_get(root, "dem.threads"), 1);
+    o.monitor.frame_every = io_num(io_path_get(root, "output.frame_every"), 0.0);
     o.seed = ctx->seed;
     o.stream = 2;
     sched_sink_metric(sink, "mfba.pressure_asked", 1e3 * p_kpa, "Pa");
@@ -54,7 +55,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     sched_sink_metric(sink, "particles", (double)r.n, "1");
     sched_sink_metric(sink, "particle_steps", r.particle_steps, "1");
     sched_sink_counts(sink, (long long)r.n, (long long)r.steps);
-    if ((rc = jd_series_flush(ser, "")) || (rc = jd_frame(sink, &r.final, 0.0)))
+    if ((rc = jd_series_flush(ser, "")) || (rc = jd_frame(sink, &r.final, 0.0, r.steps)))
         goto out_r;
     long row = 0;
     rc = jd_sections(ctx, &r.final, &p, 0.0, 0.0, "", &row, sink, err);

@@ -23,7 +23,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         goto out;
     jd_pour_metrics(sink, "", &p, &r);
     sched_sink_counts(sink, (long long)r.n, (long long)r.steps);
-    if ((rc = jd_series_flush(ser, "")) || (rc = jd_frame(sink, &r.final, r.sim_time)))
+    if ((rc = jd_series_flush(ser, "")) || (rc = jd_frame(sink, &r.final, r.sim_time, r.steps)))
         goto out_r;
     long row = 0;
     rc = jd_sections(ctx, &r.final, &p, 0.5 * o.container_diameter, r.bed_height, "", &row, sink,

@@ -34,7 +34,7 @@ static int on_step(void *c, const pack_sft_step *s, const pack_pour_result *pr)
     const io_node *sec = io_path_get(x->ctx->params, "measure.sections");
     int all = io_map_get(sec, "every_step") && io_map_get(sec, "every_step")->bval;
     if (all || s->k == (size_t)io_num(io_path_get(x->ctx->params, "sft.steps"), (double)x->p->n)) {
-        if ((rc = jd_frame(x->sink, &pr->final, pr->sim_time)))
+        if ((rc = jd_frame(x->sink, &pr->final, pr->sim_time, pr->steps)))
             return rc;
         if ((rc = jd_sections(x->ctx, &pr->final, x->p, x->cyl_r, pr->bed_height,
                               all ? prefix : "", &x->ch_row, x->sink, x->err)))

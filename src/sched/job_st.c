@@ -110,7 +110,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     const double R = 0.5 * o.pour.container_diameter, dmax = 1e-3 * psd_dmax(&p);
     jd_pour_metrics(sink, "", &p, &r.pour);
     sched_sink_counts(sink, (long long)r.pour.n, (long long)r.pour.steps);
-    if ((rc = jd_frame(sink, &r.pour.final, r.pour.sim_time)))
+    if ((rc = jd_frame(sink, &r.pour.final, r.pour.sim_time, r.pour.steps)))
         goto out;
 
     /* The surface of each layer: a section D_max/2 (section_depth_dmax)

@@ -84,7 +84,7 @@ static int particles(const sched_run_ctx *ctx, const io_node *p, sched_sink *sin
             cn[i] = (int)core_rng_below(&r, 7);
         }
         energy[f] = ek;
-        sched_frame fr = {0.01 * f, n, pos, rad, frac, vel, cn};
+        sched_frame fr = {0.01 * f, n, pos, rad, frac, vel, cn, (uint64_t)f, NULL, NULL, NULL};
         if ((rc = sched_sink_frame(sink, &fr))) {
             core_error_set(err, rc, "writing frame %d failed", f);
             goto out_free;

@@ -61,7 +61,8 @@ int sched_sink_dataset_u8(sched_sink *s, const char *path, int ndims, const size
 
 /* One saved frame of particles: /frames/<index>/{position (n x 3), radius,
  * fraction, velocity (n x 3), contacts}; velocity and contacts may be NULL.
- * Frames are listed in the XDMF file beside the HDF5 file. */
+ * Frames are listed in the XDMF file beside the HDF5 file.  With
+ * `output.dump: liggghts` the frame also goes to <id>.dump (io_dump). */
 typedef struct sched_frame {
     double time;            /* s */
     size_t n;               /* particles */
@@ -70,6 +71,10 @@ typedef struct sched_frame {
     const int *fraction;    /* n, 0-based fraction index */
     const double *velocity; /* 3n, m/s, or NULL */
     const int *contacts;    /* n, or NULL */
+    uint64_t step;          /* the engine's step (the dump's TIMESTEP) */
+    const uint64_t *id;     /* n, 0-based particle ids, or NULL (0..n-1) */
+    const double *box;      /* lo[3] then hi[3], or NULL: the spheres' bounding box */
+    const int *periodic;    /* [3], or NULL: none */
 } sched_frame;
 int sched_sink_frame(sched_sink *s, const sched_frame *frame);
 

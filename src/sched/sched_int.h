@@ -141,6 +141,8 @@ struct sched_sink {
     volatile int *stop;   /* set by the worker's signal handler */
     int error;            /* first bulk-write failure, reported at the end */
     core_error h5err;
+    const char *dump_path; /* final path of the text dump, NULL: none wanted */
+    struct io_dump *dump;  /* opened on the first frame */
 };
 
 /* The fork server (forkserver.c): forks one worker per run on request. */

@@ -6,6 +6,7 @@
 #include "sched_int.h"
 #include "suffsim_version.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -73,11 +74,38 @@ int sched_sink_dataset_u8(sched_sink *s, const char *path, int ndims, const size
     return bulk(s, path, ndims, dims, IO_H5_U8, data);
 }
 
+static int dump_frame(sched_sink *s, const sched_frame *f)
+{
+    int rc = CORE_OK;
+    if (!s->dump && (rc = io_dump_create(s->dump_path, &s->dump, &s->h5err)))
+        return rc;
+    io_dump_frame_data d = {f->step, f->n, f->position, f->velocity, f->radius, f->fraction,
+                            f->id, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int a = 0; a < 3; a++) {
+        d.periodic[a] = f->periodic && f->periodic[a];
+        if (f->box) {
+            d.lo[a] = f->box[a];
+            d.hi[a] = f->box[3 + a];
+        } else {
+            double lo = INFINITY, hi = -INFINITY;
+            for (size_t i = 0; i < f->n; i++) {
+                lo = fmin(lo, f->position[3 * i + a] - f->radius[i]);
+                hi = fmax(hi, f->position[3 * i + a] + f->radius[i]);
+            }
+            d.lo[a] = f->n ? lo : 0.0;
+            d.hi[a] = f->n ? hi : 0.0;
+        }
+    }
+    return io_dump_frame(s->dump, &d, &s->h5err);
+}
+
 int sched_sink_frame(sched_sink *s, const sched_frame *f)
 {
     int rc = open_h5(s);
     if (!rc && (rc = io_h5run_frame(s->h5, f->time, f->n, f->position, f->radius, f->fraction,
                                     f->velocity, f->contacts, &s->h5err)))
+        s->error = rc;
+    if (!rc && s->dump_path && (rc = dump_frame(s, f)))
         s->error = rc;
     return rc;
 }

@@ -27,8 +27,9 @@ long sched_worker_progress_run = -1;
 int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, core_error *err)
 {
     const plan_run *run = &plan->runs[i];
-    char h5[1024], res[1024];
+    char h5[1024], res[1024], dump[1024];
     sched_run_path(results_dir, plan->study, run->id, ".h5", h5, sizeof h5);
+    sched_run_path(results_dir, plan->study, run->id, ".dump", dump, sizeof dump);
     sched_run_path(results_dir, plan->study, run->id, ".result", res, sizeof res);
     int rc = sched_mkdirs(res, 1, err);
     if (rc)
@@ -40,6 +41,10 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     memset(&sink, 0, sizeof sink);
     sink.result = &r;
     sink.h5_path = h5;
+    /* output.dump: liggghts (the only format) also writes the frames as a
+     * LIGGGHTS-style text dump <id>.dump */
+    const char *dump_fmt = io_str(io_path_get(run->params, "output.dump"), NULL);
+    sink.dump_path = dump_fmt && strcmp(dump_fmt, "liggghts") == 0 ? dump : NULL;
     sink.run_id = run->id;
     sink.study = plan->study;
     sink.params_json = run->json;
@@ -67,6 +72,10 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
             run_rc = sink.error;
         e = sink.h5err;
     }
+    if (!run_rc && sink.dump) {
+        run_rc = io_dump_commit(sink.dump, &e);
+        sink.dump = NULL;
+    }
     if (!run_rc && sink.h5) {
         run_rc = io_h5run_commit(sink.h5, &e);
         sink.h5 = NULL;
@@ -75,6 +84,7 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     }
     if (sink.h5)
         io_h5run_abort(sink.h5);
+    io_dump_abort(sink.dump);
     r.wall_s = core_time_wall() - w0;
     r.cpu_s = core_time_cpu() - c0;
     r.end_epoch = core_time_epoch();
