@@ -136,6 +136,9 @@ int dem_world_add_material(dem_world *w, const dem_material *m, int *id, core_er
 int dem_world_set_pair(dem_world *w, int mat_a, int mat_b, double restitution, double friction,
                        double rolling_friction, core_error *err);
 int dem_world_add_wall(dem_world *w, const dem_wall_spec *spec, int *id, core_error *err);
+/* A new target force for a servo wall (unloading: 0 lifts the plate until
+ * it no longer presses).  CORE_EINVAL for another wall or a negative force. */
+int dem_world_set_wall_target(dem_world *w, int id, double target_force, core_error *err);
 /* A particle at rest; returns its id in *id (may be NULL).  group is free for
  * the caller (e.g. the PSD fraction), used by the per-group observables. */
 int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int material,

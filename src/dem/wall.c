@@ -165,6 +165,19 @@ void dem_walls_move(dem_world *w, double dt)
     }
 }
 
+int dem_world_set_wall_target(dem_world *w, int id, double target_force, core_error *err)
+{
+    if (id < 0 || id >= w->nwalls)
+        return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
+    if (w->walls[id].spec.motion != DEM_WALL_SERVO)
+        return core_error_set(err, CORE_EINVAL, "wall %d is not servo-controlled", id);
+    if (!(target_force >= 0.0) || !isfinite(target_force))
+        return core_error_set(err, CORE_EINVAL, "servo target force must be >= 0 (found %g N)",
+                              target_force);
+    w->walls[id].spec.target_force = target_force;
+    return CORE_OK;
+}
+
 int dem_world_get_wall(const dem_world *w, int id, double force[3], double *position,
                        core_error *err)
 {

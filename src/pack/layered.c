@@ -323,7 +323,7 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
                                                   (area * res->pour.bed_height_poured);
         }
         if (pl->compact && o.pour.compaction_stress > 0) {
-            if ((rc = pack_compact(w, &o.pour, mid, rmax, p->density, &res->pour.plate_stress, &st,
+            if ((rc = pack_compact(w, &o.pour, mid, rmax, p->density, &res->pour.plate_stress, NULL, &st,
                                    err)))
                 goto out;
             res->compactions++;

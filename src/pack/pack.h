@@ -170,10 +170,12 @@ typedef struct pack_pour_options {
     pack_monitor monitor;
     double dt;                  /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
                                    refused above the engine's safe limit */
+    int unload;                 /* after compaction, lift the plate (servo target 0) and let the
+                                   bed settle: the results are those of the unloaded bed */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
     {DEM_MATERIAL_INIT, 0.1, 0.3, 1e-3, 0.3, 1000, 30.0, 0.0, 0.1, 0.05, 0.2, 0.4, 4, 0.002, 1, 0, \
-     0, PACK_MONITOR_INIT, 0.0}
+     0, PACK_MONITOR_INIT, 0.0, 0}
 
 #define PACK_MAX_LAYERS 32
 
@@ -192,7 +194,9 @@ typedef struct pack_pour_result {
     double annp_fraction[PSD_MAX_FRACTIONS];
     double coordination;                  /* mean contacts per particle */
     double coordination_fraction[PSD_MAX_FRACTIONS];
-    double plate_stress;                  /* Pa at the end (0 without compaction) */
+    double plate_stress;                  /* Pa at the end of compaction (0 without) */
+    double bed_height_loaded;             /* m, under the plate before unloading (0 without) */
+    double porosity_loaded;
     uint64_t steps;
     double sim_time;                      /* s */
     double dt, t_rayleigh;                /* s */

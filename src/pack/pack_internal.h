@@ -33,9 +33,16 @@ int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *t
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err);
 /* Compaction: a disc plate placed on the highest particle, servo-held at
  * o->compaction_stress until the stress is within the tolerance and the bed
- * settled (pack_pour's step 4).  The plate stays in the world. */
+ * settled (pack_pour's step 4).  The plate stays in the world; *plate_id
+ * (may be NULL) is its wall id. */
 int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
-                 double *plate_stress, uint64_t *steps, core_error *err);
+                 double *plate_stress, int *plate_id, uint64_t *steps, core_error *err);
+/* Unloading: the plate's servo target set to 0, so it rises until it no
+ * longer presses, and the bed settles (plate stress below the tolerance
+ * times the compaction stress, v_eq below settle_speed); fails after
+ * max_time simulated seconds. */
+int pack_unload(dem_world *w, const pack_pour_options *o, int plate_id, uint64_t *steps,
+                core_error *err);
 /* The end of a pour: sim_time, bed height, porosity, layer porosities and
  * their COV, the final spheres, ANNP and coordination into res. */
 int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,

@@ -262,7 +262,7 @@ int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *t
 }
 
 int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
-                 double *plate_stress, uint64_t *steps, core_error *err)
+                 double *plate_stress, int *plate_id, uint64_t *steps, core_error *err)
 {
     const double R = 0.5 * o->container_diameter;
     double target = o->compaction_stress * M_PI * R * R;
@@ -302,6 +302,8 @@ int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax,
     int pid, rc;
     if ((rc = dem_world_add_wall(w, &plate, &pid, err)))
         return rc;
+    if (plate_id)
+        *plate_id = pid;
     double t0 = dem_world_get_time(w);
     uint64_t every = o->settle_every ? o->settle_every : 1000;
     for (;;) {
@@ -327,6 +329,38 @@ int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax,
                                   "compaction did not reach %g Pa within %g s (plate stress %g "
                                   "Pa, v_eq %.3g m/s)",
                                   o->compaction_stress, o->max_time, fc / (M_PI * R * R), v);
+    }
+}
+
+int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps,
+                core_error *err)
+{
+    const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
+    int rc = dem_world_set_wall_target(w, pid, 0.0, err);
+    if (rc)
+        return rc;
+    double t0 = dem_world_get_time(w);
+    uint64_t every = o->settle_every ? o->settle_every : 1000;
+    for (;;) {
+        if (pack_stop_requested(&o->monitor))
+            return core_error_set(err, CORE_EINTR, "stopped on request");
+        if ((rc = dem_world_step(w, every, err)))
+            return rc;
+        *steps += every;
+        double f[3], z;
+        dem_world_get_wall(w, pid, f, &z, NULL);
+        double t = dem_world_get_time(w);
+        series(&o->monitor, "plate_force", t, f[2]);
+        series(&o->monitor, "plate_z", t, -z);
+        double v = pack_veq(w);
+        if (t - t0 >= o->settle_tmin && f[2] / area < o->stress_tolerance * o->compaction_stress &&
+            v < o->settle_speed)
+            return CORE_OK;
+        if (t - t0 > o->max_time)
+            return core_error_set(err, CORE_EFAIL,
+                                  "unloading did not settle within %g s (plate stress %g Pa, "
+                                  "v_eq %.3g m/s)",
+                                  o->max_time, f[2] / area, v);
     }
 }
 
@@ -456,10 +490,20 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     res->bed_height_poured = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
     res->porosity_poured = 1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_poured);
 
-    /* Compaction: a disc plate from above, servo-held at the target force. */
+    /* Compaction: a disc plate from above, servo-held at the target force;
+     * then, when asked, unloading: the plate lifted until it no longer
+     * presses and the bed settled again (its elastic rebound). */
+    int pid = -1;
     if (o.compaction_stress > 0 &&
-        (rc = pack_compact(w, &o, mid, rmax, p->density, &res->plate_stress, &steps, err)))
+        (rc = pack_compact(w, &o, mid, rmax, p->density, &res->plate_stress, &pid, &steps, err)))
         goto out;
+    if (o.compaction_stress > 0 && o.unload) {
+        res->bed_height_loaded = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+        res->porosity_loaded =
+            1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_loaded);
+        if ((rc = pack_unload(w, &o, pid, &steps, err)))
+            goto out;
+    }
     if (o.monitor.progress)
         o.monitor.progress(o.monitor.ctx, 1.0);
 

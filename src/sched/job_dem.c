@@ -76,6 +76,8 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     d.compaction_stress = 1e3 * stress_kpa * sf;
     d.plate_speed = num(root, "compaction.plate_speed", d.plate_speed);
     d.stress_tolerance = num(root, "compaction.tolerance", d.stress_tolerance);
+    const io_node *unload = io_path_get(root, "compaction.unload");
+    d.unload = unload && unload->bval;
     d.layers = (int)num(root, "measure.layers", d.layers);
     d.annp_gap = 1e-3 * num(root, "measure.annp_gap", 1e3 * d.annp_gap);
     d.seed = ctx->seed;
@@ -241,6 +243,11 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
     M("annp", r->annp, "1");
     M("coordination", r->coordination, "1");
     M("plate_stress", r->plate_stress, "Pa");
+    if (r->bed_height_loaded > 0) {
+        M("bed_height_loaded", r->bed_height_loaded, "m");
+        M("porosity_loaded", r->porosity_loaded, "1");
+        M("rebound", 100.0 * (r->bed_height - r->bed_height_loaded) / r->bed_height_loaded, "%");
+    }
     M("particles", (double)r->n, "1");
     M("mass", r->mass_kg, "kg");
     M("steps", (double)r->steps, "1");

@@ -276,6 +276,42 @@ TEST(compaction_lowers_the_bed)
     pack_pour_result_free(&dense);
 }
 
+TEST(unloading_lifts_the_plate_and_the_bed_rebounds_a_little)
+{
+    /* The same pour compacted twice, once with unloading: the loaded state
+     * of the second is the first's end, and without the plate the bed
+     * springs back elastically (2.2 % here, at 4e-4 of E: most of this
+     * soft bed's compaction is elastic) but stays below its poured height. */
+    psd p = mono(4.0);
+    pack_pour_options o = PACK_POUR_OPTIONS_INIT;
+    pack_pour_result loaded, unloaded;
+    core_error e;
+    o.container_diameter = 0.03;
+    o.compaction_stress = 2000.0;
+    double mass = 300 * 2500 * 4.0 / 3.0 * M_PI * 8e-9;
+    int rc = pack_pour(&p, mass, &o, &loaded, &e);
+    CHECK_MSG(rc == CORE_OK, "compaction: %s", e.msg);
+    o.unload = 1;
+    int rc2 = pack_pour(&p, mass, &o, &unloaded, &e);
+    CHECK_MSG(rc2 == CORE_OK, "unloading: %s", e.msg);
+    if (rc == CORE_OK && rc2 == CORE_OK) {
+        CHECK_EQ_INT(loaded.bed_height_loaded == 0.0, 1); /* not unloaded */
+        CHECK_NEAR(unloaded.bed_height_loaded, loaded.bed_height, 1e-12);
+        CHECK_NEAR(unloaded.porosity_loaded, loaded.porosity, 1e-12);
+        CHECK(unloaded.bed_height > unloaded.bed_height_loaded);
+        CHECK(unloaded.bed_height < 1.05 * unloaded.bed_height_loaded);
+        CHECK(unloaded.bed_height < unloaded.bed_height_poured);
+        CHECK(unloaded.porosity > unloaded.porosity_loaded);
+        CHECK(unloaded.steps > loaded.steps);
+        fprintf(stderr, "loaded %.6f m, unloaded %.6f m (rebound %.3f %%), poured %.6f m\n",
+                unloaded.bed_height_loaded, unloaded.bed_height,
+                100 * (unloaded.bed_height / unloaded.bed_height_loaded - 1),
+                unloaded.bed_height_poured);
+    }
+    pack_pour_result_free(&loaded);
+    pack_pour_result_free(&unloaded);
+}
+
 TEST(sft_heights_rise_with_each_skeleton_fraction_and_give_a_separation_point)
 {
     /* A small gap-graded soil: two coarse skeleton fractions and a fine
