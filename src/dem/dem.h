@@ -73,9 +73,11 @@ typedef struct dem_options {
     int periodic[3];          /* periodic axes */
     double box_lo[3], box_hi[3]; /* the periodic box (only the periodic axes are used) */
     int threads;              /* OpenMP threads, 0 = the OpenMP default */
+    int no_rotation;          /* 1: the spheres only translate (their spins stay zero: an
+                                 infinite rolling and twisting resistance), a fidelity knob */
 } dem_options;
 #define DEM_OPTIONS_INIT                                                                           \
-    {{0.0, 0.0, -9.81}, 0.0, 0.2, 0.0, 2.0, 0.4, 1000, 0, NULL, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0}
+    {{0.0, 0.0, -9.81}, 0.0, 0.2, 0.0, 2.0, 0.4, 1000, 0, NULL, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0, 0}
 
 /* ---- walls -------------------------------------------------------------- */
 

@@ -200,7 +200,9 @@ static void set_mass(dem_world *w, size_t i)
     double m = (4.0 / 3.0) * M_PI * r * r * r * w->mat[w->mat_of[i]].density;
     w->m[i] = m;
     w->inv_m[i] = 1.0 / m;
-    w->inv_I[i] = 1.0 / (0.4 * m * r * r); /* solid sphere I = 2/5 m r^2 */
+    /* solid sphere I = 2/5 m r^2; without rotation an infinite inertia: the
+     * torques act on nothing and the spins stay what they are (zero) */
+    w->inv_I[i] = w->opt.no_rotation ? 0.0 : 1.0 / (0.4 * m * r * r);
 }
 
 int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int material,
@@ -264,7 +266,7 @@ int dem_world_set_velocity(dem_world *w, uint64_t id, const double v[3], const d
         for (int k = 0; k < 3; k++) {
             if (v)
                 w->v[i][k] = v[k];
-            if (omega)
+            if (omega && !w->opt.no_rotation)
                 w->w[i][k] = omega[k];
         }
         w->forces_valid = 0;

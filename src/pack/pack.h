@@ -172,10 +172,11 @@ typedef struct pack_pour_options {
                                    refused above the engine's safe limit */
     int unload;                 /* after compaction, lift the plate (servo target 0) and let the
                                    bed settle: the results are those of the unloaded bed */
+    int no_rotation;            /* the engine's no_rotation: spheres only translate */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
     {DEM_MATERIAL_INIT, 0.1, 0.3, 1e-3, 0.3, 1000, 30.0, 0.0, 0.1, 0.05, 0.2, 0.4, 4, 0.002, 1, 0, \
-     0, PACK_MONITOR_INIT, 0.0, 0}
+     0, PACK_MONITOR_INIT, 0.0, 0, 0}
 
 #define PACK_MAX_LAYERS 32
 

@@ -71,6 +71,8 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     d.dt = num(root, "dem.dt", 0.0);
     d.overlap_limit = num(root, "dem.overlap_limit", d.overlap_limit);
     d.threads = (int)num(root, "dem.threads", 1);
+    const io_node *rot = io_path_get(root, "dem.rotation");
+    d.no_rotation = rot && !rot->bval;
     d.monitor.frame_every = num(root, "output.frame_every", 0.0);
     double stress_kpa = num(root, "compaction.stress", 0.0);
     d.compaction_stress = 1e3 * stress_kpa * sf;

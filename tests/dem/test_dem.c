@@ -374,6 +374,46 @@ TEST(servo_plate_on_many_grains_settles_on_its_target)
     dem_world_destroy(w);
 }
 
+/* The no_rotation knob: an oblique impact on the floor spins the sphere up
+ * through friction; without rotation the spin stays exactly zero, the
+ * friction then only brakes the sliding, and more of the tangential speed
+ * is lost (a rolling sphere keeps 5/7 of it). */
+TEST(without_rotation_an_oblique_impact_leaves_the_spin_zero)
+{
+    double vt[2], spin[2];
+    for (int nr = 0; nr < 2; nr++) {
+        dem_options o = DEM_OPTIONS_INIT;
+        o.energy_check = 0;
+        o.no_rotation = nr;
+        o.gravity[2] = 0.0;
+        dem_material m = DEM_MATERIAL_INIT;
+        m.friction = 0.5;
+        dem_world *w = world(&o, &m);
+        core_error e;
+        dem_wall_spec fl = DEM_WALL_SPEC_INIT;
+        CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+        double x[3] = {0, 0, 0.0051}, v[3] = {1.0, 0, -0.5}, om[3] = {0, 3, 0};
+        uint64_t id;
+        CHECK(dem_world_add_particle(w, x, 0.005, 0, 0, &id, &e) == 0);
+        CHECK(dem_world_set_velocity(w, id, v, nr ? om : NULL, &e) == 0); /* ignored without rotation */
+        CHECK(dem_world_step(w, 2000, &e) == 0);
+        dem_particles p;
+        dem_world_get_particles(w, &p);
+        vt[nr] = p.v[0][0];
+        spin[nr] = p.omega[0][1];
+        CHECK(p.v[0][2] > 0); /* it rebounded */
+        dem_energy en;
+        dem_world_get_energy(w, &en);
+        if (nr)
+            CHECK(en.kinetic_rot == 0.0);
+        dem_world_destroy(w);
+    }
+    CHECK(fabs(spin[0]) > 1.0);  /* rolling: omega ~ v_t / r */
+    CHECK(spin[1] == 0.0);
+    CHECK(vt[1] < vt[0]);        /* sliding loses more of v_t */
+    CHECK(vt[1] > 0.0);
+}
+
 /* ---- observables --------------------------------------------------------- */
 
 TEST(solid_fraction_profile_integrates_to_the_solid_volume)
