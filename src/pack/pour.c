@@ -262,6 +262,49 @@ int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *t
     return rc;
 }
 
+/* Step with the servo plate pid holding `target` Pa until the plate stress
+ * is within the tolerance (a fraction of the compaction stress) and the bed
+ * has settled; the plate's force and position go to the series.  target 0:
+ * unloading. */
+static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double target,
+                      double *plate_stress, uint64_t *steps, core_error *err)
+{
+    const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
+    const double tol = o->stress_tolerance * o->compaction_stress;
+    double t0 = dem_world_get_time(w);
+    uint64_t every = o->settle_every ? o->settle_every : 1000;
+    for (;;) {
+        if (pack_stop_requested(&o->monitor))
+            return core_error_set(err, CORE_EINTR, "stopped on request");
+        int rc = dem_world_step(w, every, err);
+        if (rc)
+            return rc;
+        *steps += every;
+        double f[3], z;
+        dem_world_get_wall(w, pid, f, &z, NULL);
+        double fc = f[2]; /* particles push the plate up: +z */
+        double t = dem_world_get_time(w);
+        series(&o->monitor, "plate_force", t, fc);
+        series(&o->monitor, "plate_z", t, -z); /* position along -z normal: z = -(p.n) */
+        double v = pack_veq(w);
+        if (t - t0 >= o->settle_tmin && fabs(fc / area - target) < tol && v < o->settle_speed) {
+            *plate_stress = fc / area;
+            return CORE_OK;
+        }
+        if (t - t0 > o->max_time) {
+            if (target > 0)
+                return core_error_set(err, CORE_EFAIL,
+                                      "compaction did not reach %g Pa within %g s (plate stress %g "
+                                      "Pa, v_eq %.3g m/s)",
+                                      target, o->max_time, fc / area, v);
+            return core_error_set(err, CORE_EFAIL,
+                                  "unloading did not settle within %g s (plate stress %g Pa, "
+                                  "v_eq %.3g m/s)",
+                                  o->max_time, fc / area, v);
+        }
+    }
+}
+
 int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
                  double *plate_stress, int *plate_id, uint64_t *steps, core_error *err)
 {
@@ -305,64 +348,15 @@ int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax,
         return rc;
     if (plate_id)
         *plate_id = pid;
-    double t0 = dem_world_get_time(w);
-    uint64_t every = o->settle_every ? o->settle_every : 1000;
-    for (;;) {
-        if (pack_stop_requested(&o->monitor))
-            return core_error_set(err, CORE_EINTR, "stopped on request");
-        if ((rc = dem_world_step(w, every, err)))
-            return rc;
-        *steps += every;
-        double f[3], z;
-        dem_world_get_wall(w, pid, f, &z, NULL);
-        double fc = f[2]; /* particles push the plate up: +z */
-        double t = dem_world_get_time(w);
-        series(&o->monitor, "plate_force", t, fc);
-        series(&o->monitor, "plate_z", t, -z); /* position along -z normal: z = -(p.n) */
-        double v = pack_veq(w);
-        if (t - t0 >= o->settle_tmin && fabs(fc - target) < o->stress_tolerance * target &&
-            v < o->settle_speed) {
-            *plate_stress = fc / (M_PI * R * R);
-            return CORE_OK;
-        }
-        if (t - t0 > o->max_time)
-            return core_error_set(err, CORE_EFAIL,
-                                  "compaction did not reach %g Pa within %g s (plate stress %g "
-                                  "Pa, v_eq %.3g m/s)",
-                                  o->compaction_stress, o->max_time, fc / (M_PI * R * R), v);
-    }
+    return hold_plate(w, o, pid, o->compaction_stress, plate_stress, steps, err);
 }
 
 int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps,
                 core_error *err)
 {
-    const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
     int rc = dem_world_set_wall_target(w, pid, 0.0, err);
-    if (rc)
-        return rc;
-    double t0 = dem_world_get_time(w);
-    uint64_t every = o->settle_every ? o->settle_every : 1000;
-    for (;;) {
-        if (pack_stop_requested(&o->monitor))
-            return core_error_set(err, CORE_EINTR, "stopped on request");
-        if ((rc = dem_world_step(w, every, err)))
-            return rc;
-        *steps += every;
-        double f[3], z;
-        dem_world_get_wall(w, pid, f, &z, NULL);
-        double t = dem_world_get_time(w);
-        series(&o->monitor, "plate_force", t, f[2]);
-        series(&o->monitor, "plate_z", t, -z);
-        double v = pack_veq(w);
-        if (t - t0 >= o->settle_tmin && f[2] / area < o->stress_tolerance * o->compaction_stress &&
-            v < o->settle_speed)
-            return CORE_OK;
-        if (t - t0 > o->max_time)
-            return core_error_set(err, CORE_EFAIL,
-                                  "unloading did not settle within %g s (plate stress %g Pa, "
-                                  "v_eq %.3g m/s)",
-                                  o->max_time, f[2] / area, v);
-    }
+    double stress;
+    return rc ? rc : hold_plate(w, o, pid, 0.0, &stress, steps, err);
 }
 
 int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
