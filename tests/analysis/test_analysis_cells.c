@@ -40,17 +40,24 @@ static void random_packing(an_packing *p, uint64_t seed, size_t n, int periodic)
     }
 }
 
-/* Run voro++ -r on p; fills vol[n]; 0 on success. */
-static int voro_volumes(const an_packing *p, int periodic, double *vol)
+/* p as voro++'s input, "id x y z r" lines, in the test's temporary folder. */
+static int write_voro_input(const an_packing *p, const char *name, char *path, size_t size)
 {
-    char in[1200], cmd[3000], outp[1300];
-    snprintf(in, sizeof in, "%s/pack%d.txt", th_tmp_dir(), periodic);
-    FILE *f = fopen(in, "w");
+    snprintf(path, size, "%s/%s", th_tmp_dir(), name);
+    FILE *f = fopen(path, "w");
     if (!f)
         return -1;
     for (size_t i = 0; i < p->n; i++)
         fprintf(f, "%zu %.17g %.17g %.17g %.17g\n", i + 1, p->x[i], p->y[i], p->z[i], p->r[i]);
-    fclose(f);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+/* Run voro++ -r on p; fills vol[n]; 0 on success. */
+static int voro_volumes(const an_packing *p, int periodic, double *vol)
+{
+    char in[1200], cmd[3000], outp[1300];
+    if (write_voro_input(p, periodic ? "pack1.txt" : "pack0.txt", in, sizeof in))
+        return -1;
     snprintf(cmd, sizeof cmd, "voro++ -r %s -c '%%i %%v' 0 1 0 1 0 1 '%s'", periodic ? "-p" : "",
              in);
     if (system(cmd) != 0)
@@ -139,13 +146,8 @@ static int voro_exact_volumes(const an_packing *p, int periodic, double *vol)
     return 1;
 #else
     char in[1200], cmd[3000];
-    snprintf(in, sizeof in, "%s/exact%d.txt", th_tmp_dir(), periodic);
-    FILE *f = fopen(in, "w");
-    if (!f)
+    if (write_voro_input(p, periodic ? "exact1.txt" : "exact0.txt", in, sizeof in))
         return -1;
-    for (size_t i = 0; i < p->n; i++)
-        fprintf(f, "%zu %.17g %.17g %.17g %.17g\n", i + 1, p->x[i], p->y[i], p->z[i], p->r[i]);
-    fclose(f);
     snprintf(cmd, sizeof cmd, "'%s' %s '%s'", SUFFSIM_VORO_EXACT, periodic ? "-p" : "", in);
     FILE *o = popen(cmd, "r");
     if (!o)
