@@ -63,7 +63,7 @@ static int voro_volumes(const an_packing *p, int periodic, double *vol)
     if (system(cmd) != 0)
         return -1;
     snprintf(outp, sizeof outp, "%s.vol", in);
-    f = fopen(outp, "r");
+    FILE *f = fopen(outp, "r");
     if (!f)
         return -1;
     size_t id;
