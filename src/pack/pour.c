@@ -194,17 +194,26 @@ out:
     return rc;
 }
 
+/* One block of settle_every steps between the checks of the settling and
+ * compaction loops, after a stop request is honoured. */
+static int step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
+{
+    uint64_t every = o->settle_every ? o->settle_every : 1000;
+    if (pack_stop_requested(&o->monitor))
+        return core_error_set(err, CORE_EINTR, "stopped on request");
+    int rc = dem_world_step(w, every, err);
+    if (!rc)
+        *steps += every;
+    return rc;
+}
+
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
 {
     double t0 = dem_world_get_time(w);
-    uint64_t every = o->settle_every ? o->settle_every : 1000;
     for (;;) {
-        if (pack_stop_requested(&o->monitor))
-            return core_error_set(err, CORE_EINTR, "stopped on request");
-        int rc = dem_world_step(w, every, err);
+        int rc = step_block(w, o, steps, err);
         if (rc)
             return rc;
-        *steps += every;
         double t = dem_world_get_time(w);
         double v = pack_veq(w);
         series(&o->monitor, "v_eq", t, v);
@@ -272,14 +281,10 @@ static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double 
     const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
     const double tol = o->stress_tolerance * o->compaction_stress;
     double t0 = dem_world_get_time(w);
-    uint64_t every = o->settle_every ? o->settle_every : 1000;
     for (;;) {
-        if (pack_stop_requested(&o->monitor))
-            return core_error_set(err, CORE_EINTR, "stopped on request");
-        int rc = dem_world_step(w, every, err);
+        int rc = step_block(w, o, steps, err);
         if (rc)
             return rc;
-        *steps += every;
         double f[3], z;
         dem_world_get_wall(w, pid, f, &z, NULL);
         double fc = f[2]; /* particles push the plate up: +z */

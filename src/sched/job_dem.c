@@ -219,11 +219,14 @@ int jd_frame(sched_sink *sink, const pack_spheres *s, double time, uint64_t step
         pos[3 * i + 1] = s->y[i];
         pos[3 * i + 2] = s->z[i];
     }
-    int periodic = s->periodic[0] || s->periodic[1] || s->periodic[2];
+    /* the packing's box: periodic, or the spheres' bounding box that
+     * pack_spheres_of_world (or the lattice) already holds */
     double box[6] = {s->box_lo[0], s->box_lo[1], s->box_lo[2],
                      s->box_hi[0], s->box_hi[1], s->box_hi[2]};
+    int has_box = s->box_hi[0] > s->box_lo[0] && s->box_hi[1] > s->box_lo[1] &&
+                  s->box_hi[2] > s->box_lo[2];
     sched_frame f = {time, s->n, pos, s->r, s->fraction, NULL, NULL, step, NULL,
-                     periodic ? box : NULL, s->periodic};
+                     has_box ? box : NULL, s->periodic};
     int rc = sched_sink_frame(sink, &f);
     core_free(pos);
     return rc;
