@@ -5,7 +5,7 @@
  * kLaws below).
  *
  * Sources: LIGGGHTS-PUBLIC 3.8 src/normal_model_hertz.h,
- * tangential_model_history.h, rolling_model_epsd2.h; the formulas are also
+ * tangential_model_history.h, rolling_model_epsd2.h, cohesion_model_sjkr.h; the formulas are also
  * written out in /work/shared/reference/dem-benchmarks.md.  Di Renzo &
  * Di Maio (2004, Chem. Eng. Sci. 59) for Hertz-Mindlin; Iwashita & Oda
  * (1998) and Ai et al. (2011, Powder Technol. 206) for epsd2.
@@ -37,7 +37,14 @@ static inline __attribute__((always_inline)) void hertz_history_eval(const dem_c
     /* normal: F_n = k_n d - gamma_n v_n, v_n = v_rel . n (negative approaching);
      * an attractive F_n is not clipped (LIGGGHTS default). */
     const double vn = dem_dot(in->vr, n);
-    const double Fn = kn * delta - gn * vn;
+    double Fn = kn * delta - gn * vn;
+    /* SJKR cohesion (LIGGGHTS cohesion_model_sjkr.h; the `1` cohesion flag
+     * of LIGGGHTS 2.x `pair_style gran/hertz/history 1 1`, which the
+     * thesis's scripts ran, appendix B.1): an attraction k_c A over the
+     * area of the overlap's intersection circle.  It enters the Coulomb
+     * limit below, as the total normal force does in LIGGGHTS. */
+    if (pp->coh > 0.0)
+        Fn -= pp->coh * dem_sjkr_area(in->ri, in->rj, delta);
 
     /* tangential relative velocity at the contact: v_t - (r_i w_i + r_j w_j) x n
      * (pair_gran.cpp / LAMMPS pair_gran_hooke_history.cpp) */

@@ -51,9 +51,15 @@ typedef struct dem_material {
     double restitution;      /* e in (0, 1] */
     double friction;         /* Coulomb mu >= 0 */
     double rolling_friction; /* epsd2 mu_r >= 0 (0 = no rolling resistance) */
+    double cohesion;         /* SJKR cohesion energy density k_c >= 0, J/m^3 (LIGGGHTS
+                                `cohesion sjkr`: an attraction k_c A over the area A of the
+                                overlap's intersection circle); a pair uses sqrt(k_a k_b), so a
+                                wall material without cohesion has none with any particle */
 } dem_material;
 /* Table 4.1 of the thesis with E reduced to 5e6 Pa (dem-benchmarks.md). */
-#define DEM_MATERIAL_INIT {5e6, 0.3, 2500.0, 0.3, 0.1, 0.0}
+#define DEM_MATERIAL_INIT                                                                          \
+    {.youngs = 5e6, .poisson = 0.3, .density = 2500.0, .restitution = 0.3, .friction = 0.1,       \
+     .rolling_friction = 0.0, .cohesion = 0.0}
 
 /* ---- options ------------------------------------------------------------ */
 
@@ -77,7 +83,10 @@ typedef struct dem_options {
                                  infinite rolling and twisting resistance), a fidelity knob */
 } dem_options;
 #define DEM_OPTIONS_INIT                                                                           \
-    {{0.0, 0.0, -9.81}, 0.0, 0.2, 0.0, 2.0, 0.4, 1000, 0, NULL, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0, 0}
+    {.gravity = {0.0, 0.0, -9.81}, .dt = 0.0, .dt_fraction = 0.2, .skin = 0.0, .v_impact = 2.0,    \
+     .overlap_limit = 0.4, .energy_check = 1000, .allow_unsafe_dt = 0, .contact_law = NULL,       \
+     .periodic = {0, 0, 0}, .box_lo = {0, 0, 0}, .box_hi = {0, 0, 0}, .threads = 0,               \
+     .no_rotation = 0}
 
 /* ---- walls -------------------------------------------------------------- */
 
@@ -86,6 +95,16 @@ typedef enum dem_wall_motion {
     DEM_WALL_VELOCITY = 1, /* moves at a constant velocity */
     DEM_WALL_SERVO = 2     /* moves along its normal to hold a target force */
 } dem_wall_motion;
+
+/* Wall types (the registry of wall.c):
+ *   "plane"     a plane through point with unit normal into the particles; with
+ *               radius > 0 a disc (a plate) that touches only spheres whose centre
+ *               projects inside it;
+ *   "cylinder"  the inside of a vertical cylinder (axis through point, radius);
+ *   "tube"      a thin two-sided vertical tube: the shell of radius `radius` from
+ *               point[2] up to point[2] + length, touched from inside and outside
+ *               and at its rims (LIGGGHTS: a mesh/gran tube such as the thesis's
+ *               insertion_tube.stl, appendix B.1).  */
 
 typedef struct dem_wall_spec {
     const char *type;     /* registry name: "plane" (a plane or disc plate), "cylinder" */
@@ -99,9 +118,12 @@ typedef struct dem_wall_spec {
     double servo_gain;    /* m/s per N of force error; the engine uses less when the plate's
                              contacts (damping + stiffness dt) would make the loop oscillate */
     double servo_vmax;    /* servo speed limit, m/s */
+    double length;        /* tube: its length along the axis from point, m */
 } dem_wall_spec;
 #define DEM_WALL_SPEC_INIT                                                                         \
-    {"plane", {0, 0, 0}, {0, 0, 1}, 0.0, 0, DEM_WALL_FIXED, {0, 0, 0}, 0.0, 0.0, 0.0}
+    {.type = "plane", .point = {0, 0, 0}, .normal = {0, 0, 1}, .radius = 0.0, .material = 0,      \
+     .motion = DEM_WALL_FIXED, .velocity = {0, 0, 0}, .target_force = 0.0, .servo_gain = 0.0,     \
+     .servo_vmax = 0.0, .length = 0.0}
 
 /* ---- observer ----------------------------------------------------------- */
 
@@ -141,6 +163,14 @@ int dem_world_add_wall(dem_world *w, const dem_wall_spec *spec, int *id, core_er
 /* A new target force for a servo wall (unloading: 0 lifts the plate until
  * it no longer presses).  CORE_EINVAL for another wall or a negative force. */
 int dem_world_set_wall_target(dem_world *w, int id, double target_force, core_error *err);
+/* A new constant velocity for a wall that is not servo-driven (m/s; all zero:
+ * the wall stops and is fixed): a tube lifted, a plate driven down by
+ * displacement and then held.  CORE_EINVAL for a servo wall or no such wall. */
+int dem_world_set_wall_velocity(dem_world *w, int id, const double v[3], core_error *err);
+/* Remove wall id; the walls after it move down by one id, and so do their
+ * contact histories.  The number of walls is dem_world_wall_count. */
+int dem_world_remove_wall(dem_world *w, int id, core_error *err);
+int dem_world_wall_count(const dem_world *w);
 /* A particle at rest; returns its id in *id (may be NULL).  group is free for
  * the caller (e.g. the PSD fraction), used by the per-group observables. */
 int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int material,
@@ -219,7 +249,8 @@ void dem_world_state_hash(const dem_world *w, char hex[65]);
 typedef struct dem_energy {
     double kinetic_trans, kinetic_rot; /* J */
     double potential;                  /* -sum m g.x, J */
-    double elastic;                    /* Hertz (8/15) Y* sqrt(R*) d^(5/2) + tangential springs, J */
+    double elastic;                    /* Hertz (8/15) Y* sqrt(R*) d^(5/2) + tangential springs
+                                          - the work of the SJKR cohesion, J */
     double wall_work;                  /* work done on the particles by moving walls, J */
 } dem_energy;
 void dem_world_get_energy(const dem_world *w, dem_energy *e);

@@ -37,6 +37,7 @@ typedef struct dem_pair_props {
     double mu_r;   /* epsd2 rolling friction */
     double e;      /* restitution */
     double sqrt_st_sn; /* sqrt(S_t / S_n) = sqrt(4 G* / Y*) */
+    double coh;    /* SJKR cohesion energy density sqrt(k_a k_b), J/m^3 (0: none) */
 } dem_pair_props;
 
 typedef struct dem_wall {
@@ -60,6 +61,7 @@ typedef struct dem_contact_in {
     double wr[3];        /* r_i w_i + r_j w_j (wall: r_i w_i) */
     double wroll[3];     /* w_i - w_j (wall: w_i) */
     double reff, meff;
+    double ri, rj;       /* the radii (wall: rj = 0), for the cohesion's contact area */
     const dem_pair_props *pp;
     double dt;
 } dem_contact_in;
@@ -243,6 +245,23 @@ void dem_walls_move(dem_world *w, double dt);
 static inline const dem_pair_props *dem_pp(const dem_world *w, int a, int b)
 {
     return &w->pp[a][b];
+}
+
+/* The area of the circle in which two overlapping spheres' surfaces cut
+ * (rj > 0) or in which a plane cuts a sphere (rj = 0), for an overlap
+ * delta: LIGGGHTS cohesion_model_sjkr.h, A = -pi/4 (r-ri-rj)(r+ri-rj)
+ * (r-ri+rj)(r+ri+rj) / r^2 at centre distance r = ri + rj - delta, written
+ * with delta as a factor so that it has no cancellation; the plane's
+ * pi (ri^2 - h^2) = pi delta (2 ri - delta). */
+static inline double dem_sjkr_area(double ri, double rj, double delta)
+{
+    if (!(delta > 0.0))
+        return 0.0;
+    if (rj > 0.0) {
+        const double r = ri + rj - delta;
+        return 0.25 * M_PI * delta * (r + ri - rj) * (r - ri + rj) * (r + ri + rj) / (r * r);
+    }
+    return M_PI * delta * (2.0 * ri - delta);
 }
 
 /* Hertz energy of an overlap d: integral of (4/3) Y* sqrt(R*) d^(3/2) */

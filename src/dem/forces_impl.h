@@ -62,6 +62,8 @@ static inline __attribute__((always_inline)) int DEM_CAT(DEM_FORCES_NAME, _pair)
     }
     in.reff = w->r[i] * w->r[j] / cut;
     in.meff = w->m[i] * w->m[j] / (w->m[i] + w->m[j]);
+    in.ri = w->r[i];
+    in.rj = w->r[j];
     in.pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
     in.dt = w->dt;
     DEM_EVAL(&in, w->hist[p], rolling ? w->rhist[p] : NULL, out);
@@ -199,6 +201,8 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 }
                 in.reff = ri;
                 in.meff = w->m[i];
+                in.ri = ri;
+                in.rj = 0.0;
                 in.pp = &w->pp[w->mat_of[i]][wl->spec.material];
                 in.dt = dt;
                 dem_contact_out out;

@@ -9,6 +9,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The work of the SJKR attraction over an overlap delta, k_c times the
+ * integral of the intersection area from 0 to delta (Simpson's rule: the
+ * area is a cubic in delta for a plane and nearly one for a pair). */
+static double cohesion_energy(const dem_pair_props *pp, double ri, double rj, double delta)
+{
+    if (!(pp->coh > 0.0))
+        return 0.0;
+    return pp->coh * delta / 6.0 *
+           (4.0 * dem_sjkr_area(ri, rj, 0.5 * delta) + dem_sjkr_area(ri, rj, delta));
+}
+
 void dem_world_get_energy(const dem_world *w, dem_energy *e)
 {
     memset(e, 0, sizeof *e);
@@ -32,7 +43,8 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
         const dem_pair_props *pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
         double reff = w->r[i] * w->r[j] / cut;
         e->elastic += dem_hertz_energy(pp->Y, reff, delta) +
-                      4.0 * pp->G * sqrt(reff * delta) * dem_dot(w->hist[p], w->hist[p]);
+                      4.0 * pp->G * sqrt(reff * delta) * dem_dot(w->hist[p], w->hist[p]) -
+                      cohesion_energy(pp, w->r[i], w->r[j], delta);
     }
     for (size_t i = 0; i < w->n; i++)
         for (int k = 0; k < w->nwalls; k++) {
@@ -44,7 +56,8 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
             const dem_pair_props *pp = &w->pp[w->mat_of[i]][wl->spec.material];
             const double *h = w->whist[i * (size_t)w->wstride + k];
             e->elastic += dem_hertz_energy(pp->Y, w->r[i], delta) +
-                          4.0 * pp->G * sqrt(w->r[i] * delta) * dem_dot(h, h);
+                          4.0 * pp->G * sqrt(w->r[i] * delta) * dem_dot(h, h) -
+                          cohesion_energy(pp, w->r[i], 0.0, delta);
         }
     for (int k = 0; k < w->nwalls; k++)
         e->wall_work += w->walls[k].work;

@@ -9,6 +9,7 @@
  */
 #include "dem_internal.h"
 
+#include <stdio.h>
 #include <string.h>
 
 /* The servo's loop gain per step, g (gamma + S dt): below 1, see below. */
@@ -73,10 +74,61 @@ static int cylinder_overlap(const dem_wall *wl, const double x[3], double r, dou
     return 1;
 }
 
+static int tube_check(const dem_wall_spec *s, core_error *err)
+{
+    if (!(s->radius > 0.0) || !(s->length > 0.0))
+        return core_error_set(err, CORE_EINVAL,
+                              "tube wall: radius and length must be > 0 (found %g and %g m)",
+                              s->radius, s->length);
+    if (s->normal[0] != 0.0 || s->normal[1] != 0.0 || !(s->normal[2] > 0.0))
+        return core_error_set(err, CORE_EINVAL,
+                              "tube wall: only a vertical axis (0, 0, 1) is supported");
+    if (s->motion == DEM_WALL_SERVO)
+        return core_error_set(err, CORE_EINVAL, "tube wall: servo motion is for plates");
+    return CORE_OK;
+}
+
+/* A thin two-sided tube: the sphere against the nearest point of the shell
+ * segment rho = R, z0 <= z <= z0 + length (in the sphere's meridian
+ * plane), which covers the inner face, the outer face and the two rims. */
+static int tube_overlap(const dem_wall *wl, const double x[3], double r, double *delta, double n[3])
+{
+    double dx = x[0] - wl->p[0], dy = x[1] - wl->p[1];
+    double rho = sqrt(dx * dx + dy * dy);
+    double z0 = wl->p[2], z1 = z0 + wl->spec.length;
+    double zc = x[2] < z0 ? z0 : x[2] > z1 ? z1 : x[2];
+    double er0 = rho > 0.0 ? dx / rho : 1.0, er1 = rho > 0.0 ? dy / rho : 0.0;
+    double dr = rho - wl->spec.radius, dz = x[2] - zc;
+    double d = sqrt(dr * dr + dz * dz);
+    if (!(d < r))
+        return 0;
+    *delta = r - d;
+    if (d > 0.0) {
+        n[0] = dr / d * er0;
+        n[1] = dr / d * er1;
+        n[2] = dz / d;
+    } else { /* the centre on the shell itself: push it inwards */
+        n[0] = -er0;
+        n[1] = -er1;
+        n[2] = 0.0;
+    }
+    return 1;
+}
+
 static const dem_wall_type kWallTypes[] = {
     {"plane", plane_check, plane_overlap},
     {"cylinder", cylinder_check, cylinder_overlap},
+    {"tube", tube_check, tube_overlap},
 };
+
+/* "plane, cylinder, tube" for messages. */
+static void wall_type_names(char *buf, size_t len)
+{
+    size_t at = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < sizeof kWallTypes / sizeof *kWallTypes && at < len; i++)
+        at += (size_t)snprintf(buf + at, len - at, "%s%s", i ? ", " : "", kWallTypes[i].name);
+}
 
 const dem_wall_type *dem_wall_type_find(const char *name, int *index)
 {
@@ -97,9 +149,12 @@ const dem_wall_type *dem_wall_type_get(int index)
 int dem_world_add_wall(dem_world *w, const dem_wall_spec *spec, int *id, core_error *err)
 {
     int type;
-    if (!dem_wall_type_find(spec->type, &type))
-        return core_error_set(err, CORE_EINVAL, "unknown wall type '%s' (known: plane, cylinder)",
-                              spec->type ? spec->type : "(null)");
+    if (!dem_wall_type_find(spec->type, &type)) {
+        char known[128];
+        wall_type_names(known, sizeof known);
+        return core_error_set(err, CORE_EINVAL, "unknown wall type '%s' (known: %s)",
+                              spec->type ? spec->type : "(null)", known);
+    }
     if (w->nwalls >= DEM_MAX_WALLS)
         return core_error_set(err, CORE_ERANGE, "at most %d walls", DEM_MAX_WALLS);
     if (spec->material < 0 || spec->material >= w->nmat)
@@ -190,4 +245,48 @@ int dem_world_get_wall(const dem_world *w, int id, double force[3], double *posi
     if (position)
         *position = dem_dot(wl->p, wl->n);
     return CORE_OK;
+}
+
+int dem_world_set_wall_velocity(dem_world *w, int id, const double v[3], core_error *err)
+{
+    if (id < 0 || id >= w->nwalls)
+        return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
+    dem_wall *wl = &w->walls[id];
+    if (wl->spec.motion == DEM_WALL_SERVO)
+        return core_error_set(err, CORE_EINVAL, "wall %d is servo-controlled", id);
+    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
+        return core_error_set(err, CORE_EINVAL, "wall velocity must be finite");
+    int moving = v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0;
+    wl->spec.motion = moving ? DEM_WALL_VELOCITY : DEM_WALL_FIXED;
+    for (int k = 0; k < 3; k++)
+        wl->v[k] = wl->spec.velocity[k] = v[k];
+    return CORE_OK;
+}
+
+int dem_world_remove_wall(dem_world *w, int id, core_error *err)
+{
+    if (id < 0 || id >= w->nwalls)
+        return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
+    memmove(&w->walls[id], &w->walls[id + 1], (size_t)(w->nwalls - id - 1) * sizeof *w->walls);
+    w->nwalls--;
+    /* every particle's wall histories move down with their walls */
+    const size_t ws = (size_t)w->wstride;
+    for (size_t i = 0; i < w->n; i++) {
+        double(*h)[3] = &w->whist[i * ws], (*rh)[3] = &w->wrhist[i * ws];
+        for (int k = id; k < w->nwalls; k++) {
+            memcpy(h[k], h[k + 1], sizeof h[k]);
+            memcpy(rh[k], rh[k + 1], sizeof rh[k]);
+        }
+        memset(h[w->nwalls], 0, sizeof h[w->nwalls]);
+        memset(rh[w->nwalls], 0, sizeof rh[w->nwalls]);
+    }
+    w->forces_valid = 0;
+    w->ts_dirty = 1;
+    w->e_ref_set = 0;
+    return CORE_OK;
+}
+
+int dem_world_wall_count(const dem_world *w)
+{
+    return w->nwalls;
 }

@@ -96,6 +96,7 @@ void dem_pair_props_update(dem_world *w)
                 p->mu = 0.5 * (A->friction + B->friction);
                 p->mu_r = 0.5 * (A->rolling_friction + B->rolling_friction);
             }
+            p->coh = sqrt(A->cohesion * B->cohesion);
             p->beta = beta_of(p->e);
             p->sqrt_st_sn = sqrt(4.0 * p->G / p->Y);
             if (p->mu_r > 0.0)
@@ -117,6 +118,10 @@ static int material_check(const dem_material *m, core_error *err)
                               m->restitution);
     if (!(m->friction >= 0.0 && m->rolling_friction >= 0.0))
         return core_error_set(err, CORE_EINVAL, "material: friction coefficients must be >= 0");
+    if (!(m->cohesion >= 0.0 && isfinite(m->cohesion)))
+        return core_error_set(err, CORE_EINVAL,
+                              "material: the cohesion energy density must be >= 0 (found %g J/m^3)",
+                              m->cohesion);
     return CORE_OK;
 }
 

@@ -617,3 +617,183 @@ TEST(wall_added_after_particles_keeps_their_wall_history)
     CHECK(dem_world_step(w, 20, &e) == 0);
     dem_world_destroy(w);
 }
+
+/* ---- cohesion, the tube, wall velocity and removal ----------------------- */
+
+TEST(sjkr_cohesion_subtracts_k_times_the_intersection_area)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.cohesion = 3e5;
+    dem_world *w = world(&o, &m);
+    core_error e;
+    const double r1 = 0.002, r2 = 0.001, delta = 2e-5, d = r1 + r2 - delta;
+    double a[3] = {0, 0, d}, b[3] = {0, 0, 0};
+    CHECK(dem_world_add_particle(w, a, r1, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, b, r2, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 0, &e) == 0);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    double Y = 5e6 / (2 * (1 - 0.09)), reff = r1 * r2 / (r1 + r2);
+    double Fh = (4.0 / 3.0) * Y * sqrt(reff * delta) * delta;
+    /* the circle where the two surfaces cut: a^2 = r1^2 - x^2 with x the
+     * distance of its plane from the centre of sphere 1 */
+    double x = (d * d + r1 * r1 - r2 * r2) / (2 * d);
+    double Fc = 3e5 * M_PI * (r1 * r1 - x * x);
+    size_t top = p.x[0][2] > p.x[1][2] ? 0 : 1;
+    CHECK(Fc > 0.05 * Fh); /* the case tests something */
+    CHECK_NEAR(p.force[top][2], Fh - Fc, 1e-9 * Fh);
+    dem_world_destroy(w);
+}
+
+TEST(sjkr_cohesion_conserves_energy_without_damping)
+{
+    /* e = 1, no friction: a sphere bouncing on a cohesive one keeps its
+     * kinetic + Hertz - cohesive energy; it is caught in the well */
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.restitution = 1.0;
+    m.friction = 0.0;
+    m.cohesion = 2e5;
+    o.dt = 1e-5; /* a fifth of the default: the cohesive well (a negative
+                    stiffness 2 pi R* k_c) wants it resolved */
+    dem_world *w = world(&o, &m);
+    core_error e;
+    double a[3] = {0, 0, 0.0041}, b[3] = {0, 0, 0};
+    uint64_t ia;
+    CHECK(dem_world_add_particle(w, a, 0.002, 0, 0, &ia, &e) == 0);
+    CHECK(dem_world_add_particle(w, b, 0.002, 0, 0, NULL, &e) == 0);
+    double v[3] = {0, 0, -0.2};
+    CHECK(dem_world_set_velocity(w, ia, v, NULL, &e) == 0);
+    dem_energy e0, e1;
+    dem_world_get_energy(w, &e0);
+    double E0 = e0.kinetic_trans + e0.elastic, emin = INFINITY;
+    for (int k = 0; k < 400; k++) {
+        CHECK(dem_world_step(w, 10, &e) == 0);
+        dem_world_get_energy(w, &e1);
+        emin = fmin(emin, e1.elastic);
+        double E1 = e1.kinetic_trans + e1.kinetic_rot + e1.elastic;
+        CHECK_NEAR(E1, E0, 2e-3 * E0);
+    }
+    CHECK(emin < -1e-9); /* the cohesive well was entered */
+    dem_world_destroy(w);
+}
+
+TEST(tube_wall_pushes_from_inside_outside_and_at_its_rim)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0;
+    dem_world *w = world(&o, NULL);
+    core_error e;
+    dem_wall_spec t = DEM_WALL_SPEC_INIT;
+    t.type = "tube";
+    t.radius = 0.03;
+    t.length = 0.1;
+    t.point[2] = 0.05;
+    CHECK(dem_world_add_wall(w, &t, NULL, &e) == 0);
+    const double r = 0.002, d = 1e-5;
+    double in[3] = {0.03 - r + d, 0, 0.1}, out[3] = {0, 0.03 + r - d, 0.1};
+    double rim[3] = {0.03, 0, 0.05 - r + d}, free_[3] = {0, 0, 0.1};
+    CHECK(dem_world_add_particle(w, in, r, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, out, r, 0, 1, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, rim, r, 0, 2, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, free_, r, 0, 3, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 0, &e) == 0);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    double F = (4.0 / 3.0) * (5e6 / (2 * (1 - 0.09))) * sqrt(r * d) * d;
+    for (size_t i = 0; i < p.n; i++) {
+        switch (p.group[i]) {
+        case 0: CHECK_NEAR(p.force[i][0], -F, 1e-9 * F); break; /* towards the axis */
+        case 1: CHECK_NEAR(p.force[i][1], F, 1e-9 * F); break;  /* away from it */
+        case 2: CHECK_NEAR(p.force[i][2], -F, 1e-9 * F); break; /* below the rim: down */
+        default: CHECK(p.force[i][0] == 0 && p.force[i][1] == 0 && p.force[i][2] == 0);
+        }
+    }
+    t.length = 0;
+    CHECK_EQ_INT(dem_world_add_wall(w, &t, NULL, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "length");
+    t.type = "funnel";
+    CHECK_EQ_INT(dem_world_add_wall(w, &t, NULL, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "known: plane, cylinder, tube");
+    dem_world_destroy(w);
+}
+
+TEST(a_lifted_tube_moves_at_its_speed_and_releases_its_column)
+{
+    dem_material m = DEM_MATERIAL_INIT;
+    m.youngs = 5e7;
+    dem_world *w = world(NULL, &m);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT, cyl = DEM_WALL_SPEC_INIT, t = DEM_WALL_SPEC_INIT;
+    cyl.type = "cylinder";
+    cyl.radius = 0.05;
+    t.type = "tube";
+    t.radius = 0.012;
+    t.length = 0.2;
+    int tid;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &cyl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &t, &tid, &e) == 0);
+    dem_insert_spec ins = {0};
+    ins.region = DEM_REGION_CYLINDER;
+    ins.radius = 0.012;
+    ins.hi[2] = 0.15;
+    ins.seed = 3;
+    double radii[40];
+    for (int k = 0; k < 40; k++)
+        radii[k] = 0.003;
+    CHECK(dem_world_insert(w, &ins, 40, radii, NULL, NULL, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 20000, &e) == 0);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    for (size_t i = 0; i < p.n; i++)
+        CHECK(hypot(p.x[i][0], p.x[i][1]) < 0.012 - 0.003 + 1e-4);
+    double v[3] = {0, 0, 0.5}, pos0, pos1;
+    CHECK(dem_world_get_wall(w, tid, NULL, &pos0, &e) == 0);
+    CHECK(dem_world_set_wall_velocity(w, tid, v, &e) == 0);
+    double t0 = dem_world_get_time(w);
+    CHECK(dem_world_step(w, 40000, &e) == 0);
+    CHECK(dem_world_get_wall(w, tid, NULL, &pos1, &e) == 0);
+    CHECK_NEAR(pos1 - pos0, 0.5 * (dem_world_get_time(w) - t0), 1e-9);
+    dem_world_get_particles(w, &p);
+    int outside = 0;
+    for (size_t i = 0; i < p.n; i++)
+        outside += hypot(p.x[i][0], p.x[i][1]) > 0.012 + 0.003;
+    CHECK(outside >= 10);
+    double zero[3] = {0, 0, 0};
+    CHECK(dem_world_set_wall_velocity(w, tid, zero, &e) == 0);
+    CHECK(dem_world_step(w, 10, &e) == 0);
+    CHECK(dem_world_get_wall(w, tid, NULL, &pos0, &e) == 0);
+    CHECK(dem_world_get_wall(w, tid, NULL, &pos1, &e) == 0);
+    dem_world_destroy(w);
+}
+
+TEST(removing_a_wall_renumbers_the_others_and_frees_what_it_held)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT, roof = DEM_WALL_SPEC_INIT;
+    roof.point[2] = 1.0;
+    roof.normal[2] = -1.0;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &roof, NULL, &e) == 0);
+    double x[3] = {0, 0, 0.0019};
+    CHECK(dem_world_add_particle(w, x, 0.002, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_step(w, 2000, &e) == 0);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    CHECK(p.x[0][2] > 0.0015); /* resting on the floor */
+    CHECK(dem_world_remove_wall(w, 0, &e) == 0);
+    CHECK_EQ_INT(dem_world_wall_count(w), 1);
+    double pos;
+    CHECK(dem_world_get_wall(w, 0, NULL, &pos, &e) == 0);
+    CHECK_NEAR(pos, -1.0, 1e-15); /* the roof is wall 0 now */
+    CHECK(dem_world_step(w, 2000, &e) == 0);
+    dem_world_get_particles(w, &p);
+    CHECK(p.x[0][2] < 0.0);        /* nothing holds it any more */
+    CHECK_EQ_INT(dem_world_remove_wall(w, 1, &e), CORE_EINVAL);
+    dem_world_destroy(w);
+}
