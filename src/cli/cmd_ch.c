@@ -2,16 +2,23 @@
  * cmd_ch.c - `suffsim ch IMAGE ...`: the coefficient of homogeneity C_H of a
  * photograph or section image (thesis chapter 5, appendix C.2/C.3): grey
  * conversion, global or Otsu threshold, polarity, speck removal and hole
- * filling, then C_H per division j = 1..u.  The --json object is documented
- * in docs/analysis.md ("format": "suffsim.ch/1"), only ever extended.
+ * filling, then C_H per division j = 1..u.  PNG, JPEG and TIFF are read
+ * (io_image_read_pages); a multi-page TIFF is a stack: C_H per page, then
+ * mean and COV over the pages.  With --packing, the sections of a sphere
+ * packing, in the region of the run's container when the file is a run's
+ * dump.  The --json objects are documented in docs/analysis.md ("format":
+ * "suffsim.ch/1", "suffsim.ch-stack/1", "suffsim.ch-packing/1"), only ever
+ * extended.
  */
 #include "analysis.h"
 #include "cli.h"
 #include "io.h"
 #include "suffsim_version.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static void help(FILE *out)
 {
@@ -20,11 +27,13 @@ static void help(FILE *out)
         "usage: suffsim ch IMAGE [--particles bright|dark] [--threshold T|otsu]\n"
         "                  [--max-div N] [--params LIST] [--compat matlab] [--conn 4|8]\n"
         "                  [--min-area PX] [--fill-holes] [--json]\n\n"
-        "Coefficient of homogeneity C_H of a PNG image (Salehi Sadaghiani 2016, sec. 5.5,\n"
-        "appendix C.3), for j x j sub-images, j = 1..N.\n\n"
+        "Coefficient of homogeneity C_H of an image (Salehi Sadaghiani 2016, sec. 5.5,\n"
+        "appendix C.3), for j x j sub-images, j = 1..N.  IMAGE: PNG, JPEG or TIFF (8 or\n"
+        "16 bit, told by the file's first bytes); a multi-page TIFF is a stack of\n"
+        "sections: C_H of every page, then per j the mean and COV over the pages.\n\n"
         "  --particles P    bright (default; suffsim's own sections) or dark (the MATLAB\n"
         "                   program's polarity: particles dark on a bright background)\n"
-        "  --threshold T    grey level in [0,1] (default 0.5, im2bw) or 'otsu'\n"
+        "  --threshold T    grey level in [0,1] (default 0.5, im2bw) or 'otsu' (per page)\n"
         "  --max-div N      largest division u (default 5)\n"
         "  --params LIST    comma-separated C_H parameters (default number,porosity,diameter);\n"
         "                   known: number porosity diameter distance orientation\n"
@@ -36,7 +45,8 @@ static void help(FILE *out)
         "  --json           one JSON object (docs/analysis.md) instead of a table\n\n"
         "usage: suffsim ch --packing FILE [--scale S] [--axis x|y|z] [--px-per-dmax N | --px N]\n"
         "                  [--spacing-mm MM] [--fractions LIST] [--supersample S]\n"
-        "                  [--sections-dir DIR] [--cells] [C_H options] [--json]\n\n"
+        "                  [--box | --cylinder-mm CX,CY,R] [--cube] [--sections-dir DIR]\n"
+        "                  [--cells] [C_H options] [--json]\n\n"
         "C_H of the sections of a sphere packing (thesis sec. 5.5): sections every\n"
         "D_max/2 (or --spacing-mm), C_H per section and division, mean and COV of C_H over\n"
         "the sections with the quality class of Table 5.1 (Phoon 2008).\n\n"
@@ -47,18 +57,37 @@ static void help(FILE *out)
         "  --axis A         sections perpendicular to x, y or z (default z)\n"
         "  --px-per-dmax N  resolution in pixels per D_max (default 20); --px N instead\n"
         "                   gives N pixels across the box (the thesis used 100)\n"
+        "  --spacing-mm MM  distance between sections (default D_max/2)\n"
         "  --fractions LIST only these fractions (1-based, e.g. 1,2,3 = skeleton F1..3)\n"
         "  --supersample S  S x S samples per pixel, solid by majority\n"
-        "  --sections-dir D write every section as D/section_<axis><layer>.png (1-bit)\n"
-        "  --cells          add the Laguerre (radical) cell porosity and its COV\n");
+        "  --sections-dir D write every section as D/section_<axis><layer>.png (1-bit);\n"
+        "                   D is created when missing\n"
+        "  --cells          add the Laguerre (radical) cell porosity and its COV\n\n"
+        "The region analysed (default: the run's container):\n"
+        "  a run's dump (results/STUDY/ID.dump of `output.dump: liggghts`) whose run\n"
+        "                   file ID.result names a cylinder container: the largest square\n"
+        "                   prism inside that cylinder (axis z through x = y = 0), from the\n"
+        "                   floor z = 0 to the bed height, as the run's own sections;\n"
+        "                   any other file: its BOX BOUNDS (the spheres' bounding box for\n"
+        "                   'x y z r' lines)\n"
+        "  --box            the file's BOX BOUNDS even for a run's dump\n"
+        "  --cylinder-mm CX,CY,R  the largest square prism inside this z-axis cylinder\n"
+        "                   (centre and radius in mm, z over the packing's height)\n"
+        "  --cube           the largest cube (side min(R sqrt 2, height), centred) instead\n"
+        "                   of the square prism; needs a cylinder: --cylinder-mm or a run's\n"
+        "                   cylinder container (an error otherwise)\n");
 }
 
 typedef struct ch_args {
     const char *file;
     const char *packing, *sections_dir;
     double scale, spacing_mm, px_per_dmax;
-    int px, axis, supersample, cells, cube, cylinder;
-    double cyl[3];   /* centre x, y and radius, mm */
+    int px, axis, supersample, cells, cube, cylinder, box;
+    double cyl[3]; /* centre x, y and radius, mm */
+    /* the region analysed: where it came from, and the run's container */
+    char region_source[1200];
+    int from_run;
+    double container_d, container_h; /* m; h 0 when the run file has none */
     uint64_t fractions;
     int json, otsu;
     an_binarize_options bin;
@@ -154,6 +183,8 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->cells = 1;
         } else if (strcmp(o, "--cube") == 0) {
             a->cube = 1;
+        } else if (strcmp(o, "--box") == 0) {
+            a->box = 1;
         } else if (o[0] == '-' && o[1] && v && parse_packing_opt(a, o, v, &i, &ex)) {
             if (ex != CLI_EXIT_OK)
                 return ex;
@@ -226,91 +257,183 @@ static int parse_args(int argc, char **argv, ch_args *a)
         return cli_usage_error("ch", "no IMAGE (or --packing FILE) given");
     if (a->file && a->packing)
         return cli_usage_error("ch", "give an IMAGE or --packing FILE, not both");
+    const char *packing_only = a->cube             ? "--cube"
+                               : a->box            ? "--box"
+                               : a->cylinder       ? "--cylinder-mm"
+                               : a->sections_dir   ? "--sections-dir"
+                               : a->cells          ? "--cells"
+                               : a->fractions      ? "--fractions"
+                               : a->px             ? "--px"
+                               : a->spacing_mm > 0 ? "--spacing-mm"
+                                                   : NULL;
+    if (a->file && packing_only)
+        return cli_usage_error("ch", "%s is an option of --packing FILE, not of an IMAGE",
+                               packing_only);
+    if (a->box && (a->cylinder || a->cube))
+        return cli_usage_error("ch", "--box analyses the file's box: not with %s",
+                               a->cylinder ? "--cylinder-mm" : "--cube");
     return CLI_EXIT_OK;
 }
 
-static void print_json(const ch_args *a, const an_gray *g, const an_image *img,
-                       const an_ch_result *res)
+/* One image (page) of the input: its size, the binarisation applied and
+ * its C_H. */
+typedef struct page_result {
+    int w, h;
+    unsigned maxval;
+    double level, solid;
+    an_ch_result res;
+} page_result;
+
+typedef struct pages {
+    const ch_args *a;
+    page_result *p;
+    size_t n, cap;
+} pages;
+
+static int on_page(void *vctx, int page, int w, int h, const uint16_t *px, unsigned maxval,
+                   core_error *err)
+{
+    pages *c = vctx;
+    if (core_grow((void **)&c->p, &c->cap, c->n + 1, sizeof *c->p))
+        return core_error_set(err, CORE_ENOMEM, "out of memory for %d pages", page + 1);
+    page_result *r = &c->p[c->n];
+    an_gray g = {w, h, (uint16_t *)px, maxval};
+    an_binarize_options bo = c->a->bin;
+    an_image img = {0, 0, NULL};
+    int rc = c->a->otsu ? an_otsu_level(&g, &bo.level, err) : CORE_OK;
+    if (!rc)
+        rc = an_binarize(&g, &bo, &img, err);
+    if (!rc)
+        rc = an_ch_compute(&img, &c->a->ch, &r->res, err);
+    if (!rc) {
+        r->w = w;
+        r->h = h;
+        r->maxval = maxval;
+        r->level = bo.level;
+        r->solid = an_image_solid_fraction(&img);
+        c->n++;
+    } else {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err->msg);
+        if (page > 0)
+            core_error_set(err, rc, "%s, page %d: %s", c->a->file, page + 1, msg);
+        else
+            core_error_set(err, rc, "%s: %s", c->a->file, msg);
+    }
+    an_image_destroy(&img);
+    return rc;
+}
+
+static void json_divisions(io_json *j, const ch_args *a, const an_ch_result *res)
+{
+    io_json_key(j, "divisions");
+    io_json_begin_array(j);
+    for (int k = 0; k < res->ndiv; k++) {
+        const an_ch_division *d = &res->div[k];
+        io_json_begin_object(j);
+        io_json_key(j, "j");
+        io_json_int(j, d->j);
+        io_json_key(j, "subimages");
+        io_json_int(j, (long long)d->j * d->j);
+        io_json_key(j, "side_px");
+        io_json_int(j, d->side_px);
+        io_json_key(j, "crop_px");
+        io_json_int(j, d->crop_px);
+        io_json_key(j, "defined");
+        io_json_bool(j, d->defined);
+        io_json_key(j, "ch_percent");
+        if (d->defined)
+            io_json_number(j, d->ch);
+        else
+            io_json_null(j);
+        io_json_key(j, "undefined_because");
+        if (d->defined)
+            io_json_null(j);
+        else
+            io_json_string(j, a->ch.params[d->undefined_param]);
+        io_json_end_object(j);
+    }
+    io_json_end_array(j);
+}
+
+/* The keys every image object starts with: format, version, input,
+ * binarisation. */
+static void json_head(io_json *j, const ch_args *a, const char *format, io_image_format fmt)
+{
+    io_json_key(j, "format");
+    io_json_string(j, format);
+    io_json_key(j, "suffsim_version");
+    io_json_string(j, SUFFSIM_VERSION);
+    io_json_key(j, "image");
+    io_json_string(j, a->file);
+    io_json_key(j, "image_format");
+    io_json_string(j, io_image_format_name(fmt));
+}
+
+static void json_binarize(io_json *j, const ch_args *a, double level)
+{
+    io_json_key(j, "particles");
+    io_json_string(j, a->bin.particles_dark ? "dark" : "bright");
+    io_json_key(j, "threshold");
+    io_json_number(j, level);
+    io_json_key(j, "threshold_method");
+    io_json_string(j, a->otsu ? "otsu" : "global");
+    io_json_key(j, "min_area_px");
+    io_json_int(j, a->bin.min_area);
+    io_json_key(j, "fill_holes");
+    io_json_bool(j, a->bin.fill_holes);
+}
+
+static void json_method(io_json *j, const ch_args *a, const an_ch_result *res)
+{
+    io_json_key(j, "mode");
+    io_json_string(j, an_ch_mode_name(res->mode));
+    io_json_key(j, "connectivity");
+    io_json_int(j, res->conn);
+    io_json_key(j, "params");
+    io_json_begin_array(j);
+    for (int p = 0; p < a->ch.nparams; p++)
+        io_json_string(j, a->ch.params[p]);
+    io_json_end_array(j);
+}
+
+static void json_flush(core_buf *b)
+{
+    fputs(b->data ? b->data : "{}", stdout);
+    fputc('\n', stdout);
+    core_buf_free(b);
+}
+
+static void print_json(const ch_args *a, io_image_format fmt, const page_result *r)
 {
     core_buf b;
     io_json j;
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
-    io_json_key(&j, "format");
-    io_json_string(&j, "suffsim.ch/1");
-    io_json_key(&j, "suffsim_version");
-    io_json_string(&j, SUFFSIM_VERSION);
-    io_json_key(&j, "image");
-    io_json_string(&j, a->file);
+    json_head(&j, a, "suffsim.ch/1", fmt);
     io_json_key(&j, "width_px");
-    io_json_int(&j, g->w);
+    io_json_int(&j, r->w);
     io_json_key(&j, "height_px");
-    io_json_int(&j, g->h);
+    io_json_int(&j, r->h);
     io_json_key(&j, "bit_depth");
-    io_json_int(&j, g->maxval == 65535 ? 16 : 8);
-    io_json_key(&j, "particles");
-    io_json_string(&j, a->bin.particles_dark ? "dark" : "bright");
-    io_json_key(&j, "threshold");
-    io_json_number(&j, a->bin.level);
-    io_json_key(&j, "threshold_method");
-    io_json_string(&j, a->otsu ? "otsu" : "global");
-    io_json_key(&j, "min_area_px");
-    io_json_int(&j, a->bin.min_area);
-    io_json_key(&j, "fill_holes");
-    io_json_bool(&j, a->bin.fill_holes);
+    io_json_int(&j, r->maxval == 65535 ? 16 : 8);
+    json_binarize(&j, a, r->level);
     io_json_key(&j, "solid_fraction");
-    io_json_number(&j, an_image_solid_fraction(img));
-    io_json_key(&j, "mode");
-    io_json_string(&j, an_ch_mode_name(res->mode));
-    io_json_key(&j, "connectivity");
-    io_json_int(&j, res->conn);
-    io_json_key(&j, "params");
-    io_json_begin_array(&j);
-    for (int p = 0; p < a->ch.nparams; p++)
-        io_json_string(&j, a->ch.params[p]);
-    io_json_end_array(&j);
-    io_json_key(&j, "divisions");
-    io_json_begin_array(&j);
-    for (int k = 0; k < res->ndiv; k++) {
-        const an_ch_division *d = &res->div[k];
-        io_json_begin_object(&j);
-        io_json_key(&j, "j");
-        io_json_int(&j, d->j);
-        io_json_key(&j, "subimages");
-        io_json_int(&j, (long long)d->j * d->j);
-        io_json_key(&j, "side_px");
-        io_json_int(&j, d->side_px);
-        io_json_key(&j, "crop_px");
-        io_json_int(&j, d->crop_px);
-        io_json_key(&j, "defined");
-        io_json_bool(&j, d->defined);
-        io_json_key(&j, "ch_percent");
-        if (d->defined)
-            io_json_number(&j, d->ch);
-        else
-            io_json_null(&j);
-        io_json_key(&j, "undefined_because");
-        if (d->defined)
-            io_json_null(&j);
-        else
-            io_json_string(&j, a->ch.params[d->undefined_param]);
-        io_json_end_object(&j);
-    }
-    io_json_end_array(&j);
+    io_json_number(&j, r->solid);
+    json_method(&j, a, &r->res);
+    json_divisions(&j, a, &r->res);
     io_json_end_object(&j);
-    fputs(b.data ? b.data : "{}", stdout);
-    fputc('\n', stdout);
-    core_buf_free(&b);
+    json_flush(&b);
 }
 
-static void print_text(const ch_args *a, const an_gray *g, const an_image *img,
-                       const an_ch_result *res)
+static void print_text(const ch_args *a, io_image_format fmt, const page_result *r)
 {
-    printf("image: %s, %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
-           a->file, g->w, g->h, g->maxval == 65535 ? 16 : 8,
-           a->bin.particles_dark ? "dark" : "bright", a->bin.level, a->otsu ? "otsu" : "global",
-           an_image_solid_fraction(img));
+    printf("image: %s (%s), %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
+           a->file, io_image_format_name(fmt), r->w, r->h, r->maxval == 65535 ? 16 : 8,
+           a->bin.particles_dark ? "dark" : "bright", r->level, a->otsu ? "otsu" : "global",
+           r->solid);
+    const an_ch_result *res = &r->res;
     printf("C_H (%s mode, %d-connectivity, parameters:", an_ch_mode_name(res->mode), res->conn);
     for (int p = 0; p < a->ch.nparams; p++)
         printf(" %s", a->ch.params[p]);
@@ -325,12 +448,217 @@ static void print_text(const ch_args *a, const an_gray *g, const an_image *img,
     }
 }
 
+/* A stack (multi-page TIFF): C_H per page, then per j the statistics over
+ * the pages, as over the sections of a packing. */
+static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, core_error *err)
+{
+    int ndiv = pg->p[0].res.ndiv;
+    an_ch_stats st[AN_CH_MAX_DIV];
+    int strc[AN_CH_MAX_DIV];
+    double *ch = core_malloc(pg->n * sizeof *ch);
+    int *def = core_malloc(pg->n * sizeof *def);
+    if (!ch || !def) {
+        core_free(ch);
+        core_free(def);
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    }
+    for (int k = 0; k < ndiv; k++) {
+        for (size_t i = 0; i < pg->n; i++) {
+            ch[i] = pg->p[i].res.div[k].ch;
+            def[i] = pg->p[i].res.div[k].defined;
+        }
+        core_error e;
+        memset(&st[k], 0, sizeof st[k]);
+        strc[k] = an_ch_stats_compute(ch, def, pg->n, &st[k], &e);
+        if (strc[k] != CORE_OK) {
+            st[k].n = st[k].undefined = 0;
+            for (size_t i = 0; i < pg->n; i++)
+                st[k].n += def[i] != 0, st[k].undefined += def[i] == 0;
+        }
+    }
+    core_free(ch);
+    core_free(def);
+    const page_result *p0 = &pg->p[0];
+    if (!a->json) {
+        printf("image: %s (%s stack of %zu pages), %d x %d px, %d-bit; particles %s, threshold "
+               "%s\n",
+               a->file, io_image_format_name(fmt), pg->n, p0->w, p0->h,
+               p0->maxval == 65535 ? 16 : 8, a->bin.particles_dark ? "dark" : "bright",
+               a->otsu ? "otsu per page" : "global");
+        printf("C_H per page (%s mode, %d-connectivity):\n  %5s %8s", an_ch_mode_name(p0->res.mode),
+               p0->res.conn, "page", "solid");
+        for (int k = 0; k < ndiv; k++)
+            printf("   j=%d [%%]", k + 1);
+        printf("\n");
+        for (size_t i = 0; i < pg->n; i++) {
+            printf("  %5zu %8.4f", i + 1, pg->p[i].solid);
+            for (int k = 0; k < ndiv; k++)
+                if (pg->p[i].res.div[k].defined)
+                    printf(" %10.4f", pg->p[i].res.div[k].ch);
+                else
+                    printf(" %10s", "undefined");
+            printf("\n");
+        }
+        printf("over the pages:\n  %3s %9s %12s %10s  %s\n", "j", "side[px]", "mean C_H[%]",
+               "COV[%]", "quality");
+        for (int k = 0; k < ndiv; k++) {
+            if (strc[k] == CORE_OK)
+                printf("  %3d %9d %12.4f %10.4f  %s\n", k + 1, p0->res.div[k].side_px, st[k].mean,
+                       st[k].cov, an_quality_name(st[k].quality));
+            else
+                printf("  %3d %9d    undefined (%zu of %zu pages defined)\n", k + 1,
+                       p0->res.div[k].side_px, st[k].n, pg->n);
+        }
+        return CORE_OK;
+    }
+    core_buf b;
+    io_json j;
+    core_buf_init(&b);
+    io_json_init(&j, &b, 1);
+    io_json_begin_object(&j);
+    json_head(&j, a, "suffsim.ch-stack/1", fmt);
+    io_json_key(&j, "pages");
+    io_json_int(&j, (long long)pg->n);
+    json_binarize(&j, a, a->bin.level);
+    json_method(&j, a, &p0->res);
+    io_json_key(&j, "divisions");
+    io_json_begin_array(&j);
+    for (int k = 0; k < ndiv; k++) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "j");
+        io_json_int(&j, k + 1);
+        io_json_key(&j, "pages_defined");
+        io_json_int(&j, (long long)st[k].n);
+        io_json_key(&j, "pages_undefined");
+        io_json_int(&j, (long long)st[k].undefined);
+        const char *keys[3] = {"mean_ch_percent", "sd_ch_percent", "cov_ch_percent"};
+        double vals[3] = {st[k].mean, st[k].sd, st[k].cov};
+        for (int q = 0; q < 3; q++) {
+            io_json_key(&j, keys[q]);
+            if (strc[k] == CORE_OK)
+                io_json_number(&j, vals[q]);
+            else
+                io_json_null(&j);
+        }
+        io_json_key(&j, "quality");
+        if (strc[k] == CORE_OK)
+            io_json_string(&j, an_quality_name(st[k].quality));
+        else
+            io_json_null(&j);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "page_results");
+    io_json_begin_array(&j);
+    for (size_t i = 0; i < pg->n; i++) {
+        const page_result *r = &pg->p[i];
+        io_json_begin_object(&j);
+        io_json_key(&j, "page");
+        io_json_int(&j, (long long)i + 1);
+        io_json_key(&j, "width_px");
+        io_json_int(&j, r->w);
+        io_json_key(&j, "height_px");
+        io_json_int(&j, r->h);
+        io_json_key(&j, "bit_depth");
+        io_json_int(&j, r->maxval == 65535 ? 16 : 8);
+        io_json_key(&j, "threshold");
+        io_json_number(&j, r->level);
+        io_json_key(&j, "solid_fraction");
+        io_json_number(&j, r->solid);
+        json_divisions(&j, a, &r->res);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_end_object(&j);
+    json_flush(&b);
+    return CORE_OK;
+}
+
 static int write_section(void *ctx, size_t index, int layer, const an_image *img, core_error *err)
 {
     const ch_args *a = ctx;
     char path[4096];
     snprintf(path, sizeof path, "%s/section_%c%05d.png", a->sections_dir, 'x' + a->axis, layer);
     return io_png_write_gray(path, img->w, img->h, img->px, 1, 1, err);
+}
+
+/* mkdir -p: dir and its missing parents. */
+static int make_dirs(const char *dir, core_error *err)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s", dir);
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/')
+        path[--n] = '\0';
+    for (char *q = path + 1;; q++) {
+        int last = *q == '\0';
+        if (*q == '/' || last) {
+            char c = *q;
+            *q = '\0';
+            struct stat sb;
+            if (mkdir(path, 0777) != 0 && errno != EEXIST)
+                return core_error_set(err, CORE_EIO, "--sections-dir: cannot create %s: %s", path,
+                                      strerror(errno));
+            if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))
+                return core_error_set(err, CORE_EINVAL,
+                                      "--sections-dir: %s exists and is not a directory", path);
+            *q = c;
+        }
+        if (last)
+            break;
+    }
+    return CORE_OK;
+}
+
+/* The container of the run that wrote a dump (results/STUDY/ID.dump, of
+ * `output.dump: liggghts`): the dump itself records only the box, so it is
+ * read from the run's result file ID.result beside it: the metrics
+ * container.diameter and bed_height (m; for an SFT the last step's
+ * stepK.bed_height, the step the dump's last snapshot shows).  1 when found
+ * (*height 0 when the file names no bed height), 0 when there is no such
+ * file or it names no cylinder. */
+static int run_container(const char *dump, double *diameter, double *height, char *src, size_t cap)
+{
+    size_t n = strlen(dump);
+    *diameter = *height = 0;
+    if (n < 6 || strcmp(dump + n - 5, ".dump") != 0)
+        return 0;
+    snprintf(src, cap, "%.*s.result", (int)(n - 5), dump);
+    char *text = NULL;
+    size_t len;
+    core_error e;
+    if (io_read_file(src, (size_t)64 << 20, &text, &len, &e))
+        return 0;
+    long best = -2; /* -1: the unprefixed bed_height, which wins */
+    if (strncmp(text, "suffsim.result/", 15) == 0)
+        for (char *line = text; line && *line;) {
+            char *nl = strchr(line, '\n');
+            if (nl)
+                *nl = '\0';
+            char name[128], unit[32];
+            double v;
+            if (sscanf(line, "metric\t%127[^\t]\t%31[^\t]\t%lf", name, unit, &v) == 3) {
+                long k;
+                int used = 0;
+                if (strcmp(name, "container.diameter") == 0)
+                    *diameter = v;
+                else if (strcmp(name, "bed_height") == 0) {
+                    *height = v;
+                    best = -1;
+                } else if (best != -1 && sscanf(name, "step%ld.bed_height%n", &k, &used) == 1 &&
+                           name[used] == '\0' && k > best) {
+                    *height = v;
+                    best = k;
+                }
+            }
+            line = nl ? nl + 1 : NULL;
+        }
+    core_free(text);
+    if (!(*diameter > 0))
+        return 0;
+    if (!(*height > 0))
+        *height = 0;
+    return 1;
 }
 
 static void json_stats(io_json *j, const an_sections *ss, int k)
@@ -372,6 +700,17 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
                p->n, ss->dmax * mm, (p->hi[0] - p->lo[0]) * mm, (p->hi[1] - p->lo[1]) * mm,
                (p->hi[2] - p->lo[2]) * mm,
                p->periodic[0] || p->periodic[1] || p->periodic[2] ? " (periodic)" : "");
+        if (a->from_run)
+            printf("region: %s inside the run's cylinder container (diameter %.6g mm, %s %.6g "
+                   "mm; from %s)\n",
+                   a->cube ? "the largest cube" : "the largest square prism", a->container_d * mm,
+                   a->container_h > 0 ? "bed height" : "no bed height in the run file: packing top",
+                   (a->container_h > 0 ? a->container_h : p->hi[2]) * mm, a->region_source);
+        else if (a->cylinder)
+            printf("region: %s inside the cylinder of --cylinder-mm\n",
+                   a->cube ? "the largest cube" : "the largest square prism");
+        else
+            printf("region: %s\n", a->region_source);
         printf(
             "grid: %d x %d x %d voxels of %.6g mm (%.4g px per D_max); %zu sections perpendicular "
             "to %c, mean section porosity %.4f\n",
@@ -424,7 +763,27 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
         io_json_bool(&j, p->periodic[k]);
     io_json_end_array(&j);
     io_json_key(&j, "region");
-    io_json_string(&j, !a->cylinder ? "box" : a->cube ? "cube in cylinder" : "square prism in cylinder");
+    io_json_string(&j, !a->cylinder ? "box"
+                       : a->cube    ? "cube in cylinder"
+                                    : "square prism in cylinder");
+    io_json_key(&j, "region_source");
+    io_json_string(&j, a->from_run ? "run" : a->cylinder ? "cylinder-mm" : "box");
+    if (a->from_run) {
+        io_json_key(&j, "container");
+        io_json_begin_object(&j);
+        io_json_key(&j, "shape");
+        io_json_string(&j, "cylinder");
+        io_json_key(&j, "diameter_mm");
+        io_json_number(&j, a->container_d * mm);
+        io_json_key(&j, "bed_height_mm");
+        if (a->container_h > 0)
+            io_json_number(&j, a->container_h * mm);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "file");
+        io_json_string(&j, a->region_source);
+        io_json_end_object(&j);
+    }
     io_json_key(&j, "region_lo_mm");
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++)
@@ -547,14 +906,34 @@ static int run_packing(ch_args *a)
     so.px_across = a->px;
     so.ch = a->ch;
     if (a->sections_dir) {
+        if ((rc = make_dirs(a->sections_dir, &err)))
+            goto out;
         so.on_section = write_section;
         so.ctx = a;
     }
     double lo[3], hi[3];
     an_region_box(&p, lo, hi);
-    if (a->cylinder &&
-        (rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p.lo[2], p.hi[2],
-                                 a->cube, lo, hi, &err)))
+    snprintf(a->region_source, sizeof a->region_source, "the box of %s", a->packing);
+    if (a->cylinder) {
+        snprintf(a->region_source, sizeof a->region_source, "--cylinder-mm");
+        rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p.lo[2],
+                                p.hi[2], a->cube, lo, hi, &err);
+    } else if (!a->box && run_container(a->packing, &a->container_d, &a->container_h,
+                                        a->region_source, sizeof a->region_source)) {
+        /* as the run's own sections: axis through x = y = 0, from the floor */
+        a->from_run = a->cylinder = 1;
+        a->cyl[2] = 0.5e3 * a->container_d;
+        rc = an_region_cylinder(0.0, 0.0, 0.5 * a->container_d, 0.0,
+                                a->container_h > 0 ? a->container_h : p.hi[2], a->cube, lo, hi,
+                                &err);
+    } else if (a->cube) {
+        rc = core_error_set(&err, CORE_EINVAL,
+                            "--cube takes the largest cube inside a cylinder, and %s names none: "
+                            "give --cylinder-mm CX,CY,R (or a run's dump whose .result names its "
+                            "cylinder container)",
+                            a->packing);
+    }
+    if (rc)
         goto out;
     if ((rc = an_sections_ch(&p, lo, hi, &so, &ss, &err)))
         goto out;
@@ -588,29 +967,25 @@ static int run(int argc, char **argv)
         return run_packing(&a);
     core_error err;
     core_error_clear(&err);
-    an_gray g = {0, 0, NULL, 0};
-    an_image img = {0, 0, NULL};
-    an_ch_result res;
-    int rc = io_png_read_gray(a.file, &g.w, &g.h, &g.px, &g.maxval, &err);
-    if (rc)
-        goto out;
-    if (a.otsu && (rc = an_otsu_level(&g, &a.bin.level, &err)))
-        goto out;
-    if ((rc = an_binarize(&g, &a.bin, &img, &err)))
-        goto out;
-    if ((rc = an_ch_compute(&img, &a.ch, &res, &err)))
-        goto out;
-    if (a.json)
-        print_json(&a, &g, &img, &res);
-    else
-        print_text(&a, &g, &img, &res);
-out:
+    pages pg = {&a, NULL, 0, 0};
+    io_image_format fmt;
+    int npages = 0;
+    int rc = io_image_read_pages(a.file, on_page, &pg, &fmt, &npages, &err);
+    if (!rc && pg.n == 1) {
+        if (a.json)
+            print_json(&a, fmt, &pg.p[0]);
+        else
+            print_text(&a, fmt, &pg.p[0]);
+    } else if (!rc && pg.n > 1) {
+        rc = print_stack(&a, fmt, &pg, &err);
+    } else if (!rc) {
+        rc = core_error_set(&err, CORE_EINVAL, "%s: no image in the file", a.file);
+    }
     if (rc) {
         fprintf(stderr, "suffsim ch: %s\n", err.msg);
         rc = rc == CORE_ENOMEM ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
     }
-    an_image_destroy(&img);
-    an_gray_destroy(&g);
+    core_free(pg.p);
     return rc;
 }
 

@@ -218,6 +218,43 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
 int io_png_write_gray(const char *path, int w, int h, const uint8_t *px, int bits, int zlevel,
                       core_error *err);
 
+/* MATLAB rgb2gray of one pixel: 0.2989 R + 0.5870 G + 0.1140 B, rounded
+ * (the conversion every reader below uses for colour images). */
+uint16_t io_rgb2gray(unsigned r, unsigned g, unsigned b);
+
+/* ---- JPEG and TIFF, and any image by its first bytes (image.c, issue 16) ---- */
+
+#define IO_IMAGE_FORMATS "PNG, JPEG and TIFF (8 or 16 bit, multi-page TIFF stacks)"
+typedef enum io_image_format {
+    IO_IMAGE_UNKNOWN = 0,
+    IO_IMAGE_PNG,
+    IO_IMAGE_JPEG,
+    IO_IMAGE_TIFF
+} io_image_format;
+const char *io_image_format_name(io_image_format f);   /* "PNG", "JPEG", "TIFF" */
+/* The format of a file from its first bytes (at least 8 for PNG). */
+io_image_format io_image_sniff(const uint8_t *head, size_t n);
+/* Called once per page (image) of a file: px is w x h grey values of at most
+ * maxval (255 or 65535), valid during the call only.  A non-zero return
+ * stops the reading and is returned. */
+typedef int (*io_page_fn)(void *ctx, int page, int w, int h, const uint16_t *px,
+                          unsigned maxval, core_error *err);
+/* A JPEG as one grey channel (RGB by io_rgb2gray, maxval 255); CMYK JPEGs,
+ * and files libjpeg warns about (truncated, corrupt), are CORE_EINVAL. */
+int io_jpeg_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *maxval,
+                      core_error *err);
+/* Every page of a TIFF: grey or RGB of 1, 8 or 16 bits (16 kept, maxval
+ * 65535; min-is-white inverted), anything else libtiff's RGBA interface
+ * reads (palette, YCbCr, 2/4-bit ...) at 8 bits; float samples refused.
+ * *npages: the pages read. */
+int io_tiff_read_pages(const char *path, io_page_fn fn, void *ctx, int *npages, core_error *err);
+/* Any image suffsim reads, told by its first bytes (not its name): PNG and
+ * JPEG give one page, TIFF one per directory.  Another format is CORE_EINVAL
+ * with a message naming the file, what it seems to be and IO_IMAGE_FORMATS.
+ * *format (may be NULL) is set to what was found. */
+int io_image_read_pages(const char *path, io_page_fn fn, void *ctx, io_image_format *format,
+                        int *npages, core_error *err);
+
 
 /* ---- SVG charts (plot.c), for `suffsim report` ------------------------- */
 

@@ -31,7 +31,7 @@ static void on_warning(png_structp png, png_const_charp msg)
 }
 
 /* MATLAB rgb2gray weights (rgb2gray.m: the NTSC luma coefficients). */
-static uint16_t luma(unsigned r, unsigned g, unsigned b)
+uint16_t io_rgb2gray(unsigned r, unsigned g, unsigned b)
 {
     double v = 0.298936021293775 * r + 0.587043074451121 * g + 0.114020904255103 * b;
     return (uint16_t)(v + 0.5);
@@ -161,7 +161,7 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
                     v[c] = p[0];
                 }
             }
-            out[(size_t)y * width + x] = channels >= 3 ? luma(v[0], v[1], v[2]) : (uint16_t)v[0];
+            out[(size_t)y * width + x] = channels >= 3 ? io_rgb2gray(v[0], v[1], v[2]) : (uint16_t)v[0];
         }
     }
     *px = out;

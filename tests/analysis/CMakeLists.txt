@@ -31,3 +31,8 @@ if(SUFFSIM_VORO_INCLUDE AND SUFFSIM_VORO_LIB AND CMAKE_CXX_COMPILER)
 else()
   message(STATUS "voro++-dev or a C++ compiler not found: the Laguerre cell test compares with voro++'s printed digits only")
 endif()
+
+# `suffsim ch` on JPEG, TIFF (16-bit stacks) and a run's dump (issue 16); the
+# images are made at test time by /usr/bin/python3 (numpy, PIL, tifffile).
+suffsim_add_script_test(analysis.ch_formats ${CMAKE_CURRENT_SOURCE_DIR}/ch_formats.sh TIMEOUT 600)
+set_tests_properties(analysis.ch_formats PROPERTIES SKIP_RETURN_CODE 77)
