@@ -1,7 +1,8 @@
 /*
  * h5check.c - reads a run's HDF5 file back and checks that it has the layout
  * h5run.c writes (docs/run-engine.md): string attributes run_id and
- * parameters on the root group, and under /frames one group per frame with
+ * parameters on the root group (variable-length UTF-8 since issue 16,
+ * fixed-length in older files: both are read), and under /frames one group per frame with
  * position (n x 3), radius (n) and fraction (n) (velocity n x 3 and contacts n
  * when present) and a scalar attribute time.  Every dataset of a frame is
  * read, so a file whose data lies beyond its end is found too.
@@ -56,11 +57,23 @@ static int check_string_attr(h5check *c, hid_t file, const char *name)
     hid_t a = H5Aopen(file, name, H5P_DEFAULT);
     hid_t t = a >= 0 ? H5Aget_type(a) : -1;
     hid_t sp = a >= 0 ? H5Aget_space(a) : -1;
-    int ok = t >= 0 && sp >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t) &&
+    int ok = t >= 0 && sp >= 0 && H5Tget_class(t) == H5T_STRING &&
              H5Sget_simple_extent_type(sp) == H5S_SCALAR;
-    size_t size = ok ? H5Tget_size(t) : 0;
-    ok = ok && size > 0 && size <= H5CHECK_MAX_ATTR && size <= c->file_size;
-    if (ok) {
+    int vlen = ok && H5Tis_variable_str(t) > 0;
+    size_t size = ok && !vlen ? H5Tget_size(t) : 0;
+    ok = ok && (vlen || (size > 0 && size <= H5CHECK_MAX_ATTR && size <= c->file_size));
+    if (ok && vlen) {
+        /* variable-length UTF-8 (what h5run.c writes since issue 16) */
+        char *s = NULL;
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        ok = mt >= 0 && H5Tset_size(mt, H5T_VARIABLE) >= 0 &&
+             H5Tset_cset(mt, H5Tget_cset(t)) >= 0 && H5Aread(a, mt, &s) >= 0 && s &&
+             strlen(s) <= c->file_size;
+        if (s)
+            H5free_memory(s);
+        if (mt >= 0)
+            H5Tclose(mt);
+    } else if (ok) {
         char *buf = core_malloc(size + 1);
         hid_t mt = H5Tcopy(t);
         ok = buf && mt >= 0 && H5Aread(a, mt, buf) >= 0;

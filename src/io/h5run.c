@@ -4,12 +4,17 @@
  * Layout (docs/run-engine.md): root attributes (parameters as JSON, run id,
  * suffsim version and commit), /frames/NNNNNN/{position, radius, fraction,
  * velocity, contacts} with attribute `time`, and whatever datasets the job
- * type writes (/series/..., /images/...).  The file is written under a
- * temporary name and renamed when closed, so a file with the final name is
- * always complete; only then does the database point to it.  The XDMF file
- * lists the frames as a temporal collection of polyvertex grids, so ParaView
- * opens the particles with radius, fraction, velocity and contacts as point
- * attributes.
+ * type writes (/series/..., /sections/...).  The file is self-describing:
+ * every string attribute is a variable-length UTF-8 string (h5py reads str,
+ * not bytes), every dataset carries a `units` attribute, and an n x 2 series
+ * (/series/<name>: time, value) carries `columns` ["time", <name>] and
+ * `units` ["s", <unit>] (one per column).  The units of the job types'
+ * datasets come from the table below, by path, so that a job type only
+ * names its series.  The file is written under a temporary name and renamed
+ * when closed, so a file with the final name is always complete; only then
+ * does the database point to it.  The XDMF file lists the frames as a
+ * temporal collection of polyvertex grids, so ParaView opens the particles
+ * with radius, fraction, velocity and contacts as point attributes.
  */
 #include "io.h"
 
@@ -51,22 +56,105 @@ int io_h5run_create(const char *final_path, io_h5run **out, core_error *err)
     return CORE_OK;
 }
 
-int io_h5run_attr(io_h5run *h, const char *name, const char *value, core_error *err)
+/* A scalar or 1-D (n > 0) attribute of variable-length UTF-8 strings. */
+static int string_attr(hid_t obj, const char *name, size_t n, const char *const *values)
 {
-    size_t len = strlen(value);
-    hid_t t = H5Tcopy(H5T_C_S1), sp = H5Screate(H5S_SCALAR), a = -1;
-    int ok = t >= 0 && sp >= 0 && H5Tset_size(t, len ? len : 1) >= 0 &&
-             H5Tset_strpad(t, H5T_STR_NULLPAD) >= 0;
+    hsize_t d[1] = {n};
+    hid_t t = H5Tcopy(H5T_C_S1), sp = n ? H5Screate_simple(1, d, NULL) : H5Screate(H5S_SCALAR),
+          a = -1;
+    int ok = t >= 0 && sp >= 0 && H5Tset_size(t, H5T_VARIABLE) >= 0 &&
+             H5Tset_cset(t, H5T_CSET_UTF8) >= 0;
+    if (ok && H5Aexists(obj, name) > 0)
+        ok = H5Adelete(obj, name) >= 0;
     if (ok)
-        a = H5Acreate2(h->file, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    ok = ok && a >= 0 && H5Awrite(a, t, len ? value : " ") >= 0;
+        a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    ok = ok && a >= 0 && H5Awrite(a, t, values) >= 0;
     if (a >= 0)
         H5Aclose(a);
     if (sp >= 0)
         H5Sclose(sp);
     if (t >= 0)
         H5Tclose(t);
-    return ok ? CORE_OK : core_error_set(err, CORE_EIO, "HDF5: cannot write attribute %s", name);
+    return ok ? 0 : -1;
+}
+
+int io_h5run_attr(io_h5run *h, const char *name, const char *value, core_error *err)
+{
+    const char *v[1] = {value};
+    if (string_attr(h->file, name, 0, v))
+        return core_error_set(err, CORE_EIO, "HDF5: cannot write attribute %s", name);
+    return CORE_OK;
+}
+
+/* The unit of a series' value, by the series' name (the last component of
+ * /series/<prefix><name>, after any "stepK." prefix): what the packing
+ * protocols (pack_monitor.series) and the synthetic job type write. */
+static const struct {
+    const char *name, *unit;
+} kSeriesUnits[] = {
+    {"plate_force", "N"},  /* the compaction plate's force */
+    {"plate_z", "m"},      /* its position */
+    {"v_eq", "m/s"},       /* equivalent (rms) particle speed */
+    {"layer_veq", "m/s"},  /* the same after each layer */
+    {"layer_height", "m"}, /* bed height after each layer */
+    {"inserted_mass", "kg"},
+    {"pressure", "Pa"}, /* MFBA: the packing's pressure */
+    {"kinetic", "J"},
+    {"kinetic_energy", "J/kg"}, /* synthetic: sum of v^2 / 2 per unit mass */
+    {"solid_fraction", "1"},
+};
+
+const char *io_h5run_units(const char *path)
+{
+    static const struct {
+        const char *suffix, *unit;
+    } kFrame[] = {{"/position", "m"},
+                  {"/radius", "m"},
+                  {"/fraction", "1"},
+                  {"/velocity", "m/s"},
+                  {"/contacts", "1"}};
+    if (strncmp(path, "/frames/", 8) == 0)
+        for (size_t k = 0; k < sizeof kFrame / sizeof kFrame[0]; k++) {
+            size_t n = strlen(path), m = strlen(kFrame[k].suffix);
+            if (n > m && strcmp(path + n - m, kFrame[k].suffix) == 0)
+                return kFrame[k].unit;
+        }
+    if (strncmp(path, "/sections/", 10) == 0) {
+        const char *last = strrchr(path, '/') + 1;
+        /* heights of the sections, and the 0/1 (pore/solid) images */
+        return strcmp(last, "z") == 0 ? "m" : "1";
+    }
+    if (strncmp(path, "/images/", 8) == 0)
+        return "1";
+    if (strncmp(path, "/series/", 8) == 0) {
+        const char *name = strrchr(path, '/') + 1, *dot = strrchr(name, '.');
+        if (dot)
+            name = dot + 1;
+        for (size_t k = 0; k < sizeof kSeriesUnits / sizeof kSeriesUnits[0]; k++)
+            if (strcmp(name, kSeriesUnits[k].name) == 0)
+                return kSeriesUnits[k].unit;
+    }
+    return "unknown";
+}
+
+/* units (and columns for an n x 2 series) of the dataset just written. */
+static int describe(hid_t loc, const char *path, int ndims, const size_t *dims)
+{
+    hid_t ds = H5Dopen2(loc, path, H5P_DEFAULT);
+    if (ds < 0)
+        return -1;
+    const char *unit = io_h5run_units(path);
+    int bad;
+    if (strncmp(path, "/series/", 8) == 0 && ndims == 2 && dims[1] == 2) {
+        const char *name = strrchr(path, '/') + 1;
+        const char *cols[2] = {"time", name}, *units[2] = {"s", unit};
+        bad = string_attr(ds, "columns", 2, cols) || string_attr(ds, "units", 2, units);
+    } else {
+        const char *v[1] = {unit};
+        bad = string_attr(ds, "units", 0, v);
+    }
+    H5Dclose(ds);
+    return bad ? -1 : 0;
 }
 
 static hid_t mem_type(io_h5_type type)
@@ -100,7 +188,7 @@ static int write_dataset(hid_t loc, const char *path, int ndims, const size_t *d
         H5Sclose(sp);
     if (lcpl >= 0)
         H5Pclose(lcpl);
-    return ok ? 0 : -1;
+    return ok ? describe(loc, path, ndims, dims) : -1;
 }
 
 int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims, io_h5_type type,

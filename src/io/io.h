@@ -370,7 +370,8 @@ int io_store_check(io_store *st, core_error *err);
 typedef struct io_h5run io_h5run;
 typedef enum io_h5_type { IO_H5_F64 = 0, IO_H5_I32, IO_H5_U8 } io_h5_type;
 int io_h5run_create(const char *final_path, io_h5run **out, core_error *err);
-/* A string attribute of the root group ("parameters", "suffsim_version"). */
+/* A string attribute of the root group ("parameters", "suffsim_version"):
+ * a variable-length UTF-8 string. */
 int io_h5run_attr(io_h5run *h, const char *name, const char *value, core_error *err);
 /* A dataset at an absolute path; groups on the way are created. */
 int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims,
@@ -380,6 +381,11 @@ int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dim
 int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position,
                    const double *radius, const int *fraction, const double *velocity,
                    const int *contacts, core_error *err);
+/* The `units` attribute io_h5run_dataset gives a dataset at path: frames'
+ * position and radius "m", velocity "m/s", fraction and contacts "1",
+ * /sections/z "m", section images "1", /series/<name> by the series' name
+ * (plate_force "N", v_eq "m/s", ...); "unknown" for a path it does not know. */
+const char *io_h5run_units(const char *path);
 /* Close, rename into place and write the XDMF file; frees h either way. */
 int io_h5run_commit(io_h5run *h, core_error *err);
 /* Close and delete the temporary file; frees h. */

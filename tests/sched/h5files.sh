@@ -20,9 +20,10 @@ $PY - "$f" "$id" "$params" "results/h5/$id.xdmf" <<'PY' || fail "h5py/XDMF check
 import sys, json, h5py, xml.etree.ElementTree as ET
 path, rid, params, xdmf = sys.argv[1:]
 f = h5py.File(path, 'r')
-assert f.attrs['run_id'].decode() == rid
-assert json.loads(f.attrs['parameters'].decode()) == json.loads(params)
-assert f.attrs['suffsim_version'].decode()
+# variable-length UTF-8 strings: h5py gives str (issue 16)
+assert f.attrs['run_id'] == rid
+assert json.loads(f.attrs['parameters']) == json.loads(params)
+assert isinstance(f.attrs['suffsim_version'], str) and f.attrs['suffsim_version']
 frames = sorted(f['frames'])
 assert frames == ['000000', '000001', '000002'], frames
 for k in frames:
