@@ -3,8 +3,9 @@
  * the commands.  Each command lives in its own cmd_<name>.c and is one line
  * of the table in commands.c.
  *
- * Exit codes (documented in the README): 0 success, 1 a run failed,
- * 2 bad usage or invalid input.
+ * Exit codes (documented in the README and docs/run-engine.md): 0 success,
+ * 1 a run failed, 2 bad usage or invalid input, 3 the database is busy:
+ * another suffsim run holds its lock (try again when it has finished).
  */
 #ifndef SUFFSIM_CLI_H
 #define SUFFSIM_CLI_H
@@ -13,7 +14,7 @@
 
 #include <stdio.h>
 
-enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
+enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2, CLI_EXIT_BUSY = 3 };
 
 typedef struct cli_command {
     const char *name;

@@ -26,7 +26,8 @@ static void help(FILE *out)
             "                  squeue is not asked about its tasks)\n"
             "  --wait S        wait up to S seconds for the database's lock (default 300)\n"
             "  --json          the counts as one JSON object\n\n"
-            "Exit status: 0 collected, 1 the database is locked or a merge failed, 2 bad input.\n");
+            "Exit status: 0 collected, 1 a merge failed, 2 bad input, 3 the database is locked by\n"
+            "another suffsim run (after --wait).\n");
 }
 
 static int run(int argc, char **argv)
@@ -68,7 +69,9 @@ static int run(int argc, char **argv)
     int rc = sched_collect(db, results, study, done, wait_s, &s, &err);
     if (rc) {
         cli_print_error(&err);
-        return rc == CORE_EINVAL ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+        return rc == CORE_EINVAL   ? CLI_EXIT_USAGE
+               : rc == CORE_EEXIST ? CLI_EXIT_BUSY
+                                   : CLI_EXIT_FAIL;
     }
     if (json) {
         printf("{\"study\": \"%s\", \"merged\": %zu, \"done\": %zu, \"failed\": %zu, "

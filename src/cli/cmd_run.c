@@ -46,7 +46,8 @@ static void help(FILE *out)
         "  --max-parallel K slurm: at most K tasks at once (the array's %%K)\n"
         "  --no-collect-job slurm: no dependent collect job (run `suffsim collect` yourself)\n\n"
         "Exit status: 0 every run done (slurm: submitted, or nothing to submit), 1 a run\n"
-        "failed or was interrupted (slurm: sbatch refused), 2 bad input.\n");
+        "failed or was interrupted (slurm: sbatch refused), 2 bad input, 3 the database is\n"
+        "busy: another suffsim run holds its lock (nothing was run; try again later).\n");
 }
 
 typedef struct progress_ctx {
@@ -150,7 +151,9 @@ static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int jso
     int rc = sched_slurm_submit(plan, so, &sum, &err);
     if (rc) {
         cli_print_error(&err);
-        return rc == CORE_EEXIST || rc == CORE_EINVAL ? CLI_EXIT_FAIL : cli_exit_code(rc);
+        return rc == CORE_EEXIST   ? CLI_EXIT_BUSY
+               : rc == CORE_EINVAL ? CLI_EXIT_FAIL
+                                   : cli_exit_code(rc);
     }
     const sched_collect_summary *c = &sum.collected;
     if (json) {
@@ -329,7 +332,7 @@ static int run(int argc, char **argv)
     if (rc && rc != CORE_EINTR) {
         cli_print_error(&err);
         sched_plan_free(plan);
-        return rc == CORE_EEXIST ? CLI_EXIT_FAIL : cli_exit_code(rc);
+        return rc == CORE_EEXIST ? CLI_EXIT_BUSY : cli_exit_code(rc);
     }
     print_summary(plan, &sum, core_time_wall() - t0, json);
     if (sum.failed)

@@ -5,32 +5,51 @@
  * line of their error; for a study submitted to Slurm (`suffsim run
  * --backend slurm`), where its submitted runs are: queued or running (squeue),
  * ended (sacct, when accounting is on) and result files not yet collected.
+ *
+ * A run marked running is only running while the `suffsim run` that started
+ * it lives: status asks the kernel whether the database's lock (PATH.lock)
+ * is held (/proc/locks; else whether the pid the holder wrote there is
+ * alive) and since when (the holder rewrites the file when it takes it), so
+ * the runs of a scheduler that was killed (kill -9, a crash, a reboot) are
+ * reported orphaned, not running.
  */
 #include "cli.h"
 #include "io.h"
 #include "sched.h"
 #include "suffsim_version.h"
 
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim status [STUDY] [--db PATH] [--results DIR] [--json] [--failures N]\n\n"
-            "Summarise a study (default: every study in the database): runs by status\n"
-            "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
-            "by another suffsim version or commit than this one (stale: re-run them with\n"
-            "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
-            "their error (at most N, default 10).  For a study submitted to Slurm: its runs\n"
-            "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
-            "result files waiting for `suffsim collect`.\n\n"
-            "  --db PATH   results database (default results/suffsim.db)\n"
-            "  --results DIR  run files and Slurm submissions (default results)\n"
-            "  --json      one JSON object: {\"studies\": [{\"study\", \"counts\": {status: n},\n"
-            "              \"wall_s\", \"cpu_s\", \"stale\", \"failures\": [{\"id\", \"error\"}],\n"
-            "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
-            "              \"queued\", \"running\", \"ended\", \"uncollected\"}}]}\n");
+    fprintf(
+        out,
+        "usage: suffsim status [STUDY] [--db PATH] [--results DIR] [--json] [--failures N]\n\n"
+        "Summarise a study (default: every study in the database): runs by status\n"
+        "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
+        "by another suffsim version or commit than this one (stale: re-run them with\n"
+        "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
+        "their error (at most N, default 10).  For a study submitted to Slurm: its runs\n"
+        "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
+        "result files waiting for `suffsim collect`.\n\n"
+        "Runs marked running whose `suffsim run` is gone (killed, crashed: the database's\n"
+        "lock PATH.lock is free, or was taken since by another run) are shown as orphaned,\n"
+        "not running; the next `suffsim run JOB` marks them interrupted and runs them.\n\n"
+        "  --db PATH   results database (default results/suffsim.db)\n"
+        "  --results DIR  run files and Slurm submissions (default results)\n"
+        "  --json      one JSON object: {\"lock\": {\"path\", \"held\", \"holder\", \"pid\",\n"
+        "              \"host\", \"pid_alive\", \"since\"}, \"studies\": [{\"study\", \"counts\":\n"
+        "              {status: n}, \"orphaned\", \"wall_s\", \"cpu_s\", \"stale\", \"failures\":\n"
+        "              [{\"id\", \"error\"}],\n"
+        "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
+        "              \"queued\", \"running\", \"ended\", \"uncollected\"}}]}\n");
 }
 
 typedef struct study_info {
@@ -38,7 +57,87 @@ typedef struct study_info {
     long counts[5];
     double wall, cpu;
     long stale;
+    long orphaned; /* marked running, but the scheduler that started them is gone */
 } study_info;
+
+/* The database's lock file PATH.lock, as `suffsim run` holds it (flock,
+ * with "process PID on HOST" written into it when taken). */
+typedef struct lock_info {
+    char path[1100];
+    int exists;    /* the file is there (a suffsim run wrote to this database) */
+    int held;      /* a live process holds the lock */
+    int known;     /* held was read from the kernel's lock table */
+    char who[160]; /* what the last holder wrote, "" when nothing */
+    long pid;      /* its pid, 0 when unknown */
+    char host[64];
+    int same_host, pid_alive; /* pid_alive only meaningful on the same host */
+    double since;             /* epoch seconds the last holder took it (the file's mtime) */
+} lock_info;
+
+/* Is an flock lock on (dev, ino) in /proc/locks?  -1 when that cannot be
+ * read (not Linux, no /proc). */
+static int proc_locks_has(dev_t dev, ino_t ino)
+{
+    FILE *f = fopen("/proc/locks", "r");
+    if (!f)
+        return -1;
+    char line[256];
+    int found = 0;
+    while (!found && fgets(line, sizeof line, f)) {
+        char kind[16];
+        unsigned maj, min;
+        unsigned long long i;
+        long pid;
+        /* "1: FLOCK  ADVISORY  WRITE 1234 08:01:5678 0 EOF" (blocked waiters: "-> ...") */
+        if (sscanf(line, "%*d: %15s %*s %*s %ld %x:%x:%llu", kind, &pid, &maj, &min, &i) == 5 &&
+            strcmp(kind, "FLOCK") == 0 && i == (unsigned long long)ino && maj == major(dev) &&
+            min == minor(dev))
+            found = 1;
+    }
+    fclose(f);
+    return found;
+}
+
+static void read_lock(const char *db, lock_info *li)
+{
+    memset(li, 0, sizeof *li);
+    snprintf(li->path, sizeof li->path, "%s.lock", db);
+    int fd = open(li->path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return;
+    li->exists = 1;
+    struct stat sb;
+    if (fstat(fd, &sb) == 0)
+        li->since = (double)sb.st_mtime;
+    ssize_t n = pread(fd, li->who, sizeof li->who - 1, 0);
+    li->who[n > 0 ? n : 0] = '\0';
+    li->who[strcspn(li->who, "\n")] = '\0';
+    char myhost[64] = "";
+    gethostname(myhost, sizeof myhost - 1);
+    if (sscanf(li->who, "process %ld on %63s", &li->pid, li->host) == 2) {
+        li->same_host = strcmp(li->host, myhost) == 0;
+        li->pid_alive =
+            li->same_host && li->pid > 0 && (kill((pid_t)li->pid, 0) == 0 || errno == EPERM);
+    }
+    int k = fstat(fd, &sb) == 0 ? proc_locks_has(sb.st_dev, sb.st_ino) : -1;
+    close(fd);
+    if (k >= 0) {
+        li->known = 1;
+        li->held = k;
+    } else {
+        /* no lock table: trust the pid on this host; elsewhere assume held */
+        li->held = li->same_host ? li->pid_alive : li->pid > 0;
+    }
+}
+
+static int on_orphans(void *vctx, int ncol, const char *const *names, const io_value *v)
+{
+    study_info *s = vctx;
+    (void)names;
+    (void)ncol;
+    s->orphaned = (long)v[0].i;
+    return 0;
+}
 
 static const char *const kStatus[5] = {"pending", "running", "done", "failed", "interrupted"};
 
@@ -155,6 +254,11 @@ static int run(int argc, char **argv)
         rc = core_error_set(&err, CORE_EINVAL, "no study '%s' in %s", study, db);
     char lim[32];
     snprintf(lim, sizeof lim, "%ld", nfail < 0 ? 0 : nfail);
+    lock_info li;
+    read_lock(db, &li);
+    char since[32] = "";
+    if (li.exists)
+        core_time_iso(li.since, since, sizeof since);
     for (size_t k = 0; !rc && k < c.n; k++) {
         const char *p[3] = {c.studies[k].name, SUFFSIM_VERSION, SUFFSIM_GIT_COMMIT};
         rc = io_store_query(st,
@@ -162,6 +266,15 @@ static int run(int argc, char **argv)
                             " sum(status = 'done' AND (version IS NOT ?2 OR git_commit IS NOT ?3))"
                             " FROM runs WHERE study = ?1 GROUP BY status",
                             3, p, on_count, &c.studies[k], &err);
+        /* Runs marked running that no live scheduler runs: the lock is free,
+         * or its holder took it after they started (start_time has whole
+         * seconds, so a run started in the holder's first second is its). */
+        const char *po[3] = {c.studies[k].name, li.held ? "1" : "0", since};
+        if (!rc && c.studies[k].counts[1] > 0)
+            rc = io_store_query(st,
+                                "SELECT count(*) FROM runs WHERE study = ?1 AND status = 'running'"
+                                " AND (?2 = '0' OR start_time IS NULL OR start_time < ?3)",
+                                3, po, on_orphans, &c.studies[k], &err);
     }
     core_buf out;
     core_buf_init(&out);
@@ -169,6 +282,38 @@ static int run(int argc, char **argv)
     io_json_init(&j, &out, 1);
     if (!rc && json) {
         io_json_begin_object(&j);
+        io_json_key(&j, "lock");
+        io_json_begin_object(&j);
+        io_json_key(&j, "path");
+        io_json_string(&j, li.path);
+        io_json_key(&j, "held");
+        io_json_bool(&j, li.held);
+        io_json_key(&j, "holder");
+        if (li.who[0])
+            io_json_string(&j, li.who);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "pid");
+        if (li.pid > 0)
+            io_json_int(&j, li.pid);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "host");
+        if (li.host[0])
+            io_json_string(&j, li.host);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "pid_alive");
+        if (li.same_host)
+            io_json_bool(&j, li.pid_alive);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "since");
+        if (li.exists)
+            io_json_string(&j, since);
+        else
+            io_json_null(&j);
+        io_json_end_object(&j);
         io_json_key(&j, "studies");
         io_json_begin_array(&j);
     }
@@ -181,6 +326,10 @@ static int run(int argc, char **argv)
         sched_slurm_state ss;
         if ((rc = sched_slurm_status(st, results, s->name, &ss, &err)))
             break;
+        /* runs submitted to Slurm are running without the lock */
+        long in_slurm = (long)ss.submitted;
+        if (s->orphaned > s->counts[1] - in_slurm)
+            s->orphaned = s->counts[1] - in_slurm > 0 ? s->counts[1] - in_slurm : 0;
         if (json) {
             io_json_begin_object(&j);
             io_json_key(&j, "study");
@@ -194,6 +343,8 @@ static int run(int argc, char **argv)
                 io_json_int(&j, s->counts[q]);
             }
             io_json_end_object(&j);
+            io_json_key(&j, "orphaned");
+            io_json_int(&j, s->orphaned);
             io_json_key(&j, "wall_s");
             io_json_number(&j, s->wall);
             io_json_key(&j, "cpu_s");
@@ -203,10 +354,20 @@ static int run(int argc, char **argv)
             io_json_key(&j, "failures");
             io_json_begin_array(&j);
         } else {
-            printf("study %s: %ld run(s): %ld done, %ld failed, %ld interrupted, %ld running, "
-                   "%ld pending; %.1f s wall, %.1f s CPU\n",
-                   s->name, total, s->counts[2], s->counts[3], s->counts[4], s->counts[1],
-                   s->counts[0], s->wall, s->cpu);
+            printf("study %s: %ld run(s): %ld done, %ld failed, %ld interrupted, %ld running, ",
+                   s->name, total, s->counts[2], s->counts[3], s->counts[4],
+                   s->counts[1] - s->orphaned);
+            if (s->orphaned)
+                printf("%ld orphaned, ", s->orphaned);
+            printf("%ld pending; %.1f s wall, %.1f s CPU\n", s->counts[0], s->wall, s->cpu);
+            if (s->orphaned)
+                printf("  %ld run(s) marked running are not running: the suffsim run that "
+                       "started them is gone (killed or crashed; %s%s%s); `suffsim run JOB` "
+                       "marks them interrupted and runs them again\n",
+                       s->orphaned, li.held ? "the lock is held by " : "its lock is free",
+                       li.held ? li.who : "", li.held ? ", which took it after they started" : "");
+            else if (s->counts[1] - in_slurm > 0 && li.held && li.who[0])
+                printf("  running under %s (it holds %s)\n", li.who, li.path);
             if (s->stale)
                 printf("  %ld done run(s) are stale (made by another suffsim version or commit "
                        "than %s %s); `suffsim run JOB --rerun-stale` re-runs them\n",
