@@ -316,6 +316,11 @@ int io_store_run_start(io_store *st, const char *id, const char *host, const cha
 int io_store_run_mark(io_store *st, const char *id, const char *status, const char *error,
                       core_error *err);
 
+/* Remove a run with its metrics and cells (`suffsim forget`); a study with
+ * every run of it.  Nothing happens for an id or name that is not there. */
+int io_store_run_delete(io_store *st, const char *id, core_error *err);
+int io_store_study_delete(io_store *st, const char *name, core_error *err);
+
 /* A finished run, merged in one transaction: its earlier metrics and cells
  * replaced, status and times set, the HDF5 path recorded. */
 typedef struct io_store_metric {

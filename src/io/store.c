@@ -364,6 +364,18 @@ int io_store_run_mark(io_store *st, const char *id, const char *status, const ch
                     id, status, error);
 }
 
+int io_store_run_delete(io_store *st, const char *id, core_error *err)
+{
+    /* metrics and cells go with it: foreign keys ON DELETE CASCADE */
+    return run_stmt(st, err, "removing a run", "DELETE FROM runs WHERE id = ?1", "s", id);
+}
+
+int io_store_study_delete(io_store *st, const char *name, core_error *err)
+{
+    return run_stmt(st, err, "removing a study", "DELETE FROM studies WHERE name = ?1", "s",
+                    name);
+}
+
 int io_store_run_finish(io_store *st, const char *id, const io_store_finish *f, core_error *err)
 {
     sqlite3_stmt *m = NULL, *c = NULL;
