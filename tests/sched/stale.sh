@@ -37,7 +37,7 @@ YAML
 pid=$!
 sleep 0.5
 "$S" run job.yaml -j 2 --progress off >out.txt 2>err.txt
-expect_eq "$?" 1 "exit status of a second scheduler"
+expect_eq "$?" 3 "exit status of a second scheduler (3: the database is busy)"
 grep -q "another \`suffsim run\` is using" err.txt || { cat err.txt; fail "no clear message for the second scheduler"; }
 wait "$pid" || fail "the first scheduler failed"
 expect_eq "$(q "SELECT count(*) FROM runs WHERE study = 'slow2' AND status = 'done'")" 2 "runs of the first scheduler"
