@@ -193,6 +193,12 @@ char *core_time_iso(double epoch, char *buf, size_t size);
 
 /* ---- small numeric helpers ---------------------------------------------- */
 
+/* Student's t distribution with df degrees of freedom (stats.c): the CDF
+ * P(T <= t) and the quantile t_p (P(T <= t_p) = p), e.g. the one-sided 95 %
+ * bound of a mean of n values is mean + t_0.95(n - 1) sd / sqrt(n). */
+double core_t_cdf(double t, double df);
+double core_t_quantile(double p, double df);
+
 /* Levenshtein edit distance between two short strings (for "did you mean"). */
 int core_edit_distance(const char *a, const char *b);
 

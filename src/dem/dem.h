@@ -167,6 +167,10 @@ int dem_world_set_wall_target(dem_world *w, int id, double target_force, core_er
  * the wall stops and is fixed): a tube lifted, a plate driven down by
  * displacement and then held.  CORE_EINVAL for a servo wall or no such wall. */
 int dem_world_set_wall_velocity(dem_world *w, int id, const double v[3], core_error *err);
+/* Switch a servo plate's controller on (it moves to hold its target force)
+ * or off (it is held where it is): a plate held while the bed settles under
+ * it.  CORE_EINVAL for a wall that was not added as a servo plate. */
+int dem_world_set_wall_servo(dem_world *w, int id, int on, core_error *err);
 /* Remove wall id; the walls after it move down by one id, and so do their
  * contact histories.  The number of walls is dem_world_wall_count. */
 int dem_world_remove_wall(dem_world *w, int id, core_error *err);
@@ -179,10 +183,20 @@ int dem_world_set_velocity(dem_world *w, uint64_t id, const double v[3], const d
                            core_error *err);
 /* Random non-overlapping placement (with each other, the walls and the
  * particles already there) in a region, largest first; radii/materials/groups
- * are n entries.  *inserted (may be NULL) is how many were placed: fewer than
- * n only with an error. */
+ * are n entries.  All or nothing: when a sphere finds no place the error
+ * says so and the world is left as it was; *inserted (may be NULL) is how
+ * many could be placed (n on success). */
 int dem_world_insert(dem_world *w, const dem_insert_spec *spec, size_t n, const double *radii,
                      const int *materials, const int *groups, size_t *inserted, core_error *err);
+
+/* The same, placing what fits: a sphere that finds no place after the tries
+ * is left out (placed[k] = 0, else 1) and the others go on, as LIGGGHTS
+ * pour/dev inserts fewer than asked when its region is full.  *inserted is
+ * the number placed.  The ids of the placed spheres follow in the order of
+ * their radii, largest first (ties: input order). */
+int dem_world_insert_some(dem_world *w, const dem_insert_spec *spec, size_t n, const double *radii,
+                          const int *materials, const int *groups, unsigned char *placed,
+                          size_t *inserted, core_error *err);
 
 /* ---- time step ---------------------------------------------------------- */
 
@@ -196,6 +210,12 @@ typedef struct dem_timestep_info {
 /* Compute t_R, t_H and the limit from the particles present; if dt is still
  * unset, set the default.  Called by dem_world_step; callable earlier. */
 int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err);
+/* The same for a particle of the given radius and material that is not (yet)
+ * in the world: the step a deposition that adds its grains over time needs
+ * from the start (info->dt is the default step, dt_fraction t_R or the
+ * limit). */
+int dem_world_timestep_for(const dem_world *w, double radius, int material,
+                           dem_timestep_info *info, core_error *err);
 /* Set dt explicitly: refused (CORE_ERANGE, message with both numbers) above
  * the safe limit unless allow_unsafe_dt. */
 int dem_world_set_dt(dem_world *w, double dt, core_error *err);
@@ -284,6 +304,12 @@ double dem_world_bed_height(const dem_world *w, double cx, double cy, double R, 
 void dem_world_solid_fraction_profile(const dem_world *w, double z0, double dz, size_t nbins,
                                       double area, double *out);
 double dem_world_solid_volume(const dem_world *w);
+
+/* The largest overlap seen in a contact since the world was made (or the
+ * last reset), as a fraction of the smaller radius (a wall: the sphere's):
+ * how close a run came to dem_options.overlap_limit. */
+double dem_world_overlap_max(const dem_world *w);
+void dem_world_reset_overlap_max(dem_world *w);
 
 /* ---- verification suite ------------------------------------------------- */
 

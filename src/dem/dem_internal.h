@@ -176,6 +176,7 @@ struct dem_world {
     double box_lo[3], box_hi[3], box_len[3];
 
     /* instability */
+    double overlap_max;    /* the largest overlap / smaller radius since the last reset */
     double e_ref;          /* total energy at the last reference */
     double e_scale;        /* largest kinetic + elastic seen */
     int e_ref_set;

@@ -87,6 +87,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
      * order - the same additions in the same order, so the same bits */
     const int serial = nt == 1 || n <= DEM_PAR_MIN;
     size_t bad_pair = SIZE_MAX;
+    double omax = 0.0; /* the largest overlap / smaller radius of this step */
 
     /* 1. pair forces */
     if (serial) {
@@ -105,11 +106,14 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 w->t[i][k] += -ri * out.t_arm[k] + out.t_roll[k];
                 w->t[j][k] += -rj * out.t_arm[k] - out.t_roll[k];
             }
-            if (delta > lim * fmin(ri, rj) && p < bad_pair)
+            const double ratio = delta / fmin(ri, rj);
+            if (ratio > omax)
+                omax = ratio;
+            if (ratio > lim && p < bad_pair)
                 bad_pair = p;
         }
     } else {
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_pair)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_pair) reduction(max : omax)
         for (size_t p = 0; p < np; p++) {
             dem_contact_out out;
             double delta;
@@ -119,10 +123,15 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 w->pta[p][k] = out.t_arm[k];
                 w->ptr[p][k] = out.t_roll[k];
             }
-            if (delta > lim * fmin(w->r[w->pi[p]], w->r[w->pj[p]]) && p < bad_pair)
+            const double ratio = delta / fmin(w->r[w->pi[p]], w->r[w->pj[p]]);
+            if (ratio > omax)
+                omax = ratio;
+            if (ratio > lim && p < bad_pair)
                 bad_pair = p;
         }
     }
+    if (omax > w->overlap_max)
+        w->overlap_max = omax;
     if (bad_pair != SIZE_MAX) {
         size_t i = (size_t)w->pi[bad_pair], j = (size_t)w->pj[bad_pair];
         double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
@@ -145,7 +154,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     if (rc)
         return rc;
     size_t bad_wall = SIZE_MAX;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_wall) if (!serial && nblk > 1)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_wall) reduction(max : omax) if (!serial && nblk > 1)
     for (size_t b = 0; b < nblk; b++) {
         double *acc = &w->wblk[b * stride];
         memset(acc, 0, stride * sizeof *acc);
@@ -215,6 +224,8 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 acc[k * DEM_WACC + 3] += dem_dot(out.f, wl->v); /* power on the particles */
                 acc[k * DEM_WACC + 4] += out.stiff;             /* for the servo's gain */
                 acc[k * DEM_WACC + 5] += out.damp;
+                if (in.delta > omax * ri)
+                    omax = in.delta / ri;
                 if (in.delta > lim * ri && i < bad_wall)
                     bad_wall = i;
             }
@@ -225,6 +236,8 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
             }
         }
     }
+    if (omax > w->overlap_max)
+        w->overlap_max = omax;
     /* 3. wall reactions, blocks in order */
     for (int k = 0; k < nw; k++) {
         double s[DEM_WACC] = {0, 0, 0, 0, 0, 0};

@@ -152,8 +152,9 @@ static int cmp_desc(const void *a, const void *b)
     return x->k < y->k ? -1 : (x->k > y->k);
 }
 
-int dem_world_insert(dem_world *w, const dem_insert_spec *spec, size_t n, const double *radii,
-                     const int *materials, const int *groups, size_t *inserted, core_error *err)
+static int insert_impl(dem_world *w, const dem_insert_spec *spec, size_t n, const double *radii,
+                       const int *materials, const int *groups, unsigned char *placed_flags,
+                       size_t *inserted, core_error *err)
 {
     ins_grid g;
     memset(&g, 0, sizeof g);
@@ -252,6 +253,10 @@ int dem_world_insert(dem_world *w, const dem_insert_spec *spec, size_t n, const 
             if (!hit && !ioverlaps(w, &g, x, r))
                 ok = 1;
         }
+        if (!ok && placed_flags) {
+            placed_flags[k] = 0; /* no room for this one: the caller keeps it */
+            continue;
+        }
         if (!ok) {
             rc = core_error_set(err, CORE_EFAIL,
                                 "insertion: no free place for sphere %zu of %zu (r = %.4g m) after "
@@ -262,6 +267,8 @@ int dem_world_insert(dem_world *w, const dem_insert_spec *spec, size_t n, const 
         if ((rc = dem_world_add_particle(w, x, r, materials ? materials[k] : 0,
                                          groups ? groups[k] : 0, NULL, err)))
             goto out;
+        if (placed_flags)
+            placed_flags[k] = 1;
         size_t i = w->n - 1;
         iput(w, &g, i);
         int l = ilevel(&g, r);
@@ -269,6 +276,13 @@ int dem_world_insert(dem_world *w, const dem_insert_spec *spec, size_t n, const 
         placed++;
     }
 out:
+    if (rc && placed > 0) {
+        /* all or nothing: the world is left as it was (the grains placed
+         * are the last ones, unsorted, and nothing has stepped since) */
+        w->n -= placed;
+        w->next_id -= placed;
+        w->ts_dirty = 1;
+    }
     if (inserted)
         *inserted = placed;
     core_free(g.keys);
@@ -276,4 +290,17 @@ out:
     core_free(g.next);
     core_free(items);
     return rc;
+}
+
+int dem_world_insert(dem_world *w, const dem_insert_spec *spec, size_t n, const double *radii,
+                     const int *materials, const int *groups, size_t *inserted, core_error *err)
+{
+    return insert_impl(w, spec, n, radii, materials, groups, NULL, inserted, err);
+}
+
+int dem_world_insert_some(dem_world *w, const dem_insert_spec *spec, size_t n, const double *radii,
+                          const int *materials, const int *groups, unsigned char *placed,
+                          size_t *inserted, core_error *err)
+{
+    return insert_impl(w, spec, n, radii, materials, groups, placed, inserted, err);
 }

@@ -224,3 +224,13 @@ double dem_world_solid_volume(const dem_world *w)
         v += (4.0 / 3.0) * M_PI * w->r[i] * w->r[i] * w->r[i];
     return v;
 }
+
+double dem_world_overlap_max(const dem_world *w)
+{
+    return w->overlap_max;
+}
+
+void dem_world_reset_overlap_max(dem_world *w)
+{
+    w->overlap_max = 0.0;
+}

@@ -224,7 +224,7 @@ int dem_world_set_wall_target(dem_world *w, int id, double target_force, core_er
 {
     if (id < 0 || id >= w->nwalls)
         return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
-    if (w->walls[id].spec.motion != DEM_WALL_SERVO)
+    if (!(w->walls[id].spec.servo_gain > 0.0))
         return core_error_set(err, CORE_EINVAL, "wall %d is not servo-controlled", id);
     if (!(target_force >= 0.0) || !isfinite(target_force))
         return core_error_set(err, CORE_EINVAL, "servo target force must be >= 0 (found %g N)",
@@ -252,7 +252,7 @@ int dem_world_set_wall_velocity(dem_world *w, int id, const double v[3], core_er
     if (id < 0 || id >= w->nwalls)
         return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
     dem_wall *wl = &w->walls[id];
-    if (wl->spec.motion == DEM_WALL_SERVO)
+    if (wl->spec.motion == DEM_WALL_SERVO || wl->spec.servo_gain > 0.0)
         return core_error_set(err, CORE_EINVAL, "wall %d is servo-controlled", id);
     if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
         return core_error_set(err, CORE_EINVAL, "wall velocity must be finite");
@@ -289,4 +289,16 @@ int dem_world_remove_wall(dem_world *w, int id, core_error *err)
 int dem_world_wall_count(const dem_world *w)
 {
     return w->nwalls;
+}
+
+int dem_world_set_wall_servo(dem_world *w, int id, int on, core_error *err)
+{
+    if (id < 0 || id >= w->nwalls)
+        return core_error_set(err, CORE_EINVAL, "no wall %d (the world has %d)", id, w->nwalls);
+    dem_wall *wl = &w->walls[id];
+    if (!(wl->spec.servo_gain > 0.0 && wl->spec.servo_vmax > 0.0))
+        return core_error_set(err, CORE_EINVAL, "wall %d was not made a servo plate", id);
+    wl->spec.motion = on ? DEM_WALL_SERVO : DEM_WALL_FIXED;
+    wl->v[0] = wl->v[1] = wl->v[2] = 0.0;
+    return CORE_OK;
 }

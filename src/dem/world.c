@@ -412,6 +412,8 @@ int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err)
             } else {
                 w->dt = fmin(w->opt.dt_fraction * tr, w->dt_limit);
             }
+        } else if (w->dt_user > 0.0) {
+            w->dt = w->dt_user; /* set before the first particle: checked when they come */
         }
     }
     if (info) {
@@ -420,6 +422,29 @@ int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err)
         info->limit = w->dt_limit;
         info->dt = w->dt;
     }
+    return CORE_OK;
+}
+
+int dem_world_timestep_for(const dem_world *w, double radius, int material,
+                           dem_timestep_info *info, core_error *err)
+{
+    if (material < 0 || material >= w->nmat)
+        return core_error_set(err, CORE_EINVAL, "material %d is not defined", material);
+    if (!(radius > 0.0))
+        return core_error_set(err, CORE_EINVAL, "radius must be > 0 (found %g)", radius);
+    const dem_material *m = &w->mat[material];
+    double Ymax = 0.0;
+    for (int b = 0; b < w->nmat; b++)
+        Ymax = fmax(Ymax, w->pp[material][b].Y);
+    for (int k = 0; k < w->nwalls; k++)
+        Ymax = fmax(Ymax, w->pp[material][w->walls[k].spec.material].Y);
+    double mass = (4.0 / 3.0) * M_PI * radius * radius * radius * m->density;
+    double tr = rayleigh_time(radius, m);
+    double th = hertz_time(0.5 * mass, 0.5 * radius, Ymax, w->opt.v_impact);
+    info->rayleigh = tr;
+    info->hertz = th;
+    info->limit = fmin(0.5 * tr, th / 8.0);
+    info->dt = fmin(w->opt.dt_fraction * tr, info->limit);
     return CORE_OK;
 }
 

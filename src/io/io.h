@@ -127,6 +127,12 @@ int io_schema_validate_at(const io_schema *schema, const char *pointer, const io
 /* Fill in every missing property that has a "default" (recursively, through
  * properties, items and the oneOf/anyOf branch the value matches). */
 int io_schema_apply_defaults(const io_schema *schema, io_doc *doc, io_node *node);
+/* The schema of the property at a dotted path of the root object
+ * ("dem.settle_speed", "deposition.stream.rate"), following $ref; NULL when
+ * the schema has no such property.  io_schema_default: its `default`, or
+ * NULL. */
+const io_node *io_schema_node(const io_schema *schema, const char *path);
+const io_node *io_schema_default(const io_schema *schema, const char *path);
 
 /* ---- JSON writer ----------------------------------------------------------- */
 
@@ -270,6 +276,10 @@ void io_plot_logx(io_plot *p, int on);
 void io_plot_yrange(io_plot *p, double lo, double hi);
 int io_plot_xy(io_plot *p, const char *name, size_t n, const double *x, const double *y,
                int style);
+/* A series with error bars: e[k] is the half-length of the bar at point k
+ * (NaN or 0: none), e.g. a standard deviation over seeds. */
+int io_plot_xy_err(io_plot *p, const char *name, size_t n, const double *x, const double *y,
+                   const double *e, int style);
 int io_plot_band(io_plot *p, double y0, double y1, const char *label);
 int io_plot_bars(io_plot *p, size_t n, const char *const *labels, const double *values);
 /* v and text (may be NULL) are ny x nx, row 0 drawn at the bottom; legend0

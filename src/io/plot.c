@@ -20,6 +20,7 @@ typedef struct plot_series {
     char *name;
     size_t n;
     double *x, *y;
+    double *e; /* half-length of the error bar at each point, or NULL */
     int style;
 } plot_series;
 
@@ -99,6 +100,7 @@ void io_plot_destroy(io_plot *p)
         free(p->ser[i].name);
         free(p->ser[i].x);
         free(p->ser[i].y);
+        free(p->ser[i].e);
     }
     free(p->ser);
     for (size_t i = 0; i < p->nband; i++)
@@ -153,6 +155,20 @@ int io_plot_xy(io_plot *p, const char *name, size_t n, const double *x, const do
     s->style = style ? style : IO_PLOT_LINES | IO_PLOT_MARKERS;
     p->nser++;
     p->kind = KIND_XY;
+    return CORE_OK;
+}
+
+int io_plot_xy_err(io_plot *p, const char *name, size_t n, const double *x, const double *y,
+                   const double *e, int style)
+{
+    int rc = io_plot_xy(p, name, n, x, y, style);
+    if (rc || !e)
+        return rc;
+    plot_series *s = &p->ser[p->nser - 1];
+    if (!(s->e = malloc((n ? n : 1) * sizeof *s->e)))
+        return CORE_ENOMEM;
+    if (n)
+        memcpy(s->e, e, n * sizeof *e);
     return CORE_OK;
 }
 
@@ -321,10 +337,11 @@ static void write_xy(core_buf *b, const io_plot *p)
             if (!isfinite(x) || !isfinite(y) || (p->logx && !(x > 0)))
                 continue;
             double lx = p->logx ? log10(x) : x;
+            double e = p->ser[i].e && isfinite(p->ser[i].e[k]) ? fabs(p->ser[i].e[k]) : 0.0;
             f.x0 = fmin(f.x0, lx);
             f.x1 = fmax(f.x1, lx);
-            f.y0 = fmin(f.y0, y);
-            f.y1 = fmax(f.y1, y);
+            f.y0 = fmin(f.y0, y - e);
+            f.y1 = fmax(f.y1, y + e);
             npts++;
         }
     for (size_t i = 0; i < p->nband; i++) {
@@ -432,6 +449,19 @@ static void write_xy(core_buf *b, const io_plot *p)
                     continue;
                 core_buf_printf(b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
                                 px(&f, x), py(&f, y), col);
+            }
+        if (s->e) /* error bars: a vertical line with short caps */
+            for (size_t k = 0; k < s->n; k++) {
+                double x = s->x[k], y = s->y[k], e = s->e[k];
+                if (!isfinite(x) || !isfinite(y) || !isfinite(e) || !(e > 0) ||
+                    (p->logx && !(x > 0)))
+                    continue;
+                double X = px(&f, x), Y0 = py(&f, y - fabs(e)), Y1 = py(&f, y + fabs(e));
+                core_buf_printf(b,
+                                "<path clip-path=\"url(#c)\" fill=\"none\" stroke=\"%s\" "
+                                "stroke-width=\"1.2\" d=\"M%.1f %.1fV%.1fM%.1f %.1fH%.1fM%.1f "
+                                "%.1fH%.1f\"/>\n",
+                                col, X, Y0, Y1, X - 4, Y0, X + 4, X - 4, Y1, X + 4);
             }
         /* legend */
         double ly = T + 8 + 18.0 * (double)i;

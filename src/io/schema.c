@@ -787,3 +787,59 @@ int io_schema_apply_defaults(const io_schema *schema, io_doc *doc, io_node *node
 {
     return defaults_rec((io_schema *)schema, 0, io_doc_root(schema->files[0].doc), doc, node, 0);
 }
+
+/* ---- lookups ----------------------------------------------------------------------- */
+
+/* The schema of property `key` of an object schema (following $ref). */
+static const io_node *prop_schema(io_schema *s, int *file, const io_node *schema, const char *key)
+{
+    for (int hop = 0; schema && hop < 16; hop++) {
+        const io_node *props = io_map_get(schema, "properties");
+        const io_node *ps = io_map_get(props, key);
+        if (ps)
+            return ps;
+        const io_node *ref = io_map_get(schema, "$ref");
+        if (!ref || ref->kind != IO_STRING)
+            return NULL;
+        int f2;
+        schema = resolve_ref(s, *file, ref->str, &f2);
+        *file = f2;
+    }
+    return NULL;
+}
+
+const io_node *io_schema_node(const io_schema *schema, const char *path)
+{
+    io_schema *s = (io_schema *)schema;
+    int file = 0;
+    const io_node *n = io_doc_root(s->files[0].doc);
+    const char *p = path;
+    while (n && *p) {
+        char key[128];
+        size_t k = 0;
+        while (*p && *p != '.' && k + 1 < sizeof key)
+            key[k++] = *p++;
+        key[k] = '\0';
+        if (*p == '.')
+            p++;
+        n = prop_schema(s, &file, n, key);
+    }
+    /* the property's own schema may be a $ref to a definition */
+    for (int hop = 0; n && hop < 16; hop++) {
+        const io_node *ref = io_map_get(n, "$ref");
+        if (!ref || ref->kind != IO_STRING || io_map_get(n, "default"))
+            break;
+        int f2;
+        const io_node *t = resolve_ref(s, file, ref->str, &f2);
+        if (!t)
+            break;
+        n = t;
+        file = f2;
+    }
+    return n;
+}
+
+const io_node *io_schema_default(const io_schema *schema, const char *path)
+{
+    return io_map_get(io_schema_node(schema, path), "default");
+}

@@ -175,3 +175,17 @@ TEST(edit_distance_counts_single_edits)
     CHECK_EQ_INT(core_edit_distance("kitten", "sitting"), 3);
     CHECK_EQ_INT(core_edit_distance("", "abc"), 3);
 }
+
+TEST(t_distribution_matches_the_printed_tables)
+{
+    /* two-sided 95 % (one-sided 0.975) and one-sided 95 % quantiles, e.g.
+     * NIST/SEMATECH e-Handbook, Table of the t distribution */
+    CHECK_NEAR(core_t_quantile(0.975, 1), 12.706, 5e-4);
+    CHECK_NEAR(core_t_quantile(0.975, 4), 2.776, 5e-4);
+    CHECK_NEAR(core_t_quantile(0.95, 4), 2.132, 5e-4);
+    CHECK_NEAR(core_t_quantile(0.95, 9), 1.833, 5e-4);
+    CHECK_NEAR(core_t_quantile(0.95, 1000), 1.646, 1e-3);
+    CHECK_NEAR(core_t_cdf(0.0, 3), 0.5, 1e-15);
+    CHECK_NEAR(core_t_cdf(2.132, 4) + core_t_cdf(-2.132, 4), 1.0, 1e-12);
+    CHECK(isnan(core_t_quantile(1.5, 3)));
+}

@@ -289,6 +289,9 @@ TEST(insertion_reports_a_full_region)
     CHECK_EQ_INT(dem_world_insert(w, &ins, 200, r, NULL, NULL, &placed, &e), CORE_EFAIL);
     CHECK(placed < 200);
     CHECK_CONTAINS(e.msg, "too full");
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    CHECK_EQ_INT(p.n, 0); /* all or nothing */
     dem_world_destroy(w);
 }
 
