@@ -322,9 +322,9 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
             res->pour.porosity_poured = 1.0 - dem_world_solid_volume(w) /
                                                   (area * res->pour.bed_height_poured);
         }
-        if (pl->compact && o.pour.compaction_stress > 0) {
-            if ((rc = pack_compact(w, &o.pour, mid, rmax, p->density, &res->pour.plate_stress, NULL, &st,
-                                   err)))
+        if (pl->compact && pack_compaction_active(&o.pour.compaction)) {
+            if ((rc = pack_compact(w, &o.pour, mid, rmax, p->density, &res->pour.plate_stress,
+                                   NULL, NULL, &st, err)))
                 goto out;
             res->compactions++;
         }

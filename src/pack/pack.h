@@ -100,6 +100,30 @@ size_t pack_sft_separation_plateau(const double *h, size_t n, double tol);
  * gives F1..F4).  Returns k (1-based), 0 when no step rises. */
 size_t pack_sft_separation_annp(const double *annp, size_t n);
 
+/* The thesis's "ANNP > 6" reading (4.3.3: "by ANNP higher than 6 in a SFT
+ * process all coarser fractions belong to the soil skeleton"): the
+ * skeleton is F1..Fk with k + 1 the first step whose ANNP exceeds 6.
+ * Returns k, 0 when no step (or already the first) exceeds 6. */
+size_t pack_sft_separation_annp6(const double *annp, size_t n);
+/* Is the plateau step k of a run of n steps told?  Only when a later step
+ * confirms it (k < n); k == n, or 0, is undetermined. */
+int pack_sft_plateau_determined(size_t k, size_t n);
+
+/* The plateau rule over the seeds of a cell: the lift of step k is
+ * (h_k - h_k-1) / h_max (h_max over every step of that seed's run); step
+ * k + 1 is the first fill step when the one-sided upper confidence bound of
+ * its mean lift over the seeds, mean + t_conf(n-1) sd / sqrt(n), is below
+ * tol; the skeleton is then F1..Fk.  h is nseeds x nsteps, row by seed. */
+typedef struct pack_sft_seed_rule {
+    size_t nseeds, nsteps;
+    size_t skeleton;                       /* F1..Fk; 0: undetermined (no step is told fill) */
+    double lift_mean[PSD_MAX_FRACTIONS];   /* [k]: the lift of step k + 1 over step k */
+    double lift_sd[PSD_MAX_FRACTIONS];
+    double lift_upper[PSD_MAX_FRACTIONS];
+} pack_sft_seed_rule;
+int pack_sft_separation_seeds(const double *h, size_t nseeds, size_t nsteps, double tol,
+                              double conf, pack_sft_seed_rule *out, core_error *err);
+
 /* The REV rule of thesis eqs. 4.3 and 4.4 for the investigated PSDs:
  * M > 3.2 kg, M > 1.01 (D_cyl/D_max) - 1.66 kg and D_cyl/D_max >= 5. */
 typedef struct pack_rev_rule {
@@ -138,7 +162,9 @@ typedef struct pack_monitor {
     double frame_every;
     int (*frame)(void *ctx, const dem_world *w);
 } pack_monitor;
-#define PACK_MONITOR_INIT {NULL, NULL, NULL, NULL, 0.0, NULL}
+#define PACK_MONITOR_INIT                                                                          \
+    {.ctx = NULL, .should_stop = NULL, .progress = NULL, .series = NULL, .frame_every = 0.0,      \
+     .frame = NULL}
 
 /* The particles of a PSD for a total mass: per fraction, radii drawn
  * uniformly in [d_min/2, d_max/2] (stream `stream` of seed, sub-stream per
@@ -148,17 +174,100 @@ typedef struct pack_monitor {
 int pack_psd_particles(const psd *p, double total_mass_kg, uint64_t seed, uint64_t stream,
                        double **radii, int **fraction, size_t *n, core_error *err);
 
+/* How the grains reach the container (the job file's `deposition` block;
+ * each method is one file, deposit_<name>.c, and one line of deposit.c's
+ * registry; docs/packing.md gives their sources):
+ *   cloud       every grain at once, at random without overlap, largest first, in
+ *               the cylinder up to the height that holds them at insertion_fraction
+ *               (LIGGGHTS insert/pack, the thesis's fallback "because problems
+ *               occurred by pouring the finer fractions", appendix B.1);
+ *   stream      LIGGGHTS pour/dev as the GSD2 script ran it: an insertion region of
+ *               region_height at region_bottom, a batch of rate x dt_batch kg every
+ *               time the last batch has fallen through it, start speed `velocity`
+ *               downwards, the grains in random order;
+ *   tube        the KGV-1 Semar scripts: the grains inside a coaxial tube of
+ *               tube_radius standing on the bed, settled, then the tube lifted at
+ *               lift_speed until it clears them;
+ *   pluviation  a rain at `rate` from drop_height above the current bed surface,
+ *               released at `velocity`: low impact speeds;
+ *   layers      `layers` batches, each with 1/layers of every fraction's mass,
+ *               each placed by layer_method and settled on the one before (the
+ *               SRT/ALS preparations of thesis 3.3), compacted after every batch
+ *               when compact_layers. */
+typedef struct pack_deposition {
+    const char *method;          /* registry name; NULL = "cloud" */
+    struct {
+        double rate;             /* kg/s */
+        double velocity;         /* start speed downwards, m/s */
+        double region_height;    /* m */
+        double region_bottom;    /* m above the floor; 0: a D_max above the bed the sample
+                                    would make at porosity 0.45 */
+        double fill;             /* solid fraction a batch may fill of the region at most */
+    } stream;
+    struct {
+        double radius;           /* m */
+        double lift_speed;       /* m/s */
+    } tube;
+    struct {
+        double rate;             /* kg/s */
+        double velocity;         /* release speed downwards, m/s */
+        double drop_height;      /* m above the bed surface */
+        double fill;             /* solid fraction a batch may fill of its slab at most */
+    } pluviation;
+    struct {
+        int count;               /* batches */
+        const char *method;      /* how each batch is placed (not "layers") */
+        int compact;             /* compact every batch (the last always is) */
+    } layers;
+} pack_deposition;
+#define PACK_DEPOSITION_INIT                                                                       \
+    {.method = "cloud",                                                                            \
+     .stream = {.rate = 4.2, .velocity = 1.1, .region_height = 0.09, .region_bottom = 0.0,        \
+                .fill = 0.6},                                                                      \
+     .tube = {.radius = 0.034, .lift_speed = 0.1},                                                 \
+     .pluviation = {.rate = 1.0, .velocity = 0.0, .drop_height = 0.05, .fill = 0.3},              \
+     .layers = {.count = 4, .method = "cloud", .compact = 0}}
+
+/* Names of the deposition methods, NULL-terminated (the registry's order),
+ * and their one-line summaries. */
+const char *const *pack_deposition_methods(void);
+const char *pack_deposition_summary(const char *method);
+
+/* How the bed is compacted (the job file's `compaction` block):
+ *   stress        a disc plate servo-held at `stress` Pa (placed on the highest grain),
+ *                 until within tolerance and settled (LIGGGHTS
+ *                 mesh/surface/stress/servo without its integral term);
+ *   displacement  a disc plate from `start` m above the highest grain driven down
+ *                 `distance` m at `speed` m/s and then held, the bed settled under
+ *                 it (the KGV-1 Semar scripts' move/mesh linear, appendix B.1). */
+typedef struct pack_compaction {
+    const char *method;         /* "stress" (default) or "displacement"; NULL = "stress" */
+    double stress;              /* Pa on the plate (as applied: the job's stiffness rule has
+                                   been applied); stress method: 0 = no compaction */
+    double plate_speed;         /* stress: the plate's fastest approach, m/s */
+    double tolerance;           /* stress: done when |sigma - target| < tol target */
+    int unload;                 /* lift the plate off afterwards and let the bed settle */
+    double start;               /* displacement: m above the highest grain */
+    double distance;            /* displacement: m; 0 = no compaction */
+    double speed;               /* displacement: m/s */
+} pack_compaction;
+#define PACK_COMPACTION_INIT                                                                       \
+    {.method = "stress", .stress = 0.0, .plate_speed = 0.1, .tolerance = 0.05, .unload = 0,       \
+     .start = 0.0, .distance = 0.0, .speed = 0.01}
+/* Non-zero when the options compact at all. */
+int pack_compaction_active(const pack_compaction *c);
+
 typedef struct pack_pour_options {
-    dem_material material;      /* particles and walls (density: the PSD's) */
+    dem_material material;      /* particles and walls (density: the PSD's); the walls get
+                                   the same material without cohesion */
     double container_diameter;  /* m, vertical cylinder on a floor at z = 0 */
-    double insertion_fraction;  /* solid fraction of the inserted cloud (0.3) */
+    double insertion_fraction;  /* solid fraction of an inserted cloud (cloud, tube) (0.3) */
     double settle_speed;        /* settled when v_eq = sqrt(2 KE / M) < this, m/s (1e-3) */
     double settle_tmin;         /* s, not before (0.3) */
     uint64_t settle_every;      /* steps between checks (1000) */
     double max_time;            /* s of simulated time allowed per phase (30) */
-    double compaction_stress;   /* Pa on a disc plate after the pour; 0 = none */
-    double plate_speed;         /* m/s, the plate's fastest approach (0.1) */
-    double stress_tolerance;    /* compaction done when |sigma - target| < tol * target (0.05) */
+    pack_deposition deposition;
+    pack_compaction compaction;
     double dt_fraction;         /* dt / Rayleigh time of the smallest particle (0.2) */
     double overlap_limit;       /* the engine stops when an overlap exceeds this fraction of the
                                    smaller radius (0.4): soft materials need stiffer E or more */
@@ -170,13 +279,29 @@ typedef struct pack_pour_options {
     pack_monitor monitor;
     double dt;                  /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
                                    refused above the engine's safe limit */
-    int unload;                 /* after compaction, lift the plate (servo target 0) and let the
-                                   bed settle: the results are those of the unloaded bed */
     int no_rotation;            /* the engine's no_rotation: spheres only translate */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
-    {DEM_MATERIAL_INIT, 0.1, 0.3, 1e-3, 0.3, 1000, 30.0, 0.0, 0.1, 0.05, 0.2, 0.4, 4, 0.002, 1, 0, \
-     0, PACK_MONITOR_INIT, 0.0, 0, 0}
+    {.material = DEM_MATERIAL_INIT, .container_diameter = 0.1, .insertion_fraction = 0.3,         \
+     .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_every = 1000, .max_time = 30.0,            \
+     .deposition = PACK_DEPOSITION_INIT, .compaction = PACK_COMPACTION_INIT, .dt_fraction = 0.2,  \
+     .overlap_limit = 0.4, .layers = 4, .annp_gap = 0.002, .seed = 1, .stream = 0, .threads = 0,  \
+     .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0}
+
+/* What the deposition did (pack_pour_result.deposit). */
+typedef struct pack_deposit_stats {
+    double impact_speed_max;    /* m/s: the fastest grain seen while grains were placed and
+                                   fell (sampled every 20 steps for stream and pluviation,
+                                   every settle_every steps otherwise) */
+    double speed_bound;         /* pluviation: sqrt(v0^2 + 2 g (drop + slab + D_max)), m/s */
+    double placing_time;        /* s of simulated time until the last grain was placed */
+    size_t batches;             /* insertion batches (stream, pluviation) or layers */
+    double mass_lag_max;        /* stream, pluviation: the largest |inserted - rate t|, kg */
+    double grain_mass_max;      /* kg, the heaviest grain */
+    double mass_total;          /* kg placed */
+    size_t outside_tube;        /* tube: grains outside the tube before the lift (0) */
+    double tube_lift;           /* tube: m the tube was lifted */
+} pack_deposit_stats;
 
 #define PACK_MAX_LAYERS 32
 
@@ -196,6 +321,13 @@ typedef struct pack_pour_result {
     double coordination;                  /* mean contacts per particle */
     double coordination_fraction[PSD_MAX_FRACTIONS];
     double plate_stress;                  /* Pa at the end of compaction (0 without) */
+    double plate_travel;                  /* m the plate moved down from where it started */
+    double overlap_max;                   /* the largest contact overlap seen, as a fraction of
+                                             the smaller radius (the engine's guard stops a
+                                             run above dem overlap_limit) */
+    double stress_ratio_selfweight;       /* plate stress / (rho_b g H) of the poured bed at its
+                                             base (0 without compaction) */
+    pack_deposit_stats deposit;
     double bed_height_loaded;             /* m, under the plate before unloading (0 without) */
     double porosity_loaded;
     uint64_t steps;
@@ -222,6 +354,7 @@ typedef struct pack_sft_step {
     double relative_height;   /* h_k / h_max */
     double porosity;
     double annp;
+    double annp_coarse;       /* ANNP of the F1 grains */
     double coordination;
     double layer_porosity_cov;
     uint64_t steps;
@@ -232,7 +365,10 @@ typedef struct pack_sft_result {
     size_t nsteps;
     pack_sft_step step[PSD_MAX_FRACTIONS];
     size_t separation_plateau;  /* skeleton F1..Fk by the height plateau (0: none) */
-    size_t separation_annp;     /* skeleton F1..Fk by the ANNP jump (0: none) */
+    int plateau_determined;     /* a later step confirms it (pack_sft_plateau_determined) */
+    size_t separation_annp;     /* skeleton F1..Fk by the largest rise of the ANNP (0: none) */
+    size_t separation_annp_coarse; /* the same on the ANNP of the F1 grains */
+    size_t separation_annp6;    /* the "ANNP > 6" reading (0: none) */
     double plateau_tol;
 } pack_sft_result;
 
@@ -261,8 +397,10 @@ typedef struct pack_mfba_options {
     pack_monitor monitor;
 } pack_mfba_options;
 #define PACK_MFBA_OPTIONS_INIT                                                                     \
-    {DEM_MATERIAL_INIT, 0.08, 0.35, 0.65, 1000.0, 0.05, 1000, 2000, 1e-3, 5.0, 0.2, 1, 0, 0,      \
-     PACK_MONITOR_INIT}
+    {.material = DEM_MATERIAL_INIT, .box_side = 0.08, .insertion_fraction = 0.35,                 \
+     .target_fraction = 0.65, .target_pressure = 1000.0, .pressure_tolerance = 0.05,              \
+     .grow_every = 1000, .max_grows = 2000, .settle_speed = 1e-3, .relax_time = 5.0,              \
+     .dt_fraction = 0.2, .seed = 1, .stream = 0, .threads = 0, .monitor = PACK_MONITOR_INIT}
 
 typedef struct pack_mfba_result {
     size_t n;
@@ -323,7 +461,9 @@ typedef struct pack_layered_options {
     int sublayers;              /* pours per layer for SUBLAYERS (2) */
     int descending_whole;       /* DESCENDING: the whole sample as one sequence (ST-D2) */
 } pack_layered_options;
-#define PACK_LAYERED_OPTIONS_INIT {PACK_POUR_OPTIONS_INIT, PACK_PREP_LAYERS, 4, 2, 0}
+#define PACK_LAYERED_OPTIONS_INIT                                                                  \
+    {.pour = PACK_POUR_OPTIONS_INIT, .preparation = PACK_PREP_LAYERS, .layers = 4,                \
+     .sublayers = 2, .descending_whole = 0}
 
 typedef struct pack_layered_layer {
     size_t n;            /* particles of this layer */

@@ -22,27 +22,119 @@ double pack_top_of_bed(const dem_world *w);
 /* Copy the world's particles into s (fraction = group, box = bounds). */
 int pack_spheres_of_world(const dem_world *w, pack_spheres *s, core_error *err);
 /* A world for the pour options: their engine settings, one material of the
- * given density (id in *mid), the floor z = 0 and the container cylinder. */
+ * given density for the grains (id in *mid) and the same without cohesion
+ * for the walls, the floor z = 0 and the container cylinder. */
 int pack_world_open(const pack_pour_options *o, double density, dem_world **w, int *mid,
                     core_error *err);
 /* The time step: the engine's default, or o->dt when set. */
 int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *ti,
                   core_error *err);
+/* The step of a sample whose smallest grain has radius rmin (material
+ * mid), set before its grains are placed: the engine's default for it, or
+ * o->dt when set (refused above the safe limit); then the monitor's
+ * frames are installed. */
+int pack_world_dt_for(dem_world *w, const pack_pour_options *o, double rmin, int mid,
+                      dem_timestep_info *ti, core_error *err);
+/* One block of settle_every steps between the checks of the settling and
+ * compaction loops, after a stop request is honoured. */
+int pack_step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err);
 /* Step until settled (v_eq < settle_speed after settle_tmin more seconds);
  * fails after max_time simulated seconds.  *steps is increased. */
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err);
-/* Compaction: a disc plate placed on the highest particle, servo-held at
- * o->compaction_stress until the stress is within the tolerance and the bed
- * settled (pack_pour's step 4).  The plate stays in the world; *plate_id
- * (may be NULL) is its wall id. */
+/* Append " (hint)" to the message err already holds (what helps), keeping
+ * its code; returns rc. */
+int pack_hint(core_error *err, int rc, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* ---- deposition methods (deposit.c's registry, one file each) ------------ */
+
+/* What a deposition method works on: a world with its floor and container
+ * (and whatever bed is in it already), the grains to place and the options.
+ * The method leaves them settled in the container (pack_settle). */
+typedef struct pack_deposit_ctx {
+    dem_world *w;
+    const pack_pour_options *o;
+    const pack_deposition *d;   /* o->deposition, or a layer's own copy */
+    int mid;                    /* material of the grains */
+    size_t n;                   /* the grains: radii (m) and fractions */
+    const double *r;
+    const int *frac;
+    uint64_t stream;            /* RNG sub-stream of this deposition */
+    double dmax;                /* m, D_max of the sample (cells of the bed height) */
+    double rmax;                /* m, the largest radius in the whole sample */
+    double density;             /* kg/m^3 */
+    uint64_t *steps;            /* increased by the steps taken */
+    pack_deposit_stats *stats;
+} pack_deposit_ctx;
+
+typedef struct pack_deposit_method {
+    const char *name;
+    const char *summary;        /* one line, for the docs and messages */
+    int (*run)(pack_deposit_ctx *c, core_error *err);
+} pack_deposit_method;
+
+const pack_deposit_method *pack_deposit_find(const char *name);
+/* Place and settle the context's grains with its method (c->d->method). */
+int pack_deposit_run(pack_deposit_ctx *c, core_error *err);
+
+/* Helpers of the methods (deposit.c). */
+/* The grains' indices in a random order (stream of c): a stream or a rain of
+ * the mixture, as LIGGGHTS pour/dev draws from its distribution template. */
+int pack_deposit_shuffled(const pack_deposit_ctx *c, uint64_t sub, size_t **order,
+                          core_error *err);
+/* Insert grains idx[0..m) (idx NULL: 0..m) in the region (the engine's
+ * random placement without overlap, largest first), every one moving down
+ * at v0 m/s; *mass is increased by the mass placed.  placed NULL: all or
+ * an error; else what fits is placed and placed[k] says which. */
+int pack_deposit_batch(pack_deposit_ctx *c, const dem_insert_spec *region, const size_t *idx,
+                       size_t m, double v0, unsigned char *placed, double *mass, core_error *err);
+/* A rain of the grains in random order (stream and pluviation): a batch
+ * every `interval` s into the region (above_surface: its bottom that far
+ * above the bed surface at each batch), so that the mass placed follows
+ * rate x t to within half a grain while the region has room; grains that
+ * find none wait for the next batch (a warning in the run's log, and
+ * stats->mass_lag_max records the largest lag). */
+typedef struct pack_rain {
+    dem_insert_spec region;
+    double rate;             /* kg/s */
+    double interval;         /* s between batches */
+    double velocity;         /* start speed downwards, m/s */
+    int above_surface;
+    double above_surface_by; /* m */
+    uint64_t sub;            /* sub-stream of the grain order */
+} pack_rain;
+int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *err);
+/* The surface of the bed: mean over D_max cells inside the container of the
+ * highest z + r among grains slower than v_rest m/s (0 without any), so that
+ * grains still falling do not count. */
+double pack_bed_surface(const dem_world *w, double R, double cell, double v_rest);
+/* The fastest grain's speed, m/s. */
+double pack_speed_max(const dem_world *w);
+/* Step nsteps in blocks of `block`, keeping stats->impact_speed_max. */
+int pack_deposit_step(pack_deposit_ctx *c, uint64_t nsteps, uint64_t block, core_error *err);
+/* pack_settle for a deposition, keeping stats->impact_speed_max at every
+ * check. */
+int pack_deposit_settle(pack_deposit_ctx *c, core_error *err);
+/* Steps for a stretch of simulated time (at least 1). */
+uint64_t pack_steps_for(const dem_world *w, double seconds);
+/* The time for a grain starting at v0 downwards to fall h under gravity g. */
+double pack_fall_time(double h, double v0, double g);
+
+/* ---- compaction (compact.c) ------------------------------------------------ */
+
+/* Compaction by o->compaction's method: a disc plate placed on the highest
+ * particle (displacement: `start` above it).  The plate stays in the
+ * world; *plate_id (may be NULL) is its wall id, *plate_stress the stress on
+ * it at the end and *travel (may be NULL) how far it moved down (m). */
 int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
-                 double *plate_stress, int *plate_id, uint64_t *steps, core_error *err);
-/* Unloading: the plate's servo target set to 0, so it rises until it no
- * longer presses, and the bed settles (plate stress below the tolerance
- * times the compaction stress, v_eq below settle_speed); fails after
- * max_time simulated seconds. */
+                 double *plate_stress, int *plate_id, double *travel, uint64_t *steps,
+                 core_error *err);
+/* Unloading: the plate lifted off (stress: its servo target set to 0, so it
+ * rises until it no longer presses; displacement: removed) and the bed
+ * settled (plate stress below the tolerance times the compaction stress,
+ * v_eq below settle_speed); fails after max_time simulated seconds. */
 int pack_unload(dem_world *w, const pack_pour_options *o, int plate_id, uint64_t *steps,
                 core_error *err);
+
 /* The end of a pour: sim_time, bed height, porosity, layer porosities and
  * their COV, the final spheres, ANNP and coordination into res. */
 int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,

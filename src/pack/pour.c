@@ -1,9 +1,10 @@
 /*
  * pour.c - the pouring algorithm (PA, thesis section 4.3 and appendix B.1):
- * particles of a PSD inserted at random without overlap above a cylindrical
- * container, poured under gravity until the kinetic energy per particle is
- * small, then compacted with a servo-driven disc plate to a target vertical
- * stress; bed height, porosity of the bed and of horizontal layers, ANNP and
+ * the particles of a PSD placed in a cylindrical container by a deposition
+ * method (deposit.c's registry: a cloud, a stream, a tube, a rain, layers)
+ * and settled until the kinetic energy per particle is small, then
+ * compacted by a disc plate (compact.c: by stress or by displacement);
+ * bed height, porosity of the bed and of horizontal layers, ANNP and
  * coordination per fraction.
  */
 #include "pack_internal.h"
@@ -194,9 +195,7 @@ out:
     return rc;
 }
 
-/* One block of settle_every steps between the checks of the settling and
- * compaction loops, after a stop request is honoured. */
-static int step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
+int pack_step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
 {
     uint64_t every = o->settle_every ? o->settle_every : 1000;
     if (pack_stop_requested(&o->monitor))
@@ -211,7 +210,7 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
 {
     double t0 = dem_world_get_time(w);
     for (;;) {
-        int rc = step_block(w, o, steps, err);
+        int rc = pack_step_block(w, o, steps, err);
         if (rc)
             return rc;
         double t = dem_world_get_time(w);
@@ -244,14 +243,21 @@ int pack_world_open(const pack_pour_options *o, double density, dem_world **out,
     m.density = density;
     if ((rc = dem_world_add_material(w, &m, mid, err)))
         goto fail;
+    /* the walls: the same material without cohesion (the scripts' walls,
+     * wall/gran/hertz/history 1 0, had none) */
+    dem_material mw = m;
+    mw.cohesion = 0.0;
+    int wid;
+    if ((rc = dem_world_add_material(w, &mw, &wid, err)))
+        goto fail;
     dem_wall_spec floor_ = DEM_WALL_SPEC_INIT;
-    floor_.material = *mid;
+    floor_.material = wid;
     if ((rc = dem_world_add_wall(w, &floor_, NULL, err)))
         goto fail;
     dem_wall_spec cyl = DEM_WALL_SPEC_INIT;
     cyl.type = "cylinder";
     cyl.radius = 0.5 * o->container_diameter;
-    cyl.material = *mid;
+    cyl.material = wid;
     if ((rc = dem_world_add_wall(w, &cyl, NULL, err)))
         goto fail;
     *out = w;
@@ -271,97 +277,25 @@ int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *t
     return rc;
 }
 
-/* Step with the servo plate pid holding `target` Pa until the plate stress
- * is within the tolerance (a fraction of the compaction stress) and the bed
- * has settled; the plate's force and position go to the series.  target 0:
- * unloading. */
-static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double target,
-                      double *plate_stress, uint64_t *steps, core_error *err)
+int pack_world_dt_for(dem_world *w, const pack_pour_options *o, double rmin, int mid,
+                      dem_timestep_info *ti, core_error *err)
 {
-    const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
-    const double tol = o->stress_tolerance * o->compaction_stress;
-    double t0 = dem_world_get_time(w);
-    for (;;) {
-        int rc = step_block(w, o, steps, err);
-        if (rc)
-            return rc;
-        double f[3], z;
-        dem_world_get_wall(w, pid, f, &z, NULL);
-        double fc = f[2]; /* particles push the plate up: +z */
-        double t = dem_world_get_time(w);
-        series(&o->monitor, "plate_force", t, fc);
-        series(&o->monitor, "plate_z", t, -z); /* position along -z normal: z = -(p.n) */
-        double v = pack_veq(w);
-        if (t - t0 >= o->settle_tmin && fabs(fc / area - target) < tol && v < o->settle_speed) {
-            *plate_stress = fc / area;
-            return CORE_OK;
-        }
-        if (t - t0 > o->max_time) {
-            if (target > 0)
-                return core_error_set(err, CORE_EFAIL,
-                                      "compaction did not reach %g Pa within %g s (plate stress %g "
-                                      "Pa, v_eq %.3g m/s)",
-                                      target, o->max_time, fc / area, v);
-            return core_error_set(err, CORE_EFAIL,
-                                  "unloading did not settle within %g s (plate stress %g Pa, "
-                                  "v_eq %.3g m/s)",
-                                  o->max_time, fc / area, v);
-        }
-    }
-}
-
-int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
-                 double *plate_stress, int *plate_id, uint64_t *steps, core_error *err)
-{
-    const double R = 0.5 * o->container_diameter;
-    double target = o->compaction_stress * M_PI * R * R;
-    dem_wall_spec plate = DEM_WALL_SPEC_INIT;
-    plate.point[2] = pack_top_of_bed(w); /* touching the highest particle */
-    plate.normal[2] = -1.0;
-    plate.radius = R;
-    plate.material = mid;
-    plate.motion = DEM_WALL_SERVO;
-    plate.target_force = target;
-    plate.servo_vmax = o->plate_speed;
-    /* Servo gain g (m/s per N): full speed at zero force for large
-     * targets, but stable.  The plate force answers the plate speed at
-     * once through the contact damping gamma_n, so g gamma_n < 1 or the
-     * servo flips sign every step; and g k dt < 0.2 for the contact
-     * stiffness k.  Both at the target force on the largest particle
-     * (Hertz F = K d^1.5, K = 4/3 E* sqrt(r); S_n = 2 E* sqrt(r d);
-     * gamma_n = 2 sqrt(5/6) |beta| sqrt(S_n m), the LIGGGHTS damping),
-     * k shared by about N = (R / r_max)^2 top particles. */
-    double estar = o->material.youngs / (2.0 * (1.0 - o->material.poisson * o->material.poisson));
-    double K = 4.0 / 3.0 * estar * sqrt(rmax);
-    double ntop = (R / rmax) * (R / rmax);
-    if (ntop < 1)
-        ntop = 1;
-    double k_est = 1.5 * pow(K, 2.0 / 3.0) * cbrt(target) * pow(ntop, 2.0 / 3.0);
-    double d_t = pow(target / K, 2.0 / 3.0);
-    double s_n = 2.0 * estar * sqrt(rmax * d_t);
-    double le = log(o->material.restitution);
-    double beta = fabs(le) / sqrt(le * le + M_PI * M_PI);
-    double mmax = density * 4.0 / 3.0 * M_PI * rmax * rmax * rmax;
-    double gamma = 2.0 * sqrt(5.0 / 6.0) * beta * sqrt(s_n * mmax);
-    double g = o->plate_speed / target;
-    g = fmin(g, 0.2 / (k_est * dem_world_get_dt(w)));
-    if (gamma > 0)
-        g = fmin(g, 0.3 / gamma);
-    plate.servo_gain = g;
-    int pid, rc;
-    if ((rc = dem_world_add_wall(w, &plate, &pid, err)))
+    /* the step of the smallest grain of the sample, fixed before the first
+     * grain is placed: a deposition that adds grains over time keeps it */
+    int rc = dem_world_timestep_for(w, rmin, mid, ti, err);
+    if (rc)
         return rc;
-    if (plate_id)
-        *plate_id = pid;
-    return hold_plate(w, o, pid, o->compaction_stress, plate_stress, steps, err);
-}
-
-int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps,
-                core_error *err)
-{
-    int rc = dem_world_set_wall_target(w, pid, 0.0, err);
-    double stress;
-    return rc ? rc : hold_plate(w, o, pid, 0.0, &stress, steps, err);
+    double dt = o->dt > 0 ? o->dt : ti->dt;
+    if (o->dt > 0 && dt > ti->limit)
+        return core_error_set(err, CORE_ERANGE,
+                              "time step %.4g s is above the safe limit %.4g s (= min(0.5 t_R, "
+                              "t_H/8) with Rayleigh time t_R = %.4g s and Hertz time t_H = %.4g s "
+                              "of the smallest particle); use dt <= %.4g s",
+                              dt, ti->limit, ti->rayleigh, ti->hertz, ti->limit);
+    if ((rc = dem_world_set_dt(w, dt, err)))
+        return rc;
+    ti->dt = dt;
+    return pack_watch(w, &o->monitor, err);
 }
 
 int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
@@ -435,69 +369,43 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     int mid;
     if ((rc = pack_world_open(&o, p->density, &w, &mid, err)))
         goto out;
-
-    /* The insertion cloud: the whole cylinder up to the height that holds
-     * the particles at the insertion solid fraction.  Equal spheres in a
-     * narrow cylinder (PSD3's 17.9 mm F1 in 3..5 x D_max) cannot be placed
-     * at that fraction of the full cross-section, as their centres reach
-     * only pi (R - r_max)^2: when random insertion runs out of room, the
-     * pour starts again with the cloud reckoned on that cross-section.
-     * Only then, because the taller cloud drops the grains from higher
-     * (in a 3 x D_max cylinder of PSD2 at M, hard enough to overlap 5 mm
-     * grains by 0.4 r at E = 5e7 Pa). */
-    double r_acc = R - rmax;
-    double h_full = vs / (o.insertion_fraction * M_PI * R * R) + 4.0 * rmax;
-    double h_acc = vs / (o.insertion_fraction * M_PI * r_acc * r_acc) + 4.0 * rmax;
-    dem_insert_spec ins;
-    memset(&ins, 0, sizeof ins);
-    ins.region = DEM_REGION_CYLINDER;
-    ins.radius = R;
-    ins.lo[2] = 0.0;
-    ins.hi[2] = h_full;
-    ins.seed = o.seed;
-    ins.stream = core_rng_substream(o.stream, 1000);
-    mats = core_calloc(n, sizeof *mats);
-    if (!mats) {
-        rc = core_error_set(err, CORE_ENOMEM, "out of memory");
-        goto out;
-    }
-    size_t placed = 0;
-    rc = dem_world_insert(w, &ins, n, radii, mats, frac, &placed, err);
-    if (rc == CORE_EFAIL && placed < n && h_acc > h_full) {
-        dem_world_destroy(w);
-        w = NULL;
-        core_error_clear(err);
-        if ((rc = pack_world_open(&o, p->density, &w, &mid, err)))
-            goto out;
-        ins.hi[2] = h_acc;
-        rc = dem_world_insert(w, &ins, n, radii, mats, frac, NULL, err);
-    }
-    if (rc)
-        goto out;
+    double rmin = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        rmin = fmin(rmin, radii[i]);
     dem_timestep_info ti;
-    if ((rc = pack_world_dt(w, &o, &ti, err)))
+    if ((rc = pack_world_dt_for(w, &o, rmin, mid, &ti, err)))
         goto out;
     res->dt = ti.dt;
     res->t_rayleigh = ti.rayleigh;
 
-    /* Pour. */
+    /* Deposition: the grains placed by the method and settled. */
     uint64_t steps = 0;
-    if ((rc = pack_settle(w, &o, &steps, err)))
+    double dmax = 1e-3 * psd_dmax(p);
+    pack_deposit_ctx dc = {.w = w, .o = &o, .d = &o.deposition, .mid = mid, .n = n, .r = radii,
+                           .frac = frac, .stream = core_rng_substream(o.stream, 1000),
+                           .dmax = dmax, .rmax = rmax, .density = p->density, .steps = &steps,
+                           .stats = &res->deposit};
+    if ((rc = pack_deposit_run(&dc, err)))
         goto out;
     if (o.monitor.progress)
-        o.monitor.progress(o.monitor.ctx, o.compaction_stress > 0 ? 0.5 : 1.0);
-    double dmax = 1e-3 * psd_dmax(p);
+        o.monitor.progress(o.monitor.ctx, pack_compaction_active(&o.compaction) ? 0.5 : 1.0);
     res->bed_height_poured = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
     res->porosity_poured = 1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_poured);
 
-    /* Compaction: a disc plate from above, servo-held at the target force;
-     * then, when asked, unloading: the plate lifted until it no longer
-     * presses and the bed settled again (its elastic rebound). */
+    /* Compaction: a disc plate from above, held at the target stress or
+     * driven down by displacement; then, when asked, unloading: the plate
+     * lifted off and the bed settled again (its elastic rebound). */
     int pid = -1;
-    if (o.compaction_stress > 0 &&
-        (rc = pack_compact(w, &o, mid, rmax, p->density, &res->plate_stress, &pid, &steps, err)))
-        goto out;
-    if (o.compaction_stress > 0 && o.unload) {
+    if (pack_compaction_active(&o.compaction)) {
+        if ((rc = pack_compact(w, &o, mid, rmax, p->density, &res->plate_stress, &pid,
+                               &res->plate_travel, &steps, err)))
+            goto out;
+        /* the plate's stress against the self-weight at the base of the
+         * poured bed, rho_b g H = rho_s (1 - n) g H */
+        double sw = p->density * (1.0 - res->porosity_poured) * 9.81 * res->bed_height_poured;
+        res->stress_ratio_selfweight = sw > 0 ? res->plate_stress / sw : 0.0;
+    }
+    if (pid >= 0 && o.compaction.unload) {
         res->bed_height_loaded = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
         res->porosity_loaded =
             1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_loaded);
@@ -509,6 +417,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
 
     res->steps = steps;
     res->particle_steps = (double)steps * (double)n;
+    res->overlap_max = dem_world_overlap_max(w);
     rc = pack_pour_measure(w, p, &o, res, err);
 out:
     dem_world_destroy(w);

@@ -18,7 +18,7 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
         return core_error_set(err, CORE_EINVAL, "the SFT needs 1..%zu steps, asked %zu", p->n,
                               nsteps);
     res->plateau_tol = plateau_tol;
-    double h[PSD_MAX_FRACTIONS], annp[PSD_MAX_FRACTIONS];
+    double h[PSD_MAX_FRACTIONS], annp[PSD_MAX_FRACTIONS], annp1[PSD_MAX_FRACTIONS];
     for (size_t k = 1; k <= nsteps; k++) {
         double m[PSD_MAX_FRACTIONS], tot;
         psd step_psd;
@@ -43,12 +43,14 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
         s->height = pr.bed_height;
         s->porosity = pr.porosity;
         s->annp = pr.annp;
+        s->annp_coarse = pr.annp_fraction[0];
         s->coordination = pr.coordination;
         s->layer_porosity_cov = pr.layer_porosity_cov;
         s->steps = pr.steps;
         s->particle_steps = pr.particle_steps;
         h[k - 1] = s->height;
         annp[k - 1] = s->annp;
+        annp1[k - 1] = s->annp_coarse;
         res->nsteps = k;
         if (on_step && (rc = on_step(ctx, s, &pr))) {
             pack_pour_result_free(&pr);
@@ -63,6 +65,10 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
     for (size_t k = 0; k < res->nsteps; k++)
         res->step[k].relative_height = hmax > 0 ? h[k] / hmax : 0.0;
     res->separation_plateau = pack_sft_separation_plateau(h, res->nsteps, plateau_tol);
+    res->plateau_determined =
+        pack_sft_plateau_determined(res->separation_plateau, res->nsteps);
     res->separation_annp = pack_sft_separation_annp(annp, res->nsteps);
+    res->separation_annp_coarse = pack_sft_separation_annp(annp1, res->nsteps);
+    res->separation_annp6 = pack_sft_separation_annp6(annp, res->nsteps);
     return CORE_OK;
 }

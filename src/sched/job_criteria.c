@@ -115,4 +115,4 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 }
 
 const sched_job_type sched_job_criteria = {
-    "criteria", "internal-stability assessment of a soil (suffusion criteria)", NULL, run};
+    "criteria", "internal-stability assessment of a soil (suffusion criteria)", NULL, run, NULL};

@@ -5,13 +5,92 @@
 
 #include "analysis.h"
 
+#include "sched_int.h"
+
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
-static double num(const io_node *root, const char *path, double def)
+/* ---- parameter tables: the job file's paths into the pack options ------------ */
+
+#define MO(f) offsetof(dem_material, f)
+static const jb_param kMaterialParams[] = {
+    {"material.youngs_modulus", JB_NUM, MO(youngs), 1, 0},
+    {"material.poisson", JB_NUM, MO(poisson), 1, 0},
+    {"material.restitution", JB_NUM, MO(restitution), 1, 0},
+    {"material.friction", JB_NUM, MO(friction), 1, 0},
+    {"material.rolling_friction", JB_NUM, MO(rolling_friction), 1, 0},
+    {"material.cohesion_energy_density", JB_NUM, MO(cohesion), 1, 0},
+};
+
+/* The stiffness rule's own keys. */
+typedef struct stress_rule {
+    double eref;
+    const char *mode;
+} stress_rule;
+#define SO(f) offsetof(stress_rule, f)
+static const jb_param kStressParams[] = {
+    {"material.reference_youngs_modulus", JB_NUM, SO(eref), 1, 0},
+    {"material.stresses", JB_STR, SO(mode), 1, 0},
+};
+
+#define PO(f) offsetof(pack_pour_options, f)
+static const jb_param kPourParams[] = {
+    {"dem.insertion_fraction", JB_NUM, PO(insertion_fraction), 1, 0},
+    {"dem.settle_speed", JB_NUM, PO(settle_speed), 1, 0},
+    {"dem.settle_tmin", JB_NUM, PO(settle_tmin), 1, 0},
+    {"dem.max_time", JB_NUM, PO(max_time), 1, 0},
+    {"dem.dt_fraction", JB_NUM, PO(dt_fraction), 1, 0},
+    {"dem.dt", JB_NUM, PO(dt), 1, JB_OPTIONAL},
+    {"dem.overlap_limit", JB_NUM, PO(overlap_limit), 1, 0},
+    {"dem.threads", JB_INT, PO(threads), 1, 0},
+    {"dem.rotation", JB_NOT, PO(no_rotation), 1, JB_OPTIONAL},
+    {"output.frame_every", JB_NUM, PO(monitor.frame_every), 1, 0},
+    {"deposition.method", JB_STR, PO(deposition.method), 1, 0},
+    {"deposition.stream.rate", JB_NUM, PO(deposition.stream.rate), 1, 0},
+    {"deposition.stream.velocity", JB_NUM, PO(deposition.stream.velocity), 1, 0},
+    {"deposition.stream.region_height", JB_NUM, PO(deposition.stream.region_height), 1e-3, 0},
+    {"deposition.stream.region_bottom", JB_NUM, PO(deposition.stream.region_bottom), 1e-3, 0},
+    {"deposition.stream.fill", JB_NUM, PO(deposition.stream.fill), 1, 0},
+    {"deposition.tube.radius", JB_NUM, PO(deposition.tube.radius), 1e-3, 0},
+    {"deposition.tube.lift_speed", JB_NUM, PO(deposition.tube.lift_speed), 1, 0},
+    {"deposition.pluviation.rate", JB_NUM, PO(deposition.pluviation.rate), 1, 0},
+    {"deposition.pluviation.drop_height", JB_NUM, PO(deposition.pluviation.drop_height), 1e-3, 0},
+    {"deposition.pluviation.velocity", JB_NUM, PO(deposition.pluviation.velocity), 1, 0},
+    {"deposition.pluviation.fill", JB_NUM, PO(deposition.pluviation.fill), 1, 0},
+    {"deposition.layers.count", JB_INT, PO(deposition.layers.count), 1, 0},
+    {"deposition.layers.method", JB_STR, PO(deposition.layers.method), 1, 0},
+    {"deposition.layers.compact", JB_BOOL, PO(deposition.layers.compact), 1, 0},
+    {"compaction.method", JB_STR, PO(compaction.method), 1, 0},
+    {"compaction.stress", JB_NUM, PO(compaction.stress), 1e3, 0}, /* kPa; the rule below */
+    {"compaction.plate_speed", JB_NUM, PO(compaction.plate_speed), 1, 0},
+    {"compaction.tolerance", JB_NUM, PO(compaction.tolerance), 1, 0},
+    {"compaction.unload", JB_BOOL, PO(compaction.unload), 1, 0},
+    {"compaction.start", JB_NUM, PO(compaction.start), 1e-3, 0},
+    {"compaction.distance", JB_NUM, PO(compaction.distance), 1e-3, 0},
+    {"compaction.speed", JB_NUM, PO(compaction.speed), 1, 0},
+    {"measure.layers", JB_INT, PO(layers), 1, 0},
+    {"measure.annp_gap", JB_NUM, PO(annp_gap), 1e-3, 0},
+};
+#define NELEM(a) (sizeof(a) / sizeof *(a))
+
+const jb_param *jd_param_table(const char *name, size_t *n)
 {
-    return io_num(io_path_get(root, path), def);
+    if (strcmp(name, "material") == 0) {
+        *n = NELEM(kMaterialParams);
+        return kMaterialParams;
+    }
+    if (strcmp(name, "stress") == 0) {
+        *n = NELEM(kStressParams);
+        return kStressParams;
+    }
+    if (strcmp(name, "pour") == 0) {
+        *n = NELEM(kPourParams);
+        return kPourParams;
+    }
+    *n = 0;
+    return NULL;
 }
 
 int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *err)
@@ -32,19 +111,28 @@ int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *e
     return CORE_OK;
 }
 
-void jd_read_material(const io_node *root, const psd *p, dem_material *m, double *stress_factor)
+int jd_read_material(const io_node *root, const psd *p, int gravity, dem_material *m,
+                     double *stress_factor, core_error *err)
 {
     dem_material d = DEM_MATERIAL_INIT;
-    d.youngs = num(root, "material.youngs_modulus", d.youngs);
-    d.poisson = num(root, "material.poisson", d.poisson);
-    d.restitution = num(root, "material.restitution", d.restitution);
-    d.friction = num(root, "material.friction", d.friction);
-    d.rolling_friction = num(root, "material.rolling_friction", d.rolling_friction);
+    stress_rule sr;
+    int rc = jb_bind(root, kMaterialParams, NELEM(kMaterialParams), &d, err);
+    if (!rc)
+        rc = jb_bind(root, kStressParams, NELEM(kStressParams), &sr, err);
+    if (rc)
+        return rc;
     d.density = p->density;
+    /* SJKR at a reduced E: the overlaps grow as E^(-2/3) under the same
+     * forces, and with them the intersection area, so k_c is scaled by
+     * (E / E_ref)^(2/3) to keep the attraction's ratio to the contact force
+     * the reference material's. */
+    d.cohesion *= pow(d.youngs / sr.eref, 2.0 / 3.0);
     *m = d;
-    double eref = num(root, "material.reference_youngs_modulus", 5e10);
-    const char *mode = io_str(io_path_get(root, "material.stresses"), "keep_ratio");
-    *stress_factor = strcmp(mode, "absolute") == 0 ? 1.0 : d.youngs / eref;
+    /* keep_ratio always scales; auto only without gravity (mfba) here, and
+     * under gravity where the overlap asks for it (jd_pour_options) */
+    int scale = strcmp(sr.mode, "keep_ratio") == 0 || (strcmp(sr.mode, "auto") == 0 && !gravity);
+    *stress_factor = scale ? d.youngs / sr.eref : 1.0;
+    return CORE_OK;
 }
 
 int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o, sched_sink *sink,
@@ -53,7 +141,11 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     const io_node *root = ctx->params;
     pack_pour_options d = PACK_POUR_OPTIONS_INIT;
     double sf;
-    jd_read_material(root, p, &d.material, &sf);
+    int rc = jd_read_material(root, p, 1, &d.material, &sf, err);
+    if (!rc)
+        rc = jb_bind(root, kPourParams, NELEM(kPourParams), &d, err);
+    if (rc)
+        return rc;
     const io_node *dia = io_path_get(root, "container.diameter");
     const io_node *diad = io_path_get(root, "container.diameter_dmax");
     if (dia)
@@ -63,30 +155,37 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
     else
         return core_error_set(err, CORE_EINVAL,
                               "container: give diameter (mm) or diameter_dmax (x D_max)");
-    d.insertion_fraction = num(root, "dem.insertion_fraction", d.insertion_fraction);
-    d.settle_speed = num(root, "dem.settle_speed", d.settle_speed);
-    d.settle_tmin = num(root, "dem.settle_tmin", d.settle_tmin);
-    d.max_time = num(root, "dem.max_time", d.max_time);
-    d.dt_fraction = num(root, "dem.dt_fraction", d.dt_fraction);
-    d.dt = num(root, "dem.dt", 0.0);
-    d.overlap_limit = num(root, "dem.overlap_limit", d.overlap_limit);
-    d.threads = (int)num(root, "dem.threads", 1);
-    const io_node *rot = io_path_get(root, "dem.rotation");
-    d.no_rotation = rot && !rot->bval;
-    d.monitor.frame_every = num(root, "output.frame_every", 0.0);
-    double stress_kpa = num(root, "compaction.stress", 0.0);
-    d.compaction_stress = 1e3 * stress_kpa * sf;
-    d.plate_speed = num(root, "compaction.plate_speed", d.plate_speed);
-    d.stress_tolerance = num(root, "compaction.tolerance", d.stress_tolerance);
-    const io_node *unload = io_path_get(root, "compaction.unload");
-    d.unload = unload && unload->bval;
-    d.layers = (int)num(root, "measure.layers", d.layers);
-    d.annp_gap = 1e-3 * num(root, "measure.annp_gap", 1e3 * d.annp_gap);
+    /* The plate stress under gravity (material.stresses: auto): as given,
+     * unless its Hertz overlap on the largest grain at this E would pass half
+     * the overlap limit: a grain of radius r under the plate carries about
+     * sigma (2r)^2, so delta / r = (3 sigma (2r)^2 / (4 E* sqrt(r)))^(2/3) / r
+     * with E* = E / (2 (1 - nu^2)) (the plate has the grains' material). */
+    const double asked = d.compaction.stress;
+    const char *mode = io_str(io_path_get(root, "material.stresses"), "auto");
+    if (strcmp(mode, "auto") == 0 && asked > 0) {
+        double r = 0.5e-3 * psd_dmax(p), nu = d.material.poisson;
+        double estar = d.material.youngs / (2.0 * (1.0 - nu * nu));
+        double delta = pow(3.0 * asked * 4.0 * r * r / (4.0 * estar * sqrt(r)), 2.0 / 3.0) / r;
+        if (delta > 0.5 * d.overlap_limit) {
+            stress_rule sr;
+            if ((rc = jb_bind(root, kStressParams, NELEM(kStressParams), &sr, err)))
+                return rc;
+            sf = d.material.youngs / sr.eref;
+            core_log(CORE_LOG_WARN,
+                     "compaction: %g kPa at E = %g Pa would overlap the largest grains by %.3g of "
+                     "their radius (more than half of dem.overlap_limit %g): the plate stress is "
+                     "scaled by E / reference E to %g Pa",
+                     1e-3 * asked, d.material.youngs, delta, d.overlap_limit, asked * sf);
+        }
+    }
+    d.compaction.stress = asked * sf;
     d.seed = ctx->seed;
     d.stream = 1;
-    sched_sink_metric(sink, "compaction.stress_asked", 1e3 * stress_kpa, "Pa");
-    sched_sink_metric(sink, "compaction.stress_applied", d.compaction_stress, "Pa");
+    sched_sink_metric(sink, "compaction.stress_asked", asked, "Pa");
+    sched_sink_metric(sink, "compaction.stress_applied", d.compaction.stress, "Pa");
+    sched_sink_metric(sink, "compaction.p_over_e", d.compaction.stress / d.material.youngs, "1");
     sched_sink_metric(sink, "material.youngs_modulus", d.material.youngs, "Pa");
+    sched_sink_metric(sink, "material.cohesion_applied", d.material.cohesion, "J/m3");
     sched_sink_metric(sink, "container.diameter", d.container_diameter, "m");
     *o = d;
     return CORE_OK;
@@ -248,11 +347,33 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
     M("annp", r->annp, "1");
     M("coordination", r->coordination, "1");
     M("plate_stress", r->plate_stress, "Pa");
+    if (r->plate_stress != 0.0 || r->plate_travel != 0.0) {
+        M("plate_travel", r->plate_travel, "m");
+        M("compaction.stress_ratio_selfweight", r->stress_ratio_selfweight, "1");
+        if (r->stress_ratio_selfweight < 1.0)
+            core_log(CORE_LOG_WARN,
+                     "%scompaction: the plate presses with %.3g Pa, %.3g of the self-weight at the "
+                     "base of the bed (rho_b g H): it hardly compacts it (material.stresses: "
+                     "absolute or auto applies the stress as given)",
+                     prefix, r->plate_stress, r->stress_ratio_selfweight);
+    }
+    M("deposition.impact_speed_max", r->deposit.impact_speed_max, "m/s");
+    M("deposition.placing_time", r->deposit.placing_time, "s");
+    M("deposition.batches", (double)r->deposit.batches, "1");
+    if (r->deposit.speed_bound > 0)
+        M("deposition.speed_bound", r->deposit.speed_bound, "m/s");
+    if (r->deposit.mass_lag_max > 0)
+        M("deposition.mass_lag_max", r->deposit.mass_lag_max, "kg");
+    if (r->deposit.tube_lift > 0) {
+        M("deposition.tube_lift", r->deposit.tube_lift, "m");
+        M("deposition.outside_tube", (double)r->deposit.outside_tube, "1");
+    }
     if (r->bed_height_loaded > 0) {
         M("bed_height_loaded", r->bed_height_loaded, "m");
         M("porosity_loaded", r->porosity_loaded, "1");
         M("rebound", 100.0 * (r->bed_height - r->bed_height_loaded) / r->bed_height_loaded, "%");
     }
+    M("overlap_max", r->overlap_max, "1");
     M("particles", (double)r->n, "1");
     M("mass", r->mass_kg, "kg");
     M("steps", (double)r->steps, "1");

@@ -10,13 +10,20 @@
 
 #include "pack.h"
 #include "sched.h"
+#include "sched_int.h"
 
 /* The job's psd block, and its total mass (kg: total_mass x mass_scale). */
 int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *err);
-/* The material and the factor stresses are multiplied by: E / E_ref when
- * `stiffness.stresses` is keep_ratio (the default), 1 when absolute.  The
- * metrics record both the stress asked for and the one applied. */
-void jd_read_material(const io_node *root, const psd *p, dem_material *m, double *stress_factor);
+/* The material (the PSD's density; the SJKR energy density scaled by
+ * (E / E_ref)^(2/3)) and the factor stresses are multiplied by: E / E_ref
+ * for material.stresses keep_ratio, and for auto without gravity; 1 for
+ * absolute and for auto under gravity (jd_pour_options may still scale a
+ * plate stress whose overlap would be too large).  The metrics record both
+ * the stress asked for and the one applied. */
+int jd_read_material(const io_node *root, const psd *p, int gravity, dem_material *m,
+                     double *stress_factor, core_error *err);
+/* The parameter tables ("material", "stress", "pour"), for tests. */
+const jb_param *jd_param_table(const char *name, size_t *n);
 /* The sample of a poured job (pa, sft, st): its psd, its mass (which it
  * must have: "psd.total_mass (kg) is needed for <what>") and the pour
  * options (jd_pour_options). */

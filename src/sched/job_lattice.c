@@ -44,5 +44,8 @@ out:
     return rc;
 }
 
+/* the blocks this type reads, made by the plan when the job leaves them out */
+static const char *const kBlocks[] = {"measure", "output", "lattice", NULL};
+
 const sched_job_type sched_job_lattice = {
-    "lattice", "regular lattice of equal spheres, its porosity and section C_H", "lattice", run};
+    "lattice", "regular lattice of equal spheres, its porosity and section C_H", "lattice", run, kBlocks};

@@ -16,7 +16,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     const io_node *root = ctx->params;
     pack_mfba_options o = PACK_MFBA_OPTIONS_INIT;
     double sf;
-    jd_read_material(root, &p, &o.material, &sf);
+    if ((rc = jd_read_material(root, &p, 0, &o.material, &sf, err)))
+        return rc;
     double box = io_num(io_path_get(root, "mfba.box_dmax"), 4.0) * 1e-3 * psd_dmax(&p);
     o.box_side = box;
     o.insertion_fraction = io_num(io_path_get(root, "mfba.insertion_fraction"), 0.35);
@@ -66,5 +67,8 @@ out:
     return rc;
 }
 
+/* the blocks this type reads, made by the plan when the job leaves them out */
+static const char *const kBlocks[] = {"material", "dem", "measure", "output", "mfba", NULL};
+
 const sched_job_type sched_job_mfba = {
-    "mfba", "MFBA: growth of a PSD in a periodic cube to a target pressure", "mfba", run};
+    "mfba", "MFBA: growth of a PSD in a periodic cube to a target pressure", "mfba", run, kBlocks};

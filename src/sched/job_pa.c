@@ -35,5 +35,8 @@ out:
     return rc;
 }
 
+/* the blocks this type reads, made by the plan when the job leaves them out */
+static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", NULL};
+
 const sched_job_type sched_job_pa = {"pa", "pouring algorithm: pour and compact a PSD in a cylinder",
-                                     "pa", run};
+                                     "pa", run, kBlocks};

@@ -64,11 +64,16 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     if (rc)
         return rc;
     long long particles = 0, nsteps = 0;
-    double sq_err = 0;
-    size_t n_meas = 0;
+    /* The laboratory's SFTs: sft.lab (several tests, with their densities)
+     * or the older sft.measured_height_cm (one curve). */
+    const io_node *lab = io_path_get(ctx->params, "sft.lab");
+    const io_node *mh = io_path_get(ctx->params, "sft.measured_height_cm");
+    size_t ncal = (size_t)io_num(io_path_get(ctx->params, "sft.calibrate_steps"), 0.0);
+    double sq_all = 0, sq_cal = 0, sq_held = 0;
+    size_t n_all = 0, n_cal = 0, n_held = 0;
     for (size_t k = 0; k < r.nsteps; k++) {
         const pack_sft_step *s = &r.step[k];
-        char frac[32];
+        char frac[32], name[64];
         snprintf(frac, sizeof frac, "F1..F%zu", s->k);
         long row = (long)s->k;
         sched_sink_cell(sink, "sft_steps", row, "fractions", 0, frac);
@@ -77,38 +82,102 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         sched_sink_cell(sink, "sft_steps", row, "mass", s->mass_kg, NULL);
         sched_sink_cell(sink, "sft_steps", row, "porosity", s->porosity, NULL);
         sched_sink_cell(sink, "sft_steps", row, "annp", s->annp, NULL);
+        sched_sink_cell(sink, "sft_steps", row, "annp_coarse", s->annp_coarse, NULL);
         sched_sink_cell(sink, "sft_steps", row, "coordination", s->coordination, NULL);
         sched_sink_cell(sink, "sft_steps", row, "particles", (double)s->n, NULL);
         sched_sink_cell(sink, "sft_steps", row, "d_min_mm", p.f[k].d_min, NULL);
-        const io_node *mh = io_path_get(ctx->params, "sft.measured_height_cm");
-        if (mh && mh->kind == IO_SEQ && k < mh->count) {
-            /* The laboratory's height of this step and how far the
-             * simulation is from it (relative, %). */
-            double hm = 1e-2 * io_num(mh->items[k], NAN);
-            char name[64];
+        /* the laboratory at this step: mean, range and porosity over the tests */
+        double hsum = 0, hmin = INFINITY, hmax = -INFINITY, nsum = 0;
+        int nh = 0, nn = 0;
+        for (size_t t = 0; lab && lab->kind == IO_SEQ && t < lab->count; t++) {
+            const io_node *hc = io_map_get(lab->items[t], "height_cm");
+            const io_node *rho = io_map_get(lab->items[t], "bulk_density");
+            if (hc && hc->kind == IO_SEQ && k < hc->count) {
+                double hk = 1e-2 * io_num(hc->items[k], NAN);
+                hsum += hk;
+                hmin = fmin(hmin, hk);
+                hmax = fmax(hmax, hk);
+                nh++;
+            }
+            if (rho && rho->kind == IO_SEQ && k < rho->count) {
+                /* g/cm3 against the soil's particle density in kg/m3 */
+                nsum += 1.0 - 1e3 * io_num(rho->items[k], NAN) / p.density;
+                nn++;
+            }
+        }
+        if (!lab && mh && mh->kind == IO_SEQ && k < mh->count) {
+            hsum = hmin = hmax = 1e-2 * io_num(mh->items[k], NAN);
+            nh = 1;
+        }
+        if (nh) {
+            /* the laboratory's height of this step (its mean over the tests)
+             * and how far the simulation is from it (relative, %) */
+            double hm = hsum / nh, e = (s->height - hm) / hm;
             sched_sink_cell(sink, "sft_steps", row, "measured_height", hm, NULL);
             snprintf(name, sizeof name, "step%zu.height_measured", s->k);
             sched_sink_metric(sink, name, hm, "m");
             snprintf(name, sizeof name, "step%zu.height_error", s->k);
-            sched_sink_metric(sink, name, 100.0 * (s->height - hm) / hm, "%");
-            sq_err += pow((s->height - hm) / hm, 2);
-            n_meas++;
+            sched_sink_metric(sink, name, 100.0 * e, "%");
+            if (lab) {
+                sched_sink_cell(sink, "sft_steps", row, "lab_min", hmin, NULL);
+                sched_sink_cell(sink, "sft_steps", row, "lab_max", hmax, NULL);
+                snprintf(name, sizeof name, "step%zu.height_lab_min", s->k);
+                sched_sink_metric(sink, name, hmin, "m");
+                snprintf(name, sizeof name, "step%zu.height_lab_max", s->k);
+                sched_sink_metric(sink, name, hmax, "m");
+                /* inside the laboratory's range widened by 3 % of its mean */
+                snprintf(name, sizeof name, "step%zu.in_lab_band", s->k);
+                sched_sink_metric(sink, name,
+                                  s->height >= hmin - 0.03 * hm && s->height <= hmax + 0.03 * hm,
+                                  "bool");
+            }
+            sq_all += e * e;
+            n_all++;
+            if (ncal && s->k <= ncal) {
+                sq_cal += e * e;
+                n_cal++;
+            } else if (ncal) {
+                sq_held += e * e;
+                n_held++;
+            }
+        }
+        if (nn) {
+            double nl = nsum / nn;
+            sched_sink_cell(sink, "sft_steps", row, "porosity_lab", nl, NULL);
+            snprintf(name, sizeof name, "step%zu.porosity_lab", s->k);
+            sched_sink_metric(sink, name, nl, "1");
+            snprintf(name, sizeof name, "step%zu.porosity_error", s->k);
+            sched_sink_metric(sink, name, s->porosity - nl, "1");
         }
         particles += (long long)s->n;
         nsteps += (long long)s->steps;
     }
     sched_sink_counts(sink, particles, nsteps);
-    if (n_meas)
-        sched_sink_metric(sink, "sft.height_error_rms", 100.0 * sqrt(sq_err / (double)n_meas), "%");
+    if (n_all)
+        sched_sink_metric(sink, "sft.height_error_rms", 100.0 * sqrt(sq_all / (double)n_all), "%");
+    if (n_cal)
+        sched_sink_metric(sink, "sft.height_error_rms_calibration",
+                          100.0 * sqrt(sq_cal / (double)n_cal), "%");
+    if (n_held)
+        sched_sink_metric(sink, "sft.height_error_rms_heldout",
+                          100.0 * sqrt(sq_held / (double)n_held), "%");
     const pack_sft_step *last = &r.step[r.nsteps - 1];
     sched_sink_metric(sink, "porosity", last->porosity, "1");
     sched_sink_metric(sink, "height_max", last->height / last->relative_height, "m");
-    /* D_s: the skeleton F1..Fk (k = 0: none found). */
-    sched_sink_metric(sink, "separation.plateau", (double)r.separation_plateau, "fraction");
+    /* D_s: the skeleton F1..Fk.  The plateau only when a later step
+     * confirms it (else separation.plateau_undetermined); the ANNP rules on
+     * all grains, on the F1 grains, and the thesis's "ANNP > 6" reading
+     * (0: none found). */
+    if (r.plateau_determined) {
+        sched_sink_metric(sink, "separation.plateau", (double)r.separation_plateau, "fraction");
+        sched_sink_metric(sink, "separation.plateau_d_mm", p.f[r.separation_plateau - 1].d_min,
+                          "mm");
+    }
+    sched_sink_metric(sink, "separation.plateau_undetermined", !r.plateau_determined, "bool");
     sched_sink_metric(sink, "separation.annp", (double)r.separation_annp, "fraction");
-    if (r.separation_plateau > 0)
-        sched_sink_metric(sink, "separation.plateau_d_mm",
-                          p.f[r.separation_plateau - 1].d_min, "mm");
+    sched_sink_metric(sink, "separation.annp_coarse", (double)r.separation_annp_coarse,
+                      "fraction");
+    sched_sink_metric(sink, "separation.annp6", (double)r.separation_annp6, "fraction");
     /* The REV rule (eqs. 4.3, 4.4) for this sample, and whether the
      * skeleton formed: a plateau before the last step. */
     pack_rev_rule rule;
@@ -117,7 +186,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     sched_sink_metric(sink, "rev.mass_limit", rule.mass_limit_kg, "kg");
     sched_sink_metric(sink, "rev.rule_satisfied", rule.satisfied, "bool");
     sched_sink_metric(sink, "rev.skeleton_formed",
-                      r.separation_plateau > 1 && r.separation_plateau < r.nsteps, "bool");
+                      r.separation_plateau > 1 && r.plateau_determined, "bool");
     sched_sink_metric(sink, "rev.diameter_ratio", ratio, "1");
     /* The suffusion criteria of the soil as given, when the job asks. */
     const io_node *cr = io_map_get(ctx->params, "criteria");
@@ -126,5 +195,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     return CORE_OK;
 }
 
+/* the blocks this type reads, made by the plan when the job leaves them out */
+static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", "sft", NULL};
+
 const sched_job_type sched_job_sft = {
-    "sft", "sequential fill test: pours of F1, F1..2, ... and the separation point", "sft", run};
+    "sft", "sequential fill test: pours of F1, F1..2, ... and the separation point", "sft", run, kBlocks};

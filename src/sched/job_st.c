@@ -158,6 +158,9 @@ out:
     return rc;
 }
 
+/* the blocks this type reads, made by the plan when the job leaves them out */
+static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", NULL};
+
 const sched_job_type sched_job_st = {
     "st", "suffusion-test validation case: a layered sample preparation and its layers' C_H",
-    "st", run};
+    "st", run, kBlocks};

@@ -159,4 +159,4 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 }
 
 const sched_job_type sched_job_synthetic = {
-    "synthetic", "a cheap deterministic computation for testing the run engine", "synthetic", run};
+    "synthetic", "a cheap deterministic computation for testing the run engine", "synthetic", run, NULL};

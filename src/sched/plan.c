@@ -265,6 +265,25 @@ static void copy_marks(io_node *dst, const io_node *src)
             copy_marks(dst->pairs[i].value, src->pairs[i].value);
 }
 
+/* The blocks the run's job type reads that the job leaves out, as empty
+ * mappings marked defaulted: the schema's defaults then fill them like the
+ * blocks the job writes. */
+static int make_blocks(io_doc *doc, io_node *params)
+{
+    const sched_job_type *t = sched_job_type_find(io_str(io_map_get(params, "type"), ""));
+    for (size_t i = 0; t && t->blocks && t->blocks[i]; i++) {
+        if (io_map_get(params, t->blocks[i]))
+            continue;
+        io_node *m = io_doc_new_collection(doc, IO_MAP);
+        if (!m || io_doc_map_set(doc, params, t->blocks[i], m))
+            return CORE_ENOMEM;
+        m->line = params->line;
+        m->column = params->column;
+        m->defaulted = 1;
+    }
+    return CORE_OK;
+}
+
 static void hash_id(const char *text, size_t len, char id[SCHED_ID_LEN + 1])
 {
     char hex[65];
@@ -455,6 +474,15 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
         }
         if ((rc = inline_psd(plan->doc, run->params, job_dir, errs)))
             goto out_free_plan;
+        if ((rc = make_blocks(plan->doc, run->params))) {
+            push_err(errs, plan->doc, run->params, "type", rc, "out of memory%s%s", "", "");
+            goto out_free_plan;
+        }
+        if ((rc = sched_material_profile(plan->doc, run->params))) {
+            push_err(errs, plan->doc, run->params, "material.profile", rc, "out of memory%s%s", "",
+                     "");
+            goto out_free_plan;
+        }
         if (io_schema_validate(schema, plan->doc, run->params, "", errs) > 0) {
             rc = CORE_EINVAL;
             goto out_free_plan;

@@ -18,8 +18,7 @@
  * The files are written under temporary names and renamed, so a killed
  * report leaves the previous one intact.
  */
-#include "sched.h"
-#include "sched_int.h"
+#include "report_int.h"
 #include "suffsim_version.h"
 #include "analysis.h"
 
@@ -29,37 +28,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define MAX_VARY 16
-
-typedef struct rrun {
-    char id[SCHED_ID_LEN + 1];
-    long idx;
-    char status[16];
-    double wall_s;
-    long long particles, steps;
-    io_doc *doc;           /* the parameters */
-    char label[512];       /* the varying parameters, "a=1, b=2" */
-    char series[160];      /* the first varying parameter's value */
-    char group[400];       /* the other varying parameters */
-    char soil[64];         /* psd.name */
-    char error[200];       /* first line of runs.error */
-} rrun;
-
-typedef struct report {
-    const sched_report_options *opt;
-    io_store *st;
-    rrun *run;
-    size_t nrun, cap;
-    char vary[MAX_VARY][128];
-    int nvary;
-    core_buf html;
-    int nfig;
-    size_t files;
-    char written[100][64]; /* the chart files of this report (the first 100) */
-    size_t nwritten;
-    core_error *err;
-} report;
 
 /* ---- small helpers */
 
@@ -81,7 +49,7 @@ static int write_atomic(const char *path, const char *data, size_t len, core_err
     return CORE_OK;
 }
 
-static void esc(core_buf *b, const char *s)
+void rp_esc(core_buf *b, const char *s)
 {
     for (; s && *s; s++)
         switch (*s) {
@@ -93,7 +61,7 @@ static void esc(core_buf *b, const char *s)
         }
 }
 
-static void scalar_text(const io_node *n, char *buf, size_t size)
+void rp_scalar_text(const io_node *n, char *buf, size_t size)
 {
     if (!n)
         snprintf(buf, size, "-");
@@ -131,9 +99,9 @@ static void collect_vary(report *R, const io_node *n, char *path, size_t len)
     if (n->kind == IO_SEQ || skip_path(path))
         return;
     char a[160], b[160];
-    scalar_text(n, a, sizeof a);
+    rp_scalar_text(n, a, sizeof a);
     for (size_t r = 1; r < R->nrun; r++) {
-        scalar_text(io_path_get(io_doc_root(R->run[r].doc), path), b, sizeof b);
+        rp_scalar_text(io_path_get(io_doc_root(R->run[r].doc), path), b, sizeof b);
         if (strcmp(a, b) != 0) {
             snprintf(R->vary[R->nvary++], sizeof R->vary[0], "%s", path);
             return;
@@ -170,7 +138,7 @@ static void value_label(const char *path, const io_node *v, char *buf, size_t n)
     if (strcmp(path, "psd.mass_scale") == 0 && v && (v->kind == IO_FLOAT || v->kind == IO_INT))
         mass_label(v->num, buf, n);
     else
-        scalar_text(v, buf, n);
+        rp_scalar_text(v, buf, n);
 }
 
 /* Is the parameter at path decided by the soil (the same in all runs of
@@ -181,12 +149,12 @@ static int decided_by_soil(const report *R, const char *path)
         for (size_t b = a + 1; b < R->nrun; b++) {
             const io_node *ra = io_doc_root(R->run[a].doc), *rb = io_doc_root(R->run[b].doc);
             char na[160], nb[160], va[160], vb[160];
-            scalar_text(io_path_get(ra, "psd.name"), na, sizeof na);
-            scalar_text(io_path_get(rb, "psd.name"), nb, sizeof nb);
+            rp_scalar_text(io_path_get(ra, "psd.name"), na, sizeof na);
+            rp_scalar_text(io_path_get(rb, "psd.name"), nb, sizeof nb);
             if (strcmp(na, nb) != 0)
                 continue;
-            scalar_text(io_path_get(ra, path), va, sizeof va);
-            scalar_text(io_path_get(rb, path), vb, sizeof vb);
+            rp_scalar_text(io_path_get(ra, path), va, sizeof va);
+            rp_scalar_text(io_path_get(rb, path), vb, sizeof vb);
             if (strcmp(va, vb) != 0)
                 return 0;
         }
@@ -255,6 +223,8 @@ static int on_run(void *ctx, int ncol, const char *const *names, const io_value 
     u->steps = v[5].type == IO_VAL_NULL ? -1 : v[5].i;
     const char *params = v[6].s ? v[6].s : "{}";
     snprintf(u->error, sizeof u->error, "%s", v[7].s ? v[7].s : "");
+    snprintf(u->cell, sizeof u->cell, "%s", ncol > 8 && v[8].s ? v[8].s : "");
+    u->seed = ncol > 9 && v[9].type == IO_VAL_INT ? v[9].i : 0;
     u->error[strcspn(u->error, "\n")] = 0;
     core_errlist errs;
     core_errlist_init(&errs);
@@ -290,7 +260,7 @@ static int on_value(void *ctx, int ncol, const char *const *names, const io_valu
 }
 
 /* A metric of a run: NaN when absent. */
-static double metric(report *R, const rrun *u, const char *name)
+double rp_metric(report *R, const rrun *u, const char *name)
 {
     const char *p[2] = {u->id, name};
     one_value o = {0, NAN, ""};
@@ -300,11 +270,6 @@ static double metric(report *R, const rrun *u, const char *name)
                    on_value, &o, &e);
     return o.found ? o.v : NAN;
 }
-
-typedef struct rows {
-    size_t n, cap;
-    double (*v)[5];
-} rows;
 
 static int on_rows(void *ctx, int ncol, const char *const *names, const io_value *v)
 {
@@ -320,7 +285,7 @@ static int on_rows(void *ctx, int ncol, const char *const *names, const io_value
     return 0;
 }
 
-static int query_rows(report *R, const char *sql, const rrun *u, rows *out)
+int rp_query_rows(report *R, const char *sql, const rrun *u, rows *out)
 {
     const char *p[1] = {u->id};
     out->n = 0;
@@ -329,7 +294,7 @@ static int query_rows(report *R, const char *sql, const rrun *u, rows *out)
 
 /* ---- figures */
 
-static int figure(report *R, io_plot *pl, const char *name, const char *caption)
+int rp_figure(report *R, io_plot *pl, const char *name, const char *caption)
 {
     int rc = CORE_ENOMEM;
     if (!pl)
@@ -349,7 +314,7 @@ static int figure(report *R, io_plot *pl, const char *name, const char *caption)
     core_buf_printf(&R->html, "<figure id=\"fig%02d-%s\">\n", R->nfig, name);
     core_buf_append(&R->html, svg.data, svg.len);
     core_buf_printf(&R->html, "<figcaption>Figure %d. ", R->nfig);
-    esc(&R->html, caption);
+    rp_esc(&R->html, caption);
     core_buf_printf(&R->html, " <a href=\"fig%02d-%s.svg\">SVG</a></figcaption></figure>\n",
                     R->nfig, name);
 out:
@@ -397,7 +362,7 @@ static int fig_psd(report *R)
         return CORE_OK;
     }
     core_buf_puts(&R->html, "<h2>Soils</h2>\n");
-    return figure(R, pl, "psd", "Particle size distributions of the soils in this study (the "
+    return rp_figure(R, pl, "psd", "Particle size distributions of the soils in this study (the "
                                 "psd as run, before any truncation for the simulation).");
 }
 
@@ -428,7 +393,7 @@ static int fig_sft(report *R)
             if (done[r] || strcmp(R->run[r].group, R->run[r0].group) != 0)
                 continue;
             done[r] = 1;
-            if ((rc = query_rows(R, kSql, &R->run[r], &rw)) || rw.n == 0)
+            if ((rc = rp_query_rows(R, kSql, &R->run[r], &rw)) || rw.n == 0)
                 continue;
             if (!ph) {
                 char t[512];
@@ -480,10 +445,10 @@ static int fig_sft(report *R)
                                     "full sample (thesis 3.2, 4.3); the skeleton ends where the "
                                     "height stops rising (the plateau), the fill begins where "
                                     "the ANNP jumps.</p>\n");
-        if ((rc = figure(R, ph, "sft-height", "Relative bed height h / h_max against the step.")))
+        if ((rc = rp_figure(R, ph, "sft-height", "Relative bed height h / h_max against the step.")))
             io_plot_destroy(pa);
         else
-            rc = figure(R, pa, "sft-annp", "Average number of neighbouring particles (ANNP).");
+            rc = rp_figure(R, pa, "sft-annp", "Average number of neighbouring particles (ANNP).");
     }
     free(rw.v);
     free(done);
@@ -563,12 +528,12 @@ static int fig_rev_map(report *R)
                 j++;
             if (i == nd || j == nm)
                 continue;
-            double f = metric(R, u, "rev.skeleton_formed");
+            double f = rp_metric(R, u, "rev.skeleton_formed");
             if (isfinite(f)) {
                 sum[j * nd + i] += f;
                 cnt[j * nd + i] += 1;
             }
-            rule[j * nd + i] = metric(R, u, "rev.rule_satisfied");
+            rule[j * nd + i] = rp_metric(R, u, "rev.rule_satisfied");
         }
         for (size_t i = 0; i < nd; i++) {
             snprintf(xl[i], sizeof xl[0], "%g", dv[i]);
@@ -597,7 +562,7 @@ static int fig_rev_map(report *R)
                           "the SFT's height reached a plateau before the last step (the "
                           "skeleton formed); \"rule holds\" marks the cells where the mass and "
                           "diameter satisfy the REV rule of eqs. 4.3/4.4.</p>\n");
-        rc = figure(R, pl, "rev-map", "REV map: skeleton formation over sample mass and "
+        rc = rp_figure(R, pl, "rev-map", "REV map: skeleton formation over sample mass and "
                                       "cylinder diameter (thesis 4.3.3, Figs. 4.8-4.13).");
     }
     return rc;
@@ -636,7 +601,7 @@ static int fig_ch_group(report *R, const char *group, int *header)
         const rrun *u = &R->run[r];
         if (group && strcmp(u->group, group) != 0)
             continue;
-        if ((rc = query_rows(R, kSql, u, &rw)))
+        if ((rc = rp_query_rows(R, kSql, u, &rw)))
             goto out;
         if (!rw.n)
             continue;
@@ -649,7 +614,7 @@ static int fig_ch_group(report *R, const char *group, int *header)
             y[k] = rw.v[k][2];
             char name[64];
             snprintf(name, sizeof name, "ch.j%d.cov", (int)rw.v[k][0]);
-            cv[k] = metric(R, u, name);
+            cv[k] = rp_metric(R, u, name);
         }
         io_plot_xy(pc, u->series, k, x, y, 0);
         io_plot_xy(pv, u->series, k, x, cv, 0);
@@ -663,10 +628,10 @@ static int fig_ch_group(report *R, const char *group, int *header)
                       "5.5, eq. 5.5), each image divided into j x j sub-images; the REV size is "
                       "the sub-image side in D_max. The COV of C_H over the sections is classed "
                       "after Table 5.1 (Phoon 2008).</p>\n");
-    rc = figure(R, pc, "ch-rev", "Mean C_H over the sections against the REV size.");
+    rc = rp_figure(R, pc, "ch-rev", "Mean C_H over the sections against the REV size.");
     pc = NULL;
     if (!rc)
-        rc = figure(R, pv, "ch-cov", "COV of C_H over the sections, with the quality bands "
+        rc = rp_figure(R, pv, "ch-cov", "COV of C_H over the sections, with the quality bands "
                                      "of Table 5.1: < 10 % excellent, 10-15 good, 15-20 "
                                      "satisfactory, > 20 bad.");
     pv = NULL;
@@ -756,14 +721,14 @@ static int fig_criterion(report *R)
             io_plot_destroy(pl);
             return core_error_set(R->err, CORE_ENOMEM, "out of memory");
         }
-        double v = metric(R, u, "packing_model.verdict");
-        double sm = metric(R, u, "packing_model.suffusive_mass");
+        double v = rp_metric(R, u, "packing_model.verdict");
+        double sm = rp_metric(R, u, "packing_model.suffusive_mass");
         core_buf_printf(&R->html, "<p>%s: packing-model verdict <b>%s</b>", u->soil,
                         isfinite(v) ? psd_verdict_name((psd_verdict)(int)v) : "not computed");
         if (isfinite(sm))
             core_buf_printf(&R->html, ", suffusive mass %.1f %%", sm);
         core_buf_puts(&R->html, ".</p>\n");
-        rc = figure(R, pl, "criterion",
+        rc = rp_figure(R, pl, "criterion",
                     "Delta R_A per fraction (section 6.3, like Fig. 6.10): the difference "
                     "between the soil's and the ideal homogeneous internally stable packing's "
                     "reserved areas; fractions marked * are suffusive.");
@@ -787,7 +752,7 @@ static double last_step_metric(report *R, const rrun *u, const char *what)
     for (int k = 1; k <= PSD_MAX_FRACTIONS; k++) {
         char name[64];
         snprintf(name, sizeof name, "step%d.%s", k, what);
-        double x = metric(R, u, name);
+        double x = rp_metric(R, u, name);
         if (!isfinite(x))
             break;
         v = x;
@@ -814,10 +779,10 @@ static const char *const kTrName[NTR] = {"bed height", "porosity", "ANNP", "C_H"
 static void tr_values(report *R, const rrun *u, double v[NTR])
 {
     v[0] = last_step_metric(R, u, "bed_height");
-    v[1] = metric(R, u, "porosity");
+    v[1] = rp_metric(R, u, "porosity");
     v[2] = last_step_metric(R, u, "annp");
-    v[3] = metric(R, u, "ch");
-    v[4] = metric(R, u, "ch_cov");
+    v[3] = rp_metric(R, u, "ch");
+    v[4] = rp_metric(R, u, "ch_cov");
 }
 
 /* Relative error (%) for the first three, difference in points for C_H and
@@ -872,13 +837,13 @@ static int fig_tradeoff(report *R)
             tr_values(R, ref, vr);
         double ps = particle_steps(R, u);
         core_buf_puts(&R->html, "<tr><td>");
-        esc(&R->html, kn);
+        rp_esc(&R->html, kn);
         core_buf_puts(&R->html, "</td><td>");
-        esc(&R->html, rn ? rn : "");
+        rp_esc(&R->html, rn ? rn : "");
         core_buf_printf(&R->html, "</td><td class=\"%s\"", u->status);
         if (u->error[0]) {
             core_buf_puts(&R->html, " title=\"");
-            esc(&R->html, u->error);
+            rp_esc(&R->html, u->error);
             core_buf_puts(&R->html, "\"");
         }
         core_buf_printf(&R->html, ">%s</td>", u->status);
@@ -921,7 +886,7 @@ static int fig_tradeoff(report *R)
         io_plot_destroy(pl);
         return CORE_OK;
     }
-    return figure(R, pl, "tradeoff",
+    return rp_figure(R, pl, "tradeoff",
                   "The cost of each cheapened run relative to its reference against its largest "
                   "error over bed height, porosity, ANNP, C_H and COV of C_H (docs/FIDELITY.md).");
 }
@@ -996,8 +961,8 @@ static int table_st(report *R)
     }
     for (size_t r = 0; r < R->nrun; r++) {
         int is = knob(&R->run[r], "st.case") != NULL;
-        meas[r] = is ? metric(R, &R->run[r], "st.ch_cov_measured") : NAN;
-        sim[r] = is ? metric(R, &R->run[r], "st.ch_cov_simulated") : NAN;
+        meas[r] = is ? rp_metric(R, &R->run[r], "st.ch_cov_measured") : NAN;
+        sim[r] = is ? rp_metric(R, &R->run[r], "st.ch_cov_simulated") : NAN;
     }
     core_buf_puts(&R->html,
                   "<h2>Suffusion tests: predicted against measured</h2>\n<p>Per suffusion test "
@@ -1022,9 +987,9 @@ static int table_st(report *R)
         if ((rc = io_store_query(R->st, kFracSql, 1, p, on_st_frac, &f, R->err)))
             break;
         core_buf_puts(&R->html, "<tr><td>");
-        esc(&R->html, cs);
+        rp_esc(&R->html, cs);
         core_buf_puts(&R->html, "</td><td>");
-        esc(&R->html, knob(u, "st.preparation") ? knob(u, "st.preparation") : "");
+        rp_esc(&R->html, knob(u, "st.preparation") ? knob(u, "st.preparation") : "");
         core_buf_printf(&R->html, "</td><td class=\"%s\">%s</td>", u->status, u->status);
         if (isfinite(meas[r]))
             core_buf_printf(&R->html, "<td>%.2f</td><td>%d</td>", meas[r],
@@ -1036,7 +1001,7 @@ static int table_st(report *R)
                             rank_of(sim, R->nrun, r));
         else
             core_buf_puts(&R->html, "<td></td><td></td>");
-        double v = metric(R, u, "packing_model.verdict");
+        double v = rp_metric(R, u, "packing_model.verdict");
         core_buf_printf(&R->html, "<td>%s</td><td>",
                         isfinite(v) ? psd_verdict_name((psd_verdict)(int)v) : "");
         frac_list(&R->html, &f, f.suff);
@@ -1048,7 +1013,7 @@ static int table_st(report *R)
             known |= isfinite(f.moved[k]);
         if (known)
             frac_list(&R->html, &f, f.moved);
-        double w = metric(R, u, "st.washout_measured");
+        double w = rp_metric(R, u, "st.washout_measured");
         core_buf_puts(&R->html, "</td><td>");
         if (isfinite(w))
             core_buf_printf(&R->html, "%.2f", w);
@@ -1085,7 +1050,7 @@ static void table_runs(report *R)
         return;
     for (size_t r = 0; r < R->nrun; r++)
         for (int k = 0; k < NKEY; k++) {
-            val[r * NKEY + k] = metric(R, &R->run[r], kKeyMetrics[k][0]);
+            val[r * NKEY + k] = rp_metric(R, &R->run[r], kKeyMetrics[k][0]);
             show[k] |= isfinite(val[r * NKEY + k]);
         }
     core_buf_puts(&R->html, "<h2>Runs</h2>\n<table><tr><th>#</th><th>run</th><th>parameters</th>"
@@ -1098,7 +1063,7 @@ static void table_runs(report *R)
         const rrun *u = &R->run[r];
         core_buf_printf(&R->html, "<tr><td>%ld</td><td><code>%s</code></td><td>", u->idx + 1,
                         u->id);
-        esc(&R->html, u->label);
+        rp_esc(&R->html, u->label);
         core_buf_printf(&R->html, "</td><td class=\"%s\">%s</td><td>", u->status, u->status);
         if (isfinite(u->wall_s))
             core_buf_printf(&R->html, "%.1f", u->wall_s);
@@ -1143,7 +1108,7 @@ static int on_text(void *ctx, int ncol, const char *const *names, const io_value
 {
     (void)names;
     if (ncol >= 1 && v[0].s)
-        esc(ctx, v[0].s);
+        rp_esc(ctx, v[0].s);
     return 0;
 }
 
@@ -1203,7 +1168,8 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
         goto out;
     }
     if ((rc = io_store_query(R.st,
-                             "SELECT id, idx, status, wall_s, particles, steps, params, error FROM runs "
+                             "SELECT id, idx, status, wall_s, particles, steps, params, error, cell, seed "
+                             "FROM runs "
                              "WHERE study = ?1 ORDER BY idx, id",
                              1, p, on_run, &R, err)))
         goto out;
@@ -1213,11 +1179,11 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
 
     core_buf_puts(&R.html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                            "<title>suffsim report: ");
-    esc(&R.html, opt->study);
+    rp_esc(&R.html, opt->study);
     core_buf_printf(&R.html, "</title><style>%s</style></head><body>\n<h1>Study ", kStyle);
-    esc(&R.html, opt->study);
+    rp_esc(&R.html, opt->study);
     core_buf_printf(&R.html, "</h1>\n<p>%zu run(s), from <code>", R.nrun);
-    esc(&R.html, opt->db_path);
+    rp_esc(&R.html, opt->db_path);
     core_buf_printf(&R.html, "</code>; made by suffsim %s.</p>\n", SUFFSIM_VERSION);
     core_buf_puts(&R.html, "<table><tr><th>status</th><th>runs</th><th>wall (s)</th>"
                            "<th>CPU (s)</th></tr>\n");
@@ -1231,13 +1197,13 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
         core_buf_puts(&R.html, "<p>Parameters varied:");
         for (int k = 0; k < R.nvary; k++) {
             core_buf_puts(&R.html, k ? ", <code>" : " <code>");
-            esc(&R.html, R.vary[k]);
+            rp_esc(&R.html, R.vary[k]);
             core_buf_puts(&R.html, "</code>");
         }
         core_buf_puts(&R.html, ".</p>\n");
     }
     if ((rc = fig_psd(&R)) || (rc = fig_criterion(&R)) || (rc = fig_sft(&R)) ||
-        (rc = fig_rev_map(&R)) || (rc = fig_ch(&R)) || (rc = fig_tradeoff(&R)) || (rc = table_st(&R)))
+        (rc = fig_rev_map(&R)) || (rc = fig_ch(&R)) || (rc = fig_tradeoff(&R)) || (rc = table_st(&R)) || (rc = rp_sft_lab(&R)))
         goto out;
     table_runs(&R);
     core_buf_puts(&R.html, "<h2>Job file</h2>\n<pre>");

@@ -110,6 +110,11 @@ typedef struct sched_job_type {
     const char *summary;      /* one line */
     const char *schema_block; /* the job property holding its parameters, or NULL */
     sched_run_fn run;
+    /* The top-level blocks the type reads (NULL-terminated, or NULL): the
+     * plan makes the ones a job leaves out, so that every schema default
+     * of them is in the run's parameters and its id ("measure: {}" and no
+     * measure block are the same run). */
+    const char *const *blocks;
 } sched_job_type;
 
 /* The registry (jobtypes.c): NULL-terminated, and lookup by name. */

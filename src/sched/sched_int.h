@@ -176,4 +176,35 @@ int sched_criteria_record(const sched_run_ctx *ctx, sched_sink *sink, core_error
  * truncation: *p the psd assessed (job_criteria.c). */
 int sched_soil_model(const sched_run_ctx *ctx, psd *p, psd_pm_result *r, core_error *err);
 
+/* ---- parameter tables (bind.c) ------------------------------------------------- */
+
+typedef enum jb_kind {
+    JB_NUM,  /* double, times scale */
+    JB_INT,  /* int */
+    JB_U64,  /* uint64_t */
+    JB_BOOL, /* int 0/1 */
+    JB_NOT,  /* int: 1 when the boolean is false (dem.rotation -> no_rotation) */
+    JB_STR   /* const char *, owned by the run's parameters or the schema */
+} jb_kind;
+
+#define JB_OPTIONAL 1u /* no schema default: absent keeps the struct's value */
+
+typedef struct jb_param {
+    const char *path;   /* job-file path, "dem.settle_speed" */
+    jb_kind kind;
+    size_t offset;      /* offsetof in the options struct */
+    double scale;       /* job-file unit to SI (0 = 1) */
+    unsigned flags;
+} jb_param;
+
+/* The job schema (loaded once per process). */
+const io_schema *jb_schema(core_error *err);
+/* Fill the struct at out from the run's parameters by the table: each
+ * value, or the schema's default where the job does not give it. */
+int jb_bind(const io_node *params, const jb_param *table, size_t n, void *out, core_error *err);
+
+/* material.profile (profiles.c): the profile's material keys filled into
+ * the run's material block where it lacks them. */
+int sched_material_profile(io_doc *doc, io_node *params);
+
 #endif

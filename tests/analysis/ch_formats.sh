@@ -189,7 +189,9 @@ assert abs(r['region_lo_mm'][2]) < 1e-12, r['region_lo_mm']           # from the
 assert b['region'] == 'box' and b['region_source'] == 'box'
 # the corners outside the cylinder made the box's sections far more porous
 pr, pb = r['mean_section_porosity'], b['mean_section_porosity']
-assert abs(pr - P) < 0.08 and pb - P > 0.12, (pr, pb, P)
+# (the square inside the cylinder misses the wall zone, so it is denser
+# than the whole bed: compare loosely)
+assert abs(pr - P) < 0.12 and pb - pr > 0.15, (pr, pb, P)
 chr_ = r['divisions'][2]['mean_ch_percent']
 assert abs(chr_ - CH) < 10, (chr_, CH)                                # the run's own C_H, at ~ its grid
 print('container region: porosity %.4f (run %.4f, box %.4f), C_H j=3 %.2f %% (run %.2f %%)' % (pr, P, pb, chr_, CH))

@@ -25,7 +25,7 @@ static pack_layered_options options(pack_prep_kind kind, int layers)
 {
     pack_layered_options o = PACK_LAYERED_OPTIONS_INIT;
     o.pour.container_diameter = 0.04;
-    o.pour.compaction_stress = 2000.0; /* Pa: 4e-4 of E = 5 MPa */
+    o.pour.compaction.stress = 2000.0; /* Pa: 4e-4 of E = 5 MPa */
     o.pour.max_time = 5.0;
     o.pour.settle_tmin = 0.1;
     o.preparation = kind;
@@ -124,7 +124,7 @@ TEST(the_same_seed_gives_the_same_sample)
 {
     psd p = soil();
     pack_layered_options o = options(PACK_PREP_SUBLAYERS, 2);
-    o.pour.compaction_stress = 0;
+    o.pour.compaction.stress = 0;
     pack_layered_result a, b;
     core_error e;
     CHECK(pack_layered(&p, 0.03, &o, &a, &e) == CORE_OK);

@@ -259,7 +259,7 @@ TEST(compaction_lowers_the_bed)
     double mass = 300 * 2500 * 4.0 / 3.0 * M_PI * 8e-9; /* 300 spheres */
     int rc = pack_pour(&p, mass, &o, &loose, &e);
     CHECK_MSG(rc == CORE_OK, "pour: %s", e.msg);
-    o.compaction_stress = 2000.0; /* Pa: 4e-4 of E = 5 MPa */
+    o.compaction.stress = 2000.0; /* Pa: 4e-4 of E = 5 MPa */
     rc = pack_pour(&p, mass, &o, &dense, &e);
     CHECK_MSG(rc == CORE_OK, "compaction: %s", e.msg);
     if (rc == CORE_OK) {
@@ -287,11 +287,11 @@ TEST(unloading_lifts_the_plate_and_the_bed_rebounds_a_little)
     pack_pour_result loaded, unloaded;
     core_error e;
     o.container_diameter = 0.03;
-    o.compaction_stress = 2000.0;
+    o.compaction.stress = 2000.0;
     double mass = 300 * 2500 * 4.0 / 3.0 * M_PI * 8e-9;
     int rc = pack_pour(&p, mass, &o, &loaded, &e);
     CHECK_MSG(rc == CORE_OK, "compaction: %s", e.msg);
-    o.unload = 1;
+    o.compaction.unload = 1;
     int rc2 = pack_pour(&p, mass, &o, &unloaded, &e);
     CHECK_MSG(rc2 == CORE_OK, "unloading: %s", e.msg);
     if (rc == CORE_OK && rc2 == CORE_OK) {

@@ -1,0 +1,349 @@
+/*
+ * deposit.c - the registry of deposition methods (how the grains reach the
+ * container: one file deposit_<name>.c each, and one line of kMethods
+ * below) and what the methods share: a random order of the grains, batches
+ * inserted with a start velocity, the surface of a bed still being rained
+ * on, and stepping that keeps the fastest grain.
+ */
+#include "pack_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+extern const pack_deposit_method pack_deposit_cloud;
+extern const pack_deposit_method pack_deposit_stream;
+extern const pack_deposit_method pack_deposit_tube;
+extern const pack_deposit_method pack_deposit_pluviation;
+extern const pack_deposit_method pack_deposit_layers;
+
+static const pack_deposit_method *const kMethods[] = {
+    &pack_deposit_cloud,      &pack_deposit_stream, &pack_deposit_tube,
+    &pack_deposit_pluviation, &pack_deposit_layers,
+};
+#define NMETHODS (sizeof kMethods / sizeof *kMethods)
+
+const pack_deposit_method *pack_deposit_find(const char *name)
+{
+    if (!name)
+        name = "cloud";
+    for (size_t i = 0; i < NMETHODS; i++)
+        if (strcmp(kMethods[i]->name, name) == 0)
+            return kMethods[i];
+    return NULL;
+}
+
+const char *const *pack_deposition_methods(void)
+{
+    static const char *names[NMETHODS + 1];
+    for (size_t i = 0; i < NMETHODS; i++)
+        names[i] = kMethods[i]->name;
+    names[NMETHODS] = NULL;
+    return names;
+}
+
+const char *pack_deposition_summary(const char *method)
+{
+    const pack_deposit_method *m = pack_deposit_find(method);
+    return m ? m->summary : NULL;
+}
+
+int pack_deposit_run(pack_deposit_ctx *c, core_error *err)
+{
+    const pack_deposit_method *m = pack_deposit_find(c->d->method);
+    if (!m) {
+        char known[128];
+        size_t at = 0;
+        for (size_t i = 0; i < NMETHODS && at < sizeof known; i++)
+            at += (size_t)snprintf(known + at, sizeof known - at, "%s%s", i ? ", " : "",
+                                   kMethods[i]->name);
+        return core_error_set(err, CORE_EINVAL, "unknown deposition method '%s' (known: %s)",
+                              c->d->method, known);
+    }
+    for (size_t i = 0; i < c->n; i++) {
+        double mi = c->density * 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
+        if (mi > c->stats->grain_mass_max)
+            c->stats->grain_mass_max = mi;
+        c->stats->mass_total += mi;
+    }
+    return m->run(c, err);
+}
+
+int pack_deposit_shuffled(const pack_deposit_ctx *c, uint64_t sub, size_t **order, core_error *err)
+{
+    size_t *o = core_malloc((c->n ? c->n : 1) * sizeof *o);
+    if (!o)
+        return core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
+    for (size_t i = 0; i < c->n; i++)
+        o[i] = i;
+    core_rng rng;
+    core_rng_init(&rng, c->o->seed, core_rng_substream(c->stream, sub));
+    for (size_t i = c->n; i > 1; i--) { /* Fisher-Yates */
+        size_t j = (size_t)floor(core_rng_uniform(&rng) * (double)i);
+        if (j >= i)
+            j = i - 1;
+        size_t t = o[i - 1];
+        o[i - 1] = o[j];
+        o[j] = t;
+    }
+    *order = o;
+    return CORE_OK;
+}
+
+int pack_deposit_batch(pack_deposit_ctx *c, const dem_insert_spec *region, const size_t *idx,
+                       size_t m, double v0, unsigned char *placed, double *mass, core_error *err)
+{
+    if (m == 0)
+        return CORE_OK;
+    double *r = core_malloc(m * sizeof *r);
+    int *f = core_malloc(m * sizeof *f), *mats = core_malloc(m * sizeof *mats);
+    int rc = CORE_OK;
+    if (!r || !f || !mats) {
+        rc = core_error_set(err, CORE_ENOMEM, "out of memory for a batch of %zu grains", m);
+        goto out;
+    }
+    for (size_t k = 0; k < m; k++) {
+        size_t i = idx ? idx[k] : k;
+        r[k] = c->r[i];
+        f[k] = c->frac[i];
+        mats[k] = c->mid;
+    }
+    dem_particles p;
+    dem_world_get_particles(c->w, &p);
+    uint64_t first = 0; /* ids are given in order of addition, from 0 */
+    for (size_t i = 0; i < p.n; i++)
+        if (p.id[i] + 1 > first)
+            first = p.id[i] + 1;
+    size_t got = 0;
+    rc = placed ? dem_world_insert_some(c->w, region, m, r, mats, f, placed, &got, err)
+                : dem_world_insert(c->w, region, m, r, mats, f, &got, err);
+    if (rc)
+        goto out;
+    for (size_t k = 0; k < m; k++)
+        if (!placed || placed[k])
+            *mass += c->density * 4.0 / 3.0 * M_PI * r[k] * r[k] * r[k];
+    if (v0 != 0.0) {
+        double v[3] = {0.0, 0.0, -v0};
+        for (uint64_t id = first; id < first + got; id++)
+            if ((rc = dem_world_set_velocity(c->w, id, v, NULL, err)))
+                goto out;
+    }
+out:
+    core_free(r);
+    core_free(f);
+    core_free(mats);
+    return rc;
+}
+
+int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *err)
+{
+    const pack_pour_options *o = c->o;
+    size_t *order = NULL, *pend = NULL;
+    unsigned char *placed = NULL;
+    int rc = pack_deposit_shuffled(c, rain->sub, &order, err);
+    if (rc)
+        return rc;
+    pend = core_malloc((c->n ? c->n : 1) * sizeof *pend);
+    placed = core_malloc(c->n ? c->n : 1);
+    if (!pend || !placed) {
+        rc = core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
+        goto out;
+    }
+    const double t0 = dem_world_get_time(c->w), g = 9.81;
+    const uint64_t nb = pack_steps_for(c->w, rain->interval);
+    double mass = 0.0, due_mass = 0.0;
+    size_t next = 0, npend = 0;
+    int warned = 0;
+    for (size_t k = 0; next < c->n || npend > 0; k++) {
+        /* the grains left over from the last batch first, then new ones
+         * until the mass due by the end of this interval (to half a grain) */
+        double due = rain->rate * (double)(k + 1) * rain->interval;
+        double m = due_mass;
+        while (next < c->n) {
+            double rr = c->r[order[next]];
+            double mi = c->density * 4.0 / 3.0 * M_PI * rr * rr * rr;
+            if (m + 0.5 * mi > due)
+                break;
+            m += mi;
+            due_mass += mi;
+            pend[npend++] = order[next++];
+        }
+        dem_insert_spec ins = rain->region;
+        if (rain->above_surface) {
+            double z = pack_bed_surface(c->w, 0.5 * o->container_diameter, c->dmax,
+                                        0.05 * sqrt(2.0 * g * c->dmax)) +
+                       rain->above_surface_by;
+            double h = rain->region.hi[2] - rain->region.lo[2];
+            ins.lo[2] = z;
+            ins.hi[2] = z + h;
+        }
+        ins.stream = core_rng_substream(c->stream, 100 + k);
+        if ((rc = pack_deposit_batch(c, &ins, pend, npend, rain->velocity, placed, &mass, err)))
+            goto out;
+        size_t keep = 0;
+        for (size_t q = 0; q < npend; q++)
+            if (!placed[q])
+                pend[keep++] = pend[q];
+        npend = keep;
+        double t = dem_world_get_time(c->w);
+        double lag =
+            fabs(mass - fmin(rain->rate * (t - t0 + rain->interval), c->stats->mass_total));
+        if (lag > c->stats->mass_lag_max)
+            c->stats->mass_lag_max = lag;
+        if (npend > 0 && !warned) {
+            core_log(CORE_LOG_WARN,
+                     "deposition %s: the insertion region is full; %zu grains wait for the next "
+                     "batch, so the mass lags the rate %g kg/s (a lower rate or a larger region "
+                     "helps)",
+                     c->d->method, npend, rain->rate);
+            warned = 1;
+        }
+        if (o->monitor.series)
+            o->monitor.series(o->monitor.ctx, "inserted_mass", t - t0, mass);
+        c->stats->batches++;
+        if ((rc = pack_deposit_step(c, nb, 20, err)))
+            goto out;
+        if (k > 100000) {
+            rc = core_error_set(err, CORE_EFAIL,
+                                "deposition %s: grains still wait after 100000 batches (the "
+                                "insertion region cannot take them)",
+                                c->d->method);
+            goto out;
+        }
+    }
+    c->stats->placing_time = dem_world_get_time(c->w) - t0;
+out:
+    core_free(order);
+    core_free(pend);
+    core_free(placed);
+    return rc;
+}
+
+double pack_bed_surface(const dem_world *w, double R, double cell, double v_rest)
+{
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    int nc = (int)ceil(2.0 * R / cell);
+    if (nc < 1)
+        nc = 1;
+    double *top = core_malloc((size_t)nc * (size_t)nc * sizeof *top);
+    if (!top)
+        return 0.0;
+    for (int k = 0; k < nc * nc; k++)
+        top[k] = -INFINITY;
+    const double x0 = -0.5 * nc * cell, v2 = v_rest * v_rest;
+    for (size_t i = 0; i < p.n; i++) {
+        if (p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1] + p.v[i][2] * p.v[i][2] >= v2)
+            continue;
+        int a = (int)floor((p.x[i][0] - x0) / cell), b = (int)floor((p.x[i][1] - x0) / cell);
+        if (a < 0 || b < 0 || a >= nc || b >= nc)
+            continue;
+        double z = p.x[i][2] + p.radius[i];
+        if (z > top[a * nc + b])
+            top[a * nc + b] = z;
+    }
+    double sum = 0.0;
+    size_t cnt = 0;
+    for (int a = 0; a < nc; a++)
+        for (int b = 0; b < nc; b++) {
+            double xc = x0 + (a + 0.5) * cell, yc = x0 + (b + 0.5) * cell;
+            if (xc * xc + yc * yc > R * R || !isfinite(top[a * nc + b]))
+                continue;
+            sum += top[a * nc + b];
+            cnt++;
+        }
+    core_free(top);
+    return cnt ? sum / (double)cnt : 0.0;
+}
+
+double pack_speed_max(const dem_world *w)
+{
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    double v2 = 0.0;
+    for (size_t i = 0; i < p.n; i++)
+        v2 = fmax(v2, p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1] + p.v[i][2] * p.v[i][2]);
+    return sqrt(v2);
+}
+
+int pack_deposit_step(pack_deposit_ctx *c, uint64_t nsteps, uint64_t block, core_error *err)
+{
+    if (block == 0)
+        block = 1;
+    while (nsteps > 0) {
+        uint64_t k = nsteps < block ? nsteps : block;
+        if (pack_stop_requested(&c->o->monitor))
+            return core_error_set(err, CORE_EINTR, "stopped on request");
+        int rc = dem_world_step(c->w, k, err);
+        if (rc)
+            return rc;
+        *c->steps += k;
+        nsteps -= k;
+        double v = pack_speed_max(c->w);
+        if (v > c->stats->impact_speed_max)
+            c->stats->impact_speed_max = v;
+    }
+    return CORE_OK;
+}
+
+uint64_t pack_steps_for(const dem_world *w, double seconds)
+{
+    double dt = dem_world_get_dt(w);
+    if (!(dt > 0.0) || !(seconds > 0.0))
+        return 1;
+    double k = floor(seconds / dt + 0.5);
+    return k < 1.0 ? 1 : (uint64_t)k;
+}
+
+double pack_fall_time(double h, double v0, double g)
+{
+    /* h = v0 t + g t^2 / 2 */
+    if (!(g > 0.0))
+        return v0 > 0.0 ? h / v0 : INFINITY;
+    return (-v0 + sqrt(v0 * v0 + 2.0 * g * h)) / g;
+}
+
+int pack_hint(core_error *err, int rc, const char *fmt, ...)
+{
+    size_t n = strnlen(err->msg, sizeof err->msg);
+    if (n + 4 >= sizeof err->msg)
+        return rc;
+    err->msg[n++] = ' ';
+    err->msg[n++] = '(';
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg + n, sizeof err->msg - n, fmt, ap);
+    va_end(ap);
+    n = strnlen(err->msg, sizeof err->msg);
+    if (n + 1 < sizeof err->msg) {
+        err->msg[n] = ')';
+        err->msg[n + 1] = '\0';
+    }
+    return rc;
+}
+
+int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
+{
+    /* pack_settle, keeping the fastest grain at every check */
+    const pack_pour_options *o = c->o;
+    double t0 = dem_world_get_time(c->w);
+    for (;;) {
+        int rc = pack_step_block(c->w, o, c->steps, err);
+        if (rc)
+            return rc;
+        double v = pack_speed_max(c->w);
+        if (v > c->stats->impact_speed_max)
+            c->stats->impact_speed_max = v;
+        double t = dem_world_get_time(c->w), ve = pack_veq(c->w);
+        if (o->monitor.series)
+            o->monitor.series(o->monitor.ctx, "v_eq", t, ve);
+        if (t - t0 >= o->settle_tmin && ve < o->settle_speed)
+            return CORE_OK;
+        if (t - t0 > o->max_time)
+            return core_error_set(err, CORE_EFAIL,
+                                  "the bed did not settle within %g s of simulated time (v_eq = "
+                                  "%.3g m/s, threshold %.3g m/s)",
+                                  o->max_time, ve, o->settle_speed);
+    }
+}
