@@ -65,8 +65,10 @@ int sched_material_profile(io_doc *doc, io_node *params)
         if (strcmp(kProfiles[i].name, name) != 0)
             continue;
         for (const profile_kv *kv = kProfiles[i].kv; kv->key; kv++) {
-            if (io_map_get(mat, kv->key))
-                continue; /* the job's own value wins */
+            const io_node *own = io_map_get(mat, kv->key);
+            if (own && !own->defaulted)
+                continue; /* the job's own value wins over the profile, the profile over a
+                             schema default */
             io_node *v = io_doc_new_number(doc, kv->value);
             if (!v || io_doc_map_set(doc, mat, kv->key, v))
                 return CORE_ENOMEM;

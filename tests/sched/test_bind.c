@@ -156,3 +156,67 @@ TEST(the_schema_lists_the_deposition_methods_of_the_registry)
     CHECK(en && en->count == k);
     CHECK(el && el->count == kl);
 }
+
+static sched_plan *plan_of(const char *text)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/job.yaml", th_tmp_dir());
+    FILE *f = fopen(path, "w");
+    CHECK(f != NULL);
+    if (!f)
+        return NULL;
+    fputs(text, f);
+    fclose(f);
+    sched_plan *p = NULL;
+    core_errlist errs;
+    core_errlist_init(&errs);
+    int rc = sched_plan_load(path, &p, &errs);
+    CHECK_MSG(rc == CORE_OK, "plan: %s", errs.count ? errs.items[0].msg : "?");
+    core_errlist_free(&errs);
+    return p;
+}
+
+TEST(a_material_profile_fills_what_the_job_leaves_out)
+{
+    if (!schema())
+        return;
+    sched_plan *p = plan_of("study: p\ntype: pa\npsd: {fractions: [{d: 5, mass: 100}], "
+                            "total_mass: 0.1}\ncontainer: {diameter: 50}\n"
+                            "material: {profile: b1-scripts, youngs_modulus: 5.0e+7}\n");
+    if (!p)
+        return;
+    const io_node *m = io_map_get(sched_plan_run_params(p, 0), "material");
+    CHECK_NEAR(io_num(io_map_get(m, "youngs_modulus"), 0), 5e7, 0); /* the job's own */
+    CHECK_NEAR(io_num(io_map_get(m, "restitution"), 0), 0.94, 0);   /* the profile's */
+    CHECK_NEAR(io_num(io_map_get(m, "poisson"), 0), 0.2, 0);
+    CHECK_NEAR(io_num(io_map_get(m, "cohesion_energy_density"), 0), 3e5, 0);
+    CHECK_NEAR(io_num(io_map_get(m, "reference_youngs_modulus"), 0), 7e10, 0);
+    CHECK_NEAR(io_num(io_map_get(m, "friction"), 0), 0.1, 0);
+    sched_plan_free(p);
+}
+
+TEST(writing_a_default_or_leaving_out_its_block_is_the_same_run)
+{
+    if (!schema())
+        return;
+    const char *head = "study: p\ntype: pa\npsd: {fractions: [{d: 5, mass: 100}], "
+                       "total_mass: 0.1}\ncontainer: {diameter: 50}\n";
+    char a[1024], b[1024], c[1024];
+    snprintf(a, sizeof a, "%s", head);
+    snprintf(b, sizeof b, "%smeasure: {}\ndeposition: {method: cloud}\n", head);
+    snprintf(c, sizeof c, "%smaterial: {youngs_modulus: 5.0e+7}\ncompaction: {stress: 0}\n", head);
+    sched_plan *pa = plan_of(a), *pb = plan_of(b), *pc = plan_of(c);
+    if (pa && pb && pc) {
+        CHECK_STR(sched_plan_run_id(pa, 0), sched_plan_run_id(pb, 0));
+        CHECK_STR(sched_plan_run_id(pa, 0), sched_plan_run_id(pc, 0));
+        /* the defaults are in the parameters: sections on, the pour options */
+        const io_node *r = sched_plan_run_params(pa, 0);
+        CHECK(io_path_get(r, "measure.sections.enabled") &&
+              io_path_get(r, "measure.sections.enabled")->bval);
+        CHECK_STR(io_str(io_path_get(r, "deposition.method"), ""), "cloud");
+        CHECK_NEAR(io_num(io_path_get(r, "deposition.stream.rate"), 0), 4.2, 0);
+    }
+    sched_plan_free(pa);
+    sched_plan_free(pb);
+    sched_plan_free(pc);
+}
