@@ -31,7 +31,7 @@
 
 /* ---- small helpers */
 
-static int write_atomic(const char *path, const char *data, size_t len, core_error *err)
+int rp_write_atomic(const char *path, const char *data, size_t len, core_error *err)
 {
     char tmp[1200];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -306,7 +306,7 @@ int rp_figure(report *R, io_plot *pl, const char *name, const char *caption)
     char path[1200];
     R->nfig++;
     snprintf(path, sizeof path, "%s/fig%02d-%s.svg", R->opt->out_dir, R->nfig, name);
-    if ((rc = write_atomic(path, svg.data, svg.len, R->err)))
+    if ((rc = rp_write_atomic(path, svg.data, svg.len, R->err)))
         goto out;
     R->files++;
     if (R->nwritten < 100)
@@ -1217,7 +1217,7 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
     }
     char path[1200];
     snprintf(path, sizeof path, "%s/index.html", opt->out_dir);
-    if ((rc = write_atomic(path, R.html.data, R.html.len, err)))
+    if ((rc = rp_write_atomic(path, R.html.data, R.html.len, err)))
         goto out;
     if (R.nfig <= 100)
         remove_stale(&R);

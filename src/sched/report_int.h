@@ -48,6 +48,9 @@ typedef struct rows {
     double (*v)[5];
 } rows;
 
+/* Write a file under a temporary name and rename it (a killed report leaves
+ * the previous file intact). */
+int rp_write_atomic(const char *path, const char *data, size_t len, core_error *err);
 /* HTML-escape s into b. */
 void rp_esc(core_buf *b, const char *s);
 /* A scalar node as text ("-" when NULL). */
