@@ -81,6 +81,8 @@ static int read_inline(const io_doc *doc, const io_node *node, const char *path,
             }
             pf->d_rep = io_num(io_map_get(f, "d_rep"), pf->d_min);
             pf->mass = io_num(io_map_get(f, "mass"), 0.0);
+            const char *draw = io_str(io_map_get(f, "draw"), "radius");
+            pf->draw = strcmp(draw, "log_mass") == 0 ? PSD_DRAW_LOG_MASS : PSD_DRAW_RADIUS;
         }
         p->n = fr->count;
     } else if (cv) {

@@ -30,8 +30,15 @@ int pack_psd_particles(const psd *p, double total_mass_kg, uint64_t seed, uint64
         double r1 = 0.5e-3 * p->f[i].d_min, r2 = 0.5e-3 * p->f[i].d_max;
         core_rng rng;
         core_rng_init(&rng, seed, core_rng_substream(stream, i));
+        const double a3 = 1.0 / (r1 * r1 * r1), b3 = 1.0 / (r2 * r2 * r2);
         for (;;) {
-            double ri = r1 == r2 ? r1 : core_rng_range(&rng, r1, r2);
+            double ri = r1;
+            if (r1 != r2 && p->f[i].draw == PSD_DRAW_LOG_MASS)
+                /* number density as r^-4 on [r1, r2]: its CDF is
+                 * (r1^-3 - r^-3) / (r1^-3 - r2^-3) */
+                ri = 1.0 / cbrt(a3 - core_rng_uniform(&rng) * (a3 - b3));
+            else if (r1 != r2)
+                ri = core_rng_range(&rng, r1, r2);
             double mi = p->density * 4.0 / 3.0 * M_PI * ri * ri * ri;
             /* Stop when this particle would overshoot by more than half of it. */
             if (acc + 0.5 * mi > target)

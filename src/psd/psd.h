@@ -30,7 +30,15 @@ typedef struct psd_fraction {
     double d_max;    /* mm; == d_min for a single diameter */
     double d_rep;    /* mm, representative diameter D_Fi */
     double mass;     /* % of the total mass */
+    int draw;        /* how diameters are drawn inside [d_min, d_max]: PSD_DRAW_RADIUS or
+                        PSD_DRAW_LOG_MASS */
 } psd_fraction;
+
+/* How the sizes of a range fraction are drawn (pack_psd_particles):
+ *   RADIUS    radii uniform in number (LIGGGHTS `radius uniform`, the default);
+ *   LOG_MASS  the mass spread evenly over log d, as in a sieve class of a graded
+ *             soil: the number density falls as d^-4, so small grains are many. */
+enum { PSD_DRAW_RADIUS = 0, PSD_DRAW_LOG_MASS = 1 };
 
 typedef enum psd_cut_rule {
     PSD_CUT_NONE = 0,

@@ -17,8 +17,8 @@ static psd two(void)
     psd_init(&p);
     p.density = 2500;
     p.n = 2;
-    p.f[0] = (psd_fraction){"F1", 6, 8, 6, 70};
-    p.f[1] = (psd_fraction){"F2", 4, 4, 4, 30};
+    p.f[0] = (psd_fraction){"F1", 6, 8, 6, 70, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 4, 4, 4, 30, PSD_DRAW_RADIUS};
     return p;
 }
 

@@ -16,8 +16,8 @@ static psd soil(void)
     psd_init(&p);
     p.density = 2500;
     p.n = 2;
-    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70};
-    p.f[1] = (psd_fraction){"F2", 5, 5, 5, 30};
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 5, 5, 5, 30, PSD_DRAW_RADIUS};
     return p;
 }
 

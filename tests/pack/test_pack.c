@@ -203,7 +203,7 @@ static psd mono(double d_mm)
     psd_init(&p);
     p.density = 2500;
     p.n = 1;
-    p.f[0] = (psd_fraction){"F1", d_mm, d_mm, d_mm, 100};
+    p.f[0] = (psd_fraction){"F1", d_mm, d_mm, d_mm, 100, PSD_DRAW_RADIUS};
     return p;
 }
 
@@ -213,8 +213,8 @@ TEST(psd_particles_reach_each_fraction_mass_within_half_a_particle)
     psd_init(&p);
     p.density = 2500;
     p.n = 2;
-    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70};
-    p.f[1] = (psd_fraction){"F2", 2, 2, 2, 30};
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 2, 2, 2, 30, PSD_DRAW_RADIUS};
     double *r;
     int *f;
     size_t n;
@@ -321,9 +321,9 @@ TEST(sft_heights_rise_with_each_skeleton_fraction_and_give_a_separation_point)
     psd_init(&p);
     p.density = 2500;
     p.n = 3;
-    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70};
-    p.f[1] = (psd_fraction){"F2", 5, 6, 5, 20};
-    p.f[2] = (psd_fraction){"F3", 2.5, 2.5, 2.5, 10};
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 70, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 5, 6, 5, 20, PSD_DRAW_RADIUS};
+    p.f[2] = (psd_fraction){"F3", 2.5, 2.5, 2.5, 10, PSD_DRAW_RADIUS};
     pack_pour_options o = PACK_POUR_OPTIONS_INIT;
     o.container_diameter = 0.05;
     o.max_time = 5.0;
@@ -348,8 +348,8 @@ TEST(mfba_reaches_the_target_pressure_within_5_percent)
     psd_init(&p);
     p.density = 2500;
     p.n = 2;
-    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 80};
-    p.f[1] = (psd_fraction){"F2", 4, 4, 4, 20};
+    p.f[0] = (psd_fraction){"F1", 8, 10, 8, 80, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 4, 4, 4, 20, PSD_DRAW_RADIUS};
     pack_mfba_options o = PACK_MFBA_OPTIONS_INIT;
     o.box_side = 0.04;
     o.target_pressure = 1000.0; /* p/E = 2e-4 as the thesis's 10 MPa at 50 GPa */
@@ -368,4 +368,35 @@ TEST(mfba_reaches_the_target_pressure_within_5_percent)
         CHECK(r.coordination > 3.0);
     }
     pack_mfba_result_free(&r);
+}
+
+TEST(log_mass_draw_spreads_the_mass_evenly_over_log_d)
+{
+    /* PSD1's F3, 6.3-16 mm: drawn with the mass even in log d, half the mass
+     * lies below the geometric mean sqrt(6.3 x 16) = 10.04 mm; drawn uniform
+     * in radius, most of it lies above */
+    psd p;
+    psd_init(&p);
+    p.density = 2500;
+    p.n = 1;
+    p.f[0] = (psd_fraction){"F3", 6.3, 16.0, 6.3, 100.0, PSD_DRAW_LOG_MASS};
+    double *r, below[2] = {0, 0}, total[2] = {0, 0};
+    int *f;
+    size_t n;
+    core_error e;
+    for (int k = 0; k < 2; k++) {
+        p.f[0].draw = k ? PSD_DRAW_RADIUS : PSD_DRAW_LOG_MASS;
+        CHECK(pack_psd_particles(&p, 40.0, 5, 0, &r, &f, &n, &e) == CORE_OK);
+        for (size_t i = 0; i < n; i++) {
+            double m = r[i] * r[i] * r[i];
+            CHECK(r[i] >= 3.15e-3 && r[i] <= 8e-3);
+            total[k] += m;
+            if (2 * r[i] < sqrt(6.3 * 16.0) * 1e-3)
+                below[k] += m;
+        }
+        core_free(r);
+        core_free(f);
+    }
+    CHECK_NEAR(below[0] / total[0], 0.5, 0.03);
+    CHECK(below[1] / total[1] < 0.2);
 }

@@ -233,7 +233,7 @@ TEST(dx_is_log_linear_between_curve_points)
     psd p;
     psd_init(&p);
     p.n = 1;
-    p.f[0] = (psd_fraction){"F1", 1.0, 10.0, 1.0, 100.0};
+    p.f[0] = (psd_fraction){"F1", 1.0, 10.0, 1.0, 100.0, PSD_DRAW_RADIUS};
     CHECK_NEAR(psd_dx(&p, 50.0), sqrt(10.0), 1e-12);
     CHECK_NEAR(psd_dx(&p, 100.0), 10.0, 1e-12);
     CHECK_NEAR(psd_dx(&p, 10.0), pow(10.0, 0.1), 1e-12);
@@ -244,8 +244,8 @@ TEST(dx_is_log_linear_between_curve_points)
     /* Two single diameters: the curve is a staircase; D_x is the diameter
      * at which x is first reached. */
     p.n = 2;
-    p.f[0] = (psd_fraction){"F1", 4.0, 4.0, 4.0, 70.0};
-    p.f[1] = (psd_fraction){"F2", 1.0, 1.0, 1.0, 30.0};
+    p.f[0] = (psd_fraction){"F1", 4.0, 4.0, 4.0, 70.0, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 1.0, 1.0, 1.0, 30.0, PSD_DRAW_RADIUS};
     CHECK_NEAR(psd_dx(&p, 10.0), 1.0, 1e-12);
     CHECK_NEAR(psd_dx(&p, 30.0), 1.0, 1e-12);
     CHECK_NEAR(psd_dx(&p, 30.5), 1.0 * pow(4.0, 0.5 / 70.0 * 0.0) * 1.0 + 0.0, 4.0); /* in the gap */
@@ -269,7 +269,7 @@ TEST(dx_is_monotone_for_random_psds)
                 lo = hi;
             double m = i + 1 == p.n ? left : left * core_rng_range(&rng, 0.05, 0.7);
             left -= m;
-            p.f[i] = (psd_fraction){"F", lo, hi, lo, m};
+            p.f[i] = (psd_fraction){"F", lo, hi, lo, m, PSD_DRAW_RADIUS};
             d = lo * core_rng_range(&rng, 0.3, 1.0);
         }
         psd_issue iss[4];
@@ -298,8 +298,8 @@ TEST(expected_counts_use_the_mean_cube_of_uniform_radii)
     psd_init(&p);
     p.density = 2500;
     p.n = 2;
-    p.f[0] = (psd_fraction){"F1", 10.0, 10.0, 10.0, 50.0};
-    p.f[1] = (psd_fraction){"F2", 1.0, 3.0, 1.0, 50.0};
+    p.f[0] = (psd_fraction){"F1", 10.0, 10.0, 10.0, 50.0, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 1.0, 3.0, 1.0, 50.0, PSD_DRAW_RADIUS};
     double c[2];
     psd_expected_counts(&p, 1.0, c);
     double m1 = 2500 * 4.0 / 3.0 * M_PI * pow(5e-3, 3);
@@ -357,7 +357,7 @@ TEST(geometric_criteria_rate_a_uniform_sand_stable_and_a_gap_graded_soil_unstabl
     psd u;
     psd_init(&u);
     u.n = 1;
-    u.f[0] = (psd_fraction){"F1", 0.5, 1.0, 0.5, 100.0};
+    u.f[0] = (psd_fraction){"F1", 0.5, 1.0, 0.5, 100.0, PSD_DRAW_RADIUS};
     psd_kl_result kl;
     psd_kezdi_result kz;
     psd_istomina_result is;
@@ -372,8 +372,8 @@ TEST(geometric_criteria_rate_a_uniform_sand_stable_and_a_gap_graded_soil_unstabl
     psd g;
     psd_init(&g);
     g.n = 2;
-    g.f[0] = (psd_fraction){"F1", 10, 20, 10, 80};
-    g.f[1] = (psd_fraction){"F2", 0.25, 0.5, 0.25, 20};
+    g.f[0] = (psd_fraction){"F1", 10, 20, 10, 80, PSD_DRAW_RADIUS};
+    g.f[1] = (psd_fraction){"F2", 0.25, 0.5, 0.25, 20, PSD_DRAW_RADIUS};
     psd_kenney_lau(&g, &kl);
     psd_kezdi(&g, &kz);
     CHECK(kl.verdict == PSD_UNSTABLE);
@@ -393,9 +393,9 @@ TEST(check_reports_mass_sum_order_and_overlap)
     psd p;
     psd_init(&p);
     p.n = 3;
-    p.f[0] = (psd_fraction){"F1", 10, 20, 10, 50};
-    p.f[1] = (psd_fraction){"F2", 5, 12, 5, 30};  /* overlaps F1 */
-    p.f[2] = (psd_fraction){"F3", 6, 6, 6, 10};   /* above F2, sum 90 */
+    p.f[0] = (psd_fraction){"F1", 10, 20, 10, 50, PSD_DRAW_RADIUS};
+    p.f[1] = (psd_fraction){"F2", 5, 12, 5, 30, PSD_DRAW_RADIUS};  /* overlaps F1 */
+    p.f[2] = (psd_fraction){"F3", 6, 6, 6, 10, PSD_DRAW_RADIUS};   /* above F2, sum 90 */
     psd_issue iss[8];
     size_t n = psd_check(&p, 0.5, iss, 8);
     CHECK(n >= 3);
@@ -417,8 +417,8 @@ TEST(sherard_splits_at_one_mm_and_applies_the_filter_rule)
     psd g;
     psd_init(&g);
     g.n = 2;
-    g.f[0] = (psd_fraction){"F1", 10, 20, 10, 80};
-    g.f[1] = (psd_fraction){"F2", 0.25, 0.5, 0.25, 20};
+    g.f[0] = (psd_fraction){"F1", 10, 20, 10, 80, PSD_DRAW_RADIUS};
+    g.f[1] = (psd_fraction){"F2", 0.25, 0.5, 0.25, 20, PSD_DRAW_RADIUS};
     psd_sherard_result r;
     CHECK(psd_sherard(&g, 1.0, &r) == CORE_OK);
     CHECK_NEAR(r.passing, 20.0, 1e-9);
@@ -427,7 +427,7 @@ TEST(sherard_splits_at_one_mm_and_applies_the_filter_rule)
     psd u;
     psd_init(&u);
     u.n = 1;
-    u.f[0] = (psd_fraction){"F1", 2, 4, 2, 100};
+    u.f[0] = (psd_fraction){"F1", 2, 4, 2, 100, PSD_DRAW_RADIUS};
     CHECK(psd_sherard(&u, 1.0, &r) == CORE_OK);
     CHECK(r.verdict == PSD_UNDEFINED); /* nothing finer than 1 mm */
 }
