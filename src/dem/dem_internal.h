@@ -118,6 +118,47 @@ typedef struct dem_grid {
     size_t atcap;
 } dem_grid;
 
+/* The per-particle arrays, in one list (X-macro): allocation and growth
+ * (world.c), the spatial sort's permutation (grid.c), save and load.  An
+ * array holds sizeof *field bytes per particle, times the wall-history
+ * stride for DEM_PF_WALLS.  DEM_PF_DERIVED: recomputed from the others on
+ * load (set_mass), not saved; DEM_PF_NOSORT: not permuted by the sort (reset
+ * at every list build). */
+#define DEM_PF_WALLS 1u
+#define DEM_PF_DERIVED 2u
+#define DEM_PF_NOSORT 4u
+#define DEM_PARTICLE_FIELDS(X)                                                                     \
+    X(x, 0)                                                                                        \
+    X(v, 0)                                                                                        \
+    X(w, 0)                                                                                        \
+    X(f, 0)                                                                                        \
+    X(t, 0)                                                                                        \
+    X(xref, DEM_PF_NOSORT)                                                                         \
+    X(r, 0)                                                                                        \
+    X(m, DEM_PF_DERIVED)                                                                           \
+    X(inv_m, DEM_PF_DERIVED)                                                                       \
+    X(inv_I, DEM_PF_DERIVED)                                                                       \
+    X(mat_of, 0)                                                                                   \
+    X(group, 0)                                                                                    \
+    X(id, 0)                                                                                       \
+    X(whist, DEM_PF_WALLS)                                                                         \
+    X(wrhist, DEM_PF_WALLS)
+
+/* The per-pair arrays, likewise (grid.c's growth; save and load).
+ * DEM_PF_DERIVED here: scratch of one force evaluation or the partner index,
+ * rebuilt after load. */
+#define DEM_PAIR_FIELDS(X)                                                                         \
+    X(pi, 0)                                                                                       \
+    X(pj, 0)                                                                                       \
+    X(hist, 0)                                                                                     \
+    X(rhist, 0)                                                                                    \
+    X(pf, 0)                                                                                       \
+    X(pta, DEM_PF_DERIVED)                                                                         \
+    X(ptr, DEM_PF_DERIVED)                                                                         \
+    X(pfn, 0)                                                                                      \
+    X(pcontact, 0)                                                                                 \
+    X(rev, DEM_PF_DERIVED)
+
 struct dem_world {
     dem_options opt;
     const dem_contact_law *law;

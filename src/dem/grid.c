@@ -77,23 +77,14 @@ int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err)
     size_t cap = w->pcap ? w->pcap : 1024;
     while (cap < np)
         cap *= 2;
-#define GROWP(field)                                                                               \
+#define GROWP(field, flags)                                                                        \
     do {                                                                                           \
         void *p_ = core_realloc(w->field, cap * sizeof *w->field);                                \
         if (!p_)                                                                                   \
             return core_error_set(err, CORE_ENOMEM, "out of memory for %zu neighbour pairs", np); \
         w->field = p_;                                                                             \
-    } while (0)
-    GROWP(pi);
-    GROWP(pj);
-    GROWP(hist);
-    GROWP(rhist);
-    GROWP(pf);
-    GROWP(pta);
-    GROWP(ptr);
-    GROWP(pfn);
-    GROWP(pcontact);
-    GROWP(rev);
+    } while (0);
+    DEM_PAIR_FIELDS(GROWP)
 #undef GROWP
     w->pcap = cap;
     return CORE_OK;
@@ -149,13 +140,15 @@ static int cmp_item(const void *a, const void *b)
     return x->idx < y->idx ? -1 : (x->idx > y->idx);
 }
 
-#define PERMUTE(field, T, width)                                                                   \
-    do {                                                                                           \
-        T *tmp_ = (T *)g->scratch;                                                                 \
+/* Reorder one per-particle array by perm through the scratch buffer. */
+#define PERMUTE(field, flags)                                                                      \
+    if (!((flags)&DEM_PF_NOSORT)) {                                                                \
+        size_t b_ = sizeof *w->field * ((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1);            \
+        unsigned char *tmp_ = g->scratch, *src_ = (unsigned char *)w->field;                       \
         for (size_t k_ = 0; k_ < n; k_++)                                                          \
-            memcpy(&tmp_[k_ * (width)], &((T *)w->field)[perm[k_] * (width)], (width) * sizeof(T)); \
-        memcpy(w->field, tmp_, n * (width) * sizeof(T));                                           \
-    } while (0)
+            memcpy(tmp_ + k_ * b_, src_ + perm[k_] * b_, b_);                                      \
+        memcpy(src_, tmp_, n * b_);                                                                \
+    }
 
 static int spatial_sort(dem_world *w, double cell, core_error *err)
 {
@@ -189,20 +182,7 @@ static int spatial_sort(dem_world *w, double cell, core_error *err)
     core_free(items);
     if (identity)
         return CORE_OK;
-    PERMUTE(x, double, 3);
-    PERMUTE(v, double, 3);
-    PERMUTE(w, double, 3);
-    PERMUTE(f, double, 3);
-    PERMUTE(t, double, 3);
-    PERMUTE(r, double, 1);
-    PERMUTE(m, double, 1);
-    PERMUTE(inv_m, double, 1);
-    PERMUTE(inv_I, double, 1);
-    PERMUTE(mat_of, int, 1);
-    PERMUTE(group, int, 1);
-    PERMUTE(id, uint64_t, 1);
-    PERMUTE(whist, double, 3 * (size_t)w->wstride);
-    PERMUTE(wrhist, double, 3 * (size_t)w->wstride);
+    DEM_PARTICLE_FIELDS(PERMUTE)
     return CORE_OK;
 }
 

@@ -533,9 +533,29 @@ TEST(restart_from_saved_state_continues_bit_for_bit)
     dem_world_state_hash(b, h2);
     CHECK_STR(h1, h2);
     CHECK_EQ_INT(dem_world_get_step(b), 1700);
-    /* a corrupt buffer is refused */
+    /* a corrupt buffer is refused, naming what is wrong */
     dem_world *c = NULL;
     CHECK_EQ_INT(dem_world_load(&c, buf, len / 2, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "truncated");
+    for (size_t cut = 1; cut < len; cut += len / 97 + 1) {
+        CHECK_EQ_INT(dem_world_load(&c, buf, cut, &e), CORE_EINVAL);
+        CHECK(c == NULL);
+    }
+    unsigned char *bad = core_malloc(len);
+    memcpy(bad, buf, len);
+    bad[8] = 1; /* another format version */
+    CHECK_EQ_INT(dem_world_load(&c, bad, len, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "format version 1");
+    memcpy(bad, buf, len);
+    /* the first record's element size, as another build's struct would have */
+    size_t at = 16 + 2 + 5;
+    uint32_t elem;
+    memcpy(&elem, bad + at, 4);
+    elem += 8;
+    memcpy(bad + at, &elem, 4);
+    CHECK_EQ_INT(dem_world_load(&c, bad, len, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "another build");
+    core_free(bad);
     core_free(buf);
     dem_world_destroy(a);
     dem_world_destroy(b);
