@@ -101,3 +101,30 @@ void io_dump_abort(io_dump *d)
     unlink(d->tmp);
     core_free(d);
 }
+
+int io_dump_snapshot(io_dump *d, const char *dst, core_error *err)
+{
+    if (fflush(d->f) != 0)
+        return core_error_set(err, CORE_EIO, "cannot write %s: %s", d->tmp, strerror(errno));
+    return io_copy_file(d->tmp, dst, err);
+}
+
+int io_dump_resume(const char *path, const char *snapshot, io_dump **out, core_error *err)
+{
+    *out = NULL;
+    io_dump *d = core_calloc(1, sizeof *d);
+    if (!d)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    snprintf(d->path, sizeof d->path, "%s", path);
+    snprintf(d->tmp, sizeof d->tmp, "%s.tmp.%ld", path, (long)getpid());
+    int rc = io_copy_file(snapshot, d->tmp, err);
+    if (!rc && !(d->f = fopen(d->tmp, "a")))
+        rc = core_error_set(err, CORE_EIO, "cannot write %s: %s", d->tmp, strerror(errno));
+    if (rc) {
+        unlink(d->tmp);
+        core_free(d);
+        return rc;
+    }
+    *out = d;
+    return CORE_OK;
+}

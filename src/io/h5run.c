@@ -332,3 +332,92 @@ void io_h5run_abort(io_h5run *h)
     core_free(h->frames);
     core_free(h);
 }
+
+/* ---- checkpoints ------------------------------------------------------------------ */
+
+int io_copy_file(const char *src, const char *dst, core_error *err)
+{
+    char tmp[1200];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", dst, (long)getpid());
+    FILE *in = fopen(src, "rb");
+    if (!in)
+        return core_error_set(err, CORE_EIO, "cannot read %s: %s", src, strerror(errno));
+    FILE *out = fopen(tmp, "wb");
+    if (!out) {
+        int e = errno;
+        fclose(in);
+        return core_error_set(err, CORE_EIO, "cannot write %s: %s", tmp, strerror(e));
+    }
+    char buf[65536];
+    size_t n;
+    int bad = 0;
+    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+        if (fwrite(buf, 1, n, out) != n) {
+            bad = 1;
+            break;
+        }
+    bad |= ferror(in) != 0;
+    fclose(in);
+    bad |= fflush(out) != 0 || fsync(fileno(out)) != 0;
+    int e = errno;
+    bad |= fclose(out) != 0;
+    if (bad || rename(tmp, dst) != 0) {
+        if (!bad)
+            e = errno;
+        unlink(tmp);
+        return core_error_set(err, CORE_EIO, "cannot write %s: %s", dst, strerror(e));
+    }
+    return CORE_OK;
+}
+
+int io_h5run_snapshot(io_h5run *h, const char *dst, core_buf *meta, core_error *err)
+{
+    if (H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0)
+        return core_error_set(err, CORE_EIO, "HDF5: cannot flush %s", h->tmp_path);
+    for (size_t k = 0; k < h->nframes; k++)
+        core_buf_printf(meta, "%a %zu %d %d\n", h->frames[k].time, h->frames[k].n,
+                        h->frames[k].has_velocity, h->frames[k].has_contacts);
+    return io_copy_file(h->tmp_path, dst, err);
+}
+
+int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta,
+                    io_h5run **out, core_error *err)
+{
+    *out = NULL;
+    io_h5run *h = core_calloc(1, sizeof *h);
+    if (!h)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    snprintf(h->final_path, sizeof h->final_path, "%s", final_path);
+    snprintf(h->tmp_path, sizeof h->tmp_path, "%s.tmp.%ld", final_path, (long)getpid());
+    int rc = io_copy_file(snapshot, h->tmp_path, err);
+    if (rc) {
+        core_free(h);
+        return rc;
+    }
+    for (const char *p = meta; p && *p;) {
+        h5frame fr;
+        int v, c, used = 0;
+        if (sscanf(p, "%la %zu %d %d\n%n", &fr.time, &fr.n, &v, &c, &used) != 4 || used == 0)
+            break;
+        fr.has_velocity = v;
+        fr.has_contacts = c;
+        if (core_grow((void **)&h->frames, &h->capframes, h->nframes + 1, sizeof *h->frames)) {
+            unlink(h->tmp_path);
+            core_free(h->frames);
+            core_free(h);
+            return core_error_set(err, CORE_ENOMEM, "out of memory");
+        }
+        h->frames[h->nframes++] = fr;
+        p += used;
+    }
+    h->file = H5Fopen(h->tmp_path, H5F_ACC_RDWR, H5P_DEFAULT);
+    if (h->file < 0) {
+        unlink(h->tmp_path);
+        core_free(h->frames);
+        core_free(h);
+        return core_error_set(err, CORE_EIO, "cannot open the HDF5 snapshot %s", snapshot);
+    }
+    *out = h;
+    return CORE_OK;
+}

@@ -405,6 +405,14 @@ const char *io_h5run_units(const char *path);
 int io_h5run_commit(io_h5run *h, core_error *err);
 /* Close and delete the temporary file; frees h. */
 void io_h5run_abort(io_h5run *h);
+/* Checkpoints: the file as written so far copied to dst (flushed first),
+ * and the frames' list (for the XDMF file) appended to meta as text; a
+ * later process goes on writing from such a copy with io_h5run_resume. */
+int io_h5run_snapshot(io_h5run *h, const char *dst, core_buf *meta, core_error *err);
+int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta,
+                    io_h5run **out, core_error *err);
+/* Copy a file to dst through dst.tmp.<pid>, fsync and rename. */
+int io_copy_file(const char *src, const char *dst, core_error *err);
 /* LIGGGHTS-style text dumps (dump.c): `dump custom` with the columns
  * id type x y z vx vy vz radius, every frame in one file, written as
  * <path>.tmp.<pid> and renamed into place by commit. */
@@ -426,6 +434,10 @@ int io_dump_frame(io_dump *d, const io_dump_frame_data *frame, core_error *err);
 int io_dump_commit(io_dump *d, core_error *err);
 /* Close and delete the temporary file; frees d (NULL: nothing). */
 void io_dump_abort(io_dump *d);
+/* Checkpoints: the dump so far copied to dst; and a dump that goes on from
+ * such a copy. */
+int io_dump_snapshot(io_dump *d, const char *dst, core_error *err);
+int io_dump_resume(const char *path, const char *snapshot, io_dump **out, core_error *err);
 /* Read a run file back (h5check.c) and check its layout: root string
  * attributes run_id and parameters, and every /frames/<k> with position
  * (n x 3), radius, fraction (and velocity, contacts when present) and time,

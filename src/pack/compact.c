@@ -54,36 +54,45 @@ static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double 
 {
     const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
     const double tol = o->compaction.tolerance * o->compaction.stress;
-    double t0 = dem_world_get_time(w);
-    int held = 0, rc = dem_world_set_wall_servo(w, pid, 1, err);
-    if (rc)
-        return rc;
-    for (;;) {
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_HOLD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) { /* i[0]: the plate held still */
+        f->t0 = dem_world_get_time(w);
+        f->i[0] = 0;
+        rc = dem_world_set_wall_servo(w, pid, 1, err);
+        f->phase = 1;
+    }
+    while (!rc) {
         if ((rc = pack_step_block(w, o, steps, err)))
-            return rc;
+            break;
         double fc = plate_sample(w, o, pid);
         double t = dem_world_get_time(w);
         double v = pack_veq(w);
         int within = fabs(fc / area - target) < tol;
-        if (t - t0 >= o->settle_tmin && within && v < o->settle_speed) {
+        if (t - f->t0 >= o->settle_tmin && within && v < o->settle_speed) {
             *plate_stress = fc / area;
-            return CORE_OK;
+            break;
         }
-        if (within != held && (rc = dem_world_set_wall_servo(w, pid, !within, err)))
-            return rc;
-        held = within;
-        if (t - t0 > o->max_time) {
+        if (within != f->i[0] && (rc = dem_world_set_wall_servo(w, pid, !within, err)))
+            break;
+        f->i[0] = within;
+        if (t - f->t0 > o->max_time) {
             if (target > 0)
-                return core_error_set(err, CORE_EFAIL,
-                                      "compaction did not reach %g Pa within %g s (plate stress %g "
-                                      "Pa, v_eq %.3g m/s)",
-                                      target, o->max_time, fc / area, v);
-            return core_error_set(err, CORE_EFAIL,
-                                  "unloading did not settle within %g s (plate stress %g Pa, "
-                                  "v_eq %.3g m/s)",
-                                  o->max_time, fc / area, v);
+                rc = core_error_set(err, CORE_EFAIL,
+                                    "compaction did not reach %g Pa within %g s (plate stress %g "
+                                    "Pa, v_eq %.3g m/s)",
+                                    target, o->max_time, fc / area, v);
+            else
+                rc = core_error_set(err, CORE_EFAIL,
+                                    "unloading did not settle within %g s (plate stress %g Pa, "
+                                    "v_eq %.3g m/s)",
+                                    o->max_time, fc / area, v);
         }
     }
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 /* The servo's gain g (m/s per N): full speed at zero force for large
@@ -119,53 +128,67 @@ static double servo_gain(const dem_world *w, const pack_pour_options *o, double 
 }
 
 /* By displacement: down `distance` at `speed`, then held where it is while
- * the bed settles under it. */
+ * the bed settles under it.  Its frame: phase 1 driving (u[0] steps left),
+ * 2 held (t0 its start). */
 static int drive_plate(dem_world *w, const pack_pour_options *o, int pid, double *plate_stress,
                        uint64_t *steps, core_error *err)
 {
     const pack_compaction *c = &o->compaction;
     const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
-    double v[3] = {0.0, 0.0, -c->speed};
-    int rc = dem_world_set_wall_velocity(w, pid, v, err);
-    if (rc)
-        return rc;
-    uint64_t n = pack_steps_for(w, c->distance / c->speed);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_DRIVE, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) {
+        double v[3] = {0.0, 0.0, -c->speed};
+        rc = dem_world_set_wall_velocity(w, pid, v, err);
+        f->u[0] = pack_steps_for(w, c->distance / c->speed);
+        f->phase = 1;
+    }
     uint64_t every = o->settle_every ? o->settle_every : 1000;
-    while (n > 0) {
-        uint64_t k = n < every ? n : every;
-        if (pack_stop_requested(&o->monitor))
-            return core_error_set(err, CORE_EINTR, "stopped on request");
+    while (!rc && f->phase == 1 && f->u[0] > 0) {
+        uint64_t k = f->u[0] < every ? f->u[0] : every;
+        if (pack_stop_requested(&o->monitor)) {
+            rc = core_error_set(err, CORE_EINTR, "stopped on request");
+            break;
+        }
+        if ((rc = pack_safe_point(o->cursor, &o->monitor, w, err)))
+            break;
         if ((rc = dem_world_step(w, k, err))) {
             if (rc == CORE_EFAIL)
                 pack_hint(err, rc,
                           "while the plate was driven down by displacement: a shorter "
                           "compaction.distance, a slower compaction.speed or a stiffer "
                           "material.youngs_modulus helps");
-            return rc;
+            break;
         }
         *steps += k;
-        n -= k;
+        f->u[0] -= k;
         plate_sample(w, o, pid);
     }
-    double zero[3] = {0.0, 0.0, 0.0};
-    if ((rc = dem_world_set_wall_velocity(w, pid, zero, err)))
-        return rc;
-    double t0 = dem_world_get_time(w);
-    for (;;) {
+    if (!rc && f->phase == 1) {
+        double zero[3] = {0.0, 0.0, 0.0};
+        rc = dem_world_set_wall_velocity(w, pid, zero, err);
+        f->t0 = dem_world_get_time(w);
+        f->phase = 2;
+    }
+    while (!rc) {
         if ((rc = pack_step_block(w, o, steps, err)))
-            return rc;
+            break;
         double fc = plate_sample(w, o, pid);
         double t = dem_world_get_time(w), ve = pack_veq(w);
-        if (t - t0 >= o->settle_tmin && ve < o->settle_speed) {
+        if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed) {
             *plate_stress = fc / area;
-            return CORE_OK;
+            break;
         }
-        if (t - t0 > o->max_time)
-            return core_error_set(err, CORE_EFAIL,
-                                  "the bed did not settle under the held plate within %g s (plate "
-                                  "stress %g Pa, v_eq %.3g m/s)",
-                                  o->max_time, fc / area, ve);
+        if (t - f->t0 > o->max_time)
+            rc = core_error_set(err, CORE_EFAIL,
+                                "the bed did not settle under the held plate within %g s (plate "
+                                "stress %g Pa, v_eq %.3g m/s)",
+                                o->max_time, fc / area, ve);
     }
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax, double density,
@@ -175,48 +198,69 @@ int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax,
     const pack_compaction *c = &o->compaction;
     const double R = 0.5 * o->container_diameter;
     const int disp = is_displacement(c);
-    dem_wall_spec plate = DEM_WALL_SPEC_INIT;
-    plate.point[2] = pack_top_of_bed(w) + (disp ? c->start : 0.0);
-    plate.normal[2] = -1.0;
-    plate.radius = R;
-    plate.material = mid;
-    if (!disp) {
-        double target = c->stress * M_PI * R * R;
-        plate.motion = DEM_WALL_SERVO;
-        plate.target_force = target;
-        plate.servo_vmax = c->plate_speed;
-        plate.servo_gain = servo_gain(w, o, target, rmax, density);
-    } else if (!(c->speed > 0.0) || !(c->distance > 0.0) || c->start < 0.0) {
-        return core_error_set(err, CORE_EINVAL,
-                              "compaction by displacement needs distance > 0, speed > 0 and "
-                              "start >= 0 (found %g m, %g m/s, %g m)",
-                              c->distance, c->speed, c->start);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_COMPACT, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) { /* the plate added: i[0] its id, d[0] where it started */
+        dem_wall_spec plate = DEM_WALL_SPEC_INIT;
+        plate.point[2] = pack_top_of_bed(w) + (disp ? c->start : 0.0);
+        plate.normal[2] = -1.0;
+        plate.radius = R;
+        plate.material = mid + 1; /* the walls' material (pack_world_open) */
+        if (!disp) {
+            double target = c->stress * M_PI * R * R;
+            plate.motion = DEM_WALL_SERVO;
+            plate.target_force = target;
+            plate.servo_vmax = c->plate_speed;
+            plate.servo_gain = servo_gain(w, o, target, rmax, density);
+        } else if (!(c->speed > 0.0) || !(c->distance > 0.0) || c->start < 0.0) {
+            rc = core_error_set(err, CORE_EINVAL,
+                                "compaction by displacement needs distance > 0, speed > 0 and "
+                                "start >= 0 (found %g m, %g m/s, %g m)",
+                                c->distance, c->speed, c->start);
+        }
+        int pid = -1;
+        if (!rc)
+            rc = dem_world_add_wall(w, &plate, &pid, err);
+        f->i[0] = pid;
+        if (!rc)
+            dem_world_get_wall(w, pid, NULL, &f->d[0], NULL);
+        f->phase = 1;
     }
-    int pid, rc;
-    if ((rc = dem_world_add_wall(w, &plate, &pid, err)))
-        return rc;
-    if (plate_id)
-        *plate_id = pid;
-    double z0;
-    dem_world_get_wall(w, pid, NULL, &z0, NULL);
-    rc = disp ? drive_plate(w, o, pid, plate_stress, steps, err)
-              : hold_plate(w, o, pid, c->stress, plate_stress, steps, err);
-    if (travel) {
-        double z1;
-        dem_world_get_wall(w, pid, NULL, &z1, NULL);
-        *travel = z1 - z0; /* position along the plate's -z normal: down is positive */
+    int pid = (int)f->i[0];
+    if (!rc)
+        rc = disp ? drive_plate(w, o, pid, plate_stress, steps, err)
+                  : hold_plate(w, o, pid, c->stress, plate_stress, steps, err);
+    if (!rc) {
+        if (plate_id)
+            *plate_id = pid;
+        if (travel) {
+            double z1;
+            dem_world_get_wall(w, pid, NULL, &z1, NULL);
+            *travel = z1 - f->d[0]; /* position along the plate's -z normal: down is positive */
+        }
     }
+    pack_frame_done(o->cursor, f);
     return rc;
 }
 
-int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps, core_error *err)
+int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps,
+                core_error *err)
 {
-    double stress;
-    if (is_displacement(&o->compaction)) {
-        /* a plate held by displacement is simply taken off */
-        int rc = dem_world_remove_wall(w, pid, err);
-        return rc ? rc : pack_settle(w, o, steps, err);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_UNLOAD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK, disp = is_displacement(&o->compaction);
+    if (f->phase == 0) {
+        /* a plate held by displacement is simply taken off; a servo plate's
+         * target becomes 0, so it rises until it no longer presses */
+        rc = disp ? dem_world_remove_wall(w, pid, err) : dem_world_set_wall_target(w, pid, 0.0, err);
+        f->phase = 1;
     }
-    int rc = dem_world_set_wall_target(w, pid, 0.0, err);
-    return rc ? rc : hold_plate(w, o, pid, 0.0, &stress, steps, err);
+    double stress;
+    if (!rc)
+        rc = disp ? pack_settle(w, o, steps, err) : hold_plate(w, o, pid, 0.0, &stress, steps, err);
+    pack_frame_done(o->cursor, f);
+    return rc;
 }

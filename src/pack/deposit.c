@@ -136,86 +136,108 @@ out:
     return rc;
 }
 
+/* The rain's frame: phase 1 before batch u[0] is inserted, 2 while its
+ * interval is stepped, 3 done; u[1] the next grain of the order, u[2] the
+ * grains waiting (bytes: their indices), d[0] the mass placed, d[1] the mass
+ * taken from the order, i[0] whether the log was warned, t0 the start. */
+enum { RAIN_INSERT = 1, RAIN_STEP, RAIN_DONE };
+
 int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *err)
 {
     const pack_pour_options *o = c->o;
-    size_t *order = NULL, *pend = NULL;
+    size_t *order = NULL;
     unsigned char *placed = NULL;
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_RAIN, err);
+    if (!f)
+        return err->code;
     int rc = pack_deposit_shuffled(c, rain->sub, &order, err);
-    if (rc)
-        return rc;
-    pend = core_malloc((c->n ? c->n : 1) * sizeof *pend);
-    placed = core_malloc(c->n ? c->n : 1);
-    if (!pend || !placed) {
+    if (!rc)
+        rc = pack_frame_bytes(f, (c->n ? c->n : 1) * sizeof(size_t), err);
+    if (!rc && !(placed = core_malloc(c->n ? c->n : 1)))
         rc = core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
+    if (rc)
         goto out;
+    if (f->phase == 0) {
+        f->t0 = dem_world_get_time(c->w);
+        f->phase = RAIN_INSERT;
     }
-    const double t0 = dem_world_get_time(c->w), g = 9.81;
+    const double g = 9.81;
     const uint64_t nb = pack_steps_for(c->w, rain->interval);
-    double mass = 0.0, due_mass = 0.0;
-    size_t next = 0, npend = 0;
-    int warned = 0;
-    for (size_t k = 0; next < c->n || npend > 0; k++) {
-        /* the grains left over from the last batch first, then new ones
-         * until the mass due by the end of this interval (to half a grain) */
-        double due = rain->rate * (double)(k + 1) * rain->interval;
-        double m = due_mass;
-        while (next < c->n) {
-            double rr = c->r[order[next]];
-            double mi = c->density * 4.0 / 3.0 * M_PI * rr * rr * rr;
-            if (m + 0.5 * mi > due)
+    size_t *pend = (size_t *)f->bytes;
+    while (f->phase != RAIN_DONE) {
+        if (f->phase == RAIN_INSERT) {
+            size_t k = (size_t)f->u[0], next = (size_t)f->u[1], npend = (size_t)f->u[2];
+            if (next >= c->n && npend == 0) {
+                f->phase = RAIN_DONE;
                 break;
-            m += mi;
-            due_mass += mi;
-            pend[npend++] = order[next++];
+            }
+            /* the grains left over from the last batch first, then new ones
+             * until the mass due by the end of this interval (to half a
+             * grain) */
+            double due = rain->rate * (double)(k + 1) * rain->interval;
+            double m = f->d[1];
+            while (next < c->n) {
+                double rr = c->r[order[next]];
+                double mi = c->density * 4.0 / 3.0 * M_PI * rr * rr * rr;
+                if (m + 0.5 * mi > due)
+                    break;
+                m += mi;
+                pend[npend++] = order[next++];
+            }
+            f->d[1] = m;
+            dem_insert_spec ins = rain->region;
+            if (rain->above_surface) {
+                double z = pack_bed_surface(c->w, 0.5 * o->container_diameter, c->dmax,
+                                            0.05 * sqrt(2.0 * g * c->dmax)) +
+                           rain->above_surface_by;
+                double h = rain->region.hi[2] - rain->region.lo[2];
+                ins.lo[2] = z;
+                ins.hi[2] = z + h;
+            }
+            ins.stream = core_rng_substream(c->stream, 100 + k);
+            if ((rc = pack_deposit_batch(c, &ins, pend, npend, rain->velocity, placed, &f->d[0],
+                                         err)))
+                goto out;
+            size_t keep = 0;
+            for (size_t q = 0; q < npend; q++)
+                if (!placed[q])
+                    pend[keep++] = pend[q];
+            npend = keep;
+            f->u[1] = next;
+            f->u[2] = npend;
+            double t = dem_world_get_time(c->w);
+            double lag = fabs(f->d[0] - fmin(rain->rate * (t - f->t0 + rain->interval),
+                                             c->stats->mass_total));
+            if (lag > c->stats->mass_lag_max)
+                c->stats->mass_lag_max = lag;
+            if (npend > 0 && !f->i[0]) {
+                core_log(CORE_LOG_WARN,
+                         "deposition %s: the insertion region is full; %zu grains wait for the "
+                         "next batch, so the mass lags the rate %g kg/s (a lower rate or a "
+                         "larger region helps)",
+                         c->d->method, npend, rain->rate);
+                f->i[0] = 1;
+            }
+            if (o->monitor.series)
+                o->monitor.series(o->monitor.ctx, "inserted_mass", t - f->t0, f->d[0]);
+            c->stats->batches++;
+            f->phase = RAIN_STEP;
         }
-        dem_insert_spec ins = rain->region;
-        if (rain->above_surface) {
-            double z = pack_bed_surface(c->w, 0.5 * o->container_diameter, c->dmax,
-                                        0.05 * sqrt(2.0 * g * c->dmax)) +
-                       rain->above_surface_by;
-            double h = rain->region.hi[2] - rain->region.lo[2];
-            ins.lo[2] = z;
-            ins.hi[2] = z + h;
-        }
-        ins.stream = core_rng_substream(c->stream, 100 + k);
-        if ((rc = pack_deposit_batch(c, &ins, pend, npend, rain->velocity, placed, &mass, err)))
-            goto out;
-        size_t keep = 0;
-        for (size_t q = 0; q < npend; q++)
-            if (!placed[q])
-                pend[keep++] = pend[q];
-        npend = keep;
-        double t = dem_world_get_time(c->w);
-        double lag =
-            fabs(mass - fmin(rain->rate * (t - t0 + rain->interval), c->stats->mass_total));
-        if (lag > c->stats->mass_lag_max)
-            c->stats->mass_lag_max = lag;
-        if (npend > 0 && !warned) {
-            core_log(CORE_LOG_WARN,
-                     "deposition %s: the insertion region is full; %zu grains wait for the next "
-                     "batch, so the mass lags the rate %g kg/s (a lower rate or a larger region "
-                     "helps)",
-                     c->d->method, npend, rain->rate);
-            warned = 1;
-        }
-        if (o->monitor.series)
-            o->monitor.series(o->monitor.ctx, "inserted_mass", t - t0, mass);
-        c->stats->batches++;
         if ((rc = pack_deposit_step(c, nb, 20, err)))
             goto out;
-        if (k > 100000) {
+        if (++f->u[0] > 100000) {
             rc = core_error_set(err, CORE_EFAIL,
                                 "deposition %s: grains still wait after 100000 batches (the "
                                 "insertion region cannot take them)",
                                 c->d->method);
             goto out;
         }
+        f->phase = RAIN_INSERT;
     }
-    c->stats->placing_time = dem_world_get_time(c->w) - t0;
+    c->stats->placing_time = dem_world_get_time(c->w) - f->t0;
 out:
+    pack_frame_done(o->cursor, f);
     core_free(order);
-    core_free(pend);
     core_free(placed);
     return rc;
 }
@@ -269,22 +291,33 @@ double pack_speed_max(const dem_world *w)
 
 int pack_deposit_step(pack_deposit_ctx *c, uint64_t nsteps, uint64_t block, core_error *err)
 {
+    pack_frame local, *f = pack_frame_of(c->o->cursor, &local, PACK_FRAME_STEPS, err);
+    if (!f)
+        return err->code;
+    if (f->phase == 0) { /* u[0]: the steps left */
+        f->u[0] = nsteps;
+        f->phase = 1;
+    }
     if (block == 0)
         block = 1;
-    while (nsteps > 0) {
-        uint64_t k = nsteps < block ? nsteps : block;
-        if (pack_stop_requested(&c->o->monitor))
-            return core_error_set(err, CORE_EINTR, "stopped on request");
-        int rc = dem_world_step(c->w, k, err);
-        if (rc)
-            return rc;
+    int rc = CORE_OK;
+    while (f->u[0] > 0) {
+        uint64_t k = f->u[0] < block ? f->u[0] : block;
+        if (pack_stop_requested(&c->o->monitor)) {
+            rc = core_error_set(err, CORE_EINTR, "stopped on request");
+            break;
+        }
+        if ((rc = pack_safe_point(c->o->cursor, &c->o->monitor, c->w, err)) ||
+            (rc = dem_world_step(c->w, k, err)))
+            break;
         *c->steps += k;
-        nsteps -= k;
+        f->u[0] -= k;
         double v = pack_speed_max(c->w);
         if (v > c->stats->impact_speed_max)
             c->stats->impact_speed_max = v;
     }
-    return CORE_OK;
+    pack_frame_done(c->o->cursor, f);
+    return rc;
 }
 
 uint64_t pack_steps_for(const dem_world *w, double seconds)
@@ -327,23 +360,33 @@ int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
 {
     /* pack_settle, keeping the fastest grain at every check */
     const pack_pour_options *o = c->o;
-    double t0 = dem_world_get_time(c->w);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_SETTLE, err);
+    if (!f)
+        return err->code;
+    if (f->phase == 0) {
+        f->t0 = dem_world_get_time(c->w);
+        f->phase = 1;
+    }
+    int rc;
     for (;;) {
-        int rc = pack_step_block(c->w, o, c->steps, err);
-        if (rc)
-            return rc;
+        if ((rc = pack_step_block(c->w, o, c->steps, err)))
+            break;
         double v = pack_speed_max(c->w);
         if (v > c->stats->impact_speed_max)
             c->stats->impact_speed_max = v;
         double t = dem_world_get_time(c->w), ve = pack_veq(c->w);
         if (o->monitor.series)
             o->monitor.series(o->monitor.ctx, "v_eq", t, ve);
-        if (t - t0 >= o->settle_tmin && ve < o->settle_speed)
-            return CORE_OK;
-        if (t - t0 > o->max_time)
-            return core_error_set(err, CORE_EFAIL,
-                                  "the bed did not settle within %g s of simulated time (v_eq = "
-                                  "%.3g m/s, threshold %.3g m/s)",
-                                  o->max_time, ve, o->settle_speed);
+        if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed)
+            break;
+        if (t - f->t0 > o->max_time) {
+            rc = core_error_set(err, CORE_EFAIL,
+                                "the bed did not settle within %g s of simulated time (v_eq = "
+                                "%.3g m/s, threshold %.3g m/s)",
+                                o->max_time, ve, o->settle_speed);
+            break;
+        }
     }
+    pack_frame_done(o->cursor, f);
+    return rc;
 }

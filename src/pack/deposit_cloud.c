@@ -29,6 +29,12 @@ static int cloud_run(pack_deposit_ctx *c, core_error *err)
      * Only then, because the taller cloud drops the grains from higher (in
      * a 3 x D_max cylinder of PSD2 at M, hard enough to overlap 5 mm grains
      * by 0.4 r at E = 5e7 Pa). */
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 1) /* resuming: the cloud is in, the bed settling */
+        goto settle;
     dem_particles p;
     dem_world_get_particles(c->w, &p);
     double z0 = p.n ? dem_world_bed_height(c->w, 0.0, 0.0, R, c->dmax) : 0.0;
@@ -44,7 +50,7 @@ static int cloud_run(pack_deposit_ctx *c, core_error *err)
     ins.seed = o->seed;
     ins.stream = c->stream;
     double mass = 0.0;
-    int rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err);
+    rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err);
     if (rc == CORE_EFAIL && h_acc > h_full) {
         /* the failed placement left the world as it was */
         core_error_clear(err);
@@ -53,15 +59,20 @@ static int cloud_run(pack_deposit_ctx *c, core_error *err)
         rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err);
     }
     if (rc == CORE_EFAIL)
-        return pack_hint(err, rc,
-                         "the cloud at insertion fraction %g does not fit: a lower "
-                         "dem.insertion_fraction helps",
-                         o->insertion_fraction);
+        pack_hint(err, rc,
+                  "the cloud at insertion fraction %g does not fit: a lower "
+                  "dem.insertion_fraction helps",
+                  o->insertion_fraction);
     if (rc)
-        return rc;
+        goto out;
     c->stats->batches = 1;
     c->stats->placing_time = dem_world_get_time(c->w);
-    return pack_deposit_settle(c, err);
+    f->phase = 1;
+settle:
+    rc = pack_deposit_settle(c, err);
+out:
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 const pack_deposit_method pack_deposit_cloud = {

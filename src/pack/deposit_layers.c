@@ -33,9 +33,9 @@ static int layers_run(pack_deposit_ctx *c, core_error *err)
      * in the b-th share. */
     int *batch = core_malloc((c->n ? c->n : 1) * sizeof *batch);
     double *r = core_malloc((c->n ? c->n : 1) * sizeof *r);
-    int *f = core_malloc((c->n ? c->n : 1) * sizeof *f);
+    int *fr_of = core_malloc((c->n ? c->n : 1) * sizeof *fr_of);
     int rc = CORE_OK;
-    if (!batch || !r || !f) {
+    if (!batch || !r || !fr_of) {
         rc = core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
         goto out;
     }
@@ -51,53 +51,75 @@ static int layers_run(pack_deposit_ctx *c, core_error *err)
     }
     pack_deposition dl = *d;
     dl.method = each;
-    int plate = -1;
-    for (int b = 0; b < k && !rc; b++) {
-        size_t m = 0;
-        for (size_t i = 0; i < c->n; i++)
-            if (batch[i] == b) {
-                r[m] = c->r[i];
-                f[m] = c->frac[i];
-                m++;
+    /* The frame: u[0] the batch, phase 1 placing it, 2 compacting it, 3
+     * settling after its plate is lifted; bytes: the batch's statistics. */
+    pack_frame local, *fm = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!fm) {
+        rc = err->code;
+        goto out;
+    }
+    if ((rc = pack_frame_bytes(fm, sizeof(pack_deposit_stats), err)))
+        goto done;
+    if (fm->phase == 0)
+        fm->phase = 1;
+    pack_deposit_stats *st = (pack_deposit_stats *)fm->bytes;
+    while (!rc && (int)fm->u[0] < k) {
+        const int b = (int)fm->u[0];
+        if (fm->phase == 1) {
+            size_t m = 0;
+            for (size_t i = 0; i < c->n; i++)
+                if (batch[i] == b) {
+                    r[m] = c->r[i];
+                    fr_of[m] = c->frac[i];
+                    m++;
+                }
+            pack_deposit_ctx lc = *c;
+            lc.d = &dl;
+            lc.n = m;
+            lc.r = r;
+            lc.frac = fr_of;
+            lc.stream = core_rng_substream(c->stream, 10 + (uint64_t)b);
+            lc.stats = st;
+            if (m > 0 && (rc = pack_deposit_run(&lc, err)))
+                break;
+            c->stats->impact_speed_max = fmax(c->stats->impact_speed_max, st->impact_speed_max);
+            c->stats->mass_lag_max = fmax(c->stats->mass_lag_max, st->mass_lag_max);
+            c->stats->outside_tube += st->outside_tube;
+            c->stats->tube_lift = fmax(c->stats->tube_lift, st->tube_lift);
+            c->stats->speed_bound = fmax(c->stats->speed_bound, st->speed_bound);
+            c->stats->batches++;
+            memset(st, 0, sizeof *st);
+            if (o->monitor.series) {
+                double t = dem_world_get_time(c->w);
+                o->monitor.series(o->monitor.ctx, "layer_height", t,
+                                  dem_world_bed_height(c->w, 0.0, 0.0, R, c->dmax));
+                o->monitor.series(o->monitor.ctx, "layer_veq", t, pack_veq(c->w));
             }
-        pack_deposit_stats st;
-        memset(&st, 0, sizeof st);
-        pack_deposit_ctx lc = *c;
-        lc.d = &dl;
-        lc.n = m;
-        lc.r = r;
-        lc.frac = f;
-        lc.stream = core_rng_substream(c->stream, 10 + (uint64_t)b);
-        lc.stats = &st;
-        if (m > 0 && (rc = pack_deposit_run(&lc, err)))
-            break;
-        c->stats->impact_speed_max = fmax(c->stats->impact_speed_max, st.impact_speed_max);
-        c->stats->mass_lag_max = fmax(c->stats->mass_lag_max, st.mass_lag_max);
-        c->stats->outside_tube += st.outside_tube;
-        c->stats->tube_lift = fmax(c->stats->tube_lift, st.tube_lift);
-        c->stats->speed_bound = fmax(c->stats->speed_bound, st.speed_bound);
-        c->stats->batches++;
-        if (o->monitor.series) {
-            double t = dem_world_get_time(c->w);
-            o->monitor.series(o->monitor.ctx, "layer_height", t,
-                              dem_world_bed_height(c->w, 0.0, 0.0, R, c->dmax));
-            o->monitor.series(o->monitor.ctx, "layer_veq", t, pack_veq(c->w));
+            fm->phase = d->layers.compact && b < k - 1 && pack_compaction_active(&o->compaction)
+                            ? 2
+                            : 4;
         }
-        if (d->layers.compact && b < k - 1 && pack_compaction_active(&o->compaction)) {
+        if (fm->phase == 2) {
             double stress;
+            int plate = -1;
             if ((rc = pack_compact(c->w, o, c->mid, c->rmax, c->density, &stress, &plate, NULL,
-                                   c->steps, err)))
+                                   c->steps, err)) ||
+                (rc = dem_world_remove_wall(c->w, plate, err)))
                 break;
-            if ((rc = dem_world_remove_wall(c->w, plate, err)) ||
-                (rc = pack_deposit_settle(c, err)))
-                break;
+            fm->phase = 3;
         }
+        if (fm->phase == 3 && (rc = pack_deposit_settle(c, err)))
+            break;
+        fm->u[0]++;
+        fm->phase = 1;
     }
     c->stats->placing_time = dem_world_get_time(c->w);
+done:
+    pack_frame_done(o->cursor, fm);
 out:
     core_free(batch);
     core_free(r);
-    core_free(f);
+    core_free(fr_of);
     return rc;
 }
 

@@ -51,14 +51,24 @@ static int pluviation_run(pack_deposit_ctx *c, core_error *err)
     rain.above_surface = 1;
     rain.above_surface_by = d->pluviation.drop_height;
     rain.sub = 2;
-    int rc = pack_deposit_rain(c, &rain, err);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) { /* 0 raining, 1 the last grains falling, 2 settling */
+        rc = pack_deposit_rain(c, &rain, err);
+        f->phase = 1;
+    }
     /* the last grains land before the settling check starts */
+    if (!rc && f->phase == 1) {
+        double tf = pack_fall_time(d->pluviation.drop_height + slab, d->pluviation.velocity, g);
+        rc = pack_deposit_step(c, pack_steps_for(c->w, tf), 20, err);
+        f->phase = 2;
+    }
     if (!rc)
-        rc = pack_deposit_step(c,
-                               pack_steps_for(c->w, pack_fall_time(d->pluviation.drop_height + slab,
-                                                                   d->pluviation.velocity, g)),
-                               20, err);
-    return rc ? rc : pack_deposit_settle(c, err);
+        rc = pack_deposit_settle(c, err);
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 const pack_deposit_method pack_deposit_pluviation = {

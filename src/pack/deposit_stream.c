@@ -62,8 +62,18 @@ static int stream_run(pack_deposit_ctx *c, core_error *err)
     rain.interval = dtb;
     rain.velocity = d->stream.velocity;
     rain.sub = 1;
-    int rc = pack_deposit_rain(c, &rain, err);
-    return rc ? rc : pack_deposit_settle(c, err);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) { /* 0 raining, 1 settling */
+        rc = pack_deposit_rain(c, &rain, err);
+        f->phase = 1;
+    }
+    if (!rc)
+        rc = pack_deposit_settle(c, err);
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 const pack_deposit_method pack_deposit_stream = {

@@ -32,81 +32,105 @@ static int tube_run(pack_deposit_ctx *c, core_error *err)
     if (!(d->tube.lift_speed > 0.0))
         return core_error_set(err, CORE_EINVAL, "deposition.tube.lift_speed must be > 0 (found %g)",
                               d->tube.lift_speed);
-    /* The tube's lower rim rests on the bed where the shell meets it: just
-     * above the highest grain that would cut the shell. */
+    /* The frame: phase 1 settling in the tube, 2 lifting, 3 settling after
+     * it; i[0] the tube's wall id, d[0] its rim's start, d[1] the lift's
+     * start time. */
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
     dem_particles p;
-    dem_world_get_particles(c->w, &p);
-    double zb = 0.0;
-    for (size_t i = 0; i < p.n; i++) {
-        double rho = hypot(p.x[i][0], p.x[i][1]);
-        if (fabs(rho - Rt) < p.radius[i])
-            zb = fmax(zb, p.x[i][2] + p.radius[i]);
+    if (f->phase == 0) {
+        /* The tube's lower rim rests on the bed where the shell meets it:
+         * just above the highest grain that would cut the shell. */
+        dem_world_get_particles(c->w, &p);
+        double zb = 0.0;
+        for (size_t i = 0; i < p.n; i++) {
+            double rho = hypot(p.x[i][0], p.x[i][1]);
+            if (fabs(rho - Rt) < p.radius[i])
+                zb = fmax(zb, p.x[i][2] + p.radius[i]);
+        }
+        /* inside the tube the grains are held up to the height that takes
+         * them at the insertion solid fraction of the cross-section their
+         * centres can reach */
+        double ra = Rt - rmax;
+        double h = vs / (o->insertion_fraction * M_PI * ra * ra) + 4.0 * rmax;
+        dem_wall_spec tube = DEM_WALL_SPEC_INIT;
+        tube.type = "tube";
+        tube.radius = Rt;
+        tube.point[2] = zb;
+        tube.length = h + 4.0 * rmax;
+        tube.material = c->mid + 1; /* the walls' material (pack_world_open) */
+        int tid;
+        if ((rc = dem_world_add_wall(c->w, &tube, &tid, err)))
+            goto out;
+        dem_insert_spec ins;
+        memset(&ins, 0, sizeof ins);
+        ins.region = DEM_REGION_CYLINDER;
+        ins.radius = Rt;
+        ins.lo[2] = zb;
+        ins.hi[2] = zb + h;
+        ins.seed = o->seed;
+        ins.stream = c->stream;
+        double mass = 0.0;
+        if ((rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err))) {
+            if (rc == CORE_EFAIL)
+                pack_hint(err, rc,
+                          "the tube does not hold the grains at insertion fraction %g: a lower "
+                          "dem.insertion_fraction helps",
+                          o->insertion_fraction);
+            goto out;
+        }
+        c->stats->batches = 1;
+        f->i[0] = tid;
+        f->d[0] = zb;
+        f->phase = 1;
     }
-    /* inside the tube the grains are held up to the height that takes them
-     * at the insertion solid fraction of the cross-section their centres
-     * can reach */
-    double ra = Rt - rmax;
-    double h = vs / (o->insertion_fraction * M_PI * ra * ra) + 4.0 * rmax;
-    dem_wall_spec tube = DEM_WALL_SPEC_INIT;
-    tube.type = "tube";
-    tube.radius = Rt;
-    tube.point[2] = zb;
-    tube.length = h + 4.0 * rmax;
-    tube.material = c->mid + 1; /* the walls' material (pack_world_open) */
-    int tid, rc;
-    if ((rc = dem_world_add_wall(c->w, &tube, &tid, err)))
-        return rc;
-    dem_insert_spec ins;
-    memset(&ins, 0, sizeof ins);
-    ins.region = DEM_REGION_CYLINDER;
-    ins.radius = Rt;
-    ins.lo[2] = zb;
-    ins.hi[2] = zb + h;
-    ins.seed = o->seed;
-    ins.stream = c->stream;
-    double mass = 0.0;
-    if ((rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err))) {
-        if (rc == CORE_EFAIL)
-            pack_hint(err, rc,
-                      "the tube does not hold the grains at insertion fraction %g: a lower "
-                      "dem.insertion_fraction helps",
-                      o->insertion_fraction);
-        return rc;
+    const int tid = (int)f->i[0];
+    if (f->phase == 1) {
+        /* step a: the grains settle in the tube */
+        if ((rc = pack_deposit_settle(c, err)))
+            goto out;
+        dem_world_get_particles(c->w, &p);
+        for (size_t i = 0; i < p.n; i++)
+            if (p.id[i] >= p.n - c->n && hypot(p.x[i][0], p.x[i][1]) > Rt)
+                c->stats->outside_tube++;
+        /* step b: the tube lifted until its rim clears the highest grain */
+        double v[3] = {0.0, 0.0, d->tube.lift_speed};
+        if ((rc = dem_world_set_wall_velocity(c->w, tid, v, err)))
+            goto out;
+        f->d[1] = dem_world_get_time(c->w);
+        f->phase = 2;
     }
-    c->stats->batches = 1;
-    /* step a: the grains settle in the tube */
-    if ((rc = pack_deposit_settle(c, err)))
-        return rc;
-    dem_world_get_particles(c->w, &p);
-    for (size_t i = 0; i < p.n; i++)
-        if (p.id[i] >= p.n - c->n && hypot(p.x[i][0], p.x[i][1]) > Rt)
-            c->stats->outside_tube++;
-    /* step b: the tube lifted until its rim clears the highest grain */
-    double v[3] = {0.0, 0.0, d->tube.lift_speed};
-    if ((rc = dem_world_set_wall_velocity(c->w, tid, v, err)))
-        return rc;
-    const double t0 = dem_world_get_time(c->w);
-    const uint64_t block = o->settle_every ? o->settle_every : 1000;
-    for (;;) {
+    if (f->phase == 2) {
+        const uint64_t block = o->settle_every ? o->settle_every : 1000;
+        for (;;) {
+            double rim;
+            dem_world_get_wall(c->w, tid, NULL, &rim, NULL);
+            if (rim > pack_top_of_bed(c->w) + rmax)
+                break;
+            if (dem_world_get_time(c->w) - f->d[1] > o->max_time) {
+                rc = core_error_set(err, CORE_EFAIL,
+                                    "the tube did not clear the grains within %g s of lifting at "
+                                    "%g m/s (a faster deposition.tube.lift_speed helps)",
+                                    o->max_time, d->tube.lift_speed);
+                goto out;
+            }
+            if ((rc = pack_deposit_step(c, block, block, err)))
+                goto out;
+        }
         double rim;
         dem_world_get_wall(c->w, tid, NULL, &rim, NULL);
-        if (rim > pack_top_of_bed(c->w) + rmax)
-            break;
-        if (dem_world_get_time(c->w) - t0 > o->max_time)
-            return core_error_set(err, CORE_EFAIL,
-                                  "the tube did not clear the grains within %g s of lifting at %g "
-                                  "m/s (a faster deposition.tube.lift_speed helps)",
-                                  o->max_time, d->tube.lift_speed);
-        if ((rc = pack_deposit_step(c, block, block, err)))
-            return rc;
+        c->stats->tube_lift = rim - f->d[0];
+        c->stats->placing_time = dem_world_get_time(c->w) - f->d[1];
+        if ((rc = dem_world_remove_wall(c->w, tid, err)))
+            goto out;
+        f->phase = 3;
     }
-    double rim;
-    dem_world_get_wall(c->w, tid, NULL, &rim, NULL);
-    c->stats->tube_lift = rim - zb;
-    c->stats->placing_time = dem_world_get_time(c->w) - t0;
-    if ((rc = dem_world_remove_wall(c->w, tid, err)))
-        return rc;
-    return pack_deposit_settle(c, err);
+    rc = pack_deposit_settle(c, err);
+out:
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 const pack_deposit_method pack_deposit_tube = {

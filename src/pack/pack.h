@@ -147,6 +147,8 @@ double pack_mfba_growrate_base(double pressure, double target, double log_base);
 
 #include "dem.h"
 
+typedef struct pack_cursor pack_cursor; /* a resumable protocol's state (resume.c) */
+
 /* What a long protocol reports while it runs (all members optional). */
 typedef struct pack_monitor {
     void *ctx;
@@ -161,10 +163,20 @@ typedef struct pack_monitor {
      * run with CORE_EINTR. */
     double frame_every;
     int (*frame)(void *ctx, const dem_world *w);
+    /* Checkpoints (pa and sft): at every safe point (between blocks of
+     * steps) checkpoint_due is asked; when it says yes, checkpoint gets the
+     * protocol's state, len bytes that resume_from (of a later run's
+     * options) takes to go on from there bit for bit.  A non-zero return of
+     * checkpoint fails the run. */
+    int (*checkpoint_due)(void *ctx);
+    int (*checkpoint)(void *ctx, const void *state, size_t len);
+    const void *resume_from;
+    size_t resume_len;
 } pack_monitor;
 #define PACK_MONITOR_INIT                                                                          \
     {.ctx = NULL, .should_stop = NULL, .progress = NULL, .series = NULL, .frame_every = 0.0,      \
-     .frame = NULL}
+     .frame = NULL, .checkpoint_due = NULL, .checkpoint = NULL, .resume_from = NULL,              \
+     .resume_len = 0}
 
 /* The particles of a PSD for a total mass: per fraction, radii drawn
  * uniformly in [d_min/2, d_max/2] (stream `stream` of seed, sub-stream per
@@ -280,13 +292,14 @@ typedef struct pack_pour_options {
     double dt;                  /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
                                    refused above the engine's safe limit */
     int no_rotation;            /* the engine's no_rotation: spheres only translate */
+    pack_cursor *cursor;        /* internal: the running protocol's state (NULL outside one) */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
     {.material = DEM_MATERIAL_INIT, .container_diameter = 0.1, .insertion_fraction = 0.3,         \
      .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_every = 1000, .max_time = 30.0,            \
      .deposition = PACK_DEPOSITION_INIT, .compaction = PACK_COMPACTION_INIT, .dt_fraction = 0.2,  \
      .overlap_limit = 0.4, .layers = 4, .annp_gap = 0.002, .seed = 1, .stream = 0, .threads = 0,  \
-     .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0}
+     .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0, .cursor = NULL}
 
 /* What the deposition did (pack_pour_result.deposit). */
 typedef struct pack_deposit_stats {

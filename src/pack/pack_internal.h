@@ -41,6 +41,71 @@ int pack_step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, c
 /* Step until settled (v_eq < settle_speed after settle_tmin more seconds);
  * fails after max_time simulated seconds.  *steps is increased. */
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err);
+/* ---- resumable protocols (resume.c) -------------------------------------- */
+
+#define PACK_MAX_FRAMES 16
+
+/* A resumable function's state on the cursor's stack. */
+typedef struct pack_frame {
+    int kind;          /* PACK_FRAME_* of its owner */
+    int phase;         /* how far it got; 0: it has just begun */
+    double t0;         /* simulated time its current phase began */
+    double d[6];
+    int64_t i[6];
+    uint64_t u[6];     /* counters; u[0] often a running step count */
+    size_t nbytes;     /* variable data */
+    unsigned char *bytes;
+} pack_frame;
+
+enum {
+    PACK_FRAME_SFT = 1,
+    PACK_FRAME_POUR,
+    PACK_FRAME_SETTLE,
+    PACK_FRAME_CLOUD,
+    PACK_FRAME_RAIN,
+    PACK_FRAME_TUBE,
+    PACK_FRAME_LAYERS,
+    PACK_FRAME_COMPACT,
+    PACK_FRAME_HOLD,
+    PACK_FRAME_DRIVE,
+    PACK_FRAME_UNLOAD,
+    PACK_FRAME_STEPS,
+    PACK_FRAME_METHOD
+};
+
+struct pack_cursor {
+    pack_frame fr[PACK_MAX_FRAMES];
+    int depth;          /* frames in use */
+    int restored;       /* frames that came from a checkpoint and are not yet entered */
+    dem_world *world;   /* the checkpoint's world, until the pour takes it */
+};
+
+pack_cursor *pack_cursor_create(void);
+void pack_cursor_destroy(pack_cursor *c);
+/* Enter a frame of this kind: the restored one at this depth while resuming
+ * (an error when its kind differs: the checkpoint is not this run's), else a
+ * fresh one.  NULL with err set on failure. */
+pack_frame *pack_enter(pack_cursor *c, int kind, core_error *err);
+void pack_leave(pack_cursor *c);
+/* Make the frame's variable data at least n bytes (new bytes zero). */
+int pack_frame_bytes(pack_frame *f, size_t n, core_error *err);
+/* Non-zero while frames below the current depth are still to be entered
+ * from a checkpoint. */
+int pack_resuming(const pack_cursor *c);
+/* The world the checkpoint restored (the caller owns it), or NULL. */
+dem_world *pack_cursor_take_world(pack_cursor *c);
+/* A safe point: when the monitor says a checkpoint is due, the frames in use
+ * and the world go to its checkpoint callback. */
+int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err);
+/* Restore a cursor from a checkpoint's buffer (frames, and the world for
+ * pack_cursor_take_world). */
+int pack_cursor_load(pack_cursor *c, const void *buf, size_t len, core_error *err);
+
+/* A frame for a function that may run without a cursor (layered.c): on
+ * the cursor, or the caller's local one; pack_frame_done gives it back. */
+pack_frame *pack_frame_of(pack_cursor *c, pack_frame *local, int kind, core_error *err);
+void pack_frame_done(pack_cursor *c, pack_frame *f);
+
 /* Append " (hint)" to the message err already holds (what helps), keeping
  * its code; returns rc. */
 int pack_hint(core_error *err, int rc, const char *fmt, ...) __attribute__((format(printf, 3, 4)));

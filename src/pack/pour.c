@@ -207,30 +207,61 @@ int pack_step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, c
     uint64_t every = o->settle_every ? o->settle_every : 1000;
     if (pack_stop_requested(&o->monitor))
         return core_error_set(err, CORE_EINTR, "stopped on request");
-    int rc = dem_world_step(w, every, err);
+    /* the safe point before the block: a resumed loop starts its iteration
+     * here again */
+    int rc = pack_safe_point(o->cursor, &o->monitor, w, err);
+    if (!rc)
+        rc = dem_world_step(w, every, err);
     if (!rc)
         *steps += every;
     return rc;
 }
 
+pack_frame *pack_frame_of(pack_cursor *c, pack_frame *local, int kind, core_error *err)
+{
+    if (c)
+        return pack_enter(c, kind, err);
+    memset(local, 0, sizeof *local);
+    local->kind = kind;
+    return local;
+}
+
+void pack_frame_done(pack_cursor *c, pack_frame *f)
+{
+    if (c)
+        pack_leave(c);
+    else
+        core_free(f->bytes);
+}
+
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
 {
-    double t0 = dem_world_get_time(w);
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_SETTLE, err);
+    if (!f)
+        return err->code;
+    if (f->phase == 0) {
+        f->t0 = dem_world_get_time(w);
+        f->phase = 1;
+    }
+    int rc;
     for (;;) {
-        int rc = pack_step_block(w, o, steps, err);
-        if (rc)
-            return rc;
+        if ((rc = pack_step_block(w, o, steps, err)))
+            break;
         double t = dem_world_get_time(w);
         double v = pack_veq(w);
         series(&o->monitor, "v_eq", t, v);
-        if (t - t0 >= o->settle_tmin && v < o->settle_speed)
-            return CORE_OK;
-        if (t - t0 > o->max_time)
-            return core_error_set(err, CORE_EFAIL,
-                                  "the bed did not settle within %g s of simulated time (v_eq = "
-                                  "%.3g m/s, threshold %.3g m/s)",
-                                  o->max_time, v, o->settle_speed);
+        if (t - f->t0 >= o->settle_tmin && v < o->settle_speed)
+            break;
+        if (t - f->t0 > o->max_time) {
+            rc = core_error_set(err, CORE_EFAIL,
+                                "the bed did not settle within %g s of simulated time (v_eq = "
+                                "%.3g m/s, threshold %.3g m/s)",
+                                o->max_time, v, o->settle_speed);
+            break;
+        }
     }
+    pack_frame_done(o->cursor, f);
+    return rc;
 }
 
 int pack_world_open(const pack_pour_options *o, double density, dem_world **out, int *mid,
@@ -334,15 +365,23 @@ int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
                            &res->coordination, res->coordination_fraction, err);
 }
 
+/* The pour's phases (its frame's phase): 1 depositing, 2 deposited (poured
+ * height and porosity in d[0], d[1]), 3 compacted (plate stress, travel and
+ * ratio in d[2..4], the plate in i[0]), 4 unloaded.  u[0]: the steps so far;
+ * bytes: the deposition's statistics. */
+enum { POUR_DEPOSIT = 1, POUR_DEPOSITED, POUR_COMPACTED, POUR_UNLOADED };
+
 int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
               pack_pour_result *res, core_error *err)
 {
     pack_pour_options o = opt ? *opt : (pack_pour_options)PACK_POUR_OPTIONS_INIT;
     dem_world *w = NULL;
     double *radii = NULL;
-    int *frac = NULL, *mats = NULL;
+    int *frac = NULL;
     size_t n = 0;
     int rc;
+    pack_cursor *own = NULL;
+    pack_frame *f = NULL;
     memset(res, 0, sizeof *res);
     pack_spheres_init(&res->final);
     const double R = 0.5 * o.container_diameter;
@@ -350,19 +389,33 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
         return core_error_set(err, CORE_EINVAL, "the container diameter must be positive");
     if (o.layers < 1 || o.layers > PACK_MAX_LAYERS)
         return core_error_set(err, CORE_EINVAL, "layers must be 1..%d", PACK_MAX_LAYERS);
+    if (!o.cursor) {
+        /* a pour of its own (not a step of an SFT): its own cursor, restored
+         * from the monitor's checkpoint when there is one */
+        if (!(own = o.cursor = pack_cursor_create()))
+            return core_error_set(err, CORE_ENOMEM, "out of memory");
+        if (o.monitor.resume_from &&
+            (rc = pack_cursor_load(own, o.monitor.resume_from, o.monitor.resume_len, err)))
+            goto out;
+    }
+    if (!(f = pack_enter(o.cursor, PACK_FRAME_POUR, err))) {
+        rc = err->code;
+        goto out;
+    }
+    if ((rc = pack_frame_bytes(f, sizeof(pack_deposit_stats), err)))
+        goto out;
     if ((rc = pack_psd_particles(p, total_mass_kg, o.seed, o.stream, &radii, &frac, &n, err)))
-        return rc;
+        goto out;
     if (n == 0) {
         rc = core_error_set(err, CORE_EINVAL,
                             "%g kg of this PSD makes no particle: the mass is below one particle "
                             "of F1", total_mass_kg);
         goto out;
     }
-    double rmax = 0, vs = 0;
+    double rmax = 0, rmin = INFINITY;
     for (size_t i = 0; i < n; i++) {
-        if (radii[i] > rmax)
-            rmax = radii[i];
-        vs += 4.0 / 3.0 * M_PI * radii[i] * radii[i] * radii[i];
+        rmax = fmax(rmax, radii[i]);
+        rmin = fmin(rmin, radii[i]);
         res->count[frac[i]]++;
         res->mass_kg += p->density * 4.0 / 3.0 * M_PI * radii[i] * radii[i] * radii[i];
     }
@@ -373,64 +426,93 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
                             1e3 * o.container_diameter, 2e3 * rmax);
         goto out;
     }
-    int mid;
-    if ((rc = pack_world_open(&o, p->density, &w, &mid, err)))
-        goto out;
-    double rmin = INFINITY;
-    for (size_t i = 0; i < n; i++)
-        rmin = fmin(rmin, radii[i]);
+    const int mid = 0; /* pack_world_open's first material */
     dem_timestep_info ti;
-    if ((rc = pack_world_dt_for(w, &o, rmin, mid, &ti, err)))
-        goto out;
+    if (f->phase == 0) {
+        int m;
+        if ((rc = pack_world_open(&o, p->density, &w, &m, err)) ||
+            (rc = pack_world_dt_for(w, &o, rmin, mid, &ti, err)))
+            goto out;
+        f->phase = POUR_DEPOSIT;
+    } else {
+        /* resuming: the world as the checkpoint left it */
+        if (!(w = pack_cursor_take_world(o.cursor))) {
+            rc = core_error_set(err, CORE_EINVAL, "the checkpoint holds no world for the pour");
+            goto out;
+        }
+        if ((rc = dem_world_timestep(w, &ti, err)) || (rc = pack_watch(w, &o.monitor, err)))
+            goto out;
+    }
     res->dt = ti.dt;
     res->t_rayleigh = ti.rayleigh;
+    uint64_t *steps = &f->u[0];
+    pack_deposit_stats *stats = (pack_deposit_stats *)f->bytes;
+    double dmax = 1e-3 * psd_dmax(p);
 
     /* Deposition: the grains placed by the method and settled. */
-    uint64_t steps = 0;
-    double dmax = 1e-3 * psd_dmax(p);
-    pack_deposit_ctx dc = {.w = w, .o = &o, .d = &o.deposition, .mid = mid, .n = n, .r = radii,
-                           .frac = frac, .stream = core_rng_substream(o.stream, 1000),
-                           .dmax = dmax, .rmax = rmax, .density = p->density, .steps = &steps,
-                           .stats = &res->deposit};
-    if ((rc = pack_deposit_run(&dc, err)))
-        goto out;
+    if (f->phase == POUR_DEPOSIT) {
+        pack_deposit_ctx dc = {.w = w, .o = &o, .d = &o.deposition, .mid = mid, .n = n,
+                               .r = radii, .frac = frac,
+                               .stream = core_rng_substream(o.stream, 1000), .dmax = dmax,
+                               .rmax = rmax, .density = p->density, .steps = steps,
+                               .stats = stats};
+        if ((rc = pack_deposit_run(&dc, err)))
+            goto out;
+        f->d[0] = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+        f->d[1] = 1.0 - dem_world_solid_volume(w) / (M_PI * R * R * f->d[0]);
+        f->i[0] = -1;
+        f->phase = POUR_DEPOSITED;
+    }
     if (o.monitor.progress)
         o.monitor.progress(o.monitor.ctx, pack_compaction_active(&o.compaction) ? 0.5 : 1.0);
-    res->bed_height_poured = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
-    res->porosity_poured = 1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_poured);
+    res->bed_height_poured = f->d[0];
+    res->porosity_poured = f->d[1];
 
     /* Compaction: a disc plate from above, held at the target stress or
      * driven down by displacement; then, when asked, unloading: the plate
      * lifted off and the bed settled again (its elastic rebound). */
-    int pid = -1;
-    if (pack_compaction_active(&o.compaction)) {
-        if ((rc = pack_compact(w, &o, mid, rmax, p->density, &res->plate_stress, &pid,
-                               &res->plate_travel, &steps, err)))
-            goto out;
-        /* the plate's stress against the self-weight at the base of the
-         * poured bed, rho_b g H = rho_s (1 - n) g H */
-        double sw = p->density * (1.0 - res->porosity_poured) * 9.81 * res->bed_height_poured;
-        res->stress_ratio_selfweight = sw > 0 ? res->plate_stress / sw : 0.0;
+    if (f->phase == POUR_DEPOSITED) {
+        if (pack_compaction_active(&o.compaction)) {
+            int pid;
+            if ((rc = pack_compact(w, &o, mid, rmax, p->density, &f->d[2], &pid, &f->d[3], steps,
+                                   err)))
+                goto out;
+            f->i[0] = pid;
+            /* the plate's stress against the self-weight at the base of the
+             * poured bed, rho_b g H = rho_s (1 - n) g H */
+            double sw = p->density * (1.0 - f->d[1]) * 9.81 * f->d[0];
+            f->d[4] = sw > 0 ? f->d[2] / sw : 0.0;
+            f->d[5] = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+        }
+        f->phase = POUR_COMPACTED;
     }
+    int pid = (int)f->i[0];
+    res->plate_stress = f->d[2];
+    res->plate_travel = f->d[3];
+    res->stress_ratio_selfweight = f->d[4];
     if (pid >= 0 && o.compaction.unload) {
-        res->bed_height_loaded = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+        res->bed_height_loaded = f->d[5];
         res->porosity_loaded =
             1.0 - dem_world_solid_volume(w) / (M_PI * R * R * res->bed_height_loaded);
-        if ((rc = pack_unload(w, &o, pid, &steps, err)))
+        if (f->phase == POUR_COMPACTED && (rc = pack_unload(w, &o, pid, steps, err)))
             goto out;
     }
+    f->phase = POUR_UNLOADED;
     if (o.monitor.progress)
         o.monitor.progress(o.monitor.ctx, 1.0);
 
-    res->steps = steps;
-    res->particle_steps = (double)steps * (double)n;
+    res->deposit = *stats;
+    res->steps = *steps;
+    res->particle_steps = (double)*steps * (double)n;
     res->overlap_max = dem_world_overlap_max(w);
     rc = pack_pour_measure(w, p, &o, res, err);
 out:
+    if (f)
+        pack_leave(o.cursor);
+    pack_cursor_destroy(own);
     dem_world_destroy(w);
     core_free(radii);
     core_free(frac);
-    core_free(mats);
     if (rc)
         pack_pour_result_free(res);
     return rc;

@@ -4,8 +4,9 @@
  * rule), compacted as the options say; heights, relative heights, porosity,
  * ANNP, and the separation point by the plateau and ANNP rules.
  */
-#include "pack.h"
+#include "pack_internal.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -17,26 +18,45 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
     if (nsteps == 0 || nsteps > p->n)
         return core_error_set(err, CORE_EINVAL, "the SFT needs 1..%zu steps, asked %zu", p->n,
                               nsteps);
-    res->plateau_tol = plateau_tol;
-    double h[PSD_MAX_FRACTIONS], annp[PSD_MAX_FRACTIONS], annp1[PSD_MAX_FRACTIONS];
-    for (size_t k = 1; k <= nsteps; k++) {
+    /* The SFT's frame: u[0] the steps done; bytes: their results.  A
+     * checkpoint taken in step k resumes in step k, the steps before it
+     * done (their on_step calls were made before). */
+    pack_cursor *cur = pack_cursor_create();
+    if (!cur)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    int rc = CORE_OK;
+    pack_frame *f = NULL;
+    if (opt->monitor.resume_from &&
+        (rc = pack_cursor_load(cur, opt->monitor.resume_from, opt->monitor.resume_len, err)))
+        goto out;
+    if (!(f = pack_enter(cur, PACK_FRAME_SFT, err))) {
+        rc = err->code;
+        goto out;
+    }
+    if ((rc = pack_frame_bytes(f, sizeof *res, err)))
+        goto out;
+    pack_sft_result *done = (pack_sft_result *)f->bytes;
+    done->plateau_tol = plateau_tol;
+    for (size_t k = (size_t)f->u[0] + 1; k <= nsteps; k++) {
         double m[PSD_MAX_FRACTIONS], tot;
         psd step_psd;
-        int rc = pack_sft_step_masses(p, total_mass_kg, k, m, &tot, err);
-        if (rc)
-            return rc;
+        if ((rc = pack_sft_step_masses(p, total_mass_kg, k, m, &tot, err)))
+            goto out;
         if ((rc = psd_first(p, k, &step_psd, err)))
-            return rc;
+            goto out;
         pack_pour_options o = *opt;
         o.stream = core_rng_substream(opt->stream, k);
+        o.cursor = cur;
         pack_pour_result pr;
         if ((rc = pack_pour(&step_psd, tot, &o, &pr, err))) {
-            char msg[CORE_ERR_MSG];
-            snprintf(msg, sizeof msg, "SFT step F1..F%zu: %s", k, err->msg);
-            snprintf(err->msg, sizeof err->msg, "%s", msg);
-            return rc;
+            if (rc != CORE_EINTR) {
+                char msg[CORE_ERR_MSG];
+                snprintf(msg, sizeof msg, "SFT step F1..F%zu: %s", k, err->msg);
+                snprintf(err->msg, sizeof err->msg, "%s", msg);
+            }
+            goto out;
         }
-        pack_sft_step *s = &res->step[k - 1];
+        pack_sft_step *s = &done->step[k - 1];
         s->k = k;
         s->mass_kg = pr.mass_kg;
         s->n = pr.n;
@@ -48,20 +68,24 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
         s->layer_porosity_cov = pr.layer_porosity_cov;
         s->steps = pr.steps;
         s->particle_steps = pr.particle_steps;
-        h[k - 1] = s->height;
-        annp[k - 1] = s->annp;
-        annp1[k - 1] = s->annp_coarse;
-        res->nsteps = k;
+        done->nsteps = k;
+        f->u[0] = k;
         if (on_step && (rc = on_step(ctx, s, &pr))) {
             pack_pour_result_free(&pr);
-            return core_error_set(err, rc, "SFT step F1..F%zu: its results could not be kept", k);
+            rc = core_error_set(err, rc, "SFT step F1..F%zu: its results could not be kept", k);
+            goto out;
         }
         pack_pour_result_free(&pr);
     }
+    *res = *done;
+    double h[PSD_MAX_FRACTIONS], annp[PSD_MAX_FRACTIONS], annp1[PSD_MAX_FRACTIONS];
     double hmax = 0;
-    for (size_t k = 0; k < res->nsteps; k++)
-        if (h[k] > hmax)
-            hmax = h[k];
+    for (size_t k = 0; k < res->nsteps; k++) {
+        h[k] = res->step[k].height;
+        annp[k] = res->step[k].annp;
+        annp1[k] = res->step[k].annp_coarse;
+        hmax = fmax(hmax, h[k]);
+    }
     for (size_t k = 0; k < res->nsteps; k++)
         res->step[k].relative_height = hmax > 0 ? h[k] / hmax : 0.0;
     res->separation_plateau = pack_sft_separation_plateau(h, res->nsteps, plateau_tol);
@@ -70,5 +94,9 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
     res->separation_annp = pack_sft_separation_annp(annp, res->nsteps);
     res->separation_annp_coarse = pack_sft_separation_annp(annp1, res->nsteps);
     res->separation_annp6 = pack_sft_separation_annp6(annp, res->nsteps);
-    return CORE_OK;
+out:
+    if (f)
+        pack_leave(cur);
+    pack_cursor_destroy(cur);
+    return rc;
 }

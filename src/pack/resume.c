@@ -1,0 +1,222 @@
+/*
+ * resume.c - resumable protocols: the cursor that lets a pour, an SFT and
+ * every deposition, settling and compaction loop under them stop at a safe
+ * point and go on from there in another process, bit for bit.
+ *
+ * Each resumable function owns a frame on the cursor's stack (pack_enter /
+ * pack_leave): its phase, the simulated time a phase began, counters and
+ * any variable data (a rain's waiting grains, the SFT's finished steps).  At
+ * a safe point - between two blocks of steps, where the world is whole - the
+ * monitor may ask for a checkpoint: the frames in use and the world's saved
+ * state become one buffer.  Resuming, the call chain starts again from the
+ * top; each function finds its frame as it was, skips the phases it had
+ * finished, and the deepest one continues its loop with the restored world.
+ * Everything else a function needs is recomputed from the options and the
+ * seed (the particles, a rain's order), which is why the same job, seed and
+ * version resume to the same bits.
+ *
+ * The buffer: "SFSMPAK1", the suffsim build's frame layout size, the frame
+ * count, the frames (fixed part and their bytes), the world's state
+ * (dem_world_save).  It is only read back by the build that wrote it.
+ */
+#include "pack_internal.h"
+
+#include <string.h>
+
+#define PACK_RESUME_MAGIC "SFSMPAK1"
+
+pack_cursor *pack_cursor_create(void)
+{
+    return core_calloc(1, sizeof(pack_cursor));
+}
+
+static void frame_clear(pack_frame *f)
+{
+    core_free(f->bytes);
+    memset(f, 0, sizeof *f);
+}
+
+void pack_cursor_destroy(pack_cursor *c)
+{
+    if (!c)
+        return;
+    for (int k = 0; k < PACK_MAX_FRAMES; k++)
+        frame_clear(&c->fr[k]);
+    dem_world_destroy(c->world);
+    core_free(c);
+}
+
+pack_frame *pack_enter(pack_cursor *c, int kind, core_error *err)
+{
+    if (c->depth >= PACK_MAX_FRAMES) {
+        core_error_set(err, CORE_ERANGE, "internal: protocols nested deeper than %d",
+                       PACK_MAX_FRAMES);
+        return NULL;
+    }
+    pack_frame *f = &c->fr[c->depth];
+    if (c->depth < c->restored) {
+        if (f->kind != kind) {
+            core_error_set(err, CORE_EINVAL,
+                           "the checkpoint does not fit this run (frame %d is of kind %d, the "
+                           "protocol expects %d)",
+                           c->depth, f->kind, kind);
+            return NULL;
+        }
+    } else {
+        frame_clear(f);
+        f->kind = kind;
+    }
+    c->depth++;
+    if (c->depth >= c->restored)
+        c->restored = 0; /* the deepest restored frame is entered: from here on, fresh */
+    return f;
+}
+
+void pack_leave(pack_cursor *c)
+{
+    if (c->depth > 0)
+        frame_clear(&c->fr[--c->depth]);
+}
+
+int pack_frame_bytes(pack_frame *f, size_t n, core_error *err)
+{
+    if (f->nbytes >= n)
+        return CORE_OK;
+    unsigned char *b = core_realloc(f->bytes, n);
+    if (!b)
+        return core_error_set(err, CORE_ENOMEM, "out of memory for the protocol's state");
+    memset(b + f->nbytes, 0, n - f->nbytes);
+    f->bytes = b;
+    f->nbytes = n;
+    return CORE_OK;
+}
+
+int pack_resuming(const pack_cursor *c)
+{
+    return c && c->restored > c->depth;
+}
+
+dem_world *pack_cursor_take_world(pack_cursor *c)
+{
+    dem_world *w = c->world;
+    c->world = NULL;
+    return w;
+}
+
+typedef struct wb {
+    unsigned char *p;
+    size_t len, cap;
+    int failed;
+} wb;
+
+static void put(wb *b, const void *src, size_t n)
+{
+    if (b->failed || !n)
+        return;
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? 2 * b->cap : 4096;
+        while (cap < b->len + n)
+            cap *= 2;
+        unsigned char *q = core_realloc(b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+    memcpy(b->p + b->len, src, n);
+    b->len += n;
+}
+
+int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err)
+{
+    if (!c || !m->checkpoint || !m->checkpoint_due || !m->checkpoint_due(m->ctx))
+        return CORE_OK;
+    void *ws = NULL;
+    size_t wl = 0;
+    int rc = dem_world_save(w, &ws, &wl, err);
+    if (rc)
+        return rc;
+    wb b = {0};
+    uint64_t fsz = sizeof(pack_frame), nf = (uint64_t)c->depth, wlen = wl;
+    put(&b, PACK_RESUME_MAGIC, 8);
+    put(&b, &fsz, sizeof fsz);
+    put(&b, &nf, sizeof nf);
+    for (int k = 0; k < c->depth; k++) {
+        pack_frame f = c->fr[k];
+        uint64_t nb = f.nbytes;
+        f.bytes = NULL;
+        put(&b, &f, sizeof f);
+        put(&b, &nb, sizeof nb);
+        put(&b, c->fr[k].bytes, c->fr[k].nbytes);
+    }
+    put(&b, &wlen, sizeof wlen);
+    put(&b, ws, wl);
+    core_free(ws);
+    if (b.failed) {
+        core_free(b.p);
+        return core_error_set(err, CORE_ENOMEM, "out of memory writing a checkpoint");
+    }
+    rc = m->checkpoint(m->ctx, b.p, b.len);
+    core_free(b.p);
+    if (rc)
+        return core_error_set(err, rc, "the checkpoint could not be written");
+    return CORE_OK;
+}
+
+int pack_cursor_load(pack_cursor *c, const void *buf, size_t len, core_error *err)
+{
+    const unsigned char *p = buf, *end = p + len;
+    uint64_t fsz, nf, wlen;
+#define TAKE(dst, n)                                                                               \
+    do {                                                                                           \
+        if ((size_t)(end - p) < (size_t)(n))                                                       \
+            goto truncated;                                                                        \
+        memcpy(dst, p, n);                                                                         \
+        p += (n);                                                                                  \
+    } while (0)
+    char magic[8];
+    TAKE(magic, 8);
+    if (memcmp(magic, PACK_RESUME_MAGIC, 8) != 0)
+        return core_error_set(err, CORE_EINVAL, "not a protocol checkpoint");
+    TAKE(&fsz, sizeof fsz);
+    TAKE(&nf, sizeof nf);
+    if (fsz != sizeof(pack_frame) || nf > PACK_MAX_FRAMES)
+        return core_error_set(err, CORE_EINVAL,
+                              "the protocol checkpoint was written by another build (frames of "
+                              "%llu bytes, %llu of them)",
+                              (unsigned long long)fsz, (unsigned long long)nf);
+    for (uint64_t k = 0; k < nf; k++) {
+        pack_frame *f = &c->fr[k];
+        uint64_t nb;
+        frame_clear(f);
+        TAKE(f, sizeof *f);
+        f->bytes = NULL;
+        f->nbytes = 0;
+        TAKE(&nb, sizeof nb);
+        if ((size_t)(end - p) < nb)
+            goto truncated;
+        if (nb) {
+            int rc = pack_frame_bytes(f, (size_t)nb, err);
+            if (rc)
+                return rc;
+            memcpy(f->bytes, p, (size_t)nb);
+            p += nb;
+        }
+    }
+    TAKE(&wlen, sizeof wlen);
+    if ((size_t)(end - p) != wlen)
+        goto truncated;
+#undef TAKE
+    dem_world_destroy(c->world);
+    c->world = NULL;
+    int rc = dem_world_load(&c->world, p, (size_t)wlen, err);
+    if (rc)
+        return rc;
+    c->depth = 0;
+    c->restored = (int)nf;
+    return CORE_OK;
+truncated:
+    return core_error_set(err, CORE_EINVAL, "the protocol checkpoint is truncated");
+}
