@@ -17,6 +17,7 @@ static void help(FILE *out)
         out,
         "usage: suffsim run JOB [-j N] [--db PATH] [--results DIR] [--retry-failed]\n"
         "                   [--rerun-stale] [--progress auto|live|plain|off] [--json]\n"
+        "                   [--checkpoint-every S]\n"
         "       suffsim run JOB --backend slurm [--partition P] [--time T]\n"
         "                   [--max-parallel K] [--no-collect-job] [--db PATH] [--results DIR]\n"
         "                   [--retry-failed] [--rerun-stale] [--json]\n"
@@ -34,7 +35,11 @@ static void help(FILE *out)
         "  --json           with --dry-run: a JSON array of {\"id\", \"parameters\"};\n"
         "                   otherwise the summary as one JSON object\n"
         "  --progress MODE  live line (terminal), plain periodic lines, or off\n"
-        "                   (default auto: live on a terminal, plain otherwise)\n\n"
+        "                   (default auto: live on a terminal, plain otherwise)\n"
+        "  --checkpoint-every S  a DEM run (pa, sft) writes a checkpoint every S seconds\n"
+        "                   of wall time (default 600; 0: only when it is stopped); a run\n"
+        "                   that was killed or stopped goes on from its last checkpoint the\n"
+        "                   next time, to the same bits (docs/run-engine.md)\n\n"
         "  --backend local|slurm  where runs run (default local).  slurm: one sbatch job\n"
         "                   array of the runs that are not done (one task per run, each\n"
         "                   `suffsim run-task`), and a dependent job running `suffsim\n"
@@ -270,6 +275,15 @@ static int run(int argc, char **argv)
             opt.db_path = argv[++i];
         } else if (strcmp(a, "--results") == 0 && i + 1 < argc) {
             opt.results_dir = argv[++i];
+        } else if (strcmp(a, "--checkpoint-every") == 0 && i + 1 < argc) {
+            const char *v = argv[++i];
+            char *end;
+            double sec = strtod(v, &end);
+            if (!*v || *end || !(sec >= 0) || sec > 1e9)
+                return cli_usage_error("run", "--checkpoint-every: expected seconds >= 0, found '%s'",
+                                       v);
+            /* the workers (and Slurm tasks, which inherit the environment) read it */
+            setenv("SUFFSIM_CHECKPOINT_EVERY", v, 1);
         } else if (strcmp(a, "--progress") == 0 && i + 1 < argc) {
             mode = argv[++i];
             if (strcmp(mode, "auto") && strcmp(mode, "live") && strcmp(mode, "plain") &&

@@ -35,7 +35,9 @@ static void help(FILE *out)
                  "array task calls with K = $SLURM_ARRAY_TASK_ID).  SIGTERM or SIGINT stops the\n"
                  "run; it is then recorded interrupted.\n\n"
                  "  --results DIR  default results\n"
-                 "  --log          write log lines to DIR/<study>/<id>.log, not stderr\n\n"
+                 "  --log          write log lines to DIR/<study>/<id>.log, not stderr\n"
+                 "  --checkpoint-every S  a checkpoint every S s of wall time (default 600, or\n"
+                 "                 $SUFFSIM_CHECKPOINT_EVERY); the run goes on from its last one\n\n"
                  "Exit status: 0 the run is done, 1 it failed or was interrupted, 2 bad input.\n");
 }
 
@@ -81,6 +83,14 @@ static int run(int argc, char **argv)
                                        "--index: expected a task index >= 0, found "
                                        "'%s' (is SLURM_ARRAY_TASK_ID set?)",
                                        v);
+        } else if (strcmp(argv[i], "--checkpoint-every") == 0 && i + 1 < argc) {
+            const char *v = argv[++i];
+            char *end;
+            double sec = strtod(v, &end);
+            if (!*v || *end || !(sec >= 0))
+                return cli_usage_error("run-task",
+                                       "--checkpoint-every: expected seconds >= 0, found '%s'", v);
+            setenv("SUFFSIM_CHECKPOINT_EVERY", v, 1);
         } else if (strcmp(argv[i], "--log") == 0) {
             log = 1;
         } else if (argv[i][0] == '-' && argv[i][1]) {

@@ -141,6 +141,37 @@ static int on_orphans(void *vctx, int ncol, const char *const *names, const io_v
 
 static const char *const kStatus[5] = {"pending", "running", "done", "failed", "interrupted"};
 
+typedef struct ckctx {
+    io_json *j; /* NULL: text */
+    const char *results, *study;
+} ckctx;
+
+static int on_checkpoint(void *ctx, int ncol, const char *const *names, const io_value *v)
+{
+    (void)names;
+    ckctx *c = ctx;
+    if (ncol < 2 || !v[0].s)
+        return 0;
+    char path[1200], progress[300];
+    sched_run_path(c->results, c->study, v[0].s, ".ckpt", path, sizeof path);
+    if (sched_checkpoint_progress(path, progress, sizeof progress))
+        return 0;
+    if (c->j) {
+        io_json_begin_object(c->j);
+        io_json_key(c->j, "id");
+        io_json_string(c->j, v[0].s);
+        io_json_key(c->j, "status");
+        io_json_string(c->j, v[1].s ? v[1].s : "");
+        io_json_key(c->j, "progress");
+        io_json_string(c->j, progress);
+        io_json_end_object(c->j);
+    } else {
+        printf("  %s (%s) goes on from its checkpoint: %s\n", v[0].s, v[1].s ? v[1].s : "",
+               progress);
+    }
+    return 0;
+}
+
 typedef struct sctx {
     study_info *studies;
     size_t n, cap;
@@ -381,6 +412,18 @@ static int run(int argc, char **argv)
                             " log_path FROM runs WHERE study = ?1 AND status = 'failed'"
                             " ORDER BY idx LIMIT CAST(?2 AS INTEGER)",
                             2, p, on_failure, &f, &err);
+        if (json) {
+            io_json_end_array(&j);
+            io_json_key(&j, "checkpoints");
+            io_json_begin_array(&j);
+        }
+        /* runs that will go on from a checkpoint, and how far they got */
+        ckctx ck = {json ? &j : NULL, results, s->name};
+        if (!rc)
+            rc = io_store_query(st,
+                                "SELECT id, status FROM runs WHERE study = ?1 AND status IN "
+                                "('running', 'interrupted', 'pending') ORDER BY idx",
+                                1, p, on_checkpoint, &ck, &err);
         if (json) {
             io_json_end_array(&j);
             if (ss.submissions) {

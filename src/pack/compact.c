@@ -149,10 +149,10 @@ static int drive_plate(dem_world *w, const pack_pour_options *o, int pid, double
     while (!rc && f->phase == 1 && f->u[0] > 0) {
         uint64_t k = f->u[0] < every ? f->u[0] : every;
         if (pack_stop_requested(&o->monitor)) {
-            rc = core_error_set(err, CORE_EINTR, "stopped on request");
+            rc = pack_stop_here(o->cursor, &o->monitor, w, err);
             break;
         }
-        if ((rc = pack_safe_point(o->cursor, &o->monitor, w, err)))
+        if ((rc = pack_safe_point(o->cursor, &o->monitor, w, 0, err)))
             break;
         if ((rc = dem_world_step(w, k, err))) {
             if (rc == CORE_EFAIL)

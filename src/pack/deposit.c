@@ -61,12 +61,15 @@ int pack_deposit_run(pack_deposit_ctx *c, core_error *err)
         return core_error_set(err, CORE_EINVAL, "unknown deposition method '%s' (known: %s)",
                               c->d->method, known);
     }
+    /* assigned, not accumulated: a resumed deposition passes here again */
+    double mmax = 0.0, mtot = 0.0;
     for (size_t i = 0; i < c->n; i++) {
         double mi = c->density * 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
-        if (mi > c->stats->grain_mass_max)
-            c->stats->grain_mass_max = mi;
-        c->stats->mass_total += mi;
+        mmax = fmax(mmax, mi);
+        mtot += mi;
     }
+    c->stats->grain_mass_max = mmax;
+    c->stats->mass_total = mtot;
     return m->run(c, err);
 }
 
@@ -304,10 +307,10 @@ int pack_deposit_step(pack_deposit_ctx *c, uint64_t nsteps, uint64_t block, core
     while (f->u[0] > 0) {
         uint64_t k = f->u[0] < block ? f->u[0] : block;
         if (pack_stop_requested(&c->o->monitor)) {
-            rc = core_error_set(err, CORE_EINTR, "stopped on request");
+            rc = pack_stop_here(c->o->cursor, &c->o->monitor, c->w, err);
             break;
         }
-        if ((rc = pack_safe_point(c->o->cursor, &c->o->monitor, c->w, err)) ||
+        if ((rc = pack_safe_point(c->o->cursor, &c->o->monitor, c->w, 0, err)) ||
             (rc = dem_world_step(c->w, k, err)))
             break;
         *c->steps += k;

@@ -166,10 +166,12 @@ typedef struct pack_monitor {
     /* Checkpoints (pa and sft): at every safe point (between blocks of
      * steps) checkpoint_due is asked; when it says yes, checkpoint gets the
      * protocol's state, len bytes that resume_from (of a later run's
-     * options) takes to go on from there bit for bit.  A non-zero return of
+     * options) takes to go on from there bit for bit, and `where`, a line
+     * saying how far it got.  A stop request (should_stop) takes one too
+     * before the protocol returns CORE_EINTR.  A non-zero return of
      * checkpoint fails the run. */
     int (*checkpoint_due)(void *ctx);
-    int (*checkpoint)(void *ctx, const void *state, size_t len);
+    int (*checkpoint)(void *ctx, const void *state, size_t len, const char *where);
     const void *resume_from;
     size_t resume_len;
 } pack_monitor;
@@ -341,6 +343,8 @@ typedef struct pack_pour_result {
     double stress_ratio_selfweight;       /* plate stress / (rho_b g H) of the poured bed at its
                                              base (0 without compaction) */
     pack_deposit_stats deposit;
+    char state_hash[65];                  /* SHA-256 of the final state (dem_world_state_hash):
+                                             equal runs have equal hashes */
     double bed_height_loaded;             /* m, under the plate before unloading (0 without) */
     double porosity_loaded;
     uint64_t steps;

@@ -96,7 +96,11 @@ int pack_resuming(const pack_cursor *c);
 dem_world *pack_cursor_take_world(pack_cursor *c);
 /* A safe point: when the monitor says a checkpoint is due, the frames in use
  * and the world go to its checkpoint callback. */
-int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err);
+int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, int force,
+                    core_error *err);
+/* The stop request honoured at a safe point: a checkpoint (when the monitor
+ * takes them), then CORE_EINTR. */
+int pack_stop_here(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err);
 /* Restore a cursor from a checkpoint's buffer (frames, and the world for
  * pack_cursor_take_world). */
 int pack_cursor_load(pack_cursor *c, const void *buf, size_t len, core_error *err);

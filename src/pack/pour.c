@@ -206,10 +206,10 @@ int pack_step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, c
 {
     uint64_t every = o->settle_every ? o->settle_every : 1000;
     if (pack_stop_requested(&o->monitor))
-        return core_error_set(err, CORE_EINTR, "stopped on request");
+        return pack_stop_here(o->cursor, &o->monitor, w, err);
     /* the safe point before the block: a resumed loop starts its iteration
      * here again */
-    int rc = pack_safe_point(o->cursor, &o->monitor, w, err);
+    int rc = pack_safe_point(o->cursor, &o->monitor, w, 0, err);
     if (!rc)
         rc = dem_world_step(w, every, err);
     if (!rc)
@@ -505,6 +505,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     res->steps = *steps;
     res->particle_steps = (double)*steps * (double)n;
     res->overlap_max = dem_world_overlap_max(w);
+    dem_world_state_hash(w, res->state_hash);
     rc = pack_pour_measure(w, p, &o, res, err);
 out:
     if (f)

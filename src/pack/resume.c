@@ -21,6 +21,7 @@
  */
 #include "pack_internal.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #define PACK_RESUME_MAGIC "SFSMPAK1"
@@ -129,10 +130,34 @@ static void put(wb *b, const void *src, size_t n)
     b->len += n;
 }
 
-int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err)
+static const char *const kFrameNames[] = {
+    "", "SFT", "pour", "settling", "cloud", "rain", "tube", "layers", "compaction",
+    "plate held", "plate driven", "unloading", "stepping", "deposition"};
+
+int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, int force,
+                    core_error *err)
 {
-    if (!c || !m->checkpoint || !m->checkpoint_due || !m->checkpoint_due(m->ctx))
+    if (!c || !m->checkpoint || !(force || (m->checkpoint_due && m->checkpoint_due(m->ctx))))
         return CORE_OK;
+    /* where: the frames' names (the SFT's step), the world's step, time and size */
+    char where[256];
+    size_t at = 0;
+    for (int k = 0; k < c->depth && at < sizeof where; k++) {
+        int kind = c->fr[k].kind;
+        const char *nm = kind > 0 && kind < (int)(sizeof kFrameNames / sizeof *kFrameNames)
+                             ? kFrameNames[kind]
+                             : "?";
+        if (kind == PACK_FRAME_SFT)
+            at += (size_t)snprintf(where + at, sizeof where - at, "%sSFT step %llu", at ? ", " : "",
+                                   (unsigned long long)c->fr[k].u[0] + 1);
+        else
+            at += (size_t)snprintf(where + at, sizeof where - at, "%s%s", at ? ", " : "", nm);
+    }
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    if (at < sizeof where)
+        snprintf(where + at, sizeof where - at, "; step %llu, t = %.4g s, %zu particles",
+                 (unsigned long long)dem_world_get_step(w), dem_world_get_time(w), p.n);
     void *ws = NULL;
     size_t wl = 0;
     int rc = dem_world_save(w, &ws, &wl, err);
@@ -158,7 +183,7 @@ int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, c
         core_free(b.p);
         return core_error_set(err, CORE_ENOMEM, "out of memory writing a checkpoint");
     }
-    rc = m->checkpoint(m->ctx, b.p, b.len);
+    rc = m->checkpoint(m->ctx, b.p, b.len, where);
     core_free(b.p);
     if (rc)
         return core_error_set(err, rc, "the checkpoint could not be written");
@@ -219,4 +244,12 @@ int pack_cursor_load(pack_cursor *c, const void *buf, size_t len, core_error *er
     return CORE_OK;
 truncated:
     return core_error_set(err, CORE_EINVAL, "the protocol checkpoint is truncated");
+}
+
+int pack_stop_here(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err)
+{
+    int rc = pack_safe_point(c, m, w, 1, err);
+    if (rc)
+        return rc;
+    return core_error_set(err, CORE_EINTR, "stopped on request");
 }

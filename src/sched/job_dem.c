@@ -274,6 +274,75 @@ static int mon_frame(void *ctx, const dem_world *w)
     return sched_sink_frame(s->sink, &f);
 }
 
+/* The series kept so far, as bytes: a count, then per series its name,
+ * its length and its (t, value) pairs. */
+static int series_save(const jd_series *s, core_buf *b)
+{
+    uint32_t n = (uint32_t)s->n;
+    core_buf_append(b, (const char *)&n, sizeof n);
+    for (int k = 0; k < s->n; k++) {
+        uint64_t len = s->s[k].len;
+        core_buf_append(b, s->s[k].name, sizeof s->s[k].name);
+        core_buf_append(b, (const char *)&len, sizeof len);
+        if (len)
+            core_buf_append(b, (const char *)s->s[k].tv, (size_t)(2 * len * sizeof(double)));
+    }
+    return b->failed ? CORE_ENOMEM : CORE_OK;
+}
+
+int jd_series_restore(jd_series *s, const void *buf, size_t len, core_error *err)
+{
+    const unsigned char *p = buf, *end = p + len;
+    uint32_t n;
+    if (len < sizeof n)
+        return core_error_set(err, CORE_EINVAL, "the checkpoint's series are truncated");
+    memcpy(&n, p, sizeof n);
+    p += sizeof n;
+    if (n > JD_MAX_SERIES)
+        return core_error_set(err, CORE_EINVAL, "the checkpoint's series are corrupt");
+    for (uint32_t k = 0; k < n; k++) {
+        uint64_t m;
+        if ((size_t)(end - p) < sizeof s->s[k].name + sizeof m)
+            return core_error_set(err, CORE_EINVAL, "the checkpoint's series are truncated");
+        memcpy(s->s[k].name, p, sizeof s->s[k].name);
+        s->s[k].name[sizeof s->s[k].name - 1] = '\0';
+        p += sizeof s->s[k].name;
+        memcpy(&m, p, sizeof m);
+        p += sizeof m;
+        if ((size_t)(end - p) / (2 * sizeof(double)) < m)
+            return core_error_set(err, CORE_EINVAL, "the checkpoint's series are truncated");
+        if (core_grow((void **)&s->s[k].tv, &s->s[k].cap, 2 * (size_t)m + 2, sizeof(double)))
+            return core_error_set(err, CORE_ENOMEM, "out of memory");
+        memcpy(s->s[k].tv, p, (size_t)(2 * m * sizeof(double)));
+        p += 2 * m * sizeof(double);
+        s->s[k].len = (size_t)m;
+    }
+    s->n = (int)n;
+    return CORE_OK;
+}
+
+static int mon_checkpoint_due(void *ctx)
+{
+    jd_series *s = ctx;
+    return sched_sink_checkpoint_due(s->sink);
+}
+
+static int mon_checkpoint(void *ctx, const void *state, size_t len, const char *where)
+{
+    jd_series *s = ctx;
+    core_buf b;
+    core_buf_init(&b);
+    core_error e;
+    core_error_clear(&e);
+    int rc = series_save(s, &b);
+    if (!rc)
+        rc = sched_sink_checkpoint(s->sink, state, len, b.data, b.len, where, &e);
+    if (rc)
+        core_log(CORE_LOG_ERROR, "checkpoint: %s", e.msg[0] ? e.msg : "out of memory");
+    core_buf_free(&b);
+    return rc;
+}
+
 void jd_series_monitor(jd_series *s, pack_monitor *m)
 {
     m->ctx = s;
@@ -281,6 +350,20 @@ void jd_series_monitor(jd_series *s, pack_monitor *m)
     m->progress = mon_progress;
     m->series = mon_series;
     m->frame = mon_frame; /* used when m->frame_every > 0 */
+    m->checkpoint_due = mon_checkpoint_due;
+    m->checkpoint = mon_checkpoint;
+}
+
+int jd_resume(const sched_run_ctx *ctx, jd_series *s, pack_monitor *m, core_error *err)
+{
+    if (!ctx->resume_pack)
+        return CORE_OK;
+    int rc = jd_series_restore(s, ctx->resume_job, ctx->resume_job_len, err);
+    if (rc)
+        return rc;
+    m->resume_from = ctx->resume_pack;
+    m->resume_len = ctx->resume_pack_len;
+    return CORE_OK;
 }
 
 int jd_series_flush(jd_series *s, const char *prefix)
@@ -374,6 +457,9 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
         M("rebound", 100.0 * (r->bed_height - r->bed_height_loaded) / r->bed_height_loaded, "%");
     }
     M("overlap_max", r->overlap_max, "1");
+    /* the final state's SHA-256: a resumed run must end with the same */
+    snprintf(name, sizeof name, "%ssha256", prefix);
+    sched_sink_cell(sink, "world_state", 0, name, 0, r->state_hash);
     M("particles", (double)r->n, "1");
     M("mass", r->mass_kg, "kg");
     M("steps", (double)r->steps, "1");

@@ -38,6 +38,10 @@ int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o
 typedef struct jd_series jd_series;
 jd_series *jd_series_create(sched_sink *sink);
 void jd_series_monitor(jd_series *s, pack_monitor *m);
+/* A run going on from its checkpoint: its series as they were, and the
+ * protocol's state for the monitor (nothing without a checkpoint). */
+int jd_resume(const sched_run_ctx *ctx, jd_series *s, pack_monitor *m, core_error *err);
+int jd_series_restore(jd_series *s, const void *buf, size_t len, core_error *err);
 int jd_series_flush(jd_series *s, const char *prefix);
 void jd_series_destroy(jd_series *s);
 

@@ -18,6 +18,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     if (!ser)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
     jd_series_monitor(ser, &o.monitor);
+    if ((rc = jd_resume(ctx, ser, &o.monitor, err))) {
+        jd_series_destroy(ser);
+        return rc;
+    }
     pack_pour_result r;
     if ((rc = pack_pour(&p, mass, &o, &r, err)))
         goto out;

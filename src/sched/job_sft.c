@@ -57,6 +57,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     if (!ser)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
     jd_series_monitor(ser, &o.monitor);
+    if ((rc = jd_resume(ctx, ser, &o.monitor, err))) {
+        jd_series_destroy(ser);
+        return rc;
+    }
     sft_ctx x = {ctx, sink, &p, ser, 0.5 * o.container_diameter, 0, err};
     pack_sft_result r;
     rc = pack_sft(&p, mass, steps, &o, tol, on_step, &x, &r, err);

@@ -112,13 +112,8 @@ static void put_esc(FILE *f, const char *s)
     }
 }
 
-int sched_result_write(const sched_result *r, const char *path, core_error *err)
+static void write_to(const sched_result *r, FILE *f)
 {
-    char tmp[1100];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f)
-        return core_error_set(err, CORE_EIO, "cannot write %s: %s", tmp, strerror(errno));
     fprintf(f, "suffsim.result/1\nstatus\t%s\n", r->status);
     if (r->error) {
         fputs("error\t", f);
@@ -153,11 +148,36 @@ int sched_result_write(const sched_result *r, const char *path, core_error *err)
         fputc('\n', f);
     }
     fputs("end\n", f);
+}
+
+int sched_result_write(const sched_result *r, const char *path, core_error *err)
+{
+    char tmp[1100];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return core_error_set(err, CORE_EIO, "cannot write %s: %s", tmp, strerror(errno));
+    write_to(r, f);
     int bad = fflush(f) != 0 || ferror(f);
     bad |= fclose(f) != 0;
     if (bad || rename(tmp, path) != 0) {
         unlink(tmp);
         return core_error_set(err, CORE_EIO, "cannot write %s: %s", path, strerror(errno));
+    }
+    return CORE_OK;
+}
+
+int sched_result_to_text(const sched_result *r, char **text, size_t *len)
+{
+    FILE *f = open_memstream(text, len);
+    if (!f)
+        return CORE_ENOMEM;
+    write_to(r, f);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        free(*text);
+        *text = NULL;
+        return CORE_ENOMEM;
     }
     return CORE_OK;
 }
@@ -196,15 +216,10 @@ static int split(char *line, char **fields, int max)
     return n;
 }
 
-int sched_result_read(const char *path, sched_result *r, core_error *err)
+/* Parse a result's text (consumed: data is modified and freed). */
+static int parse(char *data, const char *path, sched_result *r, core_error *err)
 {
-    char *data = NULL;
-    size_t len = 0;
-    sched_result_init(r);
-    int rc = io_read_file(path, 256u * 1024u * 1024u, &data, &len, err);
-    if (rc)
-        return rc;
-    rc = CORE_EINVAL;
+    int rc = CORE_EINVAL;
     int complete = 0;
     char *save = NULL;
     char *line = strtok_r(data, "\n", &save);
@@ -261,6 +276,29 @@ bad:
     sched_result_free(r);
     return core_error_set(err, rc, "%s: %s", path,
                           rc == CORE_ENOMEM ? "out of memory" : "not a complete result file");
+}
+
+int sched_result_read(const char *path, sched_result *r, core_error *err)
+{
+    char *data = NULL;
+    size_t len = 0;
+    sched_result_init(r);
+    int rc = io_read_file(path, 256u * 1024u * 1024u, &data, &len, err);
+    if (rc)
+        return rc;
+    return parse(data, path, r, err);
+}
+
+int sched_result_from_text(const char *text, size_t len, const char *name, sched_result *r,
+                           core_error *err)
+{
+    sched_result_init(r);
+    char *data = core_malloc(len + 1);
+    if (!data)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    memcpy(data, text, len);
+    data[len] = '\0';
+    return parse(data, name, r, err);
 }
 
 int sched_mkdirs(const char *path, int is_file, core_error *err)

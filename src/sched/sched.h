@@ -99,6 +99,13 @@ typedef struct sched_run_ctx {
     core_rng *rng;
     const char *run_id;
     const char *study;
+    /* A run that goes on from its checkpoint (job types that take them: pa,
+     * sft): the protocol's state for pack_monitor.resume_from, and the job
+     * type's own (its time series); NULL otherwise. */
+    const void *resume_pack;
+    size_t resume_pack_len;
+    const void *resume_job;
+    size_t resume_job_len;
 } sched_run_ctx;
 
 /* Returns CORE_OK (the run is done), CORE_EINTR (stopped on request) or
@@ -210,6 +217,9 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
 int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, core_error *err);
 
 /* Paths of a run's files (buffers of size >= 1024). */
+/* The progress line of a run's checkpoint file <results>/<study>/<id>.ckpt
+ * (phase, step, simulated time, particles): 0, or -1 when there is none. */
+int sched_checkpoint_progress(const char *path, char *progress, size_t size);
 void sched_run_path(const char *results_dir, const char *study, const char *id, const char *ext,
                     char *buf, size_t size);
 

@@ -68,6 +68,10 @@ int sched_result_add_cell(sched_result *r, const char *table, long row, const ch
 /* Write to path via path.tmp.<pid> and rename; read back. */
 int sched_result_write(const sched_result *r, const char *path, core_error *err);
 int sched_result_read(const char *path, sched_result *r, core_error *err);
+/* The same in memory: the text (malloc'd, free it) and back. */
+int sched_result_to_text(const sched_result *r, char **text, size_t *len);
+int sched_result_from_text(const char *text, size_t len, const char *name, sched_result *r,
+                           core_error *err);
 
 /* Merge a result file's content into the store as run id's outcome (one
  * transaction: its earlier metrics and cells replaced); res_path is
@@ -143,7 +147,31 @@ struct sched_sink {
     core_error h5err;
     const char *dump_path; /* final path of the text dump, NULL: none wanted */
     struct io_dump *dump;  /* opened on the first frame */
+    /* checkpoints (checkpoint.c) */
+    const char *ckpt_path; /* <id>.ckpt, NULL: none */
+    double ckpt_every;     /* s of wall time between checkpoints; 0: only when stopped */
+    double ckpt_last;      /* wall time of the last one (or of the start) */
+    unsigned ckpt_serial;  /* of the last one written or read */
+    unsigned ckpts;        /* written by this process */
+    int resumed;           /* the run went on from a checkpoint */
 };
+
+/* Is a checkpoint due (ckpt_every elapsed)? */
+int sched_sink_checkpoint_due(const sched_sink *s);
+/* Write the run's checkpoint: the sink's records and snapshots, the job
+ * type's state (job) and the protocol's (pack); progress is a line for
+ * `suffsim status`. */
+int sched_sink_checkpoint(sched_sink *s, const void *pack, size_t plen, const void *job,
+                          size_t jlen, const char *progress, core_error *err);
+/* Before a run: restore the sink from the run's checkpoint, if there is one
+ * that this build wrote for this run; *pack and *job (malloc'd, NULL when
+ * there is none) are the states to go on from.  A checkpoint that cannot be
+ * used is reported in the log, removed, and the run starts over. */
+int sched_sink_resume(sched_sink *s, void **pack, size_t *plen, void **job, size_t *jlen,
+                      core_error *err);
+/* Remove the run's checkpoint and its snapshots (a run that ended). */
+void sched_sink_checkpoint_clear(sched_sink *s);
+
 
 /* The fork server (forkserver.c): forks one worker per run on request. */
 typedef void (*sched_fs_child_fn)(void *ctx, size_t run, int event_fd); /* never returns */

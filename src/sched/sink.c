@@ -20,6 +20,14 @@ int sched_sink_metric_tol(sched_sink *s, const char *name, double value, const c
                           double rel_tol)
 {
     int rc = sched_result_add_metric(s->result, name, value, unit, rel_tol);
+    if (rc == CORE_EEXIST && s->resumed) {
+        /* a resumed run records again what it recorded before its
+         * checkpoint: the same value is no news */
+        for (size_t i = 0; i < s->result->nmetrics; i++)
+            if (strcmp(s->result->metrics[i].name, name) == 0 &&
+                memcmp(&s->result->metrics[i].value, &value, sizeof value) == 0)
+                return CORE_OK;
+    }
     if (rc == CORE_EEXIST)
         core_log(CORE_LOG_WARN, "metric '%s' given twice; the first value is kept", name);
     return rc;

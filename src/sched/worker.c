@@ -10,6 +10,7 @@
 #include "sched_int.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void sched_run_path(const char *results_dir, const char *study, const char *id, const char *ext,
@@ -27,10 +28,11 @@ long sched_worker_progress_run = -1;
 int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, core_error *err)
 {
     const plan_run *run = &plan->runs[i];
-    char h5[1024], res[1024], dump[1024];
+    char h5[1024], res[1024], dump[1024], ckpt[1024];
     sched_run_path(results_dir, plan->study, run->id, ".h5", h5, sizeof h5);
     sched_run_path(results_dir, plan->study, run->id, ".dump", dump, sizeof dump);
     sched_run_path(results_dir, plan->study, run->id, ".result", res, sizeof res);
+    sched_run_path(results_dir, plan->study, run->id, ".ckpt", ckpt, sizeof ckpt);
     int rc = sched_mkdirs(res, 1, err);
     if (rc)
         return rc;
@@ -51,6 +53,16 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     sink.progress_fd = sched_worker_progress_fd;
     sink.stop = &sched_worker_stop;
     core_error_clear(&sink.h5err);
+    /* Checkpoints every SUFFSIM_CHECKPOINT_EVERY seconds of wall time
+     * (`suffsim run --checkpoint-every`; 600 by default, 0: only when the
+     * run is stopped), and the run's last checkpoint to go on from. */
+    const char *every = getenv("SUFFSIM_CHECKPOINT_EVERY");
+    sink.ckpt_path = ckpt;
+    sink.ckpt_every = every && *every ? strtod(every, NULL) : 600.0;
+    sink.ckpt_last = core_time_wall();
+    void *resume_pack = NULL, *resume_job = NULL;
+    size_t resume_pack_len = 0, resume_job_len = 0;
+    sched_sink_resume(&sink, &resume_pack, &resume_pack_len, &resume_job, &resume_job_len, err);
 
     core_rng rng;
     core_rng_init(&rng, run->seed, 0);
@@ -59,12 +71,18 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
                          run->seed,
                          &rng,
                          run->id,
-                         plan->study};
+                         plan->study,
+                         resume_pack,
+                         resume_pack_len,
+                         resume_job,
+                         resume_job_len};
     core_error e;
     core_error_clear(&e);
     r.start_epoch = core_time_epoch();
     double w0 = core_time_wall(), c0 = core_time_cpu();
     int run_rc = run->type->run(&ctx, &sink, &e);
+    core_free(resume_pack);
+    core_free(resume_job);
     if ((!run_rc || !e.msg[0]) && sink.error) {
         /* a bulk write failed: its message, whether or not the job type
          * stopped at it */
@@ -85,6 +103,11 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     if (sink.h5)
         io_h5run_abort(sink.h5);
     io_dump_abort(sink.dump);
+    /* A run that ended (done, or failed for good) needs its checkpoint no
+     * more; a stopped one (or one whose files could not be written) keeps it
+     * for the next attempt. */
+    if (run_rc != CORE_EINTR && run_rc != CORE_EIO)
+        sched_sink_checkpoint_clear(&sink);
     r.wall_s = core_time_wall() - w0;
     r.cpu_s = core_time_cpu() - c0;
     r.end_epoch = core_time_epoch();

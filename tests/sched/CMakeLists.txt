@@ -20,3 +20,4 @@ suffsim_add_script_test(sched.slurm_cli ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cli.sh
 suffsim_add_test_file(test_bind test_bind.c LIBS suffsim_sched suffsim_io suffsim_pack suffsim_psd suffsim_core
                       LABELS sched)
 target_include_directories(test_bind PRIVATE ${CMAKE_SOURCE_DIR}/src/sched)
+suffsim_add_script_test(sched.checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint.sh LABELS sched TIMEOUT 600)
