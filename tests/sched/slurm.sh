@@ -5,10 +5,11 @@
 # dependent job, re-submitted (only those two), and the database compared
 # with a local `suffsim run` of the same job: same run ids, same statuses,
 # same metrics and cells bit for bit.  A re-submission of the finished study
-# submits nothing.  Beside it, a one-run study whose task outlives its
-# one-minute --time: Slurm stops it (TIMEOUT), it is recorded interrupted and
-# the next submission submits it again.  Skipped (exit 77) when Slurm cannot
-# start here.
+# submits nothing.  Beside it, a one-run DEM study whose task outlives its
+# one-minute --time: Slurm stops it (TIMEOUT), it checkpoints and is recorded
+# interrupted, the next submission submits it again and it resumes from its
+# checkpoint to the metrics of an uninterrupted local run.  Skipped (exit
+# 77) when Slurm cannot start here.
 . "$(dirname "$0")/common.sh"
 . "$(dirname "$0")/slurm_cluster.sh"
 trap 'slurm_cluster_stop; rm -rf "$T"' EXIT
@@ -52,16 +53,27 @@ sweep:
     seed: [$(seq -s ', ' 1 24)]
     synthetic.duration: [${durations}12, 12]
 YAML
-# The time-limit study first: its task needs a minute before Slurm stops it.
+# The time-limit study first: a DEM run (a pour of some 60 grains, held
+# for 300 s of simulated time, about two minutes of CPU) that outlives its
+# one-minute --time.  Its uninterrupted twin runs locally meanwhile.
 cat > slow.yaml <<'YAML'
 study: slurm-timeout
-type: synthetic
-synthetic: {duration: 900}
+type: pa
+psd: {fractions: [{d: 4, mass: 100}], total_mass: 0.004, density: 2650}
+container: {diameter: 16}
+deposition: {method: cloud}
+compaction: {stress: 0}
+dem: {settle_tmin: 300, max_time: 400}
+measure:
+  sections: {enabled: false}
 YAML
 "$S" run slow.yaml --backend slurm --db timeout.db --time 1 --no-collect-job >slow.txt 2>&1 ||
     { cat slow.txt; fail "the time-limit study's submission failed"; }
 TA=$(cat results/slurm-timeout/slurm/001/array_id)
 [ ! -e results/slurm-timeout/slurm/001/collect.sh ] || fail "a collect job despite --no-collect-job"
+SUFFSIM_CHECKPOINT_EVERY=0 "$S" run slow.yaml -j 1 --db slowref/db --results slowref --progress off \
+    >slowref.txt 2>&1 &
+slowref=$!
 
 "$S" run job.yaml -j 2 --db local/suffsim.db --results local --progress off >local.txt 2>&1 ||
     { cat local.txt; fail "the local reference run failed"; }
@@ -154,18 +166,32 @@ grep -q "24 done, 0 still queued or running in Slurm, 0 failed or stale left out
 [ ! -e results/slurm-demo/slurm/003 ] || fail "a third submission directory"
 [ -z "$(squeue -h -o %i -n suffsim-slurm-demo)" ] || fail "jobs in the queue after a re-submission of nothing"
 
-# The time limit: Slurm stopped the task (SIGTERM at the limit, which the
-# run records as interrupted); collect merges that, the next submission
-# submits it again.
+# The time limit: Slurm stopped the task (SIGTERM at the limit: the run
+# writes a checkpoint and records itself interrupted); collect merges that,
+# the next submission submits it again and it goes on from its checkpoint
+# to the same metrics as the uninterrupted local run.
 wait_gone 150 "$TA"
 scontrol show job "$TA" | grep -q "JobState=TIMEOUT" ||
     { scontrol show job "$TA"; fail "the time-limit task did not end by its time limit"; }
 "$S" collect slurm-timeout --db timeout.db >collect.txt 2>&1 || { cat collect.txt; fail "collect of the time-limit study"; }
 expect_eq "$(DB=timeout.db q "SELECT status FROM runs WHERE study = 'slurm-timeout'")" interrupted "the timed-out run"
-"$S" run slow.yaml --backend slurm --db timeout.db --time 1 --no-collect-job --json >slow.json ||
+ls results/slurm-timeout/*.ckpt >/dev/null 2>&1 || fail "the timed-out run left no checkpoint"
+"$S" status slurm-timeout --db timeout.db >status.txt 2>&1
+grep -q "goes on from its checkpoint: " status.txt || { cat status.txt; fail "status shows no checkpoint"; }
+"$S" run slow.yaml --backend slurm --db timeout.db --time 5 --no-collect-job --json >slow.json ||
     fail "re-submission of the timed-out run failed"
 expect_eq "$($PY -c 'import json; print(json.load(open("slow.json"))["submitted"])')" 1 \
     "the timed-out run re-submitted"
+wait_gone 400 "$($PY -c 'import json; print(json.load(open("slow.json"))["array_id"])')"
+"$S" collect slurm-timeout --db timeout.db >collect.txt 2>&1 || { cat collect.txt; fail "second collect"; }
+expect_eq "$(DB=timeout.db q "SELECT status FROM runs WHERE study = 'slurm-timeout'")" done "the resumed run"
+grep -qh "resumed from its checkpoint" results/slurm-timeout/*.log ||
+    { tail -5 results/slurm-timeout/*.log; fail "the re-submitted run did not resume from its checkpoint"; }
+wait "$slowref" || { cat slowref.txt; fail "the local uninterrupted run failed"; }
+"$S" query --db timeout.db "SELECT name, value FROM metrics WHERE name NOT LIKE 'time.%' ORDER BY 1" >slow.tab
+"$S" query --db slowref/db "SELECT name, value FROM metrics WHERE name NOT LIKE 'time.%' ORDER BY 1" >slowref.tab
+[ "$(wc -l <slow.tab)" -gt 10 ] || fail "the resumed run has almost no metrics"
+diff slow.tab slowref.tab >/dev/null || { diff slow.tab slowref.tab | head; fail "the resumed run's metrics differ from the uninterrupted run's"; }
 echo "slurm test: 24 runs submitted, 2 killed and re-submitted, collected, database equal to a" \
-    "local run ($nm metrics); a run stopped by its time limit recorded interrupted and" \
-    "re-submitted; $(($(date +%s) - t_start)) s"
+    "local run ($nm metrics); a DEM run stopped by its time limit recorded interrupted," \
+    "re-submitted and resumed from its checkpoint to the uninterrupted run's metrics; $(($(date +%s) - t_start)) s"
