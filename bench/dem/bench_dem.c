@@ -1,13 +1,22 @@
 /*
  * bench_dem.c - the suffsim side of bench/dem-vs-liggghts: builds one of the
  * reference problems of /work/shared/reference/dem-benchmarks.md (A
- * monodisperse pour, B PSD2 after F4, C PSD2 after F5), inserts it, writes
+ * monodisperse pour, B PSD2 after F4, C PSD2 after F5) or the dense wide
+ * beds of issue 13 (D: C's soil poured to a settled bed, then a fixed window
+ * of steps on that bed; D6: the same with F6), inserts it, writes
  * the inserted state as a LIGGGHTS data file (so both codes start from the
  * same spheres), runs it (to the settling criterion, or a fixed number of
  * steps) and prints one line of key=value pairs.
  *
- *   suffsim_dem_bench --case A|B|C [--smoke] [--threads N] [--data FILE]
- *                     [--steps N] [--mass KG]
+ *   suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] [--data FILE]
+ *                     [--steps N] [--mass KG] [--window N] [--skin M] [--skin-steps N]
+ *
+ * D, D6: settled when the translational v_eq = sqrt(2 KE_trans / M) is below
+ * 1 mm/s (checked every 1000 steps, not before t_min; the pa job's
+ * criterion: the rotational energy of a few spinning fines keeps the full
+ * v_eq above it for seconds), then --window steps (5000) timed on their own:
+ * the dense-bed throughput.  Also printed: the CPU time to the bed and the
+ * peak resident memory.
  *   suffsim_dem_bench --scale N [--steps S] [--threads T]
  *
  * --scale: the linear-scaling measurement: N spheres of the B soil (PSD2
@@ -18,6 +27,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <sys/resource.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -32,8 +42,9 @@ typedef struct bcase {
     double R, ins_R, zlo, zhi;
     double t_min;            /* settling not checked before this time */
     int nfrac;
-    frac f[5];
+    frac f[6];
     uint64_t fixed_steps;    /* 0: run to the settling criterion */
+    int dense;               /* D: translational criterion, then a window */
 } bcase;
 
 static int make_case(const char *name, int smoke, bcase *c)
@@ -41,7 +52,7 @@ static int make_case(const char *name, int smoke, bcase *c)
     memset(c, 0, sizeof *c);
     if (strcmp(name, "A") == 0) {
         *c = (bcase){"A", 2500, 0, smoke ? 600 : 10000, 0.070, 0.068, 0.010, 0.100, 0.3, 1,
-                     {{0.002, 0.002, 1.0}}, 0};
+                     {{0.002, 0.002, 1.0}}, 0, 0};
         if (smoke) {
             c->R = 0.02;
             c->ins_R = 0.019;
@@ -50,7 +61,7 @@ static int make_case(const char *name, int smoke, bcase *c)
         *c = (bcase){"B", 2520, smoke ? 0.4 : 7.5, 0, 0.050, 0.049, 0.005, 1.20, 0.6, 4,
                      {{0.008, 0.010, 0.6878}, {0.00315, 0.008, 0.1908}, {0.0025, 0.0025, 0.0408},
                       {0.0015, 0.0015, 0.0806}},
-                     0};
+                     0, 0};
         if (smoke)
             c->zhi = 0.25;
     } else if (strcmp(name, "C") == 0) {
@@ -58,9 +69,27 @@ static int make_case(const char *name, int smoke, bcase *c)
         *c = (bcase){"C", 2520, smoke ? 0.1 : 1.0, 0, 0.030, 0.029, 0.005, 0.50, 0.6, 5,
                      {{0.008, 0.010, 0.6674}, {0.00315, 0.008, 0.1851}, {0.0025, 0.0025, 0.0396},
                       {0.0015, 0.0015, 0.0783}, {0.0005, 0.00065, 0.0296}},
-                     smoke ? 300 : 5000};
+                     smoke ? 300 : 5000, 0};
         if (smoke)
             c->zhi = 0.2;
+    } else if (strcmp(name, "D") == 0) {
+        /* C's soil and cylinder (PSD2 F1..F5, kgv5 shares, 1 kg, 60 mm), to the bed */
+        *c = (bcase){"D", 2520, smoke ? 0.05 : 1.0, 0, 0.030, 0.029, 0.005, 0.50, 0.3, 5,
+                     {{0.008, 0.010, 0.6674}, {0.00315, 0.008, 0.1851}, {0.0025, 0.0025, 0.0396},
+                      {0.0015, 0.0015, 0.0783}, {0.0005, 0.00065, 0.0296}},
+                     0, 1};
+        if (smoke)
+            c->zhi = 0.1;
+    } else if (strcmp(name, "D6") == 0) {
+        /* PSD2 F1..F6 (psd2.yaml's shares, size ratio 40), 0.25 kg in the same
+         * cylinder: about 3.5e4 grains, 3e4 of them F6 */
+        *c = (bcase){"D6", 2520, smoke ? 0.01 : 0.25, 0, 0.030, 0.029, 0.005, 0.50, 0.3, 6,
+                     {{0.008, 0.010, 0.6424}, {0.00315, 0.008, 0.1782}, {0.0025, 0.0025, 0.0381},
+                      {0.0015, 0.0015, 0.0753}, {0.0005, 0.00065, 0.0285},
+                      {0.00025, 0.000375, 0.0375}},
+                     0, 1};
+        if (smoke)
+            c->zhi = 0.1;
     } else {
         return -1;
     }
@@ -121,6 +150,10 @@ static int write_data(const char *file, const dem_world *w, const bcase *c)
                 2 * p.radius[i], c->density, p.x[i][0], p.x[i][1], p.x[i][2]);
     return fclose(f);
 }
+
+/* --skin, --skin-steps: the neighbour list's skin (m, 0: the smallest
+ * radius) and its adaptive length (dem_options.skin_steps) */
+static double g_skin = 0.0, g_skin_steps = 0.0;
 
 static void die(const char *what, const core_error *e)
 {
@@ -199,45 +232,12 @@ static int scale_run(size_t n, uint64_t steps, int threads)
     return 0;
 }
 
-int main(int argc, char **argv)
+/* The case's world: material, walls, radii, the inserted state (written as
+ * a LIGGGHTS data file when `data` is set), the time step. */
+static dem_world *setup_world(const bcase *cp, int threads, const char *data, double *t_ins_out,
+                              dem_timestep_info *ti_out)
 {
-    const char *cname = "A", *data = NULL;
-    int smoke = 0, threads = 1;
-    long long steps_opt = -1;
-    double mass_opt = 0;
-    size_t scale = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--case") == 0 && i + 1 < argc)
-            cname = argv[++i];
-        else if (strcmp(argv[i], "--smoke") == 0)
-            smoke = 1;
-        else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
-            threads = atoi(argv[++i]);
-        else if (strcmp(argv[i], "--data") == 0 && i + 1 < argc)
-            data = argv[++i];
-        else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc)
-            steps_opt = atoll(argv[++i]);
-        else if (strcmp(argv[i], "--mass") == 0 && i + 1 < argc)
-            mass_opt = atof(argv[++i]);
-        else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc)
-            scale = (size_t)atoll(argv[++i]);
-        else {
-            fprintf(stderr, "usage: suffsim_dem_bench --case A|B|C [--smoke] [--threads N] "
-                            "[--data FILE] [--steps N] [--mass KG]\n");
-            return 2;
-        }
-    }
-    if (scale)
-        return scale_run(scale, steps_opt > 0 ? (uint64_t)steps_opt : 200, threads);
-    bcase c;
-    if (make_case(cname, smoke, &c)) {
-        fprintf(stderr, "suffsim_dem_bench: unknown case '%s'\n", cname);
-        return 2;
-    }
-    if (mass_opt > 0 && c.mass > 0)
-        c.mass = mass_opt;
-    if (steps_opt >= 0)
-        c.fixed_steps = (uint64_t)steps_opt;
+    bcase c = *cp;
     core_error e;
     core_error_clear(&e);
     dem_options o = DEM_OPTIONS_INIT;
@@ -247,6 +247,8 @@ int main(int argc, char **argv)
      * fines are squeezed out and thrown up); only stop when a fine is
      * entirely inside its neighbour */
     o.overlap_limit = 2.0;
+    o.skin = g_skin;
+    o.skin_steps = g_skin_steps;
     dem_world *w;
     if (dem_world_create(&w, &o, &e))
         die("create", &e);
@@ -272,11 +274,183 @@ int main(int argc, char **argv)
     double t_ins = core_time_wall() - t0;
     if (data && write_data(data, w, &c)) {
         fprintf(stderr, "suffsim_dem_bench: cannot write %s\n", data);
-        return 1;
+        exit(1);
     }
     dem_timestep_info ti;
     if (dem_world_timestep(w, &ti, &e))
         die("timestep", &e);
+    *t_ins_out = t_ins;
+    *ti_out = ti;
+    free(radii);
+    free(groups);
+    return w;
+}
+
+static double veq_trans(const dem_world *w)
+{
+    dem_energy en;
+    dem_world_get_energy(w, &en);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    double mass = 0.0;
+    for (size_t i = 0; i < p.n; i++)
+        mass += p.mass[i];
+    return mass > 0 ? sqrt(2.0 * en.kinetic_trans / mass) : 0.0;
+}
+
+static double bed_porosity(const dem_world *w, const bcase *c, double *H_out, double *dmax_out)
+{
+    double dmax = 0.0;
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    for (size_t i = 0; i < p.n; i++)
+        dmax = fmax(dmax, 2 * p.radius[i]);
+    double H = dem_world_bed_height(w, 0, 0, c->R, dmax);
+    *H_out = H;
+    *dmax_out = dmax;
+    return H > 0 ? 1.0 - dem_world_solid_volume(w) / (M_PI * c->R * c->R * H) : NAN;
+}
+
+/* D, D6: to the settled bed (translational v_eq), then a timed window */
+static int dense_run(const bcase *c, int smoke, int threads, const char *data, uint64_t window)
+{
+    core_error e;
+    core_error_clear(&e);
+    double t_ins;
+    dem_timestep_info ti;
+    dem_world *w = setup_world(c, threads, data, &t_ins, &ti);
+    uint64_t max_steps = smoke ? 3000 : 3000000, steps = 0, every = 1000;
+    uint64_t rb0 = dem_world_rebuilds(w);
+    double t0 = core_time_wall(), c0 = core_time_cpu();
+    int settled = 0;
+    while (steps < max_steps) {
+        if (dem_world_step(w, every, &e))
+            die("step", &e);
+        steps += every;
+        if (getenv("SUFFSIM_BENCH_TRACE")) {
+            dem_energy en;
+            dem_world_get_energy(w, &en);
+            dem_particles q;
+            dem_world_get_particles(w, &q);
+            double vmax = 0, rv = 0, zv = 0;
+            size_t fast = 0;
+            for (size_t i = 0; i < q.n; i++) {
+                double v = sqrt(q.v[i][0] * q.v[i][0] + q.v[i][1] * q.v[i][1] +
+                                q.v[i][2] * q.v[i][2]);
+                fast += v > 0.1;
+                if (v > vmax) {
+                    vmax = v;
+                    rv = q.radius[i];
+                    zv = q.x[i][2];
+                }
+            }
+            fprintf(stderr,
+                    "t=%.4f veq_trans=%.4g ke_trans=%.4g ke_rot=%.4g rebuilds=%llu vmax=%.3g "
+                    "(r %.3g mm, z %.3g mm) above_0.1m/s=%zu\n",
+                    dem_world_get_time(w), veq_trans(w), en.kinetic_trans, en.kinetic_rot,
+                    (unsigned long long)(dem_world_rebuilds(w) - rb0), vmax, rv * 1e3, zv * 1e3,
+                    fast);
+        }
+        if (dem_world_get_time(w) + 1e-12 >= (smoke ? 0.0 : c->t_min) && veq_trans(w) < 1e-3) {
+            settled = 1;
+            break;
+        }
+    }
+    double bed_s = core_time_wall() - t0, bed_cpu = core_time_cpu() - c0;
+    uint64_t rb_bed = dem_world_rebuilds(w) - rb0;
+    double t1 = core_time_wall(), c1 = core_time_cpu();
+    if (window && dem_world_step(w, window, &e))
+        die("window", &e);
+    double win_s = core_time_wall() - t1, win_cpu = core_time_cpu() - c1;
+    uint64_t rb_win = dem_world_rebuilds(w) - rb0 - rb_bed;
+    double H, dmax, por = bed_porosity(w, c, &H, &dmax);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    dem_contact_stats cs;
+    dem_world_get_contact_stats(w, &cs);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    double n = (double)p.n;
+    printf("case=%s particles=%zu steps=%llu dt=%.6g settled=%d bed_seconds=%.3f bed_cpu_seconds=%.3f "
+           "bed_rebuilds=%llu window_steps=%llu window_seconds=%.3f window_cpu_seconds=%.3f "
+           "window_rebuilds=%llu pps=%.6g cpu_pps=%.6g window_pps=%.6g window_cpu_pps=%.6g "
+           "cpu_seconds=%.3f maxrss_kb=%ld bytes_per_particle=%.0f bed_height=%.6g porosity=%.6g "
+           "coordination=%.4g insert_seconds=%.3f threads=%d R=%.6g d_max=%.6g fixed=0 "
+           "t_min=%.6g window=%llu\n",
+           c->name, p.n, (unsigned long long)steps, ti.dt, settled, bed_s, bed_cpu,
+           (unsigned long long)rb_bed, (unsigned long long)window, win_s, win_cpu,
+           (unsigned long long)rb_win, n * steps / bed_s, n * steps / bed_cpu,
+           window ? n * window / win_s : 0.0, window ? n * window / win_cpu : 0.0,
+           bed_cpu + win_cpu, ru.ru_maxrss, ru.ru_maxrss * 1024.0 / n, H, por, cs.coordination,
+           t_ins, threads, c->R, dmax, smoke ? 0.0 : c->t_min, (unsigned long long)window);
+    dem_world_destroy(w);
+    return settled ? 0 : 3;
+}
+
+int main(int argc, char **argv)
+{
+    const char *cname = "A", *data = NULL;
+    int smoke = 0, threads = 1;
+    long long steps_opt = -1;
+    double mass_opt = 0;
+    long long window_opt = -1;
+    size_t scale = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--case") == 0 && i + 1 < argc)
+            cname = argv[++i];
+        else if (strcmp(argv[i], "--smoke") == 0)
+            smoke = 1;
+        else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
+            threads = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--data") == 0 && i + 1 < argc)
+            data = argv[++i];
+        else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc)
+            steps_opt = atoll(argv[++i]);
+        else if (strcmp(argv[i], "--mass") == 0 && i + 1 < argc)
+            mass_opt = atof(argv[++i]);
+        else if (strcmp(argv[i], "--skin") == 0 && i + 1 < argc)
+            g_skin = atof(argv[++i]);
+        else if (strcmp(argv[i], "--skin-steps") == 0 && i + 1 < argc)
+            g_skin_steps = atof(argv[++i]);
+        else if (strcmp(argv[i], "--window") == 0 && i + 1 < argc)
+            window_opt = atoll(argv[++i]);
+        else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc)
+            scale = (size_t)atoll(argv[++i]);
+        else {
+            fprintf(stderr, "usage: suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] "
+                            "[--data FILE] [--steps N] [--mass KG] [--window N] [--skin M] "
+                            "[--skin-steps N]\n");
+            return 2;
+        }
+    }
+    if (scale)
+        return scale_run(scale, steps_opt > 0 ? (uint64_t)steps_opt : 200, threads);
+    bcase c;
+    if (make_case(cname, smoke, &c)) {
+        fprintf(stderr, "suffsim_dem_bench: unknown case '%s'\n", cname);
+        return 2;
+    }
+    if (mass_opt > 0 && c.mass > 0)
+        c.mass = mass_opt;
+    if (steps_opt >= 0)
+        c.fixed_steps = (uint64_t)steps_opt;
+    if (c.dense && steps_opt < 0)
+        return dense_run(&c, smoke, threads, data,
+                         window_opt >= 0 ? (uint64_t)window_opt : smoke ? 200 : 5000);
+    double t_ins;
+    dem_timestep_info ti;
+    dem_world *w = setup_world(&c, threads, data, &t_ins, &ti);
+    core_error e;
+    core_error_clear(&e);
+    double t0;
+    if (steps_opt == 0) { /* --steps 0: the inserted state only (and its data file) */
+        dem_particles p0;
+        dem_world_get_particles(w, &p0);
+        printf("case=%s particles=%zu steps=0 dt=%.6g R=%.6g d_max=%.6g insert_seconds=%.3f\n",
+               c.name, p0.n, ti.dt, c.R, 2 * c.f[0].rmax, t_ins);
+        dem_world_destroy(w);
+        return 0;
+    }
     uint64_t steps = 0;
     int settled = 1;
     t0 = core_time_wall();
@@ -311,8 +485,6 @@ int main(int argc, char **argv)
            (double)p.n * steps / cpu, settled,
            H, por, cs.coordination, t_ins, threads, c.R, dmax, (unsigned long long)c.fixed_steps,
            smoke ? 0.0 : c.t_min);
-    free(radii);
-    free(groups);
     dem_world_destroy(w);
     return 0;
 }

@@ -68,6 +68,13 @@ typedef struct dem_options {
     double dt;                /* s; 0 = dt_fraction * Rayleigh time */
     double dt_fraction;       /* default dt as a fraction of t_R (0.2) */
     double skin;              /* Verlet skin, m; 0 = the smallest radius */
+    double skin_steps;        /* adaptive skin: at each list build a particle moving at v
+                                 gets the skin 2 v skin_steps dt, so that it may fly
+                                 skin_steps steps before it forces the next build (at least
+                                 `skin`, at most skin_max times it; pairs use the mean of
+                                 their two skins); 0 = one skin for all.  Not for periodic
+                                 worlds */
+    double skin_max;          /* the adaptive skin's cap, as a multiple of `skin` (8) */
     double v_impact;          /* largest expected impact speed for the Hertz time, m/s (2) */
     double overlap_limit;     /* instability: overlap above this fraction of the smaller
                                  radius stops the run (0.4; at most 2: above 1 a small
@@ -83,8 +90,8 @@ typedef struct dem_options {
                                  infinite rolling and twisting resistance), a fidelity knob */
 } dem_options;
 #define DEM_OPTIONS_INIT                                                                           \
-    {.gravity = {0.0, 0.0, -9.81}, .dt = 0.0, .dt_fraction = 0.2, .skin = 0.0, .v_impact = 2.0,    \
-     .overlap_limit = 0.4, .energy_check = 1000, .allow_unsafe_dt = 0, .contact_law = NULL,       \
+    {.gravity = {0.0, 0.0, -9.81}, .dt = 0.0, .dt_fraction = 0.2, .skin = 0.0, .skin_steps = 0.0,  \
+     .skin_max = 8.0, .v_impact = 2.0, .overlap_limit = 0.4, .energy_check = 1000, .allow_unsafe_dt = 0, .contact_law = NULL,       \
      .periodic = {0, 0, 0}, .box_lo = {0, 0, 0}, .box_hi = {0, 0, 0}, .threads = 0,               \
      .no_rotation = 0}
 
@@ -256,6 +263,8 @@ typedef struct dem_particles {
 void dem_world_get_particles(const dem_world *w, dem_particles *p);
 uint64_t dem_world_get_step(const dem_world *w);
 double dem_world_get_time(const dem_world *w);
+/* Neighbour-list rebuilds since the world was made (a cost counter). */
+uint64_t dem_world_rebuilds(const dem_world *w);
 double dem_world_get_dt(const dem_world *w);
 /* The box: along a periodic axis the periodic box, along the others the
  * particles' bounding box (spheres included; 0..0 without particles). */

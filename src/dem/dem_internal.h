@@ -134,6 +134,7 @@ typedef struct dem_grid {
     X(f, 0)                                                                                        \
     X(t, 0)                                                                                        \
     X(xref, DEM_PF_NOSORT)                                                                         \
+    X(sk, 0)                                                                                       \
     X(r, 0)                                                                                        \
     X(m, DEM_PF_DERIVED)                                                                           \
     X(inv_m, DEM_PF_DERIVED)                                                                       \
@@ -179,6 +180,7 @@ struct dem_world {
     size_t n, cap;
     double (*x)[3], (*v)[3], (*w)[3], (*f)[3], (*t)[3];
     double (*xref)[3];     /* positions at the last list build */
+    double *sk;            /* per-particle Verlet skin of the last list build, m */
     double *r, *m, *inv_m, *inv_I;
     int *mat_of, *group;
     uint64_t *id;

@@ -16,9 +16,12 @@
  * Cells are hashed (key = level and the three cell coordinates), so memory
  * is O(N) for any domain.
  *
- * The list is a Verlet list: all pairs closer than r_i + r_j + skin; it is
- * rebuilt when some particle has moved more than skin/2 since the last build
- * (step.c checks).  On each rebuild the particles are re-sorted along a
+ * The list is a Verlet list: all pairs closer than r_i + r_j + (s_i + s_j)/2,
+ * s_i the particle's skin (one for all, or adapted to its speed:
+ * skins_assign); it is rebuilt when a particle has moved more than s_i/2
+ * since the last build (step.c checks).  A particle's enlarged radius
+ * r + s/2 sets its level, so a fast fine with a long skin simply sits on a
+ * coarser level.  On each rebuild the particles are re-sorted along a
  * Morton curve of the finest cells, for cache locality, and the tangential
  * history of the contacts is carried over by particle id.
  */
@@ -256,20 +259,43 @@ static inline int64_t cell_coord(const dem_world *w, int level, int k, double x)
     return (int64_t)floor(x / c);
 }
 
+/* Each particle's skin for the list about to be built: the world's skin,
+ * or (dem_options.skin_steps) one that lasts a particle moving at its
+ * present speed skin_steps steps - so that a few fast fines thrown up from a
+ * settling bed no longer force a build of the whole list every few steps;
+ * their own lists are longer instead. */
+static void skins_assign(dem_world *w)
+{
+    const double s0 = w->skin, smax = s0 * w->opt.skin_max;
+    const double k = 2.0 * w->opt.skin_steps * w->dt;
+    int adapt = w->opt.skin_steps > 0.0;
+    for (int a = 0; a < 3; a++)
+        if (w->opt.periodic[a])
+            adapt = 0; /* the periodic length check assumes one skin */
+    for (size_t i = 0; i < w->n; i++) {
+        double s = s0;
+        if (adapt) {
+            double v = sqrt(dem_dot(w->v[i], w->v[i]));
+            s = k * v;
+            s = s < s0 ? s0 : s > smax ? smax : s;
+        }
+        w->sk[i] = s;
+    }
+}
+
 static void levels_assign(dem_world *w)
 {
     dem_grid *g = &w->grid;
     size_t n = w->n;
-    double half = 0.5 * w->skin;
     double remin = INFINITY;
     for (size_t i = 0; i < n; i++)
-        if (w->r[i] + half < remin)
-            remin = w->r[i] + half;
+        if (w->r[i] + 0.5 * w->sk[i] < remin)
+            remin = w->r[i] + 0.5 * w->sk[i];
     g->nlevels = 1;
     for (int l = 0; l < DEM_MAX_LEVELS; l++)
         g->rmax[l] = 0.0;
     for (size_t i = 0; i < n; i++) {
-        double re = w->r[i] + half;
+        double re = w->r[i] + 0.5 * w->sk[i];
         int l = (int)floor(log2(re / remin));
         if (l < 0)
             l = 0;
@@ -360,8 +386,7 @@ static size_t search_one(const dem_world *w, size_t i, int32_t **buf, size_t *le
 {
     const dem_grid *g = &w->grid;
     const double *xi = w->x[i];
-    const double half = 0.5 * w->skin;
-    const double rei = w->r[i] + half;
+    const double rei = w->r[i] + 0.5 * w->sk[i];
     const int li = g->level[i];
     size_t start = *len;
     for (int m = li; m < g->nlevels; m++) {
@@ -378,7 +403,7 @@ static size_t search_one(const dem_world *w, size_t i, int32_t **buf, size_t *le
                             continue;
                         double d[3] = {xi[0] - w->x[j][0], xi[1] - w->x[j][1], xi[2] - w->x[j][2]};
                         dem_min_image(w, d);
-                        double cut = rei + w->r[j] + half;
+                        double cut = rei + w->r[j] + 0.5 * w->sk[j];
                         if (dem_dot(d, d) >= cut * cut)
                             continue;
                         if (*len == *cap) {
@@ -424,7 +449,8 @@ int dem_neighbours_build(dem_world *w, core_error *err)
             memcpy(o->rh, w->rhist[p], sizeof o->rh);
         }
 
-    /* 2. levels, spatial sort, cells */
+    /* 2. skins, levels, spatial sort, cells */
+    skins_assign(w);
     levels_assign(w);
     rc = spatial_sort(w, 2.0 * g->rmax[0], err);
     if (rc)

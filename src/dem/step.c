@@ -3,7 +3,7 @@
  *
  * One step is velocity Verlet as LIGGGHTS fix nve/sphere (Allen & Tildesley
  * 1987, sec. 3.2): v += F/m dt/2, w += T/I dt/2, x += v dt; walls move;
- * the list is rebuilt if a particle moved more than skin/2; new forces;
+ * the list is rebuilt if a particle moved more than half its skin; new forces;
  * v += F/m dt/2, w += T/I dt/2.
  *
  * Determinism: the pair loop writes each pair's force into the pair's own
@@ -114,7 +114,6 @@ int dem_world_step(dem_world *w, uint64_t nsteps, core_error *err)
         if ((rc = dem_forces(w, err)))
             return rc;
     }
-    const double half_skin2 = 0.25 * w->skin * w->skin;
     for (uint64_t s = 0; s < nsteps; s++) {
         const double dt = w->dt, hdt = 0.5 * dt;
         const size_t n = w->n;
@@ -139,7 +138,10 @@ int dem_world_step(dem_world *w, uint64_t nsteps, core_error *err)
             if (!(isfinite(w->x[i][0]) && isfinite(w->x[i][1]) && isfinite(w->x[i][2])) && i < bad)
                 bad = i;
             dem_min_image(w, d);
-            if (dem_dot(d, d) > half_skin2)
+            /* the pair (i, j) is in the list if it was closer than
+             * r_i + r_j + (s_i + s_j)/2: valid while each moved less than
+             * half its own skin */
+            if (dem_dot(d, d) > 0.25 * w->sk[i] * w->sk[i])
                 rebuild = 1;
         }
         w->step++;

@@ -28,6 +28,10 @@ int dem_world_create(dem_world **out, const dem_options *opt, core_error *err)
                               opt->overlap_limit);
     if (opt->skin < 0.0 || opt->dt < 0.0 || !(opt->v_impact > 0.0))
         return core_error_set(err, CORE_EINVAL, "skin and dt must be >= 0 and v_impact > 0");
+    if (!(opt->skin_steps >= 0.0) || !(opt->skin_max >= 1.0))
+        return core_error_set(err, CORE_EINVAL,
+                              "skin_steps must be >= 0 and skin_max >= 1 (found %g, %g)",
+                              opt->skin_steps, opt->skin_max);
     for (int k = 0; k < 3; k++)
         if (opt->periodic[k] && !(opt->box_hi[k] > opt->box_lo[k]))
             return core_error_set(err, CORE_EINVAL, "periodic axis %c needs box_hi > box_lo",
@@ -223,6 +227,7 @@ int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int
         w->xref[i][k] = x;
         w->v[i][k] = w->w[i][k] = w->f[i][k] = w->t[i][k] = 0.0;
     }
+    w->sk[i] = 0.0; /* set at the list build that its arrival calls for */
     w->r[i] = radius;
     w->mat_of[i] = material;
     w->group[i] = group;
@@ -487,6 +492,7 @@ void dem_world_get_particles(const dem_world *w, dem_particles *p)
 
 uint64_t dem_world_get_step(const dem_world *w) { return w->step; }
 double dem_world_get_time(const dem_world *w) { return w->time; }
+uint64_t dem_world_rebuilds(const dem_world *w) { return w->rebuilds; }
 double dem_world_get_dt(const dem_world *w) { return w->dt; }
 
 void dem_world_get_box(const dem_world *w, double lo[3], double hi[3], int periodic[3])

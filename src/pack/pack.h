@@ -294,6 +294,8 @@ typedef struct pack_pour_options {
     double dt;                  /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
                                    refused above the engine's safe limit */
     int no_rotation;            /* the engine's no_rotation: spheres only translate */
+    double skin_steps;          /* the engine's adaptive neighbour skin (dem_options.skin_steps;
+                                   0: one skin for all); speed only, never the physics */
     pack_cursor *cursor;        /* internal: the running protocol's state (NULL outside one) */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
@@ -301,7 +303,8 @@ typedef struct pack_pour_options {
      .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_every = 1000, .max_time = 30.0,            \
      .deposition = PACK_DEPOSITION_INIT, .compaction = PACK_COMPACTION_INIT, .dt_fraction = 0.2,  \
      .overlap_limit = 0.4, .layers = 4, .annp_gap = 0.002, .seed = 1, .stream = 0, .threads = 0,  \
-     .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0, .cursor = NULL}
+     .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0, .skin_steps = 0.0,               \
+     .cursor = NULL}
 
 /* What the deposition did (pack_pour_result.deposit). */
 typedef struct pack_deposit_stats {

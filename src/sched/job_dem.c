@@ -45,6 +45,7 @@ static const jb_param kPourParams[] = {
     {"dem.dt", JB_NUM, PO(dt), 1, JB_OPTIONAL},
     {"dem.overlap_limit", JB_NUM, PO(overlap_limit), 1, 0},
     {"dem.threads", JB_INT, PO(threads), 1, 0},
+    {"dem.skin_steps", JB_NUM, PO(skin_steps), 1, 0},
     {"dem.rotation", JB_NOT, PO(no_rotation), 1, JB_OPTIONAL},
     {"output.frame_every", JB_NUM, PO(monitor.frame_every), 1, 0},
     {"deposition.method", JB_STR, PO(deposition.method), 1, 0},
