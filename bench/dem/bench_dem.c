@@ -10,6 +10,7 @@
  *
  *   suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] [--data FILE]
  *                     [--steps N] [--mass KG] [--window N] [--skin M] [--skin-steps N]
+ *                     [--save-bed FILE] [--load-bed FILE] [--bed-time T]
  *
  * D, D6: settled when the translational v_eq = sqrt(2 KE_trans / M) is below
  * 1 mm/s (checked every 1000 steps, not before t_min; the pa job's
@@ -154,6 +155,11 @@ static int write_data(const char *file, const dem_world *w, const bcase *c)
 /* --skin, --skin-steps: the neighbour list's skin (m, 0: the smallest
  * radius) and its adaptive length (dem_options.skin_steps) */
 static double g_skin = 0.0, g_skin_steps = 0.0;
+/* --save-bed FILE: the world at the bed, for --load-bed FILE (the window on
+ * it alone, to time the dense phase again without the pour) */
+static const char *g_save_bed = NULL, *g_load_bed = NULL;
+/* --bed-time T: the bed is also reached at T s of simulated time (settled=0) */
+static double g_bed_time = 0.0;
 
 static void die(const char *what, const core_error *e)
 {
@@ -318,12 +324,42 @@ static int dense_run(const bcase *c, int smoke, int threads, const char *data, u
     core_error_clear(&e);
     double t_ins;
     dem_timestep_info ti;
-    dem_world *w = setup_world(c, threads, data, &t_ins, &ti);
+    dem_world *w;
+    int loaded = 0;
+    if (g_load_bed) {
+        FILE *f = fopen(g_load_bed, "rb");
+        if (!f) {
+            fprintf(stderr, "suffsim_dem_bench: cannot read %s\n", g_load_bed);
+            exit(1);
+        }
+        fseek(f, 0, SEEK_END);
+        long len = ftell(f);
+        fseek(f, 0, SEEK_SET);
+        void *buf = malloc((size_t)len);
+        if (fread(buf, 1, (size_t)len, f) != (size_t)len)
+            exit(1);
+        fclose(f);
+        if (dem_world_load(&w, buf, (size_t)len, &e))
+            die("load", &e);
+        free(buf);
+        dem_world_set_threads(w, threads);
+        t_ins = 0;
+        if (dem_world_timestep(w, &ti, &e))
+            die("timestep", &e);
+        loaded = 1;
+    } else {
+        w = setup_world(c, threads, data, &t_ins, &ti);
+    }
     uint64_t max_steps = smoke ? 3000 : 3000000, steps = 0, every = 1000;
+    if (g_bed_time > 0) {
+        uint64_t cap = (uint64_t)ceil(g_bed_time / ti.dt / every - 1e-9) * every;
+        if (cap < max_steps)
+            max_steps = cap;
+    }
     uint64_t rb0 = dem_world_rebuilds(w);
     double t0 = core_time_wall(), c0 = core_time_cpu();
     int settled = 0;
-    while (steps < max_steps) {
+    while (!loaded && steps < max_steps) {
         if (dem_world_step(w, every, &e))
             die("step", &e);
         steps += every;
@@ -356,7 +392,20 @@ static int dense_run(const bcase *c, int smoke, int threads, const char *data, u
             break;
         }
     }
+    settled |= loaded;
     double bed_s = core_time_wall() - t0, bed_cpu = core_time_cpu() - c0;
+    if (g_save_bed) {
+        void *buf;
+        size_t len;
+        if (dem_world_save(w, &buf, &len, &e))
+            die("save", &e);
+        FILE *f = fopen(g_save_bed, "wb");
+        if (!f || fwrite(buf, 1, len, f) != len || fclose(f)) {
+            fprintf(stderr, "suffsim_dem_bench: cannot write %s\n", g_save_bed);
+            exit(1);
+        }
+        core_free(buf);
+    }
     uint64_t rb_bed = dem_world_rebuilds(w) - rb0;
     double t1 = core_time_wall(), c1 = core_time_cpu();
     if (window && dem_world_step(w, window, &e))
@@ -408,6 +457,12 @@ int main(int argc, char **argv)
             steps_opt = atoll(argv[++i]);
         else if (strcmp(argv[i], "--mass") == 0 && i + 1 < argc)
             mass_opt = atof(argv[++i]);
+        else if (strcmp(argv[i], "--save-bed") == 0 && i + 1 < argc)
+            g_save_bed = argv[++i];
+        else if (strcmp(argv[i], "--load-bed") == 0 && i + 1 < argc)
+            g_load_bed = argv[++i];
+        else if (strcmp(argv[i], "--bed-time") == 0 && i + 1 < argc)
+            g_bed_time = atof(argv[++i]);
         else if (strcmp(argv[i], "--skin") == 0 && i + 1 < argc)
             g_skin = atof(argv[++i]);
         else if (strcmp(argv[i], "--skin-steps") == 0 && i + 1 < argc)
@@ -419,7 +474,7 @@ int main(int argc, char **argv)
         else {
             fprintf(stderr, "usage: suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] "
                             "[--data FILE] [--steps N] [--mass KG] [--window N] [--skin M] "
-                            "[--skin-steps N]\n");
+                            "[--skin-steps N] [--save-bed FILE] [--load-bed FILE] [--bed-time T]\n");
             return 2;
         }
     }

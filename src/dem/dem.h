@@ -248,6 +248,9 @@ int dem_world_scale_radii(dem_world *w, double factor, core_error *err);
  * continues bit for bit.  The observer is not saved. */
 int dem_world_save(const dem_world *w, void **buf, size_t *len, core_error *err);
 int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err);
+/* The OpenMP threads from now on (0: the OpenMP default); results do not
+ * depend on it. */
+void dem_world_set_threads(dem_world *w, int threads);
 
 /* ---- state -------------------------------------------------------------- */
 

@@ -493,6 +493,7 @@ void dem_world_get_particles(const dem_world *w, dem_particles *p)
 uint64_t dem_world_get_step(const dem_world *w) { return w->step; }
 double dem_world_get_time(const dem_world *w) { return w->time; }
 uint64_t dem_world_rebuilds(const dem_world *w) { return w->rebuilds; }
+void dem_world_set_threads(dem_world *w, int threads) { w->nthreads = threads < 0 ? 0 : threads; }
 double dem_world_get_dt(const dem_world *w) { return w->dt; }
 
 void dem_world_get_box(const dem_world *w, double lo[3], double hi[3], int periodic[3])

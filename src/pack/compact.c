@@ -181,11 +181,14 @@ static int drive_plate(dem_world *w, const pack_pour_options *o, int pid, double
             *plate_stress = fc / area;
             break;
         }
-        if (t - f->t0 > o->max_time)
+        if (t - f->t0 > o->max_time) {
+            char why[400];
             rc = core_error_set(err, CORE_EFAIL,
                                 "the bed did not settle under the held plate within %g s (plate "
-                                "stress %g Pa, v_eq %.3g m/s)",
-                                o->max_time, fc / area, ve);
+                                "stress %g Pa, v_eq %.3g m/s): %s",
+                                o->max_time, fc / area, ve,
+                                pack_unsettled_why(w, o->settle_speed, why, sizeof why));
+        }
     }
     pack_frame_done(o->cursor, f);
     return rc;

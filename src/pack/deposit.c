@@ -383,10 +383,12 @@ int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
         if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed)
             break;
         if (t - f->t0 > o->max_time) {
+            char why[400];
             rc = core_error_set(err, CORE_EFAIL,
                                 "the bed did not settle within %g s of simulated time (v_eq = "
-                                "%.3g m/s, threshold %.3g m/s)",
-                                o->max_time, ve, o->settle_speed);
+                                "%.3g m/s, threshold %.3g m/s): %s",
+                                o->max_time, ve, o->settle_speed,
+                                pack_unsettled_why(c->w, o->settle_speed, why, sizeof why));
             break;
         }
     }

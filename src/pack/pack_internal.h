@@ -178,6 +178,9 @@ int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *er
 double pack_bed_surface(const dem_world *w, double R, double cell, double v_rest);
 /* The fastest grain's speed, m/s. */
 double pack_speed_max(const dem_world *w);
+/* Why a bed does not settle, for an error message: the most energetic grain
+ * (id, size, speed, where) and the job-file knobs that help. */
+const char *pack_unsettled_why(const dem_world *w, double settle_speed, char *buf, size_t size);
 /* Step nsteps in blocks of `block`, keeping stats->impact_speed_max. */
 int pack_deposit_step(pack_deposit_ctx *c, uint64_t nsteps, uint64_t block, core_error *err);
 /* pack_settle for a deposition, keeping stats->impact_speed_max at every

@@ -10,6 +10,7 @@
 #include "pack_internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -126,6 +127,38 @@ double pack_veq(const dem_world *w)
     for (size_t i = 0; i < p.n; i++)
         m += p.mass[i];
     return m > 0 ? sqrt(2.0 * e.kinetic_trans / m) : 0.0;
+}
+
+const char *pack_unsettled_why(const dem_world *w, double settle_speed, char *buf, size_t size)
+{
+    /* what keeps the bed moving: the grain with the most kinetic energy, and
+     * how many grains move faster than ten times the threshold */
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    size_t imax = 0, fast = 0;
+    double emax = -1.0;
+    for (size_t i = 0; i < p.n; i++) {
+        double v2 = p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1] + p.v[i][2] * p.v[i][2];
+        if (v2 > 100.0 * settle_speed * settle_speed)
+            fast++;
+        if (p.mass[i] * v2 > emax) {
+            emax = p.mass[i] * v2;
+            imax = i;
+        }
+    }
+    if (!p.n) {
+        snprintf(buf, size, "no grains");
+        return buf;
+    }
+    const double *x = p.x[imax], *v = p.v[imax];
+    snprintf(buf, size,
+             "%zu grain(s) faster than %g m/s; the most energetic, grain %llu (d %.3g mm), "
+             "moves at %.3g m/s at %.1f mm from the axis, %.1f mm up; raise dem.max_time, or "
+             "dem.settle_speed where that motion does not matter",
+             fast, 10.0 * settle_speed, (unsigned long long)p.id[imax], 2e3 * p.radius[imax],
+             sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), 1e3 * sqrt(x[0] * x[0] + x[1] * x[1]),
+             1e3 * x[2]);
+    return buf;
 }
 
 double pack_top_of_bed(const dem_world *w)
@@ -253,10 +286,12 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
         if (t - f->t0 >= o->settle_tmin && v < o->settle_speed)
             break;
         if (t - f->t0 > o->max_time) {
+            char why[400];
             rc = core_error_set(err, CORE_EFAIL,
                                 "the bed did not settle within %g s of simulated time (v_eq = "
-                                "%.3g m/s, threshold %.3g m/s)",
-                                o->max_time, v, o->settle_speed);
+                                "%.3g m/s, threshold %.3g m/s): %s",
+                                o->max_time, v, o->settle_speed,
+                                pack_unsettled_why(w, o->settle_speed, why, sizeof why));
             break;
         }
     }

@@ -232,3 +232,21 @@ TEST(compaction_by_displacement_drives_the_plate_its_distance_and_lowers_the_bed
     pack_pour_result_free(&loose);
     pack_pour_result_free(&dense);
 }
+
+TEST(a_bed_that_does_not_settle_says_what_moves_and_which_knobs_help)
+{
+    /* 0.1 s of simulated time is too short for the cloud to land: the error
+     * names the moving grain and the knobs, not only v_eq */
+    psd p = two();
+    pack_pour_options o = small("cloud");
+    o.settle_tmin = 0.05;
+    o.max_time = 0.1;
+    pack_pour_result r;
+    core_error e;
+    core_error_clear(&e);
+    CHECK_EQ_INT(pack_pour(&p, 0.1, &o, &r, &e), CORE_EFAIL);
+    CHECK_CONTAINS(e.msg, "did not settle within 0.1 s");
+    CHECK_CONTAINS(e.msg, "the most energetic, grain ");
+    CHECK_CONTAINS(e.msg, "mm from the axis");
+    CHECK_CONTAINS(e.msg, "raise dem.max_time");
+}
