@@ -34,73 +34,14 @@ static void help(FILE *out)
 typedef struct assessment {
     psd p;
     io_psd_extra extra;
-    psd_pm_options pm_opt;
-    psd_pm_result pm;
-    psd_kl_result kl;
-    psd_kezdi_result kz;
-    psd_sherard_result sh;
-    psd_burenkova_result bu;
-    psd_wanfell_result wf;
-    psd_istomina_result is;
-    int has_chexp;
-    double h_srt, h_asl, h_field, ch_exp;
-    int srt_at, asl_at;
-    int ch_rc;
-    char ch_msg[256];
+    psd_assessment r;
+    int srt_at, asl_at; /* the SFT steps read, 0 = the heights were given */
     double counts[PSD_MAX_FRACTIONS];
 } assessment;
 
 static const double kPercents[] = {10, 15, 20, 30, 50, 60, 85, 90};
 
-static int read_ch_exp(const io_doc *doc, const io_node *ch, assessment *a, core_errlist *errs)
-{
-    const io_node *srt = io_map_get(ch, "srt_heights"), *asl = io_map_get(ch, "asl_heights");
-    const io_node *hs = io_map_get(ch, "h_max_srt"), *ha = io_map_get(ch, "h_max_asl");
-    core_error e;
-    core_error_clear(&e);
-    a->srt_at = (int)io_num(io_map_get(ch, "srt_at"), 0);
-    a->asl_at = (int)io_num(io_map_get(ch, "asl_at"), 0);
-    if (hs) {
-        a->h_srt = hs->num;
-    } else if (srt && a->srt_at > 0 && (size_t)a->srt_at <= srt->count) {
-        a->h_srt = srt->items[a->srt_at - 1]->num;
-    } else {
-        core_error_set(&e, CORE_EINVAL,
-                       "give h_max_srt, or srt_heights with srt_at (the step F1..k at which the "
-                       "homogeneous skeleton reaches its height: the separation fraction)");
-        io_error_at(&e, doc, ch, "experimental_homogeneity");
-        core_errlist_push(errs, &e);
-        return CORE_EINVAL;
-    }
-    if (ha) {
-        a->h_asl = ha->num;
-    } else if (asl && a->asl_at > 0 && (size_t)a->asl_at <= asl->count) {
-        a->h_asl = asl->items[a->asl_at - 1]->num;
-    } else {
-        core_error_set(&e, CORE_EINVAL, "give h_max_asl, or asl_heights with asl_at");
-        io_error_at(&e, doc, ch, "experimental_homogeneity");
-        core_errlist_push(errs, &e);
-        return CORE_EINVAL;
-    }
-    const io_node *hf = io_map_get(ch, "h_field"), *vol = io_map_get(ch, "field_volume");
-    if (hf) {
-        a->h_field = hf->num;
-    } else if (vol) {
-        /* eq. 5.7 with V in cm^3 and D_max in cm. */
-        a->h_field = psd_h_eq_field(vol->num, psd_dmax(&a->p) / 10.0);
-    } else {
-        core_error_set(&e, CORE_EINVAL, "give h_field or field_volume");
-        io_error_at(&e, doc, ch, "experimental_homogeneity");
-        core_errlist_push(errs, &e);
-        return CORE_EINVAL;
-    }
-    a->has_chexp = 1;
-    core_error_clear(&e);
-    a->ch_rc = psd_ch_exp(a->h_asl, a->h_srt, a->h_field, &a->ch_exp, &e);
-    snprintf(a->ch_msg, sizeof a->ch_msg, "%s", e.msg);
-    return CORE_OK;
-}
-
+/* separation: from the command line, 0 = not given. */
 static int assess(const char *file, double separation, assessment *a, core_errlist *errs)
 {
     io_doc *doc = NULL;
@@ -111,7 +52,6 @@ static int assess(const char *file, double separation, assessment *a, core_errli
         return rc;
     io_node *root = io_doc_root(doc);
     const io_node *psd_node = kind == IO_DOC_JOB ? io_map_get(root, "psd") : root;
-    psd_pm_options opt = PSD_PM_OPTIONS_INIT;
     if (!psd_node) {
         core_error e;
         core_error_clear(&e);
@@ -124,29 +64,18 @@ static int assess(const char *file, double separation, assessment *a, core_errli
     rc = io_psd_read(doc, psd_node, kind == IO_DOC_JOB ? "psd" : "", &a->p, &a->extra, errs);
     if (rc)
         goto out;
-    if (kind == IO_DOC_JOB) {
-        const io_node *pm = io_path_get(root, "criteria.packing_model");
-        opt.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), opt.rev_width_dmax);
-        opt.rows = io_num(io_map_get(pm, "rows"), opt.rows);
-        opt.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
-        const io_node *ch = io_map_get(root, "experimental_homogeneity");
-        if (ch && (rc = read_ch_exp(doc, ch, a, errs)))
-            goto out;
-    }
-    opt.separation_mm = separation > 0 ? separation : a->extra.separation_mm;
-    a->pm_opt = opt;
+    psd_assess_options opt;
+    if ((rc = io_assess_options_read(doc, kind == IO_DOC_JOB ? root : NULL, &a->p, &opt, errs)))
+        goto out;
+    opt.pm.separation_mm = separation > 0 ? separation : a->extra.separation_mm;
+    a->srt_at = opt.has_ch_exp ? opt.ch.srt_at : 0;
+    a->asl_at = opt.has_ch_exp ? opt.ch.asl_at : 0;
     core_error e;
     core_error_clear(&e);
-    if ((rc = psd_packing_model(&a->p, &opt, &a->pm, &e))) {
+    if ((rc = psd_assess(&a->p, &opt, &a->r, &e))) {
         core_errlist_push(errs, &e);
         goto out;
     }
-    psd_kenney_lau(&a->p, &a->kl);
-    psd_kezdi(&a->p, &a->kz);
-    psd_sherard(&a->p, 1.0, &a->sh);
-    psd_burenkova(&a->p, &a->bu);
-    psd_wan_fell(&a->p, &a->wf);
-    psd_istomina(&a->p, &a->is);
     if (a->extra.total_mass_kg > 0)
         psd_expected_counts(&a->p, a->extra.total_mass_kg, a->counts);
 out:
@@ -169,7 +98,7 @@ static void list_flags(FILE *out, const psd *p, const int *flags)
 static void print_text(FILE *out, const char *file, const assessment *a)
 {
     const psd *p = &a->p;
-    const psd_pm_result *r = &a->pm;
+    const psd_pm_result *r = &a->r.pm;
     fprintf(out, "soil: %s (%s), %zu fractions, D_max %g mm, D_min %g mm, density %g kg/m3\n",
             p->name[0] ? p->name : "(unnamed)",
             a->extra.source_file[0] ? a->extra.source_file : file, p->n, psd_dmax(p), psd_dmin(p),
@@ -184,7 +113,7 @@ static void print_text(FILE *out, const char *file, const assessment *a)
             psd_cc(p));
 
     fprintf(out, "Packing-model criterion (thesis 6.3): W = %g x D_F1 = %g mm, R_A = %g D_Fi W\n",
-            a->pm_opt.rev_width_dmax, r->width, a->pm_opt.rows);
+            a->r.pm_opt.rev_width_dmax, r->width, a->r.pm_opt.rows);
     fprintf(out, "  %-5s %8s %8s %10s %8s %8s %8s  %s\n", "Fi", "D_Fi", "3xD_Fi", "R_A", "f(R_A)",
             "PDF", "dR_A", a->extra.total_mass_kg > 0 ? "expected particles" : "");
     fprintf(out, "  %-5s %8s %8s %10s %8s %8s %8s\n", "[-]", "[mm]", "[mm]", "[mm2]", "[%]", "[%]",
@@ -227,31 +156,34 @@ static void print_text(FILE *out, const char *file, const assessment *a)
         fprintf(out, " (finer than D_s = %g mm)", r->separation_mm);
     fprintf(out, "\n\nGeometric criteria (the columns of thesis Table 1.1)\n");
     fprintf(out, "  %-16s %-3s %s\n", "criterion", "", "numbers behind the verdict");
-    fprintf(out, "  %-16s %-3s min H/F = %.3g at F = %.3g %% (D = %.3g mm), F <= %g %%; S >= 1.3, U < 1.0\n",
-            "Kenney & Lau", psd_verdict_letter(a->kl.verdict), a->kl.min_hf, a->kl.at_f, a->kl.at_d,
-            a->kl.f_max);
+    fprintf(
+        out,
+        "  %-16s %-3s min H/F = %.3g at F = %.3g %% (D = %.3g mm), F <= %g %%; S >= 1.3, U < 1.0\n",
+        "Kenney & Lau", psd_verdict_letter(a->r.kl.verdict), a->r.kl.min_hf, a->r.kl.at_f,
+        a->r.kl.at_d, a->r.kl.f_max);
     fprintf(out, "  %-16s %-3s max D15c/D85f = %.3g at split %.3g mm (%.3g %% passing); S <= 4\n",
-            "Kezdi", psd_verdict_letter(a->kz.verdict), a->kz.max_ratio, a->kz.at_d, a->kz.at_p);
+            "Kezdi", psd_verdict_letter(a->r.kz.verdict), a->r.kz.max_ratio, a->r.kz.at_d,
+            a->r.kz.at_p);
     fprintf(out, "  %-16s %-3s D15c/D85f = %.3g split at %g mm (%.3g %% passing); S <= 4, U > 5\n",
-            "Sherard", psd_verdict_letter(a->sh.verdict), a->sh.ratio, a->sh.split_mm,
-            a->sh.passing);
+            "Sherard", psd_verdict_letter(a->r.sh.verdict), a->r.sh.ratio, a->r.sh.split_mm,
+            a->r.sh.passing);
     fprintf(out, "  %-16s %-3s h' = D90/D60 = %.3g, h'' = D90/D15 = %.3g; S for %.3g < h' < %.3g\n",
-            "Burenkova", psd_verdict_letter(a->bu.verdict), a->bu.h1, a->bu.h2, a->bu.lower,
-            a->bu.upper);
+            "Burenkova", psd_verdict_letter(a->r.bu.verdict), a->r.bu.h1, a->r.bu.h2, a->r.bu.lower,
+            a->r.bu.upper);
     fprintf(out, "  %-16s %-3s P(unstable) = %.3g (Z = %.3g); S <= 0.25, U >= 0.75\n", "Wan & Fell",
-            psd_verdict_letter(a->wf.verdict), a->wf.probability, a->wf.z);
+            psd_verdict_letter(a->r.wf.verdict), a->r.wf.probability, a->r.wf.z);
     fprintf(out, "  %-16s %-3s C_U = %.3g; S <= 10, U > 20\n", "Istomina",
-            psd_verdict_letter(a->is.verdict), a->is.cu);
+            psd_verdict_letter(a->r.is.verdict), a->r.is.cu);
     fprintf(out, "  %-16s %-3s (above)\n", "packing model", psd_verdict_letter(r->verdict));
-    if (a->has_chexp) {
+    if (a->r.has_ch_exp) {
         fprintf(out, "\nExperimental homogeneity coefficient (eq. 5.6): ");
-        if (a->ch_rc)
-            fprintf(out, "undefined: %s\n", a->ch_msg);
+        if (a->r.ch_rc)
+            fprintf(out, "undefined: %s\n", a->r.ch_msg);
         else
-            fprintf(out, "C_H,Exp = %.1f %%\n", 100.0 * a->ch_exp);
-        fprintf(out, "  h_max,ASL = %g cm%s, h_max,SRT = %g cm%s, h_field = %.4g cm\n", a->h_asl,
-                a->asl_at ? " (ASL step read)" : "", a->h_srt, a->srt_at ? " (SRT step read)" : "",
-                a->h_field);
+            fprintf(out, "C_H,Exp = %.1f %%\n", 100.0 * a->r.ch_exp);
+        fprintf(out, "  h_max,ASL = %g cm%s, h_max,SRT = %g cm%s, h_field = %.4g cm\n",
+                a->r.h_max_asl, a->asl_at ? " (ASL step read)" : "", a->r.h_max_srt,
+                a->srt_at ? " (SRT step read)" : "", a->r.h_field);
     }
 }
 
@@ -275,7 +207,7 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     core_buf b;
     io_json j;
     const psd *p = &a->p;
-    const psd_pm_result *r = &a->pm;
+    const psd_pm_result *r = &a->r.pm;
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
@@ -360,7 +292,7 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_key(&j, "rev_width_mm");
     io_json_number(&j, r->width);
     io_json_key(&j, "rows");
-    io_json_number(&j, a->pm_opt.rows);
+    io_json_number(&j, a->r.pm_opt.rows);
     io_json_key(&j, "filter_ratio");
     io_json_number(&j, r->filter_ratio);
     io_json_key(&j, "sum_ra_mm2");
@@ -434,100 +366,100 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_begin_object(&j);
     io_json_key(&j, "kenney_lau");
     io_json_begin_object(&j);
-    json_verdict(&j, a->kl.verdict);
+    json_verdict(&j, a->r.kl.verdict);
     io_json_key(&j, "min_h_over_f");
-    io_json_number(&j, a->kl.min_hf);
+    io_json_number(&j, a->r.kl.min_hf);
     io_json_key(&j, "at_passing_percent");
-    io_json_number(&j, a->kl.at_f);
+    io_json_number(&j, a->r.kl.at_f);
     io_json_key(&j, "at_d_mm");
-    io_json_number(&j, a->kl.at_d);
+    io_json_number(&j, a->r.kl.at_d);
     io_json_key(&j, "f_max_percent");
-    io_json_number(&j, a->kl.f_max);
+    io_json_number(&j, a->r.kl.f_max);
     io_json_end_object(&j);
     io_json_key(&j, "kezdi");
     io_json_begin_object(&j);
-    json_verdict(&j, a->kz.verdict);
+    json_verdict(&j, a->r.kz.verdict);
     io_json_key(&j, "max_d15c_over_d85f");
-    io_json_number(&j, a->kz.max_ratio);
+    io_json_number(&j, a->r.kz.max_ratio);
     io_json_key(&j, "at_d_mm");
-    io_json_number(&j, a->kz.at_d);
+    io_json_number(&j, a->r.kz.at_d);
     io_json_key(&j, "at_passing_percent");
-    io_json_number(&j, a->kz.at_p);
+    io_json_number(&j, a->r.kz.at_p);
     io_json_end_object(&j);
     io_json_key(&j, "sherard");
     io_json_begin_object(&j);
-    json_verdict(&j, a->sh.verdict);
+    json_verdict(&j, a->r.sh.verdict);
     io_json_key(&j, "split_mm");
-    io_json_number(&j, a->sh.split_mm);
+    io_json_number(&j, a->r.sh.split_mm);
     io_json_key(&j, "passing_percent");
-    io_json_number(&j, a->sh.passing);
+    io_json_number(&j, a->r.sh.passing);
     io_json_key(&j, "d15c_over_d85f");
-    io_json_number(&j, a->sh.ratio);
+    io_json_number(&j, a->r.sh.ratio);
     io_json_end_object(&j);
     io_json_key(&j, "burenkova");
     io_json_begin_object(&j);
-    json_verdict(&j, a->bu.verdict);
+    json_verdict(&j, a->r.bu.verdict);
     io_json_key(&j, "d90_over_d60");
-    io_json_number(&j, a->bu.h1);
+    io_json_number(&j, a->r.bu.h1);
     io_json_key(&j, "d90_over_d15");
-    io_json_number(&j, a->bu.h2);
+    io_json_number(&j, a->r.bu.h2);
     io_json_key(&j, "lower");
-    io_json_number(&j, a->bu.lower);
+    io_json_number(&j, a->r.bu.lower);
     io_json_key(&j, "upper");
-    io_json_number(&j, a->bu.upper);
+    io_json_number(&j, a->r.bu.upper);
     io_json_end_object(&j);
     io_json_key(&j, "wan_fell");
     io_json_begin_object(&j);
-    json_verdict(&j, a->wf.verdict);
+    json_verdict(&j, a->r.wf.verdict);
     io_json_key(&j, "probability");
-    io_json_number(&j, a->wf.probability);
+    io_json_number(&j, a->r.wf.probability);
     io_json_key(&j, "z");
-    io_json_number(&j, a->wf.z);
+    io_json_number(&j, a->r.wf.z);
     io_json_end_object(&j);
     io_json_key(&j, "istomina");
     io_json_begin_object(&j);
-    json_verdict(&j, a->is.verdict);
+    json_verdict(&j, a->r.is.verdict);
     io_json_key(&j, "cu");
-    io_json_number(&j, a->is.cu);
+    io_json_number(&j, a->r.is.cu);
     io_json_end_object(&j);
     io_json_end_object(&j);
 
     io_json_key(&j, "table_1_1");
     io_json_begin_object(&j);
     io_json_key(&j, "sherard");
-    io_json_string(&j, psd_verdict_letter(a->sh.verdict));
+    io_json_string(&j, psd_verdict_letter(a->r.sh.verdict));
     io_json_key(&j, "kenney_lau");
-    io_json_string(&j, psd_verdict_letter(a->kl.verdict));
+    io_json_string(&j, psd_verdict_letter(a->r.kl.verdict));
     io_json_key(&j, "kezdi");
-    io_json_string(&j, psd_verdict_letter(a->kz.verdict));
+    io_json_string(&j, psd_verdict_letter(a->r.kz.verdict));
     io_json_key(&j, "burenkova");
-    io_json_string(&j, psd_verdict_letter(a->bu.verdict));
+    io_json_string(&j, psd_verdict_letter(a->r.bu.verdict));
     io_json_key(&j, "wan_fell");
-    io_json_string(&j, psd_verdict_letter(a->wf.verdict));
+    io_json_string(&j, psd_verdict_letter(a->r.wf.verdict));
     io_json_key(&j, "istomina");
-    io_json_string(&j, psd_verdict_letter(a->is.verdict));
+    io_json_string(&j, psd_verdict_letter(a->r.is.verdict));
     io_json_key(&j, "packing_model");
     io_json_string(&j, psd_verdict_letter(r->verdict));
     io_json_end_object(&j);
 
     io_json_key(&j, "experimental_homogeneity");
-    if (!a->has_chexp) {
+    if (!a->r.has_ch_exp) {
         io_json_null(&j);
     } else {
         io_json_begin_object(&j);
         io_json_key(&j, "h_max_asl");
-        io_json_number(&j, a->h_asl);
+        io_json_number(&j, a->r.h_max_asl);
         io_json_key(&j, "h_max_srt");
-        io_json_number(&j, a->h_srt);
+        io_json_number(&j, a->r.h_max_srt);
         io_json_key(&j, "h_field");
-        io_json_number(&j, a->h_field);
+        io_json_number(&j, a->r.h_field);
         io_json_key(&j, "ch_exp_percent");
-        if (a->ch_rc)
+        if (a->r.ch_rc)
             io_json_null(&j);
         else
-            io_json_number(&j, 100.0 * a->ch_exp);
+            io_json_number(&j, 100.0 * a->r.ch_exp);
         io_json_key(&j, "undefined_reason");
-        io_json_string(&j, a->ch_rc ? a->ch_msg : NULL);
+        io_json_string(&j, a->r.ch_rc ? a->r.ch_msg : NULL);
         io_json_end_object(&j);
     }
     io_json_end_object(&j);

@@ -193,6 +193,13 @@ typedef struct io_psd_extra {
 } io_psd_extra;
 int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *out,
                 io_psd_extra *extra, core_errlist *errs);
+/* The assessment options of a job (criteria.packing_model and
+ * experimental_homogeneity under root: a job document's root or a run's
+ * parameters; a soil document has neither) over PSD_ASSESS_OPTIONS_INIT,
+ * for psd_assess.  D_s (pm.separation_mm) is left to the caller.  Incomplete
+ * C_H,Exp inputs are errors located at the block; p is the psd assessed. */
+int io_assess_options_read(const io_doc *doc, const io_node *root, const psd *p,
+                           psd_assess_options *o, core_errlist *errs);
 
 /* ---- files ------------------------------------------------------------------- */
 

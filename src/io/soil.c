@@ -260,6 +260,63 @@ out:
     return rc;
 }
 
+static int read_heights(const io_doc *doc, const io_node *seq, const char *path, double *out,
+                        size_t *n, core_errlist *errs)
+{
+    *n = 0;
+    if (!seq)
+        return CORE_OK;
+    if (seq->count > PSD_MAX_FRACTIONS) {
+        push(errs, doc, seq, path, CORE_EINVAL, "at most %d heights (one per step F1..k)",
+             PSD_MAX_FRACTIONS);
+        return CORE_EINVAL;
+    }
+    for (size_t i = 0; i < seq->count; i++)
+        out[i] = io_num(seq->items[i], 0.0);
+    *n = seq->count;
+    return CORE_OK;
+}
+
+int io_assess_options_read(const io_doc *doc, const io_node *root, const psd *p,
+                           psd_assess_options *o, core_errlist *errs)
+{
+    psd_assess_options def = PSD_ASSESS_OPTIONS_INIT;
+    *o = def;
+    const io_node *pm = io_path_get(root, "criteria.packing_model");
+    o->pm.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), o->pm.rev_width_dmax);
+    o->pm.rows = io_num(io_map_get(pm, "rows"), o->pm.rows);
+    o->pm.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
+    const io_node *ch = io_map_get(root, "experimental_homogeneity");
+    if (!ch)
+        return CORE_OK;
+    psd_ch_exp_input *in = &o->ch;
+    in->h_max_srt = io_num(io_map_get(ch, "h_max_srt"), 0.0);
+    in->h_max_asl = io_num(io_map_get(ch, "h_max_asl"), 0.0);
+    in->h_field = io_num(io_map_get(ch, "h_field"), 0.0);
+    in->field_volume = io_num(io_map_get(ch, "field_volume"), 0.0);
+    in->srt_at = (int)io_num(io_map_get(ch, "srt_at"), 0);
+    in->asl_at = (int)io_num(io_map_get(ch, "asl_at"), 0);
+    int rc =
+        read_heights(doc, io_map_get(ch, "srt_heights"), "experimental_homogeneity.srt_heights",
+                     in->srt_heights, &in->n_srt, errs);
+    if (!rc)
+        rc =
+            read_heights(doc, io_map_get(ch, "asl_heights"), "experimental_homogeneity.asl_heights",
+                         in->asl_heights, &in->n_asl, errs);
+    if (rc)
+        return rc;
+    double ha, hs, hf;
+    core_error e;
+    core_error_clear(&e);
+    if ((rc = psd_ch_exp_heights(in, p, &ha, &hs, &hf, &e))) {
+        io_error_at(&e, doc, ch, "experimental_homogeneity");
+        core_errlist_push(errs, &e);
+        return rc;
+    }
+    o->has_ch_exp = 1;
+    return CORE_OK;
+}
+
 static io_doc_kind detect_kind(const io_node *root)
 {
     if (!root || root->kind != IO_MAP)

@@ -330,3 +330,61 @@ double psd_h_eq_field(double volume, double d_max)
     /* Thesis eq. 5.7: h_eq,field = 4 / (pi 5^2) * V_SFT / D_max^2. */
     return 4.0 / (M_PI * 25.0) * volume / (d_max * d_max);
 }
+
+int psd_ch_exp_heights(const psd_ch_exp_input *in, const psd *p, double *h_max_asl,
+                       double *h_max_srt, double *h_field, core_error *err)
+{
+    /* h_max,SRT and h_max,S,ASL are read at a step of the SFT, not as the
+     * column maxima (Table 5.3: SRT at F1..4, ALS at F1..5; docs/criteria.md). */
+    if (in->h_max_srt > 0.0)
+        *h_max_srt = in->h_max_srt;
+    else if (in->srt_at > 0 && (size_t)in->srt_at <= in->n_srt)
+        *h_max_srt = in->srt_heights[in->srt_at - 1];
+    else
+        return core_error_set(err, CORE_EINVAL,
+                              "give h_max_srt, or srt_heights with srt_at (the step F1..k at "
+                              "which the homogeneous skeleton reaches its height: the separation "
+                              "fraction)");
+    if (in->h_max_asl > 0.0)
+        *h_max_asl = in->h_max_asl;
+    else if (in->asl_at > 0 && (size_t)in->asl_at <= in->n_asl)
+        *h_max_asl = in->asl_heights[in->asl_at - 1];
+    else
+        return core_error_set(err, CORE_EINVAL, "give h_max_asl, or asl_heights with asl_at");
+    if (in->h_field > 0.0)
+        *h_field = in->h_field;
+    else if (in->field_volume > 0.0)
+        *h_field = psd_h_eq_field(in->field_volume, psd_dmax(p) / 10.0); /* V cm^3, D_max cm */
+    else
+        return core_error_set(err, CORE_EINVAL, "give h_field or field_volume");
+    return CORE_OK;
+}
+
+int psd_assess(const psd *p, const psd_assess_options *opt, psd_assessment *a, core_error *err)
+{
+    psd_assess_options def = PSD_ASSESS_OPTIONS_INIT;
+    if (!opt)
+        opt = &def;
+    memset(a, 0, sizeof *a);
+    a->pm_opt = opt->pm;
+    int rc = psd_packing_model(p, &opt->pm, &a->pm, err);
+    if (rc)
+        return rc;
+    psd_kenney_lau(p, &a->kl);
+    psd_kezdi(p, &a->kz);
+    psd_sherard(p, opt->sherard_split_mm, &a->sh);
+    psd_burenkova(p, &a->bu);
+    psd_wan_fell(p, &a->wf);
+    psd_istomina(p, &a->is);
+    if (opt->has_ch_exp) {
+        if ((rc = psd_ch_exp_heights(&opt->ch, p, &a->h_max_asl, &a->h_max_srt, &a->h_field, err)))
+            return rc;
+        core_error e;
+        core_error_clear(&e);
+        a->has_ch_exp = 1;
+        a->ch_rc = psd_ch_exp(a->h_max_asl, a->h_max_srt, a->h_field, &a->ch_exp, &e);
+        if (a->ch_rc)
+            snprintf(a->ch_msg, sizeof a->ch_msg, "%s", e.msg);
+    }
+    return CORE_OK;
+}

@@ -129,10 +129,11 @@ const char *psd_verdict_letter(psd_verdict v); /* "S", "M", "U", "-" (Table 1.1)
 typedef struct psd_pm_options {
     double rev_width_dmax;  /* W = rev_width_dmax * D_max (5) */
     double rows;            /* R_A,i = rows * D_Fi * W (3) */
-    double filter_ratio;    /* coarse/fine ratio limit 1/(2/sqrt(3) - 1) = 6.464 */
+    double filter_ratio;    /* coarse/fine ratio limit 1/(2/sqrt(3) - 1) = 6.464 (0: that) */
     double separation_mm;   /* D_s when known (e.g. from an SFT), 0 = unknown */
 } psd_pm_options;
-#define PSD_PM_OPTIONS_INIT {5.0, 3.0, 0.0, 0.0}
+#define PSD_PM_OPTIONS_INIT                                                                        \
+    {.rev_width_dmax = 5.0, .rows = 3.0, .filter_ratio = 0.0, .separation_mm = 0.0}
 /* 1 / (2/sqrt(3) - 1): the largest sphere that passes the constriction of
  * three touching equal circles has diameter (2/sqrt(3) - 1) D. */
 double psd_filter_ratio(void);
@@ -236,5 +237,53 @@ int psd_ch_exp(double h_max_asl, double h_max_srt, double h_field, double *ch, c
  * height of volume V in a cylinder of diameter 5 D_max (units: V in L^3,
  * D_max in L, h in L). */
 double psd_h_eq_field(double volume, double d_max);
+
+/* What a job gives for C_H,Exp (heights in cm, volume in cm^3; 0 = not
+ * given): h_max,SRT directly or the SRT column with the step F1..k at which
+ * it is read, the same for ALS, and h_field directly or the field volume. */
+typedef struct psd_ch_exp_input {
+    double h_max_srt, h_max_asl, h_field, field_volume;
+    double srt_heights[PSD_MAX_FRACTIONS], asl_heights[PSD_MAX_FRACTIONS];
+    size_t n_srt, n_asl;
+    int srt_at, asl_at; /* 1-based, 0 = not given */
+} psd_ch_exp_input;
+/* The three heights of eq. 5.6 from the input (h_field by eq. 5.7 with
+ * D_max of the psd in cm when only the volume is given).  CORE_EINVAL with a
+ * message naming what is missing. */
+int psd_ch_exp_heights(const psd_ch_exp_input *in, const psd *p, double *h_max_asl,
+                       double *h_max_srt, double *h_field, core_error *err);
+
+/* ---- the assessment of a soil: every criterion, once --------------------- */
+
+/* The options of `suffsim criteria` and of the criteria job type alike. */
+typedef struct psd_assess_options {
+    psd_pm_options pm;
+    double sherard_split_mm; /* 1 (thesis Table 1.3) */
+    int has_ch_exp;          /* ch holds a job's experimental_homogeneity */
+    psd_ch_exp_input ch;
+} psd_assess_options;
+#define PSD_ASSESS_OPTIONS_INIT {.pm = PSD_PM_OPTIONS_INIT, .sherard_split_mm = 1.0, .has_ch_exp = 0}
+
+typedef struct psd_assessment {
+    psd_pm_options pm_opt; /* as used */
+    psd_pm_result pm;
+    psd_kl_result kl;
+    psd_kezdi_result kz;
+    psd_sherard_result sh;
+    psd_burenkova_result bu;
+    psd_wanfell_result wf;
+    psd_istomina_result is;
+    int has_ch_exp;
+    double h_max_srt, h_max_asl, h_field; /* cm */
+    int ch_rc;                            /* CORE_OK, or CORE_EUNDEF (then ch_msg) */
+    double ch_exp;                        /* fraction */
+    char ch_msg[256];
+} psd_assessment;
+
+/* The packing model (section 6.3), the geometric criteria of Table 1.1 and,
+ * when asked, C_H,Exp (eqs. 5.6, 5.7) of p.  Fails (CORE_EINVAL) when the
+ * packing model cannot be evaluated or the C_H,Exp heights are incomplete;
+ * an undefined C_H,Exp (h_max,ASL = h_max,SRT) is a result (ch_rc). */
+int psd_assess(const psd *p, const psd_assess_options *opt, psd_assessment *a, core_error *err);
 
 #endif /* SUFFSIM_PSD_H */

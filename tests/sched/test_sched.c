@@ -7,6 +7,7 @@
 #include "io.h"
 #include "sched.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -265,6 +266,66 @@ TEST(synthetic_run_is_deterministic_and_writes_hdf5_and_result)
     CHECK_EQ_INT(a.particles, 50);
     sched_result_free(&a);
     sched_result_free(&b);
+    sched_plan_free(p);
+}
+
+static int metric(const sched_result *r, const char *name, double *v)
+{
+    for (size_t i = 0; i < r->nmetrics; i++)
+        if (strcmp(r->metrics[i].name, name) == 0) {
+            *v = r->metrics[i].value;
+            return 1;
+        }
+    return 0;
+}
+
+/* The criteria job is psd_assess, as `suffsim criteria` is: Sherard, and
+ * C_H,Exp from the SFT columns and a field volume (eqs. 5.6, 5.7), which the
+ * job used to skip. */
+TEST(criteria_job_records_sherard_and_ch_exp_from_sft_columns_and_volume)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "study: cols\ntype: criteria\npsd: {file: %s/jobs/soils/psd1.yaml}\n"
+             "experimental_homogeneity:\n"
+             "  srt_heights: [15.20, 19.70, 20.55, 21.70, 21.50, 21.90, 21.70]\n"
+             "  asl_heights: [15.20, 21.36, 22.28, 24.93, 25.10, 25.14, 26.7]\n"
+             "  srt_at: 4\n  asl_at: 5\n  field_volume: 2785.7\n",
+             th_source_dir());
+    sched_plan *p = load(write_job("cols.yaml", text));
+    if (!p)
+        return;
+    char dir[1024], res[1024];
+    snprintf(dir, sizeof dir, "%s/cols", th_tmp_dir());
+    core_error e;
+    core_error_clear(&e);
+    CHECK_EQ_INT(sched_run_one(p, 0, dir, &e), CORE_OK);
+    sched_run_path(dir, "cols", sched_plan_run_id(p, 0), ".result", res, sizeof res);
+    sched_result r;
+    CHECK_EQ_INT(sched_result_read(res, &r, &e), 0);
+    /* PSD1: D_max 25 mm = 2.5 cm; h_field = 4 V / (25 pi D_max^2), read
+     * heights 21.70 (SRT at F1..4) and 25.10 (ALS at F1..5). */
+    double h = 4.0 * 2785.7 / (25.0 * M_PI * 2.5 * 2.5), v = -1.0;
+    CHECK(metric(&r, "ch_exp", &v));
+    CHECK_NEAR(v, (25.10 - h) / (25.10 - 21.70), 1e-12);
+    CHECK(metric(&r, "sherard.verdict", &v));
+    CHECK_NEAR(v, PSD_UNSTABLE, 0); /* Table 1.1: PSD1 is U by Sherard */
+    char soil[1024];
+    snprintf(soil, sizeof soil, "%s/jobs/soils/psd1.yaml", th_source_dir());
+    io_doc *doc = NULL;
+    io_doc_kind kind;
+    core_errlist errs;
+    core_errlist_init(&errs);
+    CHECK_EQ_INT(io_load_document(soil, &doc, &kind, &errs), CORE_OK);
+    psd s;
+    psd_sherard_result sh;
+    CHECK_EQ_INT(io_psd_read(doc, io_doc_root(doc), "", &s, NULL, &errs), CORE_OK);
+    psd_sherard(&s, 1.0, &sh);
+    CHECK(metric(&r, "sherard.d15c_over_d85f", &v));
+    CHECK_NEAR(v, sh.ratio, 0);
+    io_doc_free(doc);
+    core_errlist_free(&errs);
+    sched_result_free(&r);
     sched_plan_free(p);
 }
 
