@@ -5,6 +5,7 @@
  * per fraction, plate history, final frame, and sections with C_H.
  */
 #include "job_dem.h"
+#include "job_extra.h"
 
 static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
@@ -23,8 +24,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return rc;
     }
     pack_pour_result r;
-    if ((rc = pack_pour(&p, mass, &o, &r, err)))
+    if ((rc = pack_pour(&p, mass, &o, &r, err))) {
+        jx_unstable_hint(&o, rc, err);
         goto out;
+    }
     jd_pour_metrics(sink, "", &p, &r);
     sched_sink_counts(sink, (long long)r.n, (long long)r.steps);
     if ((rc = jd_series_flush(ser, "")) || (rc = jd_frame(sink, &r.final, r.sim_time, r.steps)))

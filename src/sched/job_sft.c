@@ -7,6 +7,7 @@
  * the last step.
  */
 #include "job_dem.h"
+#include "job_extra.h"
 #include "sched_int.h"
 
 #include <math.h>
@@ -63,7 +64,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     }
     sft_ctx x = {ctx, sink, &p, ser, 0.5 * o.container_diameter, 0, err};
     pack_sft_result r;
-    rc = pack_sft(&p, mass, steps, &o, tol, on_step, &x, &r, err);
+    rc = jx_unstable_hint(&o, pack_sft(&p, mass, steps, &o, tol, on_step, &x, &r, err), err);
     jd_series_destroy(ser);
     if (rc)
         return rc;

@@ -20,6 +20,7 @@
  */
 #include "analysis.h"
 #include "job_dem.h"
+#include "job_extra.h"
 #include "sched_int.h"
 
 #include <stdio.h>
@@ -100,7 +101,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
     jd_series_monitor(ser, &o.pour.monitor);
     pack_layered_result r;
-    rc = pack_layered(&p, mass, &o, &r, err);
+    rc = jx_unstable_hint(&o.pour, pack_layered(&p, mass, &o, &r, err), err);
     if (!rc)
         rc = jd_series_flush(ser, "");
     jd_series_destroy(ser);

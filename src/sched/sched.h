@@ -199,7 +199,7 @@ typedef struct sched_summary {
     size_t merged;                    /* result files of an earlier session merged */
     size_t stale;                     /* done runs of another version (skipped or re-run) */
     int stopped;                      /* a stop was requested (SIGINT/SIGTERM) */
-    char first_error[512];            /* first line of the first failed or
+    char first_error[1400];           /* first line of the first failed or
                                          interrupted run's error ("" if none) */
 } sched_summary;
 

@@ -21,3 +21,7 @@ suffsim_add_test_file(test_bind test_bind.c LIBS suffsim_sched suffsim_io suffsi
                       LABELS sched)
 target_include_directories(test_bind PRIVATE ${CMAKE_SOURCE_DIR}/src/sched)
 suffsim_add_script_test(sched.checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint.sh LABELS sched TIMEOUT 600)
+# The job layer between the engine and the run: error hints, run progress.
+suffsim_add_test_file(test_joblayer test_joblayer.c LIBS suffsim_sched suffsim_io suffsim_pack suffsim_psd suffsim_core
+                      LABELS sched)
+target_include_directories(test_joblayer PRIVATE ${CMAKE_SOURCE_DIR}/src/sched)

@@ -220,3 +220,44 @@ TEST(writing_a_default_or_leaving_out_its_block_is_the_same_run)
     sched_plan_free(pb);
     sched_plan_free(pc);
 }
+
+/* Issue 16: the same for the other poured types and for a measure block
+ * written down to its sections: `measure: {}`, `measure: {sections: {}}`,
+ * `measure: {sections: {enabled: true}}` and no measure block are one run,
+ * with the sections on; switching them off is another run. */
+TEST(measure_written_or_left_out_is_one_run_for_every_poured_type)
+{
+    if (!schema())
+        return;
+    static const char *const types[] = {"pa", "sft", "st"};
+    static const char *const same[] = {"", "measure: {}\n", "measure: {sections: {}}\n",
+                                       "measure: {sections: {enabled: true}}\n"};
+    for (size_t t = 0; t < sizeof types / sizeof *types; t++) {
+        char head[512], text[1024], first[SCHED_ID_LEN + 1] = "";
+        snprintf(head, sizeof head,
+                 "study: p\ntype: %s\npsd: {fractions: [{d: 5, mass: 60}, {d: 2, mass: 40}], "
+                 "total_mass: 0.1}\ncontainer: {diameter: 50}\n%s",
+                 types[t], strcmp(types[t], "st") == 0 ? "st: {case: ST-A1}\n" : "");
+        for (size_t k = 0; k < sizeof same / sizeof *same; k++) {
+            snprintf(text, sizeof text, "%s%s", head, same[k]);
+            sched_plan *p = plan_of(text);
+            if (!p)
+                continue;
+            const io_node *en = io_path_get(sched_plan_run_params(p, 0), "measure.sections.enabled");
+            CHECK_MSG(en && en->bval, "%s, '%s': sections not on", types[t], same[k]);
+            if (k == 0)
+                snprintf(first, sizeof first, "%s", sched_plan_run_id(p, 0));
+            else
+                CHECK_MSG(strcmp(first, sched_plan_run_id(p, 0)) == 0,
+                          "%s: '%s' changes the run id", types[t], same[k]);
+            sched_plan_free(p);
+        }
+        snprintf(text, sizeof text, "%smeasure: {sections: {enabled: false}}\n", head);
+        sched_plan *off = plan_of(text);
+        if (off) {
+            CHECK_MSG(strcmp(first, sched_plan_run_id(off, 0)) != 0,
+                      "%s: sections off is the same run", types[t]);
+            sched_plan_free(off);
+        }
+    }
+}
