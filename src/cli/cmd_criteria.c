@@ -20,12 +20,18 @@
 static void help(FILE *out)
 {
     fprintf(out,
-            "usage: suffsim criteria FILE [--json] [--separation MM]\n\n"
+            "usage: suffsim criteria FILE [--json] [--separation MM] [--washout-limit PCT]\n\n"
             "Assess the internal stability (suffusion) of a soil.  FILE is a soil file\n"
             "(jobs/soils/*.yaml) or a job file with a psd block.\n\n"
             "  --json           print one JSON object (docs/criteria-json.md) instead of tables\n"
             "  --separation MM  the separation point D_s (mm) if known; only fractions finer\n"
-            "                   than D_s are then called mobile\n\n"
+            "                   than D_s are then called mobile\n"
+            "  --washout-limit PCT\n"
+            "                   packing model: unstable only when the suffusive fractions are\n"
+            "                   more than PCT %% of the mass, marginal when they are less\n"
+            "                   (thesis 6.3: \"more than 3 %%\"); 0: unstable whenever a\n"
+            "                   fraction is suffusive.  Default: the job's\n"
+            "                   criteria.packing_model.washout_limit, else 3\n\n"
             "Criteria: the packing model (Salehi Sadaghiani 2016, sec. 6.3), Kenney & Lau\n"
             "(1985/86), Kezdi (1979), Sherard (1979), Burenkova (1993), Wan & Fell (2008),\n"
             "Istomina (1957).\n");
@@ -41,8 +47,9 @@ typedef struct assessment {
 
 static const double kPercents[] = {10, 15, 20, 30, 50, 60, 85, 90};
 
-/* separation: from the command line, 0 = not given. */
-static int assess(const char *file, double separation, assessment *a, core_errlist *errs)
+/* separation, washout: from the command line, < 0 = not given. */
+static int assess(const char *file, double separation, double washout, assessment *a,
+                  core_errlist *errs)
 {
     io_doc *doc = NULL;
     io_doc_kind kind;
@@ -68,6 +75,8 @@ static int assess(const char *file, double separation, assessment *a, core_errli
     if ((rc = io_assess_options_read(doc, kind == IO_DOC_JOB ? root : NULL, &a->p, &opt, errs)))
         goto out;
     opt.pm.separation_mm = separation > 0 ? separation : a->extra.separation_mm;
+    if (washout >= 0)
+        opt.pm.washout_limit = washout;
     a->srt_at = opt.has_ch_exp ? opt.ch.srt_at : 0;
     a->asl_at = opt.has_ch_exp ? opt.ch.asl_at : 0;
     core_error e;
@@ -143,14 +152,20 @@ static void print_text(FILE *out, const char *file, const assessment *a)
             fprintf(out, "%s %s..%s", k ? " |" : "", p->f[f0].name, p->f[f1].name);
     }
     fprintf(out, "%s\n", r->nareas ? "" : " none");
-    for (size_t k = 0; k + 1 < r->nareas; k++)
-        fprintf(out, "  D_%s / D_%s = %g / %g = %.2f %s %.2f: %s\n", p->f[r->area_last[k]].name,
-                p->f[r->area_first[k + 1]].name, p->f[r->area_last[k]].d_rep,
-                p->f[r->area_first[k + 1]].d_rep, r->ratio[k], r->ratio_ok[k] ? "<=" : ">",
-                r->filter_ratio, r->ratio_ok[k] ? "filter stable" : "not filter stable");
+    for (size_t k = 0; k + 1 < r->nareas; k++) {
+        /* each area against the nearest coarser one that is held */
+        const psd_fraction *c = &p->f[r->area_last[r->filter_area[k]]];
+        const psd_fraction *f = &p->f[r->area_first[k + 1]];
+        fprintf(out, "  D_%s / D_%s = %g / %g = %.2f %s %.2f: %s\n", c->name, f->name, c->d_rep,
+                f->d_rep, r->ratio[k], r->ratio_ok[k] ? "<=" : ">", r->filter_ratio,
+                r->ratio_ok[k] ? "filter stable" : "not filter stable");
+    }
     fprintf(out, "verdict: %s; suffusive: ", psd_verdict_name(r->verdict));
     list_flags(out, p, r->suffusive);
-    fprintf(out, " (%.4g %% of the mass); mobile: ", r->suffusive_mass);
+    fprintf(out, " (%.4g %% of the mass", r->suffusive_mass);
+    if (r->washout_limit > 0)
+        fprintf(out, "; unstable above %g %%", r->washout_limit);
+    fprintf(out, "); mobile: ");
     list_flags(out, p, r->mobile);
     if (r->separation_mm > 0)
         fprintf(out, " (finer than D_s = %g mm)", r->separation_mm);
@@ -338,7 +353,7 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     for (size_t k = 0; k + 1 < r->nareas; k++) {
         io_json_begin_object(&j);
         io_json_key(&j, "coarse");
-        io_json_string(&j, p->f[r->area_last[k]].name);
+        io_json_string(&j, p->f[r->area_last[r->filter_area[k]]].name);
         io_json_key(&j, "fine");
         io_json_string(&j, p->f[r->area_first[k + 1]].name);
         io_json_key(&j, "ratio");
@@ -353,6 +368,8 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     json_names(&j, p, r->suffusive);
     io_json_key(&j, "suffusive_mass_percent");
     io_json_number(&j, r->suffusive_mass);
+    io_json_key(&j, "washout_limit_percent");
+    io_json_number(&j, r->washout_limit);
     io_json_key(&j, "mobile");
     json_names(&j, p, r->mobile);
     io_json_key(&j, "separation_mm");
@@ -472,7 +489,7 @@ static int run(int argc, char **argv)
 {
     const char *file = NULL;
     int json = 0;
-    double separation = 0.0;
+    double separation = 0.0, washout = -1.0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--json") == 0) {
             json = 1;
@@ -484,6 +501,16 @@ static int run(int argc, char **argv)
             if (*end || !(separation > 0))
                 return cli_usage_error("criteria", "--separation: expected a positive number "
                                                    "of mm, found '%s'", argv[i]);
+        } else if (strcmp(argv[i], "--washout-limit") == 0) {
+            char *end;
+            if (i + 1 >= argc)
+                return cli_usage_error("criteria", "--washout-limit needs a percentage");
+            washout = strtod(argv[++i], &end);
+            if (end == argv[i] || *end || !(washout >= 0) || !isfinite(washout))
+                return cli_usage_error("criteria",
+                                       "--washout-limit: expected a percentage >= 0, "
+                                       "found '%s'",
+                                       argv[i]);
         } else if (argv[i][0] == '-' && argv[i][1]) {
             return cli_usage_error("criteria", "unknown option '%s'", argv[i]);
         } else if (file) {
@@ -500,7 +527,7 @@ static int run(int argc, char **argv)
     assessment *a = core_calloc(1, sizeof *a);
     if (!a)
         return CLI_EXIT_FAIL;
-    int rc = assess(file, separation, a, &errs);
+    int rc = assess(file, separation, washout, a, &errs);
     if (rc) {
         cli_print_errors(&errs);
         core_errlist_free(&errs);

@@ -286,6 +286,7 @@ int io_assess_options_read(const io_doc *doc, const io_node *root, const psd *p,
     o->pm.rev_width_dmax = io_num(io_map_get(pm, "rev_width_dmax"), o->pm.rev_width_dmax);
     o->pm.rows = io_num(io_map_get(pm, "rows"), o->pm.rows);
     o->pm.filter_ratio = io_num(io_map_get(pm, "filter_ratio"), 0.0);
+    o->pm.washout_limit = io_num(io_map_get(pm, "washout_limit"), o->pm.washout_limit);
     const io_node *ch = io_map_get(root, "experimental_homogeneity");
     if (!ch)
         return CORE_OK;

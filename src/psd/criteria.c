@@ -60,12 +60,17 @@ int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
                               mass);
     if (!(o.rev_width_dmax > 0.0) || !(o.rows > 0.0))
         return core_error_set(err, CORE_EINVAL, "REV width and rows must be positive");
+    if (!(o.washout_limit >= 0.0) || !isfinite(o.washout_limit))
+        return core_error_set(err, CORE_EINVAL,
+                              "the washout limit must be a percentage >= 0 (found %g)",
+                              o.washout_limit);
     r->n = p->n;
     /* D_max is D_F1, the representative diameter of the coarsest fraction
      * ("D_max ~ D_F1", section 6.3): W = 5 x 20 = 100 mm in Table 6.1. */
     r->d_max = p->f[0].d_rep;
     r->width = o.rev_width_dmax * r->d_max;
     r->filter_ratio = o.filter_ratio;
+    r->washout_limit = o.washout_limit;
     r->separation_mm = o.separation_mm;
     double sum_d = 0.0;
     for (size_t i = 0; i < p->n; i++)
@@ -94,25 +99,50 @@ int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
             i++;
         }
     }
-    /* Filter stability between neighbouring positive areas (eq. 6.4): the
-     * finest fraction of the coarser area against the coarsest of the finer.
-     * PSD1: D_F1 / D_F6 = 20 / 0.75 = 26.7 > 6.46. */
+    /* Filter stability between positive areas (section 6.3, eqs. 6.1, 6.3,
+     * 6.4), coarsest first.  The ideal packing "is internally stable, if
+     * enough number (respectively mass) of each fraction F_i are available to
+     * filter the upcoming fraction F_i+1" (eq. 6.1), and a fraction that is
+     * not filtered "can be washed out" (PSD1: "F6, F7, F8 can be washed out
+     * through F1 so they are suffusiv particles").  A fraction that washes
+     * out is gone and filters nothing, so each positive area is checked
+     * against the nearest coarser area that is held, not against its
+     * neighbour: the finest fraction of that area against the coarsest of
+     * this one, coarse/fine <= 6.46.  PSD1: D_F1 / D_F6 = 20 / 0.75 = 26.7 >
+     * 6.46.  With areas F1 | F3 | F5 of D 20, 2, 0.5 mm, F3 fails against F1
+     * (10 > 6.46) and is washed out; F5 is then checked against F1, not F3:
+     * 40 > 6.46, suffusive too (though 2 / 0.5 = 4 would hold). */
     int unstable = 0;
+    size_t filter = 0; /* the area that filters the next: first the skeleton */
     for (size_t k = 0; k + 1 < r->nareas; k++) {
-        r->ratio[k] = p->f[r->area_last[k]].d_rep / p->f[r->area_first[k + 1]].d_rep;
+        r->filter_area[k] = filter;
+        r->ratio[k] = p->f[r->area_last[filter]].d_rep / p->f[r->area_first[k + 1]].d_rep;
         r->ratio_ok[k] = r->ratio[k] <= o.filter_ratio;
-        if (!r->ratio_ok[k]) {
+        if (r->ratio_ok[k]) {
+            filter = k + 1; /* held: it filters the finer areas */
+        } else {
             unstable = 1;
-            /* The finer area is not filtered by the coarser one: it can be
-             * washed out through it (suffusive). */
             for (size_t i = r->area_first[k + 1]; i <= r->area_last[k + 1]; i++)
                 r->suffusive[i] = 1;
         }
     }
-    r->verdict = unstable ? PSD_UNSTABLE : PSD_STABLE;
     for (size_t i = 0; i < p->n; i++)
         if (r->suffusive[i])
             r->suffusive_mass += r->pdf[i];
+    /* "The mass of the washout is more than 3 %. Therefore PSD1 is internally
+     * Unstable (U)" (section 6.3, after eq. 6.4): suffsim reads the sentence
+     * as a condition of the U verdict, with "more than" strict.  A soil whose
+     * filter check fails but whose suffusive mass is at most the limit is
+     * neither stable (a check failed: "Otherwise, the PSD is internally
+     * unstable") nor unstable by that sentence: marginal.  The thesis's
+     * soils are far above it (PSD1 15.1 %, Table 6.5 18.5 %).  A limit of 0
+     * is the filter rule alone. */
+    if (!unstable)
+        r->verdict = PSD_STABLE;
+    else if (o.washout_limit > 0.0 && !(r->suffusive_mass > o.washout_limit))
+        r->verdict = PSD_MARGINAL;
+    else
+        r->verdict = PSD_UNSTABLE;
     /* Mobile: finer than the skeleton (the coarsest positive area), unable to
      * fill their reserved areas (Delta R_A < 0), and not suffusive; when D_s
      * is known, only fractions finer than D_s ("the particles which are

@@ -131,9 +131,16 @@ typedef struct psd_pm_options {
     double rows;            /* R_A,i = rows * D_Fi * W (3) */
     double filter_ratio;    /* coarse/fine ratio limit 1/(2/sqrt(3) - 1) = 6.464 (0: that) */
     double separation_mm;   /* D_s when known (e.g. from an SFT), 0 = unknown */
+    /* "The mass of the washout is more than 3 %. Therefore PSD1 is internally
+     * Unstable" (section 6.3): a soil with suffusive fractions is unstable
+     * when their mass exceeds washout_limit (%), marginal when it does not;
+     * 0 = no threshold (any suffusive fraction makes it unstable). */
+    double washout_limit;
 } psd_pm_options;
+#define PSD_PM_WASHOUT_LIMIT 3.0
 #define PSD_PM_OPTIONS_INIT                                                                        \
-    {.rev_width_dmax = 5.0, .rows = 3.0, .filter_ratio = 0.0, .separation_mm = 0.0}
+    {.rev_width_dmax = 5.0, .rows = 3.0, .filter_ratio = 0.0, .separation_mm = 0.0,               \
+     .washout_limit = PSD_PM_WASHOUT_LIMIT}
 /* 1 / (2/sqrt(3) - 1): the largest sphere that passes the constriction of
  * three touching equal circles has diameter (2/sqrt(3) - 1) D. */
 double psd_filter_ratio(void);
@@ -153,11 +160,15 @@ typedef struct psd_pm_result {
     size_t nareas;                      /* positive areas: runs of dra > 0 */
     size_t area_first[PSD_PM_MAX_AREAS];
     size_t area_last[PSD_PM_MAX_AREAS];
-    /* ratio[k] = D of the finest fraction of area k / D of the coarsest of
-     * area k+1, and whether it is filter stable (ratio <= filter_ratio). */
+    /* The filter check of area k+1: filter_area[k] is the area it is checked
+     * against (the nearest coarser area that is not washed out itself),
+     * ratio[k] = D of the finest fraction of that area / D of the coarsest of
+     * area k+1, ratio_ok[k] whether it is filter stable (ratio <= filter_ratio). */
+    size_t filter_area[PSD_PM_MAX_AREAS];
     double ratio[PSD_PM_MAX_AREAS];
     int ratio_ok[PSD_PM_MAX_AREAS];
     double filter_ratio;
+    double washout_limit;               /* %, the threshold used (0 = none) */
     psd_verdict verdict;
     int suffusive[PSD_MAX_FRACTIONS];   /* can be washed out */
     int mobile[PSD_MAX_FRACTIONS];      /* can move, but is held */

@@ -54,6 +54,54 @@ check_json "$SRC/jobs/soils/psd2.yaml" '
 assert j["psd"]["total_mass_kg"] == 5.405
 assert all(f["expected_count"] > 0 for f in j["psd"]["fractions"])
 '
+# The filter rule on a probe soil (D 20/10/2/1/0.5/0.3 mm): positive areas
+# F1 | F3 | F5..F6; F3 washes out through F1, so F5 is checked against F1
+# (20 / 0.5 = 40), not F3, and is suffusive too.
+cat > "$T/probe.yaml" <<'EOF2'
+name: probe
+density: 2650
+fractions:
+  - {name: F1, d: 20, mass: 62}
+  - {name: F2, d: 10, mass: 10}
+  - {name: F3, d: 2, mass: 12}
+  - {name: F4, d: 1, mass: 2}
+  - {name: F5, d: 0.5, mass: 10}
+  - {name: F6, d: 0.3, mass: 4}
+EOF2
+check_json "$T/probe.yaml" '
+pm = j["packing_model"]
+assert [a["first"] for a in pm["positive_areas"]] == ["F1", "F3", "F5"], pm["positive_areas"]
+r = pm["area_ratios"]
+assert (r[0]["coarse"], r[0]["fine"], r[0]["ratio"], r[0]["filter_stable"]) == ("F1", "F3", 10, False), r
+assert (r[1]["coarse"], r[1]["fine"], r[1]["ratio"], r[1]["filter_stable"]) == ("F1", "F5", 40, False), r
+assert pm["suffusive"] == ["F3", "F5", "F6"], pm["suffusive"]
+assert pm["verdict"] == "unstable"
+'
+run "$S" criteria "$T/probe.yaml"
+grep -q 'D_F1 / D_F5 = 20 / 0.5 = 40.00 > 6.46: not filter stable' "$T/out" || fail "probe ratio line"
+# The 3 % of section 6.3: PSD3's suffusive F6 is 2.3 % of the mass, so it is
+# marginal by default, unstable with the limit off (0) or below 2.3.
+check_json "$SRC/jobs/soils/psd3.yaml" '
+pm = j["packing_model"]
+assert pm["verdict"] == "marginal" and pm["suffusive"] == ["F6"], pm
+assert pm["washout_limit_percent"] == 3 and abs(pm["suffusive_mass_percent"] - 2.3) < 1e-9
+assert j["table_1_1"]["packing_model"] == "M"
+'
+run "$S" criteria --washout-limit 0 "$SRC/jobs/soils/psd3.yaml"
+expect_rc 0 "--washout-limit 0"
+grep -q 'verdict: unstable; suffusive: F6 (2.3 % of the mass)' "$T/out" || fail "limit 0: not unstable"
+printf 'study: w\ntype: criteria\npsd: {file: %s}\ncriteria: {packing_model: {washout_limit: 2}}\n' \
+    "$SRC/jobs/soils/psd3.yaml" > "$T/w.yaml"
+check_json "$T/w.yaml" '
+pm = j["packing_model"]
+assert pm["verdict"] == "unstable" and pm["washout_limit_percent"] == 2, pm
+'
+run "$S" criteria --json --washout-limit 5 "$T/w.yaml" # the command line wins over the job
+grep -q '"washout_limit_percent": 5' "$T/out" || fail "--washout-limit does not override the job"
+for bad in -1 abc ''; do
+    run "$S" criteria --washout-limit "$bad" "$SRC/jobs/soils/psd3.yaml"
+    expect_rc 2 "--washout-limit '$bad'"
+done
 # Stable: two runs give byte-identical JSON.
 "$S" criteria --json "$SRC/jobs/soils/psd1.yaml" > "$T/a.json"
 "$S" criteria --json "$SRC/jobs/soils/psd1.yaml" > "$T/b.json"

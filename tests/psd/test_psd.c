@@ -13,6 +13,7 @@
 #include "io.h"
 #include "psd.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 
 static psd load_soil(const char *name)
@@ -179,6 +180,112 @@ TEST(separation_point_limits_the_mobile_fractions)
     CHECK(psd_packing_model(&p, &o, &r, &e) == CORE_OK);
     for (int i = 0; i < 8; i++)
         CHECK_EQ_INT(r.mobile[i], i == 3 || i == 4);
+}
+
+/* ---- probe soils: the filter rule with three positive areas, the 3 % -------- */
+
+/* Six single-diameter fractions F1..F6 with the given D (mm) and shares (%). */
+static psd probe(const double d[6], const double mass[6])
+{
+    psd p;
+    psd_init(&p);
+    p.n = 6;
+    for (size_t i = 0; i < 6; i++) {
+        p.f[i] = (psd_fraction){"", d[i], d[i], d[i], mass[i], PSD_DRAW_RADIUS};
+        snprintf(p.f[i].name, sizeof p.f[i].name, "F%zu", i + 1);
+    }
+    return p;
+}
+
+static const double kProbeD[6] = {20, 10, 2, 1, 0.5, 0.3}; /* f(R_A) 59.2 29.6 5.9 3.0 1.5 0.9 */
+
+TEST(probe_a_washed_out_area_filters_nothing_so_the_next_finer_is_suffusive_too)
+{
+    /* Delta R_A + - + - + +: positive areas F1 | F3 | F5..F6.  F3 fails
+     * against F1 (20 / 2 = 10 > 6.46) and washes out; a fraction that washes
+     * out cannot filter, so F5 is checked against F1, not F3: 20 / 0.5 = 40
+     * > 6.46, suffusive (against F3 it would hold, 2 / 0.5 = 4). */
+    static const double m[6] = {62, 10, 12, 2, 10, 4};
+    psd p = probe(kProbeD, m);
+    psd_pm_result r = packing_model(&p);
+    CHECK_EQ_INT(r.nareas, 3);
+    CHECK_EQ_INT(r.area_first[1], 2);
+    CHECK_EQ_INT(r.area_last[1], 2);
+    CHECK_EQ_INT(r.area_first[2], 4);
+    CHECK_EQ_INT(r.area_last[2], 5);
+    CHECK_EQ_INT(r.filter_area[0], 0);
+    CHECK_NEAR(r.ratio[0], 10.0, 1e-12);
+    CHECK(!r.ratio_ok[0]);
+    CHECK_EQ_INT(r.filter_area[1], 0); /* F1, the area still held */
+    CHECK_NEAR(r.ratio[1], 40.0, 1e-12);
+    CHECK(!r.ratio_ok[1]);
+    static const int suffusive[6] = {0, 0, 1, 0, 1, 1}, mobile[6] = {0, 1, 0, 1, 0, 0};
+    for (int i = 0; i < 6; i++) {
+        CHECK_EQ_INT(r.suffusive[i], suffusive[i]);
+        CHECK_EQ_INT(r.mobile[i], mobile[i]);
+    }
+    CHECK_NEAR(r.suffusive_mass, 26.0, 1e-12);
+    CHECK_EQ_INT(r.verdict, PSD_UNSTABLE);
+}
+
+TEST(probe_a_held_area_filters_the_finer_ones)
+{
+    /* D 20/10/4/2/1/0.3, areas F1 | F3 | F5: F3 holds against F1 (20 / 4 =
+     * 5) and so filters F5 (4 / 1 = 4), which the skeleton alone would not
+     * (20 / 1 = 20): stable. */
+    static const double d[6] = {20, 10, 4, 2, 1, 0.3}, m[6] = {60.5, 20, 12, 3, 4, 0.5};
+    psd p = probe(d, m);
+    psd_pm_result r = packing_model(&p);
+    CHECK_EQ_INT(r.nareas, 3);
+    CHECK_EQ_INT(r.filter_area[1], 1);
+    CHECK_NEAR(r.ratio[1], 4.0, 1e-12);
+    CHECK(r.ratio_ok[0] && r.ratio_ok[1]);
+    CHECK_EQ_INT(r.verdict, PSD_STABLE);
+    CHECK_NEAR(r.suffusive_mass, 0.0, 0);
+}
+
+static psd_verdict pm_verdict(const psd *p, double washout_limit, double *mass)
+{
+    psd_pm_result r;
+    psd_pm_options o = PSD_PM_OPTIONS_INIT;
+    core_error e;
+    o.washout_limit = washout_limit;
+    CHECK(psd_packing_model(p, &o, &r, &e) == CORE_OK);
+    *mass = r.suffusive_mass;
+    CHECK_NEAR(r.washout_limit, washout_limit, 0);
+    return r.verdict;
+}
+
+TEST(probe_washout_of_at_most_3_percent_is_marginal_by_default_and_0_turns_the_limit_off)
+{
+    /* Areas F1 | F5; F5 fails against F1 (40 > 6.46) and is suffusive. */
+    static const double small[6] = {62, 29, 5, 2, 1.6, 0.4};
+    static const double three[6] = {62, 28, 5, 1.6, 3.0, 0.4};
+    psd a = probe(kProbeD, small), b = probe(kProbeD, three);
+    double mass;
+    psd_pm_options def = PSD_PM_OPTIONS_INIT;
+    CHECK_NEAR(def.washout_limit, 3.0, 0); /* the thesis's sentence applied by default */
+    CHECK_EQ_INT(pm_verdict(&a, 3.0, &mass), PSD_MARGINAL);
+    CHECK_NEAR(mass, 1.6, 1e-12);
+    CHECK_EQ_INT(pm_verdict(&a, 1.0, &mass), PSD_UNSTABLE);
+    CHECK_EQ_INT(pm_verdict(&a, 0.0, &mass), PSD_UNSTABLE); /* the filter rule alone */
+    /* "more than 3 %": exactly 3 % is not more */
+    CHECK_EQ_INT(pm_verdict(&b, 3.0, &mass), PSD_MARGINAL);
+    CHECK_NEAR(mass, 3.0, 0);
+    CHECK_EQ_INT(pm_verdict(&b, 2.99, &mass), PSD_UNSTABLE);
+    /* The thesis's soils are far above the limit: PSD1 (15.1 %) stays U. */
+    psd p1 = load_soil("psd1.yaml");
+    CHECK_EQ_INT(pm_verdict(&p1, 3.0, &mass), PSD_UNSTABLE);
+    CHECK_NEAR(mass, 15.1, 1e-9);
+    /* A stable soil stays stable whatever the limit. */
+    psd f = load_soil("fuller.yaml");
+    CHECK_EQ_INT(pm_verdict(&f, 50.0, &mass), PSD_STABLE);
+    psd_pm_result r;
+    psd_pm_options o = PSD_PM_OPTIONS_INIT;
+    core_error e;
+    o.washout_limit = -1.0;
+    CHECK_EQ_INT(psd_packing_model(&a, &o, &r, &e), CORE_EINVAL);
+    CHECK_CONTAINS(e.msg, "washout");
 }
 
 TEST(table_5_3_experimental_homogeneity_is_70_6_percent)

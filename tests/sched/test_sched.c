@@ -329,6 +329,40 @@ TEST(criteria_job_records_sherard_and_ch_exp_from_sft_columns_and_volume)
     sched_plan_free(p);
 }
 
+/* The job reads criteria.packing_model.washout_limit as the command does:
+ * PSD3's suffusive F6 is 2.3 % of the mass, marginal under the default 3 %,
+ * unstable with the limit off. */
+TEST(criteria_job_applies_the_washout_limit_of_the_job)
+{
+    static const char *limits[2] = {"", "criteria: {packing_model: {washout_limit: 0}}\n"};
+    static const double want[2] = {PSD_MARGINAL, PSD_UNSTABLE};
+    for (int k = 0; k < 2; k++) {
+        char text[1024], name[32], dir[1024], res[1024];
+        snprintf(text, sizeof text,
+                 "study: w%d\ntype: criteria\npsd: {file: %s/jobs/soils/psd3.yaml}\n%s", k,
+                 th_source_dir(), limits[k]);
+        snprintf(name, sizeof name, "w%d.yaml", k);
+        sched_plan *p = load(write_job(name, text));
+        if (!p)
+            return;
+        snprintf(dir, sizeof dir, "%s/w", th_tmp_dir());
+        core_error e;
+        core_error_clear(&e);
+        CHECK_EQ_INT(sched_run_one(p, 0, dir, &e), CORE_OK);
+        sched_run_path(dir, sched_plan_study(p), sched_plan_run_id(p, 0), ".result", res,
+                       sizeof res);
+        sched_result r;
+        double v = -1;
+        CHECK_EQ_INT(sched_result_read(res, &r, &e), 0);
+        CHECK(metric(&r, "packing_model.verdict", &v));
+        CHECK_NEAR(v, want[k], 0);
+        CHECK(metric(&r, "packing_model.suffusive_mass", &v));
+        CHECK_NEAR(v, 2.3, 1e-9);
+        sched_result_free(&r);
+        sched_plan_free(p);
+    }
+}
+
 TEST(criteria_job_records_packing_model_verdict_and_fraction_rows)
 {
     char buf[1024];
