@@ -21,6 +21,19 @@ struct io_store {
     int readonly;
 };
 
+/* The views that changed after version 1 (docs/database.md). */
+#define CELL_STATS_SELECT                                                                          \
+    "SELECT r.study, r.cell, m.name, m.unit, count(*) AS n, avg(m.value) AS mean,"                 \
+    "  CASE WHEN count(*) > 1 THEN sqrt(max(0.0, (sum(m.value * m.value)"                          \
+    "       - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) END AS sd,"               \
+    "  CASE WHEN count(*) > 1 AND avg(m.value) <> 0 THEN 100.0 * sqrt(max(0.0,"                    \
+    "       (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*))"                     \
+    "       / (count(*) - 1))) / abs(avg(m.value)) END AS cov,"                                    \
+    "  min(m.value) AS min, max(m.value) AS max"                                                   \
+    " FROM runs r JOIN metrics m ON m.run_id = r.id"                                               \
+    " WHERE r.status = 'done' GROUP BY r.study, r.cell, m.name"
+#define CH_SUMMARY_WHERE "name = 'ch' OR name LIKE 'ch.%' OR name LIKE 'ch_%'"
+
 static const char *const kMigrations[] = {
     /* 0 -> 1 */
     "CREATE TABLE studies ("
@@ -108,6 +121,22 @@ static const char *const kMigrations[] = {
     "CREATE VIEW study_status AS"
     "  SELECT study, status, count(*) AS runs, sum(wall_s) AS wall_s, sum(cpu_s) AS cpu_s"
     "  FROM runs GROUP BY study, status;",
+    /* 1 -> 2: cell_stats.cov in %, like every other COV (issue 16) */
+    "DROP VIEW ch_summary;"
+    "DROP VIEW cell_stats;"
+    "CREATE VIEW cell_stats AS " CELL_STATS_SELECT ";"
+    "CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE " CH_SUMMARY_WHERE ";",
+};
+
+/* A read-only open of an older database (an archive's study.db, say) sees
+ * the views as this version defines them: TEMP views of the same names,
+ * which the connection finds before the file's own (kTempViews[v]: what
+ * version v lacks; the file is not changed). */
+static const char *const kTempViews[] = {
+    NULL,
+    /* 1: cell_stats.cov was a fraction */
+    "CREATE TEMP VIEW cell_stats AS " CELL_STATS_SELECT ";"
+    "CREATE TEMP VIEW ch_summary AS SELECT * FROM temp.cell_stats WHERE " CH_SUMMARY_WHERE ";",
 };
 #define N_MIGRATIONS ((int)(sizeof kMigrations / sizeof *kMigrations))
 
@@ -220,13 +249,17 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
         int v;
         if ((rc = user_version(st, &v, err)))
             goto out_close;
-        if (v != IO_STORE_SCHEMA_VERSION) {
+        if (v < 1 || v > IO_STORE_SCHEMA_VERSION) {
             rc =
                 core_error_set(err, CORE_EINVAL, "%s: schema version %d, this suffsim reads %d%s",
                                path, v, IO_STORE_SCHEMA_VERSION,
                                v < IO_STORE_SCHEMA_VERSION ? " (a `suffsim run` migrates it)" : "");
             goto out_close;
         }
+        /* an older file: the views as this version defines them */
+        for (; v < IO_STORE_SCHEMA_VERSION; v++)
+            if (kTempViews[v] && (rc = exec(st, kTempViews[v], err)))
+                goto out_close;
     }
     *out = st;
     return CORE_OK;

@@ -56,5 +56,38 @@ expect_eq "$(q "SELECT count(*) FROM runs")" "$before" "runs after refused write
 "$S" query "SELEC nonsense" >/dev/null 2>err.txt
 expect_eq "$?" 2 "exit status of SQL that does not compile"
 grep -q "syntax error" err.txt || { cat err.txt; fail "no message for bad SQL"; }
-expect_eq "$(q "PRAGMA user_version")" 1 "schema version"
+expect_eq "$(q "PRAGMA user_version")" 2 "schema version"
+# cell_stats.cov is in %, like every other COV (schema version 2): 100 sd / |mean|
+"$S" query --json "SELECT * FROM cell_stats WHERE name = 'mean'" >cm.json || fail "cell_stats mean"
+$PY <<'PY' || fail "cell_stats.cov is not 100 sd / |mean|"
+import json
+rows = [r for r in json.load(open('cm.json')) if r['n'] > 1]
+assert rows, rows
+for r in rows:
+    assert abs(r['cov'] - 100 * r['sd'] / abs(r['mean'])) <= 1e-9 * r['cov'], r
+PY
+# A database of version 1 (an archive's study.db, say): read-only, it is read
+# with this version's views (cov in %) and left as it was; `suffsim run`
+# migrates it.
+cp results/suffsim.db v1.db
+$PY - v1.db <<'PY' || fail "making a version-1 database"
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+db.executescript("""
+DROP VIEW ch_summary; DROP VIEW cell_stats;
+CREATE VIEW cell_stats AS SELECT r.study, r.cell, m.name, m.unit, count(*) AS n, avg(m.value) AS mean,
+  CASE WHEN count(*) > 1 THEN sqrt(max(0.0, (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) END AS sd,
+  CASE WHEN count(*) > 1 AND avg(m.value) <> 0 THEN sqrt(max(0.0, (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) / abs(avg(m.value)) END AS cov,
+  min(m.value) AS min, max(m.value) AS max FROM runs r JOIN metrics m ON m.run_id = r.id WHERE r.status = 'done' GROUP BY r.study, r.cell, m.name;
+CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE name = 'ch' OR name LIKE 'ch.%' OR name LIKE 'ch_%';
+PRAGMA user_version = 1;""")
+db.commit()
+PY
+expect_eq "$(DB=v1.db q "PRAGMA user_version")" 1 "version-1 schema version"
+expect_eq "$(DB=v1.db q "SELECT round(cov, 9) FROM cell_stats WHERE name = 'mean' ORDER BY cov LIMIT 1")" \
+          "$(q "SELECT round(cov, 9) FROM cell_stats WHERE name = 'mean' ORDER BY cov LIMIT 1")" "version-1 cell_stats.cov"
+"$S" query --db v1.db --csv "SELECT count(*) FROM ch_summary" >/dev/null || fail "version-1 ch_summary"
+expect_eq "$(DB=v1.db q "PRAGMA user_version")" 1 "a read-only open changed the file"
+"$S" run job.yaml -j 2 --db v1.db --progress off >/dev/null 2>&1
+expect_eq "$(DB=v1.db q "PRAGMA user_version")" 2 "migrated schema version"
 echo ok
