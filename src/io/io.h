@@ -315,7 +315,12 @@ void io_store_rollback(io_store *st);
 /* A study: created or its job text and hash updated. */
 int io_store_study_put(io_store *st, const char *name, const char *job_path,
                        const char *job_text, const char *job_hash, core_error *err);
-/* A planned run: inserted as pending unless the id is already there. */
+/* Before the runs of the study's job are put: every run of the study loses
+ * its position in the sweep (runs.idx NULL), so that the runs the job no
+ * longer has (an earlier version's) are told from its own. */
+int io_store_study_unindex(io_store *st, const char *name, core_error *err);
+/* A planned run: inserted as pending unless the id is already there; its
+ * idx set either way. */
 typedef struct io_store_run {
     const char *id, *study, *job_type, *cell, *params_json;
     long long seed;

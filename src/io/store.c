@@ -345,11 +345,18 @@ int io_store_study_put(io_store *st, const char *name, const char *job_path, con
                     "sssss", name, job_path, job_text, job_hash, now);
 }
 
+int io_store_study_unindex(io_store *st, const char *name, core_error *err)
+{
+    return run_stmt(st, err, "recording the study", "UPDATE runs SET idx = NULL WHERE study = ?1",
+                    "s", name);
+}
+
 int io_store_run_put(io_store *st, const io_store_run *r, core_error *err)
 {
     return run_stmt(st, err, "recording a run",
                     "INSERT INTO runs(id, study, job_type, idx, cell, params, seed)"
-                    " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT(id) DO NOTHING",
+                    " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"
+                    " ON CONFLICT(id) DO UPDATE SET idx = excluded.idx",
                     "sssissi", r->id, r->study, r->job_type, (long long)r->idx, r->cell,
                     r->params_json, r->seed);
 }

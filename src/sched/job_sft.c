@@ -68,7 +68,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     jd_series_destroy(ser);
     if (rc)
         return rc;
-    long long particles = 0, nsteps = 0;
+    long long nsteps = 0;
     /* The laboratory's SFTs: sft.lab (several tests, with their densities)
      * or the older sft.measured_height_cm (one curve). */
     const io_node *lab = io_path_get(ctx->params, "sft.lab");
@@ -154,10 +154,11 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
             snprintf(name, sizeof name, "step%zu.porosity_error", s->k);
             sched_sink_metric(sink, name, s->porosity - nl, "1");
         }
-        particles += (long long)s->n;
         nsteps += (long long)s->steps;
     }
-    sched_sink_counts(sink, particles, nsteps);
+    /* runs.particles: the final packing's (the last step's) grains, as for
+     * every other job type; runs.steps: the engine's steps of all the pours */
+    sched_sink_counts(sink, r.nsteps ? (long long)r.step[r.nsteps - 1].n : 0, nsteps);
     if (n_all)
         sched_sink_metric(sink, "sft.height_error_rms", 100.0 * sqrt(sq_all / (double)n_all), "%");
     if (n_cal)

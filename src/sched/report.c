@@ -216,7 +216,7 @@ static int on_run(void *ctx, int ncol, const char *const *names, const io_value 
     rrun *u = &R->run[R->nrun];
     memset(u, 0, sizeof *u);
     snprintf(u->id, sizeof u->id, "%s", v[0].s ? v[0].s : "");
-    u->idx = (long)v[1].i;
+    u->idx = v[1].type == IO_VAL_NULL ? -1 : (long)v[1].i;
     snprintf(u->status, sizeof u->status, "%s", v[2].s ? v[2].s : "");
     u->wall_s = v[3].type == IO_VAL_NULL ? NAN : v[3].d;
     u->particles = v[4].type == IO_VAL_NULL ? -1 : v[4].i;
@@ -577,7 +577,8 @@ static int fig_ch_group(report *R, const char *group, int *header)
         "s.col = 'side_px' "
         "LEFT JOIN cells c ON c.run_id = a.run_id AND c.tbl = a.tbl AND c.row = a.row AND "
         "c.col = 'ch' AND c.text IS NULL "
-        "WHERE a.run_id = ?1 AND a.tbl = 'ch_sections' AND a.col = 'division' AND NOT EXISTS "
+        "WHERE a.run_id = ?1 AND a.tbl = 'ch_sections' AND a.col = 'division' AND a.value > 1 "
+        "AND NOT EXISTS "
         "(SELECT 1 FROM cells t WHERE t.run_id = a.run_id AND t.tbl = a.tbl AND t.row = a.row "
         "AND t.col = 'step') GROUP BY a.value ORDER BY a.value";
     char t1[512], t2[512];
@@ -626,8 +627,9 @@ static int fig_ch_group(report *R, const char *group, int *header)
         core_buf_puts(&R->html,
                       "<h2>Homogeneity</h2>\n<p>C_H of section images perpendicular to z (thesis "
                       "5.5, eq. 5.5), each image divided into j x j sub-images; the REV size is "
-                      "the sub-image side in D_max. The COV of C_H over the sections is classed "
-                      "after Table 5.1 (Phoon 2008).</p>\n");
+                      "the sub-image side in D_max (j = 1, the whole image, is left out: one "
+                      "sub-image is trivially homogeneous, C_H 100 %). The COV of C_H over the "
+                      "sections is classed after Table 5.1 (Phoon 2008).</p>\n");
     rc = rp_figure(R, pc, "ch-rev", "Mean C_H over the sections against the REV size.");
     pc = NULL;
     if (!rc)
@@ -1061,14 +1063,18 @@ static void table_runs(report *R)
     core_buf_puts(&R->html, "</tr>\n");
     for (size_t r = 0; r < R->nrun; r++) {
         const rrun *u = &R->run[r];
-        core_buf_printf(&R->html, "<tr><td>%ld</td><td><code>%s</code></td><td>", u->idx + 1,
-                        u->id);
+        if (u->idx >= 0)
+            core_buf_printf(&R->html, "<tr><td>%ld</td>", u->idx + 1);
+        else
+            core_buf_puts(&R->html, "<tr><td title=\"of an earlier version of the job file\">-</td>");
+        core_buf_printf(&R->html, "<td><code>%s</code></td><td>", u->id);
         rp_esc(&R->html, u->label);
         core_buf_printf(&R->html, "</td><td class=\"%s\">%s</td><td>", u->status, u->status);
         if (isfinite(u->wall_s))
             core_buf_printf(&R->html, "%.1f", u->wall_s);
         core_buf_puts(&R->html, "</td><td>");
-        if (u->particles >= 0)
+        /* a run that did not end done has no packing (its 0 is no count) */
+        if (u->particles >= 0 && strcmp(u->status, "done") == 0)
             core_buf_printf(&R->html, "%lld", u->particles);
         core_buf_puts(&R->html, "</td>");
         for (int k = 0; k < NKEY; k++) {
@@ -1088,6 +1094,53 @@ static void table_runs(report *R)
     }
     core_buf_puts(&R->html, "</table>\n");
     free(val);
+}
+
+/* The runs of earlier versions of the job file that did not end done: what
+ * they were and why they ended, apart from the job's own runs. */
+static void table_old(report *R)
+{
+    if (!R->nold)
+        return;
+    core_buf_printf(&R->html,
+                    "<h2>Runs of earlier versions of the job file</h2>\n<p>%zu run(s) of this "
+                    "study that its job file no longer has (its parameters were changed since) "
+                    "and that did not end done; they are in no figure or table above. "
+                    "<code>suffsim forget %s --failed</code> removes the failed ones.</p>\n"
+                    "<table><tr><th>run</th><th>status</th><th>parameters</th><th>error</th>"
+                    "</tr>\n",
+                    R->nold, R->opt->study);
+    for (size_t r = 0; r < R->nold; r++) {
+        const rrun *u = &R->old[r];
+        core_buf_printf(&R->html, "<tr><td><code>%s</code></td><td class=\"%s\">%s</td><td>",
+                        u->id, u->status, u->status);
+        rp_esc(&R->html, u->label);
+        core_buf_puts(&R->html, "</td><td style=\"text-align:left\">");
+        rp_esc(&R->html, u->error);
+        core_buf_puts(&R->html, "</td></tr>\n");
+    }
+    core_buf_puts(&R->html, "</table>\n");
+}
+
+/* Move the runs of earlier versions of the job that did not end done out
+ * of R->run into R->old. */
+static int split_old(report *R)
+{
+    size_t keep = 0;
+    for (size_t r = 0; r < R->nrun; r++) {
+        rrun *u = &R->run[r];
+        if (u->idx >= 0 || strcmp(u->status, "done") == 0) {
+            if (keep != r)
+                R->run[keep] = *u;
+            keep++;
+            continue;
+        }
+        if (core_grow((void **)&R->old, &R->capold, R->nold + 1, sizeof *R->old))
+            return core_error_set(R->err, CORE_ENOMEM, "out of memory");
+        R->old[R->nold++] = *u;
+    }
+    R->nrun = keep;
+    return CORE_OK;
 }
 
 static int on_status(void *ctx, int ncol, const char *const *names, const io_value *v)
@@ -1174,7 +1227,7 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
                              1, p, on_run, &R, err)))
         goto out;
     make_labels(&R);
-    if ((rc = sched_mkdirs(opt->out_dir, 0, err)))
+    if ((rc = split_old(&R)) || (rc = sched_mkdirs(opt->out_dir, 0, err)))
         goto out;
 
     core_buf_puts(&R.html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -1206,6 +1259,7 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
         (rc = fig_rev_map(&R)) || (rc = fig_ch(&R)) || (rc = fig_tradeoff(&R)) || (rc = table_st(&R)) || (rc = rp_sft_lab(&R)))
         goto out;
     table_runs(&R);
+    table_old(&R);
     core_buf_puts(&R.html, "<h2>Job file</h2>\n<pre>");
     if ((rc = io_store_query(R.st, "SELECT job_text FROM studies WHERE name = ?1", 1, p, on_text,
                              &R.html, err)))
@@ -1227,7 +1281,10 @@ int sched_report(const sched_report_options *opt, sched_report_summary *sum, cor
 out:
     for (size_t r = 0; r < R.nrun; r++)
         io_doc_free(R.run[r].doc);
+    for (size_t r = 0; r < R.nold; r++)
+        io_doc_free(R.old[r].doc);
     free(R.run);
+    core_free(R.old);
     core_buf_free(&R.html);
     io_store_close(R.st);
     return rc;

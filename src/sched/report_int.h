@@ -14,7 +14,7 @@
 
 typedef struct rrun {
     char id[SCHED_ID_LEN + 1];
-    long idx;
+    long idx; /* position in the job's sweep; -1: a run the job no longer has */
     char status[16];
     double wall_s;
     long long particles, steps;
@@ -41,6 +41,10 @@ typedef struct report {
     char written[100][64]; /* the chart files of this report (the first 100) */
     size_t nwritten;
     core_error *err;
+    /* the runs of earlier versions of the job file that did not end done
+     * (failed, interrupted, pending): listed apart, in nothing else */
+    rrun *old;
+    size_t nold, capold;
 } report;
 
 typedef struct rows {

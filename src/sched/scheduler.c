@@ -382,6 +382,9 @@ int sched_plan_record(io_store *st, const sched_plan *plan, core_error *err)
         return rc;
     rc = io_store_study_put(st, plan->study, plan->job_path ? plan->job_path : "",
                             plan->job_text ? plan->job_text : "", plan->job_hash, err);
+    /* the runs the job no longer has (an earlier version's) keep no idx */
+    if (!rc)
+        rc = io_store_study_unindex(st, plan->study, err);
     for (size_t i = 0; !rc && i < plan->n; i++) {
         const plan_run *r = &plan->runs[i];
         io_store_run run = {r->id,   plan->study,        r->type->name, r->cell,
