@@ -82,7 +82,7 @@ typedef struct dem_options {
                                  which has no such check, lets happen) */
     int energy_check;         /* steps between energy-growth checks, 0 = off (1000) */
     int allow_unsafe_dt;      /* accept a dt above the safe limit (for tests) */
-    const char *contact_law;  /* registry name, NULL = "hertz_history" */
+    const char *contact_law;  /* registry name (dem_contact_law_name), NULL = "hertz" */
     int periodic[3];          /* periodic axes */
     double box_lo[3], box_hi[3]; /* the periodic box (only the periodic axes are used) */
     int threads;              /* OpenMP threads, 0 = the OpenMP default */
@@ -160,6 +160,9 @@ typedef struct dem_insert_spec {
 
 int dem_world_create(dem_world **out, const dem_options *opt, core_error *err);
 void dem_world_destroy(dem_world *w);
+/* The registered contact laws by index, the default first, NULL past the
+ * last ("hertz", ...): what dem_options.contact_law accepts. */
+const char *dem_contact_law_name(size_t i);
 
 /* Materials get ids 0, 1, ... in the order added.  Pair properties default to
  * the mean of the two materials' e, mu and mu_r; dem_world_set_pair sets them. */

@@ -75,15 +75,23 @@ typedef struct dem_contact_out {
     double damp;         /* normal damping coefficient gamma_n >= 0, N s/m */
 } dem_contact_out;
 
-typedef void (*dem_contact_eval_fn)(const dem_contact_in *in, double hist[3], double rhist[3],
-                                    dem_contact_out *out);
 typedef struct dem_world dem_world;
+/* A contact law (contact_<name>.c defines `const dem_contact_law
+ * dem_law_<name>`; the registry is contact.c's list).  Its file defines the
+ * evaluation of one contact and includes forces_impl.h for `forces`. */
 typedef struct dem_contact_law {
-    const char *name;
-    dem_contact_eval_fn eval;                      /* one contact */
+    const char *name;                              /* the job file's dem.contact_law */
     int (*forces)(dem_world *w, core_error *err);  /* all forces of a step (forces_impl.h) */
+    /* the elastic energy of a contact's normal and tangential springs (no
+     * cohesion), J, for dem_world_get_energy and the energy check; meff and
+     * v_char (opt.v_impact) for laws whose stiffness depends on them */
+    double (*elastic)(const dem_pair_props *pp, double reff, double meff, double delta,
+                      const double hist[3], double v_char);
 } dem_contact_law;
+/* By name; NULL gives the default, "hertz".  NULL when unknown. */
 const dem_contact_law *dem_contact_law_find(const char *name);
+/* The registry's names, ", "-separated, for messages ("hertz, ..."). */
+const char *dem_contact_law_list(char *buf, size_t size);
 
 /* A wall type: gap and normal of a sphere against the wall. */
 typedef struct dem_wall_type {

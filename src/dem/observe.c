@@ -29,8 +29,8 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
         e->kinetic_rot += 0.5 * I * dem_dot(w->w[i], w->w[i]);
         e->potential -= w->m[i] * dem_dot(w->opt.gravity, w->x[i]);
     }
-    /* elastic: Hertz potential (8/15) Y* sqrt(R*) d^(5/2) and the tangential
-     * spring 1/2 k_t xi^2, k_t = 8 G* sqrt(R* d), from the current geometry */
+    /* elastic: the contact law's springs (Hertz: (8/15) Y* sqrt(R*) d^(5/2)
+     * and 1/2 k_t xi^2, k_t = 8 G* sqrt(R* d)), from the current geometry */
     for (size_t p = 0; p < w->npairs; p++) {
         if (!w->pcontact[p])
             continue;
@@ -42,8 +42,8 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
             continue;
         const dem_pair_props *pp = &w->pp[w->mat_of[i]][w->mat_of[j]];
         double reff = w->r[i] * w->r[j] / cut;
-        e->elastic += dem_hertz_energy(pp->Y, reff, delta) +
-                      4.0 * pp->G * sqrt(reff * delta) * dem_dot(w->hist[p], w->hist[p]) -
+        double meff = w->m[i] * w->m[j] / (w->m[i] + w->m[j]);
+        e->elastic += w->law->elastic(pp, reff, meff, delta, w->hist[p], w->opt.v_impact) -
                       cohesion_energy(pp, w->r[i], w->r[j], delta);
     }
     for (size_t i = 0; i < w->n; i++)
@@ -55,8 +55,7 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
                 continue;
             const dem_pair_props *pp = &w->pp[w->mat_of[i]][wl->spec.material];
             const double *h = w->whist[i * (size_t)w->wstride + k];
-            e->elastic += dem_hertz_energy(pp->Y, w->r[i], delta) +
-                          4.0 * pp->G * sqrt(w->r[i] * delta) * dem_dot(h, h) -
+            e->elastic += w->law->elastic(pp, w->r[i], w->m[i], delta, h, w->opt.v_impact) -
                           cohesion_energy(pp, w->r[i], 0.0, delta);
         }
     for (int k = 0; k < w->nwalls; k++)

@@ -17,9 +17,10 @@ int dem_world_create(dem_world **out, const dem_options *opt, core_error *err)
     if (!opt)
         opt = &def;
     const dem_contact_law *law = dem_contact_law_find(opt->contact_law);
+    char known[256];
     if (!law)
-        return core_error_set(err, CORE_EINVAL, "unknown contact law '%s' (known: hertz_history)",
-                              opt->contact_law);
+        return core_error_set(err, CORE_EINVAL, "unknown contact law '%s' (known: %s)",
+                              opt->contact_law, dem_contact_law_list(known, sizeof known));
     if (!(opt->dt_fraction > 0.0 && opt->dt_fraction <= 1.0))
         return core_error_set(err, CORE_EINVAL, "dt_fraction must be in (0, 1] (found %g)",
                               opt->dt_fraction);

@@ -68,9 +68,16 @@ TEST(unknown_names_and_bad_values_are_rejected)
     dem_world *w = NULL;
     core_error e;
     dem_options o = DEM_OPTIONS_INIT;
-    o.contact_law = "hooke";
+    o.contact_law = "walton_braun";
     CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_EINVAL);
-    CHECK_CONTAINS(e.msg, "hertz_history");
+    /* the "known:" list is the registry's */
+    CHECK_CONTAINS(e.msg, "(known: hertz");
+    for (size_t i = 0; dem_contact_law_name(i); i++)
+        CHECK_CONTAINS(e.msg, dem_contact_law_name(i));
+    /* the name saved states of earlier builds carry still loads */
+    o.contact_law = "hertz_history";
+    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_OK);
+    dem_world_destroy(w);
     w = world(NULL, NULL);
     dem_wall_spec ws = DEM_WALL_SPEC_INIT;
     ws.type = "sphere";
