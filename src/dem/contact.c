@@ -10,8 +10,10 @@
 #include <stdio.h>
 #include <string.h>
 
-/* The laws, the default first. */
-#define DEM_CONTACT_LAWS(X) X(hertz)
+/* The laws, the default first, one line each. */
+#define DEM_CONTACT_LAWS(X)                                                                        \
+    X(hertz)                                                                                       \
+    /* end of the list */
 
 #define DEM_LAW_DECLARE(name) extern const dem_contact_law dem_law_##name;
 DEM_CONTACT_LAWS(DEM_LAW_DECLARE)
