@@ -69,7 +69,7 @@ static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double 
             break;
         double fc = plate_sample(w, o, pid);
         double t = dem_world_get_time(w);
-        double v = pack_veq(w);
+        double v = pack_veq(w, o->settle_exclude);
         int within = fabs(fc / area - target) < tol;
         if (t - f->t0 >= o->settle_tmin && within && v < o->settle_speed) {
             *plate_stress = fc / area;
@@ -176,7 +176,7 @@ static int drive_plate(dem_world *w, const pack_pour_options *o, int pid, double
         if ((rc = pack_step_block(w, o, steps, err)))
             break;
         double fc = plate_sample(w, o, pid);
-        double t = dem_world_get_time(w), ve = pack_veq(w);
+        double t = dem_world_get_time(w), ve = pack_veq(w, o->settle_exclude);
         if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed) {
             *plate_stress = fc / area;
             break;

@@ -377,7 +377,7 @@ int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
         double v = pack_speed_max(c->w);
         if (v > c->stats->impact_speed_max)
             c->stats->impact_speed_max = v;
-        double t = dem_world_get_time(c->w), ve = pack_veq(c->w);
+        double t = dem_world_get_time(c->w), ve = pack_veq(c->w, o->settle_exclude);
         if (o->monitor.series)
             o->monitor.series(o->monitor.ctx, "v_eq", t, ve);
         if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed)

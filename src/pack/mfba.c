@@ -158,7 +158,7 @@ int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
         if ((rc = dem_world_step(w, every, err)))
             goto out;
         steps += every;
-        if (pack_veq(w) < o.settle_speed)
+        if (pack_veq(w, 0.0) < o.settle_speed)
             break;
     }
     res->pressure = mean_pressure(w);

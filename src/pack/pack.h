@@ -278,6 +278,8 @@ typedef struct pack_pour_options {
     double insertion_fraction;  /* solid fraction of an inserted cloud (cloud, tube) (0.3) */
     double settle_speed;        /* settled when v_eq = sqrt(2 KE / M) < this, m/s (1e-3) */
     double settle_tmin;         /* s, not before (0.3) */
+    double settle_exclude;      /* v_eq leaves out the most energetic grains holding at most this
+                                   fraction of the mass (0.001; 0: every grain) */
     uint64_t settle_every;      /* steps between checks (1000) */
     double max_time;            /* s of simulated time allowed per phase (30) */
     pack_deposition deposition;
@@ -300,7 +302,7 @@ typedef struct pack_pour_options {
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
     {.material = DEM_MATERIAL_INIT, .container_diameter = 0.1, .insertion_fraction = 0.3,         \
-     .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_every = 1000, .max_time = 30.0,            \
+     .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_exclude = 0.0, .settle_every = 1000, .max_time = 30.0,            \
      .deposition = PACK_DEPOSITION_INIT, .compaction = PACK_COMPACTION_INIT, .dt_fraction = 0.2,  \
      .overlap_limit = 0.4, .layers = 4, .annp_gap = 0.002, .seed = 1, .stream = 0, .threads = 0,  \
      .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0, .skin_steps = 0.0,               \

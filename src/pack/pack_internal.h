@@ -10,7 +10,9 @@
  * left out: the Hertz-Mindlin law has no twisting resistance, so a sphere
  * resting on a wall can spin about the contact normal for ever and keep a
  * packing from ever "settling" by the rotational part alone. */
-double pack_veq(const dem_world *w);
+/* sqrt(2 KE_trans / M), leaving out the most energetic grains that hold
+ * at most `exclude` of the mass (dem.settle_exclude; 0: every grain). */
+double pack_veq(const dem_world *w, double exclude);
 
 /* Non-zero when the monitor asks to stop. */
 int pack_stop_requested(const pack_monitor *m);

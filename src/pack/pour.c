@@ -117,7 +117,20 @@ static void series(const pack_monitor *m, const char *name, double t, double v)
         m->series(m->ctx, name, t, v);
 }
 
-double pack_veq(const dem_world *w)
+typedef struct ke_item {
+    double ke, m;
+    size_t i;
+} ke_item;
+
+static int cmp_ke_desc(const void *a, const void *b)
+{
+    const ke_item *x = a, *y = b;
+    if (x->ke != y->ke)
+        return x->ke > y->ke ? -1 : 1;
+    return x->i < y->i ? -1 : (x->i > y->i);
+}
+
+double pack_veq(const dem_world *w, double exclude)
 {
     dem_energy e;
     dem_particles p;
@@ -126,7 +139,34 @@ double pack_veq(const dem_world *w)
     double m = 0;
     for (size_t i = 0; i < p.n; i++)
         m += p.mass[i];
-    return m > 0 ? sqrt(2.0 * e.kinetic_trans / m) : 0.0;
+    if (!(m > 0))
+        return 0.0;
+    if (!(exclude > 0.0) || p.n < 2)
+        return sqrt(2.0 * e.kinetic_trans / m);
+    /* dem.settle_exclude: the most energetic grains that together hold at
+     * most this fraction of the mass are left out - a bead rolling round
+     * the wall or along the surface for ever (no rolling resistance) does
+     * not hold the whole bed unsettled */
+    ke_item *it = core_malloc(p.n * sizeof *it);
+    if (!it)
+        return sqrt(2.0 * e.kinetic_trans / m);
+    double ke = 0.0;
+    for (size_t i = 0; i < p.n; i++) {
+        const double *v = p.v[i];
+        it[i].ke = 0.5 * p.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        it[i].m = p.mass[i];
+        it[i].i = i;
+        ke += it[i].ke;
+    }
+    qsort(it, p.n, sizeof *it, cmp_ke_desc);
+    double left = exclude * m, mk = m;
+    for (size_t k = 0; k + 1 < p.n && it[k].m <= left; k++) {
+        left -= it[k].m;
+        mk -= it[k].m;
+        ke -= it[k].ke;
+    }
+    core_free(it);
+    return ke > 0.0 && mk > 0.0 ? sqrt(2.0 * ke / mk) : 0.0;
 }
 
 const char *pack_unsettled_why(const dem_world *w, double settle_speed, char *buf, size_t size)
@@ -281,7 +321,7 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
         if ((rc = pack_step_block(w, o, steps, err)))
             break;
         double t = dem_world_get_time(w);
-        double v = pack_veq(w);
+        double v = pack_veq(w, o->settle_exclude);
         series(&o->monitor, "v_eq", t, v);
         if (t - f->t0 >= o->settle_tmin && v < o->settle_speed)
             break;

@@ -40,6 +40,7 @@ static const jb_param kPourParams[] = {
     {"dem.insertion_fraction", JB_NUM, PO(insertion_fraction), 1, 0},
     {"dem.settle_speed", JB_NUM, PO(settle_speed), 1, 0},
     {"dem.settle_tmin", JB_NUM, PO(settle_tmin), 1, 0},
+    {"dem.settle_exclude", JB_NUM, PO(settle_exclude), 1, 0},
     {"dem.max_time", JB_NUM, PO(max_time), 1, 0},
     {"dem.dt_fraction", JB_NUM, PO(dt_fraction), 1, 0},
     {"dem.dt", JB_NUM, PO(dt), 1, JB_OPTIONAL},

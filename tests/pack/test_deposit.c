@@ -7,6 +7,7 @@
  */
 #include "harness.h"
 #include "pack.h"
+#include "pack_internal.h"
 
 #include <stdlib.h>
 
@@ -249,4 +250,31 @@ TEST(a_bed_that_does_not_settle_says_what_moves_and_which_knobs_help)
     CHECK_CONTAINS(e.msg, "the most energetic, grain ");
     CHECK_CONTAINS(e.msg, "mm from the axis");
     CHECK_CONTAINS(e.msg, "raise dem.max_time");
+}
+
+TEST(settling_leaves_out_a_bead_that_rolls_for_ever)
+{
+    /* 1000 equal grains at rest and one rolling at 0.5 m/s: v_eq over every
+     * grain is sqrt(0.25 / 1000) = 15.8 mm/s, far above the 1 mm/s test, yet
+     * the bed is at rest; leaving out 0.2 % of the mass leaves out the bead,
+     * 0.05 % (less than one grain) leaves it in */
+    dem_options o = DEM_OPTIONS_INIT;
+    dem_world *w;
+    core_error e;
+    core_error_clear(&e);
+    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_OK);
+    dem_material m = DEM_MATERIAL_INIT;
+    int mid;
+    CHECK_EQ_INT(dem_world_add_material(w, &m, &mid, &e), CORE_OK);
+    uint64_t id = 0;
+    for (int k = 0; k < 1000; k++) {
+        double x[3] = {0.01 * (k % 10), 0.01 * ((k / 10) % 10), 0.01 * (k / 100)};
+        CHECK_EQ_INT(dem_world_add_particle(w, x, 0.002, mid, 0, &id, &e), CORE_OK);
+    }
+    double v[3] = {0.5, 0, 0}, om[3] = {0, 0, 0};
+    CHECK_EQ_INT(dem_world_set_velocity(w, 137, v, om, &e), CORE_OK);
+    CHECK_NEAR(pack_veq(w, 0.0), sqrt(0.25 / 1000), 1e-12);
+    CHECK_NEAR(pack_veq(w, 0.0005), sqrt(0.25 / 1000), 1e-12);
+    CHECK_NEAR(pack_veq(w, 0.002), 0.0, 1e-15);
+    dem_world_destroy(w);
 }
