@@ -13,6 +13,7 @@
 /* The laws, the default first, one line each. */
 #define DEM_CONTACT_LAWS(X)                                                                        \
     X(hertz)                                                                                       \
+    X(hooke)                                                                                       \
     /* end of the list */
 
 #define DEM_LAW_DECLARE(name) extern const dem_contact_law dem_law_##name;
