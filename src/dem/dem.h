@@ -75,7 +75,8 @@ typedef struct dem_options {
                                  their two skins); 0 = one skin for all.  Not for periodic
                                  worlds */
     double skin_max;          /* the adaptive skin's cap, as a multiple of `skin` (8) */
-    double v_impact;          /* largest expected impact speed for the Hertz time, m/s (2) */
+    double v_impact;          /* largest expected impact speed for the Hertz time, m/s (2);
+                                 also the "hooke" law's characteristic velocity */
     double overlap_limit;     /* instability: overlap above this fraction of the smaller
                                  radius stops the run (0.4; at most 2: above 1 a small
                                  sphere may be pressed into a big one, as LIGGGHTS,
@@ -284,8 +285,9 @@ void dem_world_state_hash(const dem_world *w, char hex[65]);
 typedef struct dem_energy {
     double kinetic_trans, kinetic_rot; /* J */
     double potential;                  /* -sum m g.x, J */
-    double elastic;                    /* Hertz (8/15) Y* sqrt(R*) d^(5/2) + tangential springs
-                                          - the work of the SJKR cohesion, J */
+    double elastic;                    /* the contact law's springs (Hertz: (8/15) Y* sqrt(R*)
+                                          d^(5/2) + tangential) - the work of the SJKR
+                                          cohesion, J */
     double wall_work;                  /* work done on the particles by moving walls, J */
 } dem_energy;
 void dem_world_get_energy(const dem_world *w, dem_energy *e);

@@ -1,7 +1,8 @@
 /*
  * verify.c - the verification suite, part 1: its registry and the
  * particle-impact benchmarks (normal impact after Chung & Ooi 2011 tests 1
- * and 2, oblique impact after their tests 4 and 5).
+ * and 2, for the Hertz law and the linear spring-dashpot "hooke"; oblique
+ * impact after their tests 4 and 5).
  *
  * Theory.  The elastic (e = 1) Hertz contact lasts
  * t_c = 2.868 (m*^2 / (R* Y*^2 v))^(1/5) (Johnson 1985, sec. 11.4).  With
@@ -111,10 +112,13 @@ int dem_verify_emit_result(dem_verify_ctx *c, dem_verify_result *r)
     return c->sink ? c->sink(c->ctx, r) : 0;
 }
 
-/* A world with one material, no gravity, a small fraction of t_R. */
-static int impact_world(dem_world **w, double E, double e, double mu, double frac, core_error *err)
+/* A world with one material, no gravity, a small fraction of t_R; law NULL:
+ * the default contact law. */
+static int impact_world(dem_world **w, const char *law, double E, double e, double mu, double frac,
+                        core_error *err)
 {
     dem_options o = DEM_OPTIONS_INIT;
+    o.contact_law = law;
     o.gravity[2] = 0.0;
     o.dt_fraction = frac;
     o.energy_check = 0;
@@ -183,7 +187,7 @@ static int verify_impact(dem_verify_ctx *c, core_error *err)
     for (int wall = 0; wall <= 1; wall++)
         for (size_t k = 0; k < sizeof es / sizeof *es; k++) {
             dem_world *w = NULL;
-            if ((rc = impact_world(&w, 5e6, es[k], 0.0, 0.002, err)))
+            if ((rc = impact_world(&w, NULL, 5e6, es[k], 0.0, 0.002, err)))
                 goto out_one;
             double vrel;
             if (wall) {
@@ -255,7 +259,7 @@ static int verify_oblique(dem_verify_ctx *c, core_error *err)
         for (size_t k = 0; k < sizeof angles / sizeof *angles; k++) {
             dem_world *w = NULL;
             double vt = vn * tan(angles[k] * M_PI / 180.0);
-            if ((rc = impact_world(&w, 7e10, e, mu, 0.01, err)))
+            if ((rc = impact_world(&w, NULL, 7e10, e, mu, 0.01, err)))
                 goto out_one;
             if (wall) {
                 dem_wall_spec ws = DEM_WALL_SPEC_INIT;
@@ -317,6 +321,79 @@ static int verify_oblique(dem_verify_ctx *c, core_error *err)
     return CORE_OK;
 }
 
+/* ---- normal impact, linear spring-dashpot ("hooke") ------------------------- */
+
+/* The contact law "hooke" (contact_hooke.c) is a linear oscillator
+ * m* d'' + c d' + k d = 0 from d = 0, d' = v: the contact, which ends when
+ * the overlap does, lasts t_c = pi / sqrt(k/m* - (c/2m*)^2) and rebounds with
+ * exp(-(c/2m*) t_c), at any speed.  k and c as LIGGGHTS's
+ * normal_model_hooke.h makes them from the material and the characteristic
+ * velocity v_c: k = 16/15 sqrt(R*) Y* (15 m* v_c^2 / (16 sqrt(R*) Y*))^(1/5),
+ * c = sqrt(4 m* k ln^2 e / (ln^2 e + pi^2)). */
+static int verify_hooke(dem_verify_ctx *c, core_error *err)
+{
+    static const struct {
+        double e, v0;
+    } cases[] = {{1.0, 0.5}, {0.1, 0.5}, {0.3, 0.5}, {0.5, 0.5}, {0.9, 0.5}, {0.5, 2.0}};
+    const double r = 0.002;
+    int rc = CORE_OK;
+    for (int wall = 0; wall <= 1; wall++)
+        for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+            const double e = cases[k].e, v0 = cases[k].v0;
+            dem_world *w = NULL;
+            if ((rc = impact_world(&w, "hooke", 5e6, e, 0.0, 0.002, err)))
+                goto out_one;
+            if (wall) {
+                dem_wall_spec ws = DEM_WALL_SPEC_INIT;
+                double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
+                if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
+                    (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
+                    goto out_one;
+            } else {
+                double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
+                double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
+                if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
+                    (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
+                    goto out_one;
+            }
+            impact_out io;
+            if ((rc = impact_run(w, wall, r, &io, err)))
+                goto out_one;
+            const double Y = w->pp[0][0].Y, vc = w->opt.v_impact;
+            const double meff = wall ? w->m[0] : 0.5 * w->m[0], reff = wall ? r : 0.5 * r;
+            const double kn = (16.0 / 15.0) * sqrt(reff) * Y *
+                              pow(15.0 * meff * vc * vc / (16.0 * sqrt(reff) * Y), 0.2);
+            const double le2 = log(e) * log(e);
+            const double cn = sqrt(4.0 * meff * kn * le2 / (le2 + M_PI * M_PI));
+            const double half = cn / (2.0 * meff);
+            const double tc = M_PI / sqrt(kn / meff - half * half);
+            const double e_th = exp(-half * tc);
+            char name[64], note[160];
+            const char *kind = wall ? "wall" : "sphere";
+            const char *speed = v0 != 0.5 ? ".v2" : "";
+            snprintf(name, sizeof name, "hooke.%s.duration.e%g%s", kind, e, speed);
+            snprintf(note, sizeof note,
+                     "linear spring-dashpot: t_c = pi/sqrt(k/m* - (c/2m*)^2), k = %.4g N/m, "
+                     "v = %g m/s; dt = %.3g s",
+                     kn, wall ? v0 : 2 * v0, dem_world_get_dt(w));
+            if ((rc =
+                     dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note)))
+                goto out_one;
+            snprintf(name, sizeof name, "hooke.%s.restitution.e%g%s", kind, e, speed);
+            snprintf(note, sizeof note,
+                     "linear spring-dashpot: e = exp(-(c/2m*) t_c) (nominal e = %g)", e);
+            rc = dem_verify_emit(c, name, "restitution", io.vn_after / v0, e_th, 0.01, note);
+        out_one:
+            dem_world_destroy(w);
+            if (rc)
+                return rc;
+        }
+    return CORE_OK;
+}
+
 /* ---- registry ------------------------------------------------------------- */
 
 typedef struct verify_group {
@@ -324,13 +401,21 @@ typedef struct verify_group {
     int (*run)(dem_verify_ctx *c, core_error *err);
 } verify_group;
 
-static const verify_group kGroups[] = {
-    {"impact", verify_impact},     {"oblique", verify_oblique}, {"energy", dem_verify_energy},
-    {"column", dem_verify_column}, {"pour", dem_verify_pour},   {"extremes", dem_verify_extremes},
-};
+/* The groups in the order `suffsim verify` runs them. */
+#define VERIFY_GROUPS(X)                                                                           \
+    X(impact, verify_impact)                                                                       \
+    X(hooke, verify_hooke)                                                                         \
+    X(oblique, verify_oblique)                                                                     \
+    X(energy, dem_verify_energy)                                                                   \
+    X(column, dem_verify_column)                                                                   \
+    X(pour, dem_verify_pour)                                                                       \
+    X(extremes, dem_verify_extremes)                                                               \
+    /* end of the list */
 
-static const char *const kGroupNames[] = {"impact", "oblique", "energy", "column",
-                                          "pour",   "extremes", NULL};
+#define VERIFY_GROUP(name, fn) {#name, fn},
+static const verify_group kGroups[] = {VERIFY_GROUPS(VERIFY_GROUP)};
+#define VERIFY_NAME(name, fn) #name,
+static const char *const kGroupNames[] = {VERIFY_GROUPS(VERIFY_NAME) NULL};
 
 const char *const *dem_verify_groups(void)
 {
@@ -349,11 +434,16 @@ int dem_verify_run(const char *group, int full, dem_verify_sink sink, void *ctx,
         if ((rc = kGroups[i].run(&c, err)))
             break;
     }
-    if (!found && !rc)
-        rc = core_error_set(err, CORE_EINVAL,
-                            "unknown verification group '%s' (known: impact, oblique, energy, "
-                            "column, pour, extremes)",
-                            group);
+    if (!found && !rc) {
+        char known[256];
+        size_t len = 0;
+        known[0] = '\0';
+        for (size_t i = 0; kGroupNames[i] && len < sizeof known; i++)
+            len += (size_t)snprintf(known + len, sizeof known - len, "%s%s", i ? ", " : "",
+                                    kGroupNames[i]);
+        rc = core_error_set(err, CORE_EINVAL, "unknown verification group '%s' (known: %s)", group,
+                            known);
+    }
     if (failed)
         *failed = c.failed;
     return rc;

@@ -8,6 +8,7 @@
 #include "harness.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -590,6 +591,56 @@ TEST(instability_stops_with_step_particle_and_dt)
     dem_world_destroy(w);
 }
 
+/* ---- the linear spring-dashpot ("hooke") ---------------------------------- */
+
+/* Its elastic energy is its springs' (1/2 k_n d^2, not Hertz's d^(5/2)): an
+ * elastic, frictionless head-on impact at 1 m/s keeps kinetic + elastic
+ * energy through the contact (Hertz's formula would be 29 % short there). */
+TEST(hooke_elastic_impact_keeps_kinetic_plus_spring_energy)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.contact_law = "hooke";
+    o.gravity[2] = 0.0;
+    o.dt_fraction = 0.01;
+    dem_material m = DEM_MATERIAL_INIT;
+    m.restitution = 1.0;
+    m.friction = 0.0;
+    dem_world *w = world(&o, &m);
+    core_error e;
+    const double r = 0.002;
+    double x0[3] = {0, 0, r + 1e-5}, x1[3] = {0, 0, -r - 1e-5};
+    double va[3] = {0, 0, -0.5}, vb[3] = {0, 0, 0.5};
+    CHECK(dem_world_add_particle(w, x0, r, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, x1, r, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_set_velocity(w, 0, va, NULL, &e) == 0);
+    CHECK(dem_world_set_velocity(w, 1, vb, NULL, &e) == 0);
+    dem_energy en;
+    dem_world_get_energy(w, &en);
+    const double e0 = en.kinetic_trans;
+    double dev = 0.0, el_max = 0.0;
+    for (int s = 0; s < 400; s++) {
+        CHECK(dem_world_step(w, 1, &e) == 0);
+        dem_world_get_energy(w, &en);
+        double tot = en.kinetic_trans + en.kinetic_rot + en.elastic;
+        if (fabs(tot - e0) > dev)
+            dev = fabs(tot - e0);
+        if (en.elastic > el_max)
+            el_max = en.elastic;
+    }
+    CHECK(el_max > 0.9 * e0); /* the contact took (almost) all of it */
+    CHECK_MSG(dev < 2e-3 * e0, "energy deviates by %g of %g J", dev, e0);
+    dem_world_destroy(w);
+}
+
+TEST(the_registry_lists_hertz_first_and_hooke)
+{
+    CHECK_STR(dem_contact_law_name(0), "hertz");
+    int hooke = 0;
+    for (size_t i = 0; dem_contact_law_name(i); i++)
+        hooke += strcmp(dem_contact_law_name(i), "hooke") == 0;
+    CHECK_EQ_INT(hooke, 1);
+}
+
 /* ---- the verification suite (suffsim verify) ------------------------------ */
 
 static int print_sink(void *ctx, const dem_verify_result *r)
@@ -611,6 +662,10 @@ static void run_group(const char *g)
 }
 
 TEST(verify_normal_impact_duration_and_restitution) { run_group("impact"); }
+TEST(verify_hooke_linear_spring_dashpot_impact)
+{
+    run_group("hooke");
+}
 TEST(verify_oblique_impact_chung_ooi) { run_group("oblique"); }
 TEST(verify_energy_conserved_elastic_frictionless) { run_group("energy"); }
 TEST(verify_column_floor_force_equals_weight) { run_group("column"); }
