@@ -298,6 +298,7 @@ typedef struct pack_pour_options {
     int no_rotation;            /* the engine's no_rotation: spheres only translate */
     double skin_steps;          /* the engine's adaptive neighbour skin (dem_options.skin_steps;
                                    0: one skin for all); speed only, never the physics */
+    const char *contact_law;    /* the engine's contact law (dem_options), NULL = hertz */
     pack_cursor *cursor;        /* internal: the running protocol's state (NULL outside one) */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \

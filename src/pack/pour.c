@@ -348,6 +348,7 @@ int pack_world_open(const pack_pour_options *o, double density, dem_world **out,
     dopt.threads = o->threads;
     dopt.no_rotation = o->no_rotation;
     dopt.skin_steps = o->skin_steps;
+    dopt.contact_law = o->contact_law;
     if (o->overlap_limit > 0)
         dopt.overlap_limit = o->overlap_limit;
     int rc = dem_world_create(&w, &dopt, err);

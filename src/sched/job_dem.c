@@ -48,6 +48,7 @@ static const jb_param kPourParams[] = {
     {"dem.threads", JB_INT, PO(threads), 1, 0},
     {"dem.skin_steps", JB_NUM, PO(skin_steps), 1, 0},
     {"dem.rotation", JB_NOT, PO(no_rotation), 1, JB_OPTIONAL},
+    {"dem.contact_law", JB_STR, PO(contact_law), 1, JB_OPTIONAL},
     {"output.frame_every", JB_NUM, PO(monitor.frame_every), 1, 0},
     {"deposition.method", JB_STR, PO(deposition.method), 1, 0},
     {"deposition.stream.rate", JB_NUM, PO(deposition.stream.rate), 1, 0},

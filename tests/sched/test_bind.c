@@ -157,6 +157,20 @@ TEST(the_schema_lists_the_deposition_methods_of_the_registry)
     CHECK(el && el->count == kl);
 }
 
+TEST(the_schema_lists_the_contact_laws_of_the_registry)
+{
+    const io_schema *s = schema();
+    if (!s)
+        return;
+    const io_node *en = io_map_get(io_schema_node(s, "dem.contact_law"), "enum");
+    size_t k = 0;
+    for (const char *name; (name = dem_contact_law_name(k)) != NULL; k++)
+        CHECK_MSG(en && k < en->count && strcmp(en->items[k]->str, name) == 0,
+                  "dem.contact_law's enum lacks the registry's law %zu, %s", k, name);
+    CHECK(k >= 2);
+    CHECK(en && en->count == k);
+}
+
 static sched_plan *plan_of(const char *text)
 {
     char path[1200];
