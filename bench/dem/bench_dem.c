@@ -11,6 +11,8 @@
  *   suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] [--data FILE]
  *                     [--steps N] [--mass KG] [--window N] [--skin M] [--skin-steps N]
  *                     [--save-bed FILE] [--load-bed FILE] [--bed-time T]
+ *   (--load-bed with --data writes the loaded bed, velocities and spins too,
+ *   as the LIGGGHTS data file)
  *
  * D, D6: settled when the translational v_eq = sqrt(2 KE_trans / M) is below
  * 1 mm/s (checked every 1000 steps, not before t_min; the pa job's
@@ -132,7 +134,9 @@ static size_t make_radii(const bcase *c, double **out, int **groups)
     return n;
 }
 
-static int write_data(const char *file, const dem_world *w, const bcase *c)
+/* with_v: a Velocities section too (a loaded bed: LIGGGHTS starts from its
+ * motion; the contact history cannot be carried, LIGGGHTS starts without) */
+static int write_data(const char *file, const dem_world *w, const bcase *c, int with_v)
 {
     FILE *f = fopen(file, "w");
     if (!f)
@@ -149,6 +153,13 @@ static int write_data(const char *file, const dem_world *w, const bcase *c)
     for (size_t i = 0; i < p.n; i++)
         fprintf(f, "%llu 1 %.17g %.17g %.17g %.17g %.17g\n", (unsigned long long)p.id[i] + 1,
                 2 * p.radius[i], c->density, p.x[i][0], p.x[i][1], p.x[i][2]);
+    if (with_v) {
+        fprintf(f, "\nVelocities\n\n");
+        for (size_t i = 0; i < p.n; i++)
+            fprintf(f, "%llu %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                    (unsigned long long)p.id[i] + 1, p.v[i][0], p.v[i][1], p.v[i][2],
+                    p.omega[i][0], p.omega[i][1], p.omega[i][2]);
+    }
     return fclose(f);
 }
 
@@ -278,7 +289,7 @@ static dem_world *setup_world(const bcase *cp, int threads, const char *data, do
     if (dem_world_insert(w, &ins, n, radii, NULL, groups, NULL, &e))
         die("insert", &e);
     double t_ins = core_time_wall() - t0;
-    if (data && write_data(data, w, &c)) {
+    if (data && write_data(data, w, &c, 0)) {
         fprintf(stderr, "suffsim_dem_bench: cannot write %s\n", data);
         exit(1);
     }
@@ -347,6 +358,12 @@ static int dense_run(const bcase *c, int smoke, int threads, const char *data, u
         if (dem_world_timestep(w, &ti, &e))
             die("timestep", &e);
         loaded = 1;
+        /* --data with --load-bed: the saved bed for LIGGGHTS (the window on
+         * the same dense state in both codes) */
+        if (data && write_data(data, w, c, 1)) {
+            fprintf(stderr, "suffsim_dem_bench: cannot write %s\n", data);
+            exit(1);
+        }
     } else {
         w = setup_world(c, threads, data, &t_ins, &ti);
     }
