@@ -349,11 +349,16 @@ static int run(int argc, char **argv)
         return rc == CORE_EEXIST ? CLI_EXIT_BUSY : cli_exit_code(rc);
     }
     print_summary(plan, &sum, core_time_wall() - t0, json);
-    if (sum.failed)
+    if (sum.invalid)
+        fprintf(stderr,
+                "suffsim run: %zu run(s) failed for invalid input: `suffsim status %s` shows "
+                "why; fix the job file (a fixed job gives new runs; --retry-failed cannot help)\n",
+                sum.invalid, sched_plan_study(plan));
+    if (sum.failed > sum.invalid)
         fprintf(stderr,
                 "suffsim run: %zu run(s) failed: `suffsim status %s` shows why; "
                 "--retry-failed runs them again\n",
-                sum.failed, sched_plan_study(plan));
+                sum.failed - sum.invalid, sched_plan_study(plan));
     if (sum.interrupted && rc != CORE_EINTR)
         fprintf(stderr,
                 "suffsim run: %zu run(s) interrupted: run the same command again to continue\n",

@@ -346,6 +346,32 @@ static int discriminator_match(vctx *c, int file, const io_node *branch, const i
     return found;
 }
 
+/* Non-zero when an error was already reported at one of the branch's
+ * discriminating properties (below path). */
+static int discriminator_reported(vctx *c, int file, const io_node *branch, const io_node *node,
+                                  const char *path)
+{
+    const io_node *ref = io_map_get(branch, "$ref");
+    if (ref && ref->kind == IO_STRING) {
+        int f2;
+        const io_node *t = resolve_ref(c->s, file, ref->str, &f2);
+        return t && t != branch ? discriminator_reported(c, f2, t, node, path) : 0;
+    }
+    const io_node *props = io_map_get(branch, "properties");
+    for (size_t i = 0; props && props->kind == IO_MAP && i < props->count; i++) {
+        const io_node *ps = props->pairs[i].value;
+        if (!io_map_get(ps, "const") && !io_map_get(ps, "enum"))
+            continue;
+        char sub[CORE_ERR_PATH];
+        join_key(sub, sizeof sub, path, props->pairs[i].key->str);
+        for (size_t k = 0; k < c->errs->count; k++)
+            if (strcmp(c->errs->items[k].path, sub) == 0)
+                return 1;
+    }
+    (void)node;
+    return 0;
+}
+
 static void branch_label(const io_node *branch, char *buf, size_t size)
 {
     const char *t = io_str(io_map_get(branch, "title"), NULL);
@@ -389,12 +415,24 @@ static int validate_alternatives(vctx *c, int file, const io_node *list, const i
     if (passed == 0) {
         /* Which branch did the author mean?  The one whose constants match. */
         long meant = -1;
-        int nmeant = 0;
-        for (size_t i = 0; i < n; i++)
-            if (discriminator_match(c, file, list->items[i], node, 0) == 1) {
+        int nmeant = 0, nmismatch = 0;
+        for (size_t i = 0; i < n; i++) {
+            int d = discriminator_match(c, file, list->items[i], node, 0);
+            if (d == 1) {
                 meant = (long)i;
                 nmeant++;
             }
+            nmismatch += d < 0;
+        }
+        if (nmismatch == (int)n && discriminator_reported(c, file, list->items[0], node, path)) {
+            /* no branch's constant matches (type: pour) and the value was
+             * already reported by its own schema (type: expected one of
+             * ...): the branches have nothing to add */
+            for (size_t i = 0; i < n; i++)
+                core_errlist_free(&branch_errs[i]);
+            core_free(branch_errs);
+            return 0;
+        }
         if (nmeant != 1) {
             /* Or the only branch whose errors are all below this node. */
             for (size_t i = 0; i < n && nmeant != 1; i++) {

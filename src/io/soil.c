@@ -204,8 +204,15 @@ int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *o
         rc = load_soil_file(full, &inc, errs);
         if (rc) {
             if (errs->count == before || rc == CORE_EIO) {
+                /* one error, where the job names the file, saying why */
+                char why[CORE_ERR_MSG] = "";
+                if (rc == CORE_EIO && errs->count > before) {
+                    snprintf(why, sizeof why, "%s", errs->items[errs->count - 1].msg);
+                    errs->count = before;
+                }
                 join(sub, sizeof sub, path, "file");
-                push(errs, doc, file, sub, CORE_EINVAL, "cannot use the soil file '%s'", full);
+                push(errs, doc, file, sub, CORE_EINVAL, "cannot use the soil file '%s'%s%s", full,
+                     why[0] ? ": " : "", why);
             }
             return CORE_EINVAL;
         }
@@ -358,10 +365,10 @@ int io_load_document(const char *path, io_doc **out, io_doc_kind *kind, core_err
     }
     size_t before = errs->count;
     io_schema_validate(schema, doc, root, "", errs);
+    psd p;
     if (errs->count == before) {
         if ((rc = io_schema_apply_defaults(schema, doc, root)))
             goto fail;
-        psd p;
         if (k == IO_DOC_PSD) {
             if (io_map_get(root, "file"))
                 push(errs, doc, io_map_get(root, "file"), "file", CORE_EINVAL,
@@ -371,6 +378,17 @@ int io_load_document(const char *path, io_doc **out, io_doc_kind *kind, core_err
         } else if (io_map_get(root, "psd")) {
             io_psd_read(doc, io_map_get(root, "psd"), "psd", &p, NULL, errs);
         }
+    } else if (k == IO_DOC_JOB && io_map_get(root, "psd")) {
+        /* A job's mistakes elsewhere do not hide those of its psd (a soil
+         * file that does not exist, shares that do not sum to 100 %): read
+         * it when the schema found nothing wrong in it. */
+        int clean = 1;
+        for (size_t i = before; i < errs->count && clean; i++) {
+            const char *ep = errs->items[i].path;
+            clean = !(strncmp(ep, "psd", 3) == 0 && (ep[3] == '\0' || ep[3] == '.' || ep[3] == '['));
+        }
+        if (clean)
+            io_psd_read(doc, io_map_get(root, "psd"), "psd", &p, NULL, errs);
     }
     if (errs->count != before) {
         rc = CORE_EINVAL;

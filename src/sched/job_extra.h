@@ -23,4 +23,11 @@ int jx_unstable_hint(const pack_pour_options *o, int rc, core_error *err);
  * youngs, would be `target` (both as fractions of the radius). */
 double jx_youngs_for_overlap(double youngs, double ratio, double target);
 
+/* ---- input checks (job_check.c) ------------------------------------------------ */
+
+/* The checks a poured run makes before its first step (psd, its mass, the
+ * container, the pour options), as located errors; what names the run for
+ * the messages ("a pour").  *p: the run's psd (as simulated). */
+int jx_check_poured(const sched_run_ctx *ctx, const char *what, psd *p, core_errlist *errs);
+
 #endif

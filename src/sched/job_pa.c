@@ -42,6 +42,12 @@ out:
     return rc;
 }
 
+int sched_check_pa(const sched_run_ctx *ctx, core_errlist *errs)
+{
+    psd p;
+    return jx_check_poured(ctx, "a pour", &p, errs);
+}
+
 /* the blocks this type reads, made by the plan when the job leaves them out */
 static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", NULL};
 

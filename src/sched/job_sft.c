@@ -201,6 +201,27 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     return CORE_OK;
 }
 
+int sched_check_sft(const sched_run_ctx *ctx, core_errlist *errs)
+{
+    psd p;
+    int rc = jx_check_poured(ctx, "an SFT", &p, errs);
+    if (rc)
+        return rc;
+    const io_node *st = io_path_get(ctx->params, "sft.steps");
+    if (st && (st->num < 1 || st->num > (double)p.n)) {
+        core_error e;
+        core_error_clear(&e);
+        core_error_set(&e, CORE_EINVAL,
+                       "the SFT has one step per fraction: 1..%zu for this psd (as simulated, "
+                       "after any truncation), found %g",
+                       p.n, st->num);
+        io_error_at(&e, ctx->doc, st, "sft.steps");
+        core_errlist_push(errs, &e);
+        return CORE_EINVAL;
+    }
+    return CORE_OK;
+}
+
 /* the blocks this type reads, made by the plan when the job leaves them out */
 static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", "sft", NULL};
 

@@ -162,6 +162,12 @@ out:
 /* the blocks this type reads, made by the plan when the job leaves them out */
 static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", NULL};
 
+int sched_check_st(const sched_run_ctx *ctx, core_errlist *errs)
+{
+    psd p;
+    return jx_check_poured(ctx, "an ST sample", &p, errs);
+}
+
 const sched_job_type sched_job_st = {
     "st", "suffusion-test validation case: a layered sample preparation and its layers' C_H",
     "st", run, kBlocks};

@@ -359,6 +359,11 @@ static int read_sweep(const io_doc *doc, const io_node *root, sweep *sw, core_er
                      "");
             return CORE_EINVAL;
         }
+        if (v->kind != IO_SEQ || v->count == 0) {
+            push_err(errs, doc, v, "sweep.parameters", CORE_EINVAL,
+                     "'%s': expected a non-empty list of values%s", path, "");
+            return CORE_EINVAL;
+        }
         sw->path[sw->n] = path;
         sw->values[sw->n] = v;
         sw->n++;
@@ -397,6 +402,216 @@ static char *dup_dirname(const char *path)
     return d;
 }
 
+/* ---- every error once, with the sweep points it concerns ------------------- */
+
+#define PE_SHOWN 8
+
+typedef struct plan_err {
+    core_error e;
+    int base;       /* of the job as written: no point to name */
+    size_t npoints; /* the sweep points it was found in */
+    size_t shown[PE_SHOWN];
+} plan_err;
+
+typedef struct err_set {
+    plan_err *v;
+    size_t n, cap;
+    int failed; /* out of memory */
+} err_set;
+
+/* One mistake is one (file, key path, message), wherever in the points. */
+static int same_err(const core_error *a, const core_error *b)
+{
+    return strcmp(a->file, b->file) == 0 && strcmp(a->path, b->path) == 0 &&
+           strcmp(a->msg, b->msg) == 0;
+}
+
+static void err_add(err_set *s, const core_error *e, int base, size_t point)
+{
+    for (size_t i = 0; i < s->n; i++) {
+        plan_err *x = &s->v[i];
+        if (!same_err(&x->e, e))
+            continue;
+        if (x->base || base)
+            return;
+        size_t last = x->npoints <= PE_SHOWN ? x->shown[x->npoints - 1] : (size_t)-1;
+        if (x->npoints > PE_SHOWN || last != point) { /* once per point */
+            if (x->npoints < PE_SHOWN)
+                x->shown[x->npoints] = point;
+            x->npoints++;
+        }
+        return;
+    }
+    if (core_grow((void **)&s->v, &s->cap, s->n + 1, sizeof *s->v)) {
+        s->failed = 1;
+        return;
+    }
+    plan_err *x = &s->v[s->n++];
+    memset(x, 0, sizeof *x);
+    x->e = *e;
+    x->base = base;
+    if (!base) {
+        x->npoints = 1;
+        x->shown[0] = point;
+    }
+}
+
+/* Move the errors of list into the set (list emptied). */
+static void err_take(err_set *s, core_errlist *list, int base, size_t point)
+{
+    for (size_t i = 0; i < list->count; i++)
+        err_add(s, &list->items[i], base, point);
+    list->count = 0;
+    list->dropped = 0;
+}
+
+/* The sweep's values of point r: "seed = 4, container.diameter = 60". */
+static void point_label(const sweep *sw, size_t r, char *buf, size_t size)
+{
+    size_t rest = r, at = 0;
+    size_t pick[64];
+    for (size_t k = sw->n; k-- > 0;) {
+        pick[k] = sw->zip ? r : rest % sw->values[k]->count;
+        if (!sw->zip)
+            rest /= sw->values[k]->count;
+    }
+    buf[0] = '\0';
+    for (size_t k = 0; k < sw->n && at < size; k++) {
+        const io_node *v = sw->values[k]->items[pick[k]];
+        const char *text = v->str                ? v->str
+                           : v->kind == IO_SEQ ? "[...]"
+                           : v->kind == IO_MAP ? "{...}"
+                                               : "null";
+        at += (size_t)snprintf(buf + at, size - at, "%s%s = %s", k ? ", " : "", sw->path[k],
+                               text);
+    }
+}
+
+/* The set into errs, each error once, naming the points of the sweep it
+ * concerns when that is not all of them. */
+static void err_emit(const err_set *s, const sweep *sw, core_errlist *errs)
+{
+    for (size_t i = 0; i < s->n; i++) {
+        core_error e = s->v[i].e;
+        const plan_err *x = &s->v[i];
+        char where[600] = "";
+        if (!x->base && sw->runs > 1) {
+            if (x->npoints == sw->runs) {
+                snprintf(where, sizeof where, " (every sweep point)");
+            } else if (x->npoints == 1) {
+                char label[512];
+                point_label(sw, x->shown[0], label, sizeof label);
+                snprintf(where, sizeof where, " (sweep point %zu of %zu: %s)", x->shown[0] + 1,
+                         sw->runs, label);
+            } else {
+                size_t at = (size_t)snprintf(where, sizeof where, " (sweep points ");
+                for (size_t k = 0; k < x->npoints && k < PE_SHOWN && at < sizeof where; k++)
+                    at += (size_t)snprintf(where + at, sizeof where - at, "%s%zu", k ? ", " : "",
+                                           x->shown[k] + 1);
+                if (at < sizeof where)
+                    snprintf(where + at, sizeof where - at, "%s of %zu)",
+                             x->npoints > PE_SHOWN ? ", ..." : "", sw->runs);
+            }
+        }
+        size_t n = strnlen(e.msg, sizeof e.msg);
+        snprintf(e.msg + n, sizeof e.msg - n, "%s", where);
+        core_errlist_push(errs, &e);
+    }
+}
+
+/* Non-zero when the path is key or below it ("psd", "psd.x", "psd[0]"). */
+static int under(const char *path, const char *key)
+{
+    size_t n = strlen(key);
+    return strncmp(path, key, n) == 0 && (path[n] == '\0' || path[n] == '.' || path[n] == '[');
+}
+
+static int any_under(const core_errlist *list, size_t from, const char *key)
+{
+    for (size_t i = from; i < list->count; i++)
+        if (under(list->items[i].path, key))
+            return 1;
+    return 0;
+}
+
+static int any_base_under(const err_set *s, const char *key)
+{
+    for (size_t i = 0; i < s->n; i++)
+        if (s->v[i].base && under(s->v[i].e.path, key))
+            return 1;
+    return 0;
+}
+
+/* One sweep point: its parameters resolved and checked; every problem goes
+ * to pe.  CORE_OK, CORE_EINVAL (problems in pe) or CORE_ENOMEM. */
+static int plan_point(sched_plan *plan, const io_node *base, const sweep *sw, size_t r,
+                      const io_schema *schema, const char *job_dir, core_errlist *pe)
+{
+    plan_run *run = &plan->runs[r];
+    core_error e;
+    if (!(run->params = io_doc_copy(plan->doc, base)))
+        return CORE_ENOMEM;
+    copy_marks(run->params, base);
+    size_t rest = r;
+    for (size_t k = sw->n; k-- > 0;) { /* the last list varies fastest */
+        size_t pick = sw->zip ? r : rest % sw->values[k]->count;
+        if (!sw->zip)
+            rest /= sw->values[k]->count;
+        core_error_clear(&e);
+        if (set_path(plan->doc, run->params, sw->path[k], sw->values[k]->items[pick], &e)) {
+            if (e.code == CORE_ENOMEM)
+                return CORE_ENOMEM;
+            io_error_at(&e, plan->doc, sw->values[k], "sweep.parameters");
+            core_errlist_push(pe, &e);
+        }
+    }
+    if (make_blocks(plan->doc, run->params) || sched_material_profile(plan->doc, run->params))
+        return CORE_ENOMEM;
+    /* the schema on the point as written (its psd `file:` still a name) */
+    io_schema_validate(schema, plan->doc, run->params, "", pe);
+    /* the psd, with its soil file, where the schema found it sound: errors
+     * located in the file they are in */
+    io_node *psd_node = io_map_get(run->params, "psd");
+    int psd_ok = 1;
+    if (psd_node && !any_under(pe, 0, "psd") && !any_under(pe, 0, "sweep.parameters")) {
+        psd p;
+        psd_ok = io_psd_read(plan->doc, psd_node, "psd", &p, NULL, pe) == CORE_OK;
+    }
+    if (!psd_ok || pe->count)
+        return CORE_EINVAL;
+    /* the soil inlined, and the schema again on the parameters as they run */
+    size_t before = pe->count;
+    int has_file = io_map_get(psd_node, "file") != NULL;
+    int rc = inline_psd(plan->doc, run->params, job_dir, pe);
+    if (rc == CORE_ENOMEM)
+        return rc;
+    if (has_file && !rc)
+        io_schema_validate(schema, plan->doc, run->params, "", pe);
+    if (rc || pe->count > before)
+        return CORE_EINVAL;
+    if ((rc = io_schema_apply_defaults(schema, plan->doc, run->params)))
+        return rc;
+    core_error_clear(&e);
+    if ((rc = finish_run(plan->doc, run, &e))) {
+        core_errlist_push(pe, &e);
+        return rc;
+    }
+    /* what the job type would reject for its input */
+    sched_check_fn check = sched_job_check_find(run->type->name);
+    if (check) {
+        sched_run_ctx ctx;
+        memset(&ctx, 0, sizeof ctx);
+        ctx.doc = plan->doc;
+        ctx.params = run->params;
+        ctx.seed = run->seed;
+        ctx.run_id = run->id;
+        ctx.study = plan->study;
+        if ((rc = check(&ctx, pe)) == CORE_ENOMEM)
+            return rc;
+    }
+    return pe->count ? CORE_EINVAL : CORE_OK;
+}
+
 int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
 {
     io_doc_kind kind;
@@ -404,13 +619,37 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
     char *job_dir = NULL;
     core_error e;
     core_error_clear(&e);
+    core_errlist pe;
+    core_errlist_init(&pe);
+    err_set es = {NULL, 0, 0, 0};
+    sweep sw;
+    memset(&sw, 0, sizeof sw);
+    sw.runs = 1;
     *out = NULL;
     sched_plan *plan = core_calloc(1, sizeof *plan);
     if (!plan)
         return CORE_ENOMEM;
+    size_t before = errs->count;
     int rc = io_load_document(job_path, &plan->doc, &kind, errs);
-    if (rc)
-        goto out_free_plan;
+    if (rc) {
+        /* The job as written has mistakes.  When it is a job at all, its
+         * sweep points are checked too, so that every mistake shows at once
+         * (a missing container and a soil file that does not exist). */
+        err_take(&es, errs, 1, 0);
+        errs->count = before;
+        core_errlist scratch;
+        core_errlist_init(&scratch);
+        const io_node *root = NULL;
+        if (rc == CORE_EINVAL && io_yaml_load_file(job_path, &plan->doc, &scratch) == CORE_OK)
+            root = io_doc_root(plan->doc);
+        core_errlist_free(&scratch);
+        if (!root || root->kind != IO_MAP || !io_map_get(root, "study") ||
+            !io_map_get(root, "type") || any_base_under(&es, "type") ||
+            any_base_under(&es, "sweep") || any_base_under(&es, "fidelity") ||
+            any_base_under(&es, "fidelities"))
+            goto out_emit;
+        kind = IO_DOC_JOB;
+    }
     io_node *root = io_doc_root(plan->doc);
     if (kind != IO_DOC_JOB) {
         push_err(errs, plan->doc, root, "", CORE_EINVAL,
@@ -430,9 +669,11 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
         goto out_free_plan;
     }
     core_sha256_hex(plan->job_text, strlen(plan->job_text), plan->job_hash);
-    sweep sw;
-    if ((rc = read_sweep(plan->doc, root, &sw, errs)))
-        goto out_free_plan;
+    if ((rc = read_sweep(plan->doc, root, &sw, &pe))) {
+        err_take(&es, &pe, 1, 0);
+        sw.runs = 1;
+        goto out_emit;
+    }
     if ((rc = io_schema_load("job", &schema, &e))) {
         core_errlist_push(errs, &e);
         goto out_free_plan;
@@ -450,53 +691,29 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
     copy_marks(base, root);
     map_remove(base, "sweep");
     map_remove(base, "description");
-    if ((rc = apply_fidelity(plan->doc, base, root, errs)))
-        goto out_free_plan;
+    if ((rc = apply_fidelity(plan->doc, base, root, &pe))) {
+        err_take(&es, &pe, 1, 0);
+        sw.runs = 1;
+        goto out_emit;
+    }
+    int bad = es.n > 0;
     for (size_t r = 0; r < sw.runs; r++) {
-        plan_run *run = &plan->runs[r];
-        if (!(run->params = io_doc_copy(plan->doc, base))) {
-            rc = CORE_ENOMEM;
+        rc = plan_point(plan, base, &sw, r, schema, job_dir, &pe);
+        plan->n = r + 1; /* what was made is freed with the plan */
+        if (rc == CORE_ENOMEM)
             goto out_free_plan;
-        }
-        copy_marks(run->params, base);
-        size_t rest = r;
-        for (size_t k = sw.n; k-- > 0;) { /* the last list varies fastest */
-            size_t pick = sw.zip ? r : rest % sw.values[k]->count;
-            if (!sw.zip)
-                rest /= sw.values[k]->count;
-            core_error_clear(&e);
-            if ((rc =
-                     set_path(plan->doc, run->params, sw.path[k], sw.values[k]->items[pick], &e))) {
-                io_error_at(&e, plan->doc, sw.values[k], "sweep.parameters");
-                core_errlist_push(errs, &e);
-                goto out_free_plan;
-            }
-        }
-        if ((rc = inline_psd(plan->doc, run->params, job_dir, errs)))
-            goto out_free_plan;
-        if ((rc = make_blocks(plan->doc, run->params))) {
-            push_err(errs, plan->doc, run->params, "type", rc, "out of memory%s%s", "", "");
-            goto out_free_plan;
-        }
-        if ((rc = sched_material_profile(plan->doc, run->params))) {
-            push_err(errs, plan->doc, run->params, "material.profile", rc, "out of memory%s%s", "",
-                     "");
-            goto out_free_plan;
-        }
-        if (io_schema_validate(schema, plan->doc, run->params, "", errs) > 0) {
-            rc = CORE_EINVAL;
-            goto out_free_plan;
-        }
-        if ((rc = io_schema_apply_defaults(schema, plan->doc, run->params)))
-            goto out_free_plan;
-        core_error_clear(&e);
-        if ((rc = finish_run(plan->doc, run, &e))) {
-            core_errlist_push(errs, &e);
-            goto out_free_plan;
-        }
-        plan->n++;
+        bad |= rc != CORE_OK;
+        err_take(&es, &pe, 0, r);
+    }
+    if (es.failed) {
+        rc = CORE_ENOMEM;
+        goto out_free_plan;
+    }
+    if (bad)
+        goto out_emit;
+    for (size_t r = 0; r < plan->n; r++)
         for (size_t q = 0; q < r; q++)
-            if (strcmp(plan->runs[q].id, run->id) == 0) {
+            if (strcmp(plan->runs[q].id, plan->runs[r].id) == 0) {
                 char a[32], b[32];
                 snprintf(a, sizeof a, "%zu", q + 1);
                 snprintf(b, sizeof b, "%zu", r + 1);
@@ -507,12 +724,17 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
                 rc = CORE_EINVAL;
                 goto out_free_plan;
             }
-    }
     io_schema_free(schema);
     core_free(job_dir);
+    core_errlist_free(&pe);
     *out = plan;
     return CORE_OK;
+out_emit:
+    err_emit(&es, &sw, errs);
+    rc = CORE_EINVAL;
 out_free_plan:
+    core_free(es.v);
+    core_errlist_free(&pe);
     io_schema_free(schema);
     core_free(job_dir);
     sched_plan_free(plan);

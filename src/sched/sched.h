@@ -111,6 +111,12 @@ typedef struct sched_run_ctx {
 /* Returns CORE_OK (the run is done), CORE_EINTR (stopped on request) or
  * another CORE_E* code with err filled (the run failed). */
 typedef int (*sched_run_fn)(const sched_run_ctx *ctx, sched_sink *sink, core_error *err);
+/* What the run would reject for its input, found without running it: every
+ * problem pushed to errs, located in the job file where it can be (the
+ * plan calls it for every run whose parameters pass the schema, so that
+ * `suffsim validate` and `run --dry-run` report it).  ctx has doc, params
+ * and seed only (no rng, no sink).  Returns CORE_OK or CORE_EINVAL. */
+typedef int (*sched_check_fn)(const sched_run_ctx *ctx, core_errlist *errs);
 
 typedef struct sched_job_type {
     const char *name;         /* the job file's `type` */
@@ -127,6 +133,9 @@ typedef struct sched_job_type {
 /* The registry (jobtypes.c): NULL-terminated, and lookup by name. */
 extern const sched_job_type *const sched_job_types[];
 const sched_job_type *sched_job_type_find(const char *name);
+/* A job type's input check (jobtypes.c lists them), or NULL: the schema
+ * and the psd say it all. */
+sched_check_fn sched_job_check_find(const char *name);
 
 /* ---- plans: a study's runs ------------------------------------------------------- */
 
@@ -134,7 +143,10 @@ typedef struct sched_plan sched_plan;
 
 /* Load a job file, validate it, expand its sweep, resolve and hash every run.
  * A psd `file:` include is inlined into the parameters, so a run is
- * self-contained (and its id changes when the soil file does). */
+ * self-contained (and its id changes when the soil file does).  Every error
+ * of every sweep point is reported (the schema, the psd, the job type's
+ * check), each once: an error of some points only names them ("sweep point
+ * 2 of 4: a = 1, b = 2"), one of every point says so. */
 int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs);
 /* A plan from stored runs (replay): ids and canonical parameter JSON texts.
  * Fails if a text does not hash to its id. */
@@ -196,12 +208,21 @@ typedef struct sched_summary {
     size_t total;                     /* runs in the plan (or in `only`) */
     size_t skipped;                   /* already done */
     size_t done, failed, interrupted; /* of the runs started now */
+    size_t invalid;                   /* of the failed ones: for their input (sched_error_invalid) */
     size_t merged;                    /* result files of an earlier session merged */
     size_t stale;                     /* done runs of another version (skipped or re-run) */
     int stopped;                      /* a stop was requested (SIGINT/SIGTERM) */
     char first_error[1400];           /* first line of the first failed or
                                          interrupted run's error ("" if none) */
 } sched_summary;
+
+/* A run that failed for its input (what `suffsim validate` cannot see before
+ * the run: its job type's CORE_EINVAL) is recorded failed with its error as
+ * "invalid input: ..."; deterministic, so --retry-failed cannot help it (a
+ * fixed job file gives new runs).  Non-zero for such an error text (also in
+ * the worker's "CORE_EINVAL: ..." form). */
+#define SCHED_INVALID_PREFIX "invalid input: "
+int sched_error_invalid(const char *error);
 
 /* Run the plan: record the study and its runs, skip finished ones, run the
  * rest on opt->jobs workers.  Returns CORE_OK when the scheduling itself
