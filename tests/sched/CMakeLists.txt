@@ -14,7 +14,7 @@ suffsim_add_script_test(sched.stale_lock_task ${CMAKE_CURRENT_SOURCE_DIR}/stale.
 suffsim_add_script_test(sched.h5files ${CMAKE_CURRENT_SOURCE_DIR}/h5files.sh LABELS sched TIMEOUT 60)
 # The Slurm back end against a real single-node Slurm it starts itself
 # (root, slurm-wlm and munge); exit 77 (skipped) where Slurm cannot start.
-suffsim_add_script_test(sched.slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh LABELS "sched;slurm" TIMEOUT 600)
+suffsim_add_script_test(sched.slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh LABELS "sched;slurm" TIMEOUT 2400)
 set_tests_properties(sched.slurm PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 suffsim_add_script_test(sched.slurm_cli ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cli.sh LABELS sched TIMEOUT 60)
 suffsim_add_test_file(test_bind test_bind.c LIBS suffsim_sched suffsim_io suffsim_pack suffsim_psd suffsim_core

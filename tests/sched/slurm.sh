@@ -178,13 +178,19 @@ expect_eq "$(DB=timeout.db q "SELECT status FROM runs WHERE study = 'slurm-timeo
 ls results/slurm-timeout/*.ckpt >/dev/null 2>&1 || fail "the timed-out run left no checkpoint"
 "$S" status slurm-timeout --db timeout.db >status.txt 2>&1
 grep -q "goes on from its checkpoint: " status.txt || { cat status.txt; fail "status shows no checkpoint"; }
-"$S" run slow.yaml --backend slurm --db timeout.db --time 5 --no-collect-job --json >slow.json ||
+# The re-submission's limit is generous: on a slow machine (CI's ran the
+# remaining minute of CPU in more than five) the test must still see it end.
+"$S" run slow.yaml --backend slurm --db timeout.db --time 30 --no-collect-job --json >slow.json ||
     fail "re-submission of the timed-out run failed"
 expect_eq "$($PY -c 'import json; print(json.load(open("slow.json"))["submitted"])')" 1 \
     "the timed-out run re-submitted"
-wait_gone 400 "$($PY -c 'import json; print(json.load(open("slow.json"))["array_id"])')"
+TB=$($PY -c 'import json; print(json.load(open("slow.json"))["array_id"])')
+wait_gone 1800 "$TB"
+scontrol show job "$TB" 2>/dev/null | grep -q "JobState=TIMEOUT" &&
+    fail "the re-submitted run outlived its 30-minute limit too"
 "$S" collect slurm-timeout --db timeout.db >collect.txt 2>&1 || { cat collect.txt; fail "second collect"; }
-expect_eq "$(DB=timeout.db q "SELECT status FROM runs WHERE study = 'slurm-timeout'")" done "the resumed run"
+[ "$(DB=timeout.db q "SELECT status FROM runs WHERE study = 'slurm-timeout'")" = done ] || {
+    scontrol show job "$TB"; tail -20 results/slurm-timeout/*.log; fail "the resumed run is not done"; }
 grep -qh "resumed from its checkpoint" results/slurm-timeout/*.log ||
     { tail -5 results/slurm-timeout/*.log; fail "the re-submitted run did not resume from its checkpoint"; }
 wait "$slowref" || { cat slowref.txt; fail "the local uninterrupted run failed"; }
