@@ -34,8 +34,8 @@ static void help(FILE *out)
                  "Remove runs from the results database (their metrics and cells with them) and\n"
                  "their files from the results directory (ID.h5, .xdmf, .dump, .log, .result).\n"
                  "Without --failed or --run: every run of STUDY and the study itself.\n\n"
-                 "  --failed     only the runs whose status is failed (e.g. a deterministic input\n"
-                 "               error that --retry-failed cannot help)\n"
+                 "  --failed     only the runs whose status is failed or invalid (invalid: their\n"
+                 "               input was rejected, which --retry-failed cannot help)\n"
                  "  --run ID     only this run (ID or a unique prefix of at least 6 characters)\n"
                  "  --dry-run    list what would be removed; change nothing\n"
                  "  --db PATH    results database (default results/suffsim.db)\n"
@@ -257,7 +257,8 @@ static int run(int argc, char **argv)
     rc = io_store_query(st,
                         "SELECT id, status, h5_path, log_path, result_path,"
                         " substr(error, 1, instr(error || char(10), char(10)) - 1)"
-                        " FROM runs WHERE study = ?1 AND (?2 = '' OR status = ?2)"
+                        " FROM runs WHERE study = ?1"
+                        " AND (?2 = '' OR status IN ('failed', 'invalid'))"
                         " AND id LIKE ?3 ORDER BY idx",
                         3, p3, on_run, &vs, &err);
     if (rc)

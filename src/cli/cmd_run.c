@@ -26,7 +26,10 @@ static void help(FILE *out)
         "its own worker process, and record them in the results database.  Runs already\n"
         "done are skipped; interrupted ones are run again; failed ones only with\n"
         "--retry-failed; runs done by another suffsim version or commit only with\n"
-        "--rerun-stale.  Ctrl-C stops cleanly (running runs are recorded interrupted).\n\n"
+        "--rerun-stale.  Ctrl-C stops cleanly (running runs are recorded interrupted).\n"
+        "The job is checked first as `suffsim validate` checks it (exit 2, nothing run);\n"
+        "a run whose input its job type still rejects is recorded invalid, not failed:\n"
+        "fix the job file (--retry-failed cannot help; `suffsim forget` removes it).\n\n"
         "  -j N             worker processes (default: all cores)\n"
         "  --db PATH        results database (default results/suffsim.db)\n"
         "  --results DIR    run files: DIR/<study>/<run-id>.{h5,xdmf,log,result}\n"
@@ -133,14 +136,17 @@ static void print_summary(const sched_plan *plan, const sched_summary *s, double
     if (json) {
         printf(
             "{\"study\": \"%s\", \"runs\": %zu, \"skipped\": %zu, \"done\": %zu, \"failed\": %zu, "
-            "\"interrupted\": %zu, \"merged\": %zu, \"stale\": %zu, \"stopped\": %s, "
-            "\"wall_s\": %.3f}\n",
-            sched_plan_study(plan), s->total, s->skipped, s->done, s->failed, s->interrupted,
-            s->merged, s->stale, s->stopped ? "true" : "false", wall);
+            "\"invalid\": %zu, \"interrupted\": %zu, \"merged\": %zu, \"stale\": %zu, "
+            "\"stopped\": %s, \"wall_s\": %.3f}\n",
+            sched_plan_study(plan), s->total, s->skipped, s->done, s->failed - s->invalid,
+            s->invalid, s->interrupted, s->merged, s->stale, s->stopped ? "true" : "false", wall);
         return;
     }
-    printf("study %s: %zu run(s): %zu already done, %zu done now, %zu failed, %zu interrupted",
-           sched_plan_study(plan), s->total, s->skipped, s->done, s->failed, s->interrupted);
+    printf("study %s: %zu run(s): %zu already done, %zu done now, %zu failed, ",
+           sched_plan_study(plan), s->total, s->skipped, s->done, s->failed - s->invalid);
+    if (s->invalid)
+        printf("%zu invalid, ", s->invalid);
+    printf("%zu interrupted", s->interrupted);
     if (s->merged)
         printf(", %zu merged from an earlier session", s->merged);
     if (s->stale)
@@ -351,9 +357,10 @@ static int run(int argc, char **argv)
     print_summary(plan, &sum, core_time_wall() - t0, json);
     if (sum.invalid)
         fprintf(stderr,
-                "suffsim run: %zu run(s) failed for invalid input: `suffsim status %s` shows "
-                "why; fix the job file (a fixed job gives new runs; --retry-failed cannot help)\n",
-                sum.invalid, sched_plan_study(plan));
+                "suffsim run: %zu run(s) invalid (their input was rejected): `suffsim status %s` "
+                "shows why; fix the job file, which gives new runs (--retry-failed cannot help; "
+                "`suffsim forget %s --failed` removes these)\n",
+                sum.invalid, sched_plan_study(plan), sched_plan_study(plan));
     if (sum.failed > sum.invalid)
         fprintf(stderr,
                 "suffsim run: %zu run(s) failed: `suffsim status %s` shows why; "

@@ -33,10 +33,11 @@ static void help(FILE *out)
         out,
         "usage: suffsim status [STUDY] [--db PATH] [--results DIR] [--json] [--failures N]\n\n"
         "Summarise a study (default: every study in the database): runs by status\n"
-        "(pending, running, done, failed, interrupted), wall and CPU time spent, runs done\n"
-        "by another suffsim version or commit than this one (stale: re-run them with\n"
-        "`suffsim run JOB --rerun-stale`), and the failed runs with the first line of\n"
-        "their error (at most N, default 10).  For a study submitted to Slurm: its runs\n"
+        "(pending, running, done, failed, invalid, interrupted), wall and CPU time spent,\n"
+        "runs done by another suffsim version or commit than this one (stale: re-run\n"
+        "them with `suffsim run JOB --rerun-stale`), and the failed and invalid runs\n"
+        "(failed for their input: fix the job file) with the first line of their error\n"
+        "(at most N, default 10).  For a study submitted to Slurm: its runs\n"
         "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
         "result files waiting for `suffsim collect`.\n\n"
         "Runs marked running whose `suffsim run` is gone (killed, crashed: the database's\n"
@@ -47,14 +48,16 @@ static void help(FILE *out)
         "  --json      one JSON object: {\"lock\": {\"path\", \"held\", \"holder\", \"pid\",\n"
         "              \"host\", \"pid_alive\", \"since\"}, \"studies\": [{\"study\", \"counts\":\n"
         "              {status: n}, \"orphaned\", \"wall_s\", \"cpu_s\", \"stale\", \"failures\":\n"
-        "              [{\"id\", \"error\"}],\n"
+        "              [{\"id\", \"error\", \"log\", \"status\"}],\n"
         "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
         "              \"queued\", \"running\", \"ended\", \"uncollected\"}}]}\n");
 }
 
+#define NSTATUS 6
+
 typedef struct study_info {
     char name[128];
-    long counts[5];
+    long counts[NSTATUS];
     double wall, cpu;
     long stale;
     long orphaned; /* marked running, but the scheduler that started them is gone */
@@ -139,7 +142,9 @@ static int on_orphans(void *vctx, int ncol, const char *const *names, const io_v
     return 0;
 }
 
-static const char *const kStatus[5] = {"pending", "running", "done", "failed", "interrupted"};
+/* counts[k] is of kStatus[k]; invalid: failed for its input */
+static const char *const kStatus[NSTATUS] = {"pending", "running",     "done",
+                                             "failed",  "interrupted", "invalid"};
 
 typedef struct ckctx {
     io_json *j; /* NULL: text */
@@ -195,7 +200,7 @@ static int on_count(void *vctx, int ncol, const char *const *names, const io_val
     study_info *s = vctx;
     (void)names;
     (void)ncol;
-    for (int k = 0; k < 5; k++)
+    for (int k = 0; k < NSTATUS; k++)
         if (v[0].s && strcmp(v[0].s, kStatus[k]) == 0)
             s->counts[k] = (long)v[1].i;
     s->wall += v[2].d;
@@ -222,9 +227,11 @@ static int on_failure(void *vctx, int ncol, const char *const *names, const io_v
         io_json_string(f->j, e);
         io_json_key(f->j, "log");
         io_json_string(f->j, v[2].s);
+        io_json_key(f->j, "status");
+        io_json_string(f->j, v[3].s ? v[3].s : "failed");
         io_json_end_object(f->j);
     } else {
-        printf("  failed %s: %s\n", id, e);
+        printf("  %s %s: %s\n", v[3].s ? v[3].s : "failed", id, e);
     }
     return 0;
 }
@@ -351,7 +358,7 @@ static int run(int argc, char **argv)
     for (size_t k = 0; !rc && k < c.n; k++) {
         study_info *s = &c.studies[k];
         long total = 0;
-        for (int q = 0; q < 5; q++)
+        for (int q = 0; q < NSTATUS; q++)
             total += s->counts[q];
         const char *p[2] = {s->name, lim};
         sched_slurm_state ss;
@@ -369,7 +376,7 @@ static int run(int argc, char **argv)
             io_json_int(&j, total);
             io_json_key(&j, "counts");
             io_json_begin_object(&j);
-            for (int q = 0; q < 5; q++) {
+            for (int q = 0; q < NSTATUS; q++) {
                 io_json_key(&j, kStatus[q]);
                 io_json_int(&j, s->counts[q]);
             }
@@ -385,9 +392,11 @@ static int run(int argc, char **argv)
             io_json_key(&j, "failures");
             io_json_begin_array(&j);
         } else {
-            printf("study %s: %ld run(s): %ld done, %ld failed, %ld interrupted, %ld running, ",
-                   s->name, total, s->counts[2], s->counts[3], s->counts[4],
-                   s->counts[1] - s->orphaned);
+            printf("study %s: %ld run(s): %ld done, %ld failed, ", s->name, total, s->counts[2],
+                   s->counts[3]);
+            if (s->counts[5])
+                printf("%ld invalid, ", s->counts[5]);
+            printf("%ld interrupted, %ld running, ", s->counts[4], s->counts[1] - s->orphaned);
             if (s->orphaned)
                 printf("%ld orphaned, ", s->orphaned);
             printf("%ld pending; %.1f s wall, %.1f s CPU\n", s->counts[0], s->wall, s->cpu);
@@ -409,7 +418,8 @@ static int run(int argc, char **argv)
         fctx f = {json ? &j : NULL};
         rc = io_store_query(st,
                             "SELECT id, substr(error, 1, instr(error || char(10), char(10)) - 1),"
-                            " log_path FROM runs WHERE study = ?1 AND status = 'failed'"
+                            " log_path, status FROM runs"
+                            " WHERE study = ?1 AND status IN ('failed', 'invalid')"
                             " ORDER BY idx LIMIT CAST(?2 AS INTEGER)",
                             2, p, on_failure, &f, &err);
         if (json) {

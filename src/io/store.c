@@ -126,6 +126,36 @@ static const char *const kMigrations[] = {
     "DROP VIEW cell_stats;"
     "CREATE VIEW cell_stats AS " CELL_STATS_SELECT ";"
     "CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE " CH_SUMMARY_WHERE ";",
+    /* 2 -> 3: the status 'invalid', a run that failed for its input (issue
+     * 16).  SQLite cannot change a CHECK constraint: the table is rebuilt
+     * (migrate() runs with foreign keys off, so that dropping the old table
+     * deletes no metrics or cells; legacy_alter_table, so that the rename
+     * leaves the views, which name `runs`, as they are). */
+    "PRAGMA legacy_alter_table = ON;"
+    "CREATE TABLE runs_v3 ("
+    "  id TEXT PRIMARY KEY,"
+    "  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,"
+    "  job_type TEXT NOT NULL,"
+    "  idx INTEGER,"
+    "  cell TEXT NOT NULL,"
+    "  status TEXT NOT NULL DEFAULT 'pending'"
+    "    CHECK (status IN ('pending','running','done','failed','interrupted','invalid')),"
+    "  params TEXT NOT NULL,"
+    "  seed INTEGER,"
+    "  version TEXT, git_commit TEXT, host TEXT,"
+    "  attempts INTEGER NOT NULL DEFAULT 0,"
+    "  start_time TEXT, end_time TEXT,"
+    "  wall_s REAL, cpu_s REAL,"
+    "  particles INTEGER, steps INTEGER,"
+    "  error TEXT, log_path TEXT, h5_path TEXT, result_path TEXT);"
+    "INSERT INTO runs_v3 SELECT id, study, job_type, idx, cell, status, params, seed, version,"
+    "  git_commit, host, attempts, start_time, end_time, wall_s, cpu_s, particles, steps, error,"
+    "  log_path, h5_path, result_path FROM runs;"
+    "DROP TABLE runs;"
+    "ALTER TABLE runs_v3 RENAME TO runs;"
+    "CREATE INDEX runs_study_status ON runs(study, status);"
+    "CREATE INDEX runs_cell ON runs(study, cell);"
+    "PRAGMA legacy_alter_table = OFF;",
 };
 
 /* A read-only open of an older database (an archive's study.db, say) sees
@@ -137,6 +167,8 @@ static const char *const kTempViews[] = {
     /* 1: cell_stats.cov was a fraction */
     "CREATE TEMP VIEW cell_stats AS " CELL_STATS_SELECT ";"
     "CREATE TEMP VIEW ch_summary AS SELECT * FROM temp.cell_stats WHERE " CH_SUMMARY_WHERE ";",
+    /* 2: no view changed (the status 'invalid' is new; a read needs nothing) */
+    NULL,
 };
 #define N_MIGRATIONS ((int)(sizeof kMigrations / sizeof *kMigrations))
 
@@ -204,6 +236,20 @@ static int migrate(io_store *st, core_error *err)
         if ((rc = exec(st, pragma, err)))
             goto out_rollback;
     }
+    /* migrations run with foreign keys off (a table rebuilt): none may
+     * leave a row dangling */
+    sqlite3_stmt *fk;
+    if ((rc = sqlite3_prepare_v2(st->db, "PRAGMA foreign_key_check", -1, &fk, NULL))) {
+        rc = sql_err(st, err, rc, "checking the foreign keys");
+        goto out_rollback;
+    }
+    int dangling = sqlite3_step(fk) == SQLITE_ROW;
+    sqlite3_finalize(fk);
+    if (dangling) {
+        rc = core_error_set(err, CORE_EIO, "database %s: the migration left dangling rows",
+                            db_name(st));
+        goto out_rollback;
+    }
     return exec(st, "COMMIT", err);
 out_rollback:
     sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
@@ -233,15 +279,17 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
     }
     sqlite3_busy_timeout(st->db, 30000);
     sqlite3_extended_result_codes(st->db, 0);
-    if ((rc = exec(st, "PRAGMA foreign_keys = ON", err)))
-        goto out_close;
     if (!readonly) {
         /* WAL + NORMAL: a commit survives the death of any process (not
-         * necessarily a power cut, which costs at most the last commits). */
+         * necessarily a power cut, which costs at most the last commits).
+         * Foreign keys on after the migrations (a rebuilt table). */
         if ((rc = exec(st, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL", err)) ||
-            (rc = migrate(st, err)))
+            (rc = exec(st, "PRAGMA foreign_keys = OFF", err)) || (rc = migrate(st, err)) ||
+            (rc = exec(st, "PRAGMA foreign_keys = ON", err)))
             goto out_close;
     } else {
+        if ((rc = exec(st, "PRAGMA foreign_keys = ON", err)))
+            goto out_close;
         /* Read-only means no other file either: no ATTACH, and the schema
          * cannot be made writable (SQLITE_DBCONFIG_DEFENSIVE). */
         sqlite3_limit(st->db, SQLITE_LIMIT_ATTACHED, 0);

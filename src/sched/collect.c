@@ -291,7 +291,7 @@ static void count_outcome(sched_collect_summary *sum, const char *status)
     else if (strcmp(status, "interrupted") == 0)
         sum->interrupted++;
     else
-        sum->failed++;
+        sum->failed++; /* failed, invalid */
 }
 
 /* Merge a run's result file when there is one: 1 merged, 0 none, < 0 error. */

@@ -1,11 +1,11 @@
 /*
  * job_synthetic.c - the `synthetic` job type: a cheap deterministic
- * computation with a configurable run time, failure rate and crash rate, for
- * testing the run engine (and as a template for real job types).
+ * computation with a configurable run time, failure, invalid-input and crash
+ * rates, for testing the run engine (and as a template for real job types).
  *
  * Every number comes from the run's Philox streams: stream 0 of the seed for
  * the samples, a stream keyed by the run id for the run's fate (fail, crash,
- * or succeed), so the same runs fail on every machine and in every order.
+ * reject its input, or succeed), so the same runs fail on every machine and in every order.
  */
 #include "sched.h"
 
@@ -122,6 +122,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     core_rng fate;
     core_rng_init(&fate, strtoull(ctx->run_id, NULL, 16), FATE_STREAM);
     double u_fail = core_rng_uniform(&fate), u_crash = core_rng_uniform(&fate);
+    double u_invalid = core_rng_uniform(&fate);
 
     core_log(CORE_LOG_INFO, "synthetic run %s: a=%g b=%g c=%g seed=%llu, %ld samples, %g s",
              ctx->run_id, a, b, c, (unsigned long long)ctx->seed, samples, duration);
@@ -142,6 +143,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         signal(SIGSEGV, SIG_DFL);   /* a real crash even under a sanitizer's handler */
         raise(SIGSEGV);
     }
+    if (u_invalid < io_num(io_map_get(p, "invalid_rate"), 0))
+        return core_error_set(err, CORE_EINVAL,
+                              "synthetic input rejected on purpose (draw %.4f < invalid_rate %g)",
+                              u_invalid, io_num(io_map_get(p, "invalid_rate"), 0));
     if (u_fail < io_num(io_map_get(p, "failure_rate"), 0))
         return core_error_set(err, CORE_EFAIL,
                               "synthetic failure on purpose (draw %.4f < failure_rate %g)", u_fail,

@@ -1172,7 +1172,7 @@ static const char kStyle[] =
     "text-align:right}th{background:#f2f2f2}td:nth-child(3){text-align:left}"
     "figure{display:inline-block;margin:.5em}figcaption{font-size:.85em;max-width:680px}"
     "pre{background:#f7f7f7;padding:.5em;overflow:auto;font-size:.8em;max-height:30em}"
-    ".failed,.interrupted{color:#b00}.done{color:#070}";
+    ".failed,.interrupted,.invalid{color:#b00}.done{color:#070}";
 
 /* Remove the charts of an earlier report that this one did not write
  * (figNN-*.svg with NN above the new count, or of another name). */

@@ -7,8 +7,8 @@
  * numbers as C99 hexadecimal floats (%a) so they read back bit for bit:
  *
  *   suffsim.result/1
- *   status  done|failed|interrupted
- *   error   <text>                       (failed/interrupted only)
+ *   status  done|failed|invalid|interrupted
+ *   error   <text>                       (failed/invalid/interrupted only)
  *   time    <start epoch> <end epoch> <wall s> <cpu s>
  *   counts  <particles> <steps>
  *   h5      <path>                       (only when the run wrote one)

@@ -208,7 +208,7 @@ typedef struct sched_summary {
     size_t total;                     /* runs in the plan (or in `only`) */
     size_t skipped;                   /* already done */
     size_t done, failed, interrupted; /* of the runs started now */
-    size_t invalid;                   /* of the failed ones: for their input (sched_error_invalid) */
+    size_t invalid;                   /* of the failed ones: for their input (status invalid) */
     size_t merged;                    /* result files of an earlier session merged */
     size_t stale;                     /* done runs of another version (skipped or re-run) */
     int stopped;                      /* a stop was requested (SIGINT/SIGTERM) */
@@ -216,13 +216,12 @@ typedef struct sched_summary {
                                          interrupted run's error ("" if none) */
 } sched_summary;
 
-/* A run that failed for its input (what `suffsim validate` cannot see before
- * the run: its job type's CORE_EINVAL) is recorded failed with its error as
- * "invalid input: ..."; deterministic, so --retry-failed cannot help it (a
- * fixed job file gives new runs).  Non-zero for such an error text (also in
- * the worker's "CORE_EINVAL: ..." form). */
-#define SCHED_INVALID_PREFIX "invalid input: "
-int sched_error_invalid(const char *error);
+/* A run that failed for its input (the job type's CORE_EINVAL: what the
+ * plan's checks did not see) is recorded with the status "invalid":
+ * deterministic, so --retry-failed cannot help it (a fixed job file gives
+ * new runs).  sched_summary.failed counts it too (invalid is the part of
+ * failed that is for the input), the exit status is 1 as for a failed
+ * run, and --retry-failed runs it again (a newer suffsim may accept it). */
 
 /* Run the plan: record the study and its runs, skip finished ones, run the
  * rest on opt->jobs workers.  Returns CORE_OK when the scheduling itself

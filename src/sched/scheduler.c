@@ -103,7 +103,6 @@ int sched_result_merge(io_store *st, const char *id, const sched_result *r, cons
 {
     io_store_metric *m = core_calloc(r->nmetrics + 1, sizeof *m);
     io_store_cell *c = core_calloc(r->ncells + 1, sizeof *c);
-    char *error = NULL;
     int rc = CORE_ENOMEM;
     if (!m || !c) {
         core_error_set(err, rc, "out of memory");
@@ -115,36 +114,14 @@ int sched_result_merge(io_store *st, const char *id, const sched_result *r, cons
     for (size_t k = 0; k < r->ncells; k++)
         c[k] = (io_store_cell){r->cells[k].table, r->cells[k].column, r->cells[k].text,
                                r->cells[k].row, r->cells[k].value};
-    /* a run that failed for its input says so (sched_error_invalid) */
-    if (r->error && strcmp(r->status, "failed") == 0 && sched_error_invalid(r->error) &&
-        strncmp(r->error, SCHED_INVALID_PREFIX, strlen(SCHED_INVALID_PREFIX)) != 0) {
-        const char *rest = r->error + strlen("CORE_EINVAL: ");
-        size_t len = strlen(SCHED_INVALID_PREFIX) + strlen(rest) + 1;
-        if (!(error = core_malloc(len))) {
-            core_error_set(err, rc, "out of memory");
-            goto out_free;
-        }
-        snprintf(error, len, "%s%s", SCHED_INVALID_PREFIX, rest);
-    }
-    io_store_finish f = {r->status,      error ? error : r->error,
-                         r->start_epoch, r->end_epoch,
-                         r->wall_s,      r->cpu_s,
-                         r->particles,   r->steps,
-                         r->h5_path,     res_path,
-                         r->nmetrics,    m,
-                         r->ncells,      c};
+    io_store_finish f = {
+        r->status, r->error,   r->start_epoch, r->end_epoch, r->wall_s, r->cpu_s,  r->particles,
+        r->steps,  r->h5_path, res_path,       r->nmetrics,  m,         r->ncells, c};
     rc = io_store_run_finish(st, id, &f, err);
 out_free:
-    core_free(error);
     core_free(m);
     core_free(c);
     return rc;
-}
-
-int sched_error_invalid(const char *error)
-{
-    return error && (strncmp(error, SCHED_INVALID_PREFIX, strlen(SCHED_INVALID_PREFIX)) == 0 ||
-                     strncmp(error, "CORE_EINVAL: ", 13) == 0);
 }
 
 static int merge_result(sched_state *s, size_t i, const sched_result *r, const char *res_path,
@@ -158,16 +135,12 @@ static int merge_result(sched_state *s, size_t i, const sched_result *r, const c
  * sending the user to the database. */
 static void count_status(sched_state *s, const char *status, const char *error)
 {
-    int invalid = sched_error_invalid(error);
     if (strcmp(status, "done") != 0 && error && !s->sum->first_error[0]) {
-        /* as the database has it (sched_result_merge) */
-        const char *pre = "";
-        if (strcmp(status, "failed") == 0 && strncmp(error, "CORE_EINVAL: ", 13) == 0) {
-            pre = SCHED_INVALID_PREFIX;
-            error += 13;
-        }
         size_t n = strcspn(error, "\n");
-        snprintf(s->sum->first_error, sizeof s->sum->first_error, "%s%.*s", pre, (int)n, error);
+        if (n >= sizeof s->sum->first_error)
+            n = sizeof s->sum->first_error - 1;
+        memcpy(s->sum->first_error, error, n);
+        s->sum->first_error[n] = '\0';
     }
     if (strcmp(status, "done") == 0) {
         s->sum->done++;
@@ -177,7 +150,7 @@ static void count_status(sched_state *s, const char *status, const char *error)
         s->prog.interrupted++;
     } else {
         s->sum->failed++;
-        s->sum->invalid += (size_t)invalid;
+        s->sum->invalid += strcmp(status, "invalid") == 0;
         s->prog.failed++;
     }
     s->prog.finished++;
@@ -389,7 +362,7 @@ static int triage(sched_state *s, size_t *queue, size_t *nqueue, core_error *err
                 strcmp(version, SUFFSIM_VERSION) != 0 || strcmp(commit, SUFFSIM_GIT_COMMIT) != 0;
             s->sum->stale += (size_t)stale;
             go = stale && s->opt->rerun_stale;
-        } else if (strcmp(status, "failed") == 0) {
+        } else if (strcmp(status, "failed") == 0 || strcmp(status, "invalid") == 0) {
             go = s->opt->retry_failed;
         } else {
             go = 1; /* pending, interrupted */

@@ -276,7 +276,7 @@ static int triage(io_store *st, const sched_plan *plan, const sched_slurm_option
             go = stale && opt->rerun_stale;
             if (!go)
                 sum->done++;
-        } else if (strcmp(status, "failed") == 0) {
+        } else if (strcmp(status, "failed") == 0 || strcmp(status, "invalid") == 0) {
             go = opt->retry_failed;
             if (!go)
                 sum->skipped++;

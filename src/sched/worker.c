@@ -81,6 +81,10 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
     r.start_epoch = core_time_epoch();
     double w0 = core_time_wall(), c0 = core_time_cpu();
     int run_rc = run->type->run(&ctx, &sink, &e);
+    /* CORE_EINVAL from the job type is its input (what the plan's checks
+     * did not see): deterministic, recorded invalid.  Not so for a run that
+     * went on from a checkpoint (the checkpoint may be what it rejected). */
+    int invalid = run_rc == CORE_EINVAL && !resume_pack && !sink.error;
     core_free(resume_pack);
     core_free(resume_job);
     if ((!run_rc || !e.msg[0]) && sink.error) {
@@ -118,7 +122,9 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
          * not be written (disk full, read-only), not the run's fault, so
          * the run is re-run next time like a stopped one. */
         snprintf(r.status, sizeof r.status, "%s",
-                 run_rc == CORE_EINTR || run_rc == CORE_EIO ? "interrupted" : "failed");
+                 run_rc == CORE_EINTR || run_rc == CORE_EIO ? "interrupted"
+                 : invalid                                  ? "invalid"
+                                                            : "failed");
         char msg[1400];
         if (!e.msg[0])
             snprintf(e.msg, sizeof e.msg, "%s",

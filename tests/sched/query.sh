@@ -56,7 +56,7 @@ expect_eq "$(q "SELECT count(*) FROM runs")" "$before" "runs after refused write
 "$S" query "SELEC nonsense" >/dev/null 2>err.txt
 expect_eq "$?" 2 "exit status of SQL that does not compile"
 grep -q "syntax error" err.txt || { cat err.txt; fail "no message for bad SQL"; }
-expect_eq "$(q "PRAGMA user_version")" 2 "schema version"
+expect_eq "$(q "PRAGMA user_version")" 3 "schema version"
 # cell_stats.cov is in %, like every other COV (schema version 2): 100 sd / |mean|
 "$S" query --json "SELECT * FROM cell_stats WHERE name = 'mean'" >cm.json || fail "cell_stats mean"
 $PY <<'PY' || fail "cell_stats.cov is not 100 sd / |mean|"
@@ -89,5 +89,46 @@ expect_eq "$(DB=v1.db q "SELECT round(cov, 9) FROM cell_stats WHERE name = 'mean
 "$S" query --db v1.db --csv "SELECT count(*) FROM ch_summary" >/dev/null || fail "version-1 ch_summary"
 expect_eq "$(DB=v1.db q "PRAGMA user_version")" 1 "a read-only open changed the file"
 "$S" run job.yaml -j 2 --db v1.db --progress off >/dev/null 2>&1
-expect_eq "$(DB=v1.db q "PRAGMA user_version")" 2 "migrated schema version"
+expect_eq "$(DB=v1.db q "PRAGMA user_version")" 3 "migrated schema version"
+# A database of version 2 (runs.status without 'invalid'): `suffsim run`
+# rebuilds the runs table and keeps every run, metric and cell; then an
+# invalid run can be recorded.
+cp results/suffsim.db v2.db
+$PY - v2.db <<'PY' || fail "making a version-2 database"
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+sql = db.execute("SELECT sql FROM sqlite_master WHERE name = 'runs'").fetchone()[0]
+assert ",'invalid'" in sql, sql
+db.executescript("PRAGMA foreign_keys = OFF; PRAGMA legacy_alter_table = ON;"
+                 + sql.replace("runs", "runs_v2", 1).replace(",'invalid'", "") + ";"
+                 "INSERT INTO runs_v2 SELECT * FROM runs; DROP TABLE runs;"
+                 "ALTER TABLE runs_v2 RENAME TO runs;"
+                 "CREATE INDEX runs_study_status ON runs(study, status);"
+                 "CREATE INDEX runs_cell ON runs(study, cell); PRAGMA user_version = 2;")
+db.commit()
+try:
+    db.execute("UPDATE runs SET status = 'invalid' WHERE rowid = (SELECT min(rowid) FROM runs)")
+    sys.exit("a version-2 runs table took the status invalid")
+except sqlite3.IntegrityError:
+    pass
+PY
+counts="SELECT (SELECT count(*) FROM runs) || ' ' || (SELECT count(*) FROM metrics) || ' ' || (SELECT count(*) FROM cells) || ' ' || (SELECT count(*) FROM runs WHERE status = 'failed')"
+before=$(DB=v2.db q "$counts")
+expect_eq "$(DB=v2.db q "PRAGMA user_version")" 2 "version-2 schema version"
+"$S" status --db v2.db >/dev/null || fail "status of a version-2 database"
+cat > inv.yaml <<'YAML'
+study: views-invalid
+type: synthetic
+synthetic: {duration: 0, invalid_rate: 1}
+YAML
+"$S" run inv.yaml --db v2.db --progress off >/dev/null 2>&1
+expect_eq "$?" 1 "exit status of an invalid run"
+expect_eq "$(DB=v2.db q "PRAGMA user_version")" 3 "migrated schema version (2 to 3)"
+expect_eq "$(DB=v2.db q "SELECT count(*) FROM runs WHERE study = 'views-invalid' AND status = 'invalid'")" 1 \
+          "the invalid run in a migrated database"
+expect_eq "$(DB=v2.db q "$counts")" "$(echo "$before" | awk '{print $1 + 1, $2, $3, $4}')" \
+          "runs, metrics, cells and failed runs kept by the migration"
+expect_eq "$(sqlite3 -readonly v2.db "PRAGMA foreign_key_check")" "" "dangling rows after the migration"
+expect_eq "$(sqlite3 -readonly v2.db "PRAGMA integrity_check")" "ok" "integrity after the migration"
+"$S" query --db v2.db --csv "SELECT count(*) FROM cell_stats" >/dev/null || fail "the views after the migration"
 echo ok
