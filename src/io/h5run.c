@@ -8,13 +8,14 @@
  * every string attribute is a variable-length UTF-8 string (h5py reads str,
  * not bytes), every dataset carries a `units` attribute, and an n x 2 series
  * (/series/<name>: time, value) carries `columns` ["time", <name>] and
- * `units` ["s", <unit>] (one per column).  The units of the job types'
- * datasets come from the table below, by path, so that a job type only
- * names its series.  The file is written under a temporary name and renamed
- * when closed, so a file with the final name is always complete; only then
- * does the database point to it.  The XDMF file lists the frames as a
- * temporal collection of polyvertex grids, so ParaView opens the particles
- * with radius, fraction, velocity and contacts as point attributes.
+ * `units` ["s", <unit>] (one per column; a 1-D series [<name>] and
+ * [<unit>]).  The units of the job types' datasets come from the table
+ * below, by path, so that a job type only names its series.  The file is
+ * written under a temporary name and renamed when closed, so a file with
+ * the final name is always complete; only then does the database point to
+ * it.  The XDMF file lists the frames as a temporal collection of
+ * polyvertex grids, so ParaView opens the particles with radius, fraction,
+ * velocity and contacts as point attributes.
  */
 #include "io.h"
 
@@ -137,18 +138,23 @@ const char *io_h5run_units(const char *path)
     return "unknown";
 }
 
-/* units (and columns for an n x 2 series) of the dataset just written. */
+/* units (and, for a series, its columns) of the dataset just written: an
+ * n x 2 series is (time, value), a 1-D series one value per sample; either
+ * way `columns` and `units` have one entry per column. */
 static int describe(hid_t loc, const char *path, int ndims, const size_t *dims)
 {
     hid_t ds = H5Dopen2(loc, path, H5P_DEFAULT);
     if (ds < 0)
         return -1;
     const char *unit = io_h5run_units(path);
-    int bad;
-    if (strncmp(path, "/series/", 8) == 0 && ndims == 2 && dims[1] == 2) {
-        const char *name = strrchr(path, '/') + 1;
+    const char *name = strrchr(path, '/') + 1;
+    int series = strncmp(path, "/series/", 8) == 0, bad;
+    if (series && ndims == 2 && dims[1] == 2) {
         const char *cols[2] = {"time", name}, *units[2] = {"s", unit};
         bad = string_attr(ds, "columns", 2, cols) || string_attr(ds, "units", 2, units);
+    } else if (series && ndims == 1) {
+        const char *cols[1] = {name}, *units[1] = {unit};
+        bad = string_attr(ds, "columns", 1, cols) || string_attr(ds, "units", 1, units);
     } else {
         const char *v[1] = {unit};
         bad = string_attr(ds, "units", 0, v);
