@@ -48,19 +48,20 @@ measure:
   sections: {enabled: false}
 compaction: {stress: 20}
 sweep:
+  # seed by seed, so that a study stopped early has every cell at the same seeds
   combine: zip
   parameters:
-    material.profile: [b1-scripts, b1-scripts, b1-scripts, b1-scripts, b1-scripts, table-4.1,
-                        table-4.1, table-4.1, table-4.1, table-4.1, table-4.1, table-4.1, table-4.1,
-                        table-4.1, table-4.1, b1-scripts, b1-scripts, b1-scripts, b1-scripts,
-                        b1-scripts, b1-scripts, b1-scripts, b1-scripts, b1-scripts, b1-scripts]
-    deposition: [&stream {method: stream}, *stream, *stream, *stream, *stream,
-                 &srt {method: layers, layers: {method: tube}}, *srt, *srt, *srt, *srt,
-                 &cloud {method: cloud}, *cloud, *cloud, *cloud, *cloud,
-                 *stream, *stream, *stream, *stream, *stream,
-                 *stream, *stream, *stream, *stream, *stream]
-    material.friction: [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.3,
-                        0.3, 0.3, 0.3, 0.3, 0.1, 0.1, 0.1, 0.1, 0.1]
-    material.rolling_friction: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                                0.0, 0.0, 0.0, 0.0, 0.1, 0.1, 0.1, 0.1, 0.1]
-    seed: [1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5]
+    material.profile: [b1-scripts, b1-scripts, b1-scripts, table-4.1, table-4.1, b1-scripts,
+                       b1-scripts, b1-scripts, table-4.1, table-4.1, b1-scripts, b1-scripts,
+                       b1-scripts, table-4.1, table-4.1, b1-scripts, b1-scripts, b1-scripts,
+                       table-4.1, table-4.1, b1-scripts, b1-scripts, b1-scripts, table-4.1,
+                       table-4.1]
+    deposition: [&stream {method: stream}, *stream, *stream, &cloud {method: cloud},
+                 &srt {method: layers, layers: {method: tube}}, *stream, *stream, *stream, *cloud,
+                 *srt, *stream, *stream, *stream, *cloud, *srt, *stream, *stream, *stream, *cloud,
+                 *srt, *stream, *stream, *stream, *cloud, *srt]
+    material.friction: [0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1,
+                        0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1]
+    material.rolling_friction: [0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1,
+                                0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0]
+    seed: [1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5]
