@@ -321,10 +321,13 @@ typedef struct an_section_options {
     /* Called with every section image (e.g. to write it); may be NULL. */
     int (*on_section)(void *ctx, size_t index, int layer, const an_image *img, core_error *err);
     void *ctx;
+    /* D_max (metres) the resolution and the spacing refer to; <= 0: the
+     * packing's largest diameter.  A run gives its PSD's D_max (psd_dmax). */
+    double dmax;
 } an_section_options;
 #define AN_SECTION_OPTIONS_INIT                                                                    \
     {                                                                                              \
-        AN_SLICE_OPTIONS_INIT, 0.0, 20.0, 0, AN_CH_OPTIONS_INIT, NULL, NULL                        \
+        AN_SLICE_OPTIONS_INIT, 0.0, 20.0, 0, AN_CH_OPTIONS_INIT, NULL, NULL, 0.0                   \
     }
 
 typedef struct an_section {

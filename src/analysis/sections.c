@@ -27,7 +27,7 @@ int an_sections_ch(const an_packing *p, const double *lo, const double *hi,
         lo = blo;
     if (!hi)
         hi = bhi;
-    out->dmax = an_packing_dmax(p);
+    out->dmax = opt->dmax > 0 ? opt->dmax : an_packing_dmax(p);
     out->axis = opt->slice.axis;
     int rc = an_grid_make(lo, hi, out->dmax, opt->px_per_dmax, opt->px_across, &out->grid, err);
     if (rc)
@@ -51,7 +51,7 @@ int an_sections_ch(const an_packing *p, const double *lo, const double *hi,
         rc = core_error_set(err, CORE_ENOMEM, "no memory for the section list");
         goto out;
     }
-    an_slicer_layers(sl, opt->spacing, layers, count, &nl);
+    an_slicer_layers(sl, opt->spacing > 0 ? opt->spacing : 0.5 * out->dmax, layers, count, &nl);
     out->s = core_calloc((size_t)nl + 1, sizeof *out->s);
     ch = core_malloc(sizeof *ch * ((size_t)nl + 1));
     def = core_malloc(sizeof *def * ((size_t)nl + 1));
