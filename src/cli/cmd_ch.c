@@ -13,9 +13,11 @@
 #include "analysis.h"
 #include "cli.h"
 #include "io.h"
+#include "psd.h"
 #include "suffsim_version.h"
 
 #include <errno.h>
+#include <hdf5.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -68,6 +70,10 @@ static void help(FILE *out)
         "                   file ID.result names a cylinder container: the largest square\n"
         "                   prism inside that cylinder (axis z through x = y = 0), from the\n"
         "                   floor z = 0 to the bed height, as the run's own sections;\n"
+        "                   and its run file ID.h5 gives the run's section parameters\n"
+        "                   (D_max of its PSD, px_per_dmax, spacing_dmax, max_div, compat\n"
+        "                   and fractions of measure.sections; options given here win),\n"
+        "                   so that the C_H is the run's own (axis z)\n"
         "                   any other file: its BOX BOUNDS (the spheres' bounding box for\n"
         "                   'x y z r' lines)\n"
         "  --box            the file's BOX BOUNDS even for a run's dump\n"
@@ -88,6 +94,11 @@ typedef struct ch_args {
     char region_source[1200];
     int from_run;
     double container_d, container_h; /* m; h 0 when the run file has none */
+    /* the run's measure.sections and PSD D_max, from its ID.h5 (run_params
+     * 1 when read); the options given on the command line (given_*) win */
+    int run_params, given_ppd, given_div, given_spacing, given_compat, given_fractions;
+    double run_dmax, run_spacing_dmax; /* m; in D_max */
+    char run_params_source[1200];
     uint64_t fractions;
     int json, otsu;
     an_binarize_options bin;
@@ -125,16 +136,19 @@ static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, i
             *ex = cli_usage_error("ch", "--scale: a positive factor, not '%s'", v);
     } else if (strcmp(o, "--spacing-mm") == 0) {
         a->spacing_mm = strtod(v, &end);
+        a->given_spacing = 1;
         if (*end || !(a->spacing_mm > 0))
             *ex = cli_usage_error("ch", "--spacing-mm: a positive length, not '%s'", v);
     } else if (strcmp(o, "--px-per-dmax") == 0) {
         a->px_per_dmax = strtod(v, &end);
+        a->given_ppd = 1;
         if (*end || !(a->px_per_dmax >= 1 && a->px_per_dmax <= 10000))
             *ex = cli_usage_error("ch", "--px-per-dmax: 1..10000, not '%s'", v);
     } else if (strcmp(o, "--px") == 0) {
         if (parse_int(v, 1, 100000, &n))
             *ex = cli_usage_error("ch", "--px: pixels across the box, not '%s'", v);
         a->px = (int)n;
+        a->given_ppd = 1;
     } else if (strcmp(o, "--supersample") == 0) {
         if (parse_int(v, 1, 16, &n))
             *ex = cli_usage_error("ch", "--supersample: 1..16, not '%s'", v);
@@ -146,6 +160,7 @@ static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, i
     } else if (strcmp(o, "--fractions") == 0) {
         char buf[256];
         snprintf(buf, sizeof buf, "%s", v);
+        a->given_fractions = 1;
         for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
             if (parse_int(t, 1, 64, &n)) {
                 *ex = cli_usage_error("ch", "--fractions: 1-based fraction numbers, not '%s'", t);
@@ -211,6 +226,7 @@ static int parse_args(int argc, char **argv, ch_args *a)
                 return cli_usage_error("ch", "--max-div: an integer 1..%d, not '%s'", AN_CH_MAX_DIV,
                                        v);
             a->ch.max_div = (int)n;
+            a->given_div = 1;
             i++;
         } else if (strcmp(o, "--conn") == 0) {
             if (parse_int(v, 4, 8, &n) || (n != 4 && n != 8))
@@ -226,6 +242,7 @@ static int parse_args(int argc, char **argv, ch_args *a)
             if (strcmp(v, "matlab"))
                 return cli_usage_error("ch", "--compat: only 'matlab' is known, not '%s'", v);
             a->ch.mode = AN_CH_MATLAB;
+            a->given_compat = 1;
             i++;
         } else if (strcmp(o, "--params") == 0) {
             snprintf(a->params_store, sizeof a->params_store, "%s", v);
@@ -623,11 +640,12 @@ static int run_container(const char *dump, double *diameter, double *height, cha
     *diameter = *height = 0;
     if (n < 6 || strcmp(dump + n - 5, ".dump") != 0)
         return 0;
-    snprintf(src, cap, "%.*s.result", (int)(n - 5), dump);
+    char path[1200];
+    snprintf(path, sizeof path, "%.*s.result", (int)(n - 5), dump);
     char *text = NULL;
     size_t len;
     core_error e;
-    if (io_read_file(src, (size_t)64 << 20, &text, &len, &e))
+    if (io_read_file(path, (size_t)64 << 20, &text, &len, &e))
         return 0;
     long best = -2; /* -1: the unprefixed bed_height, which wins */
     if (strncmp(text, "suffsim.result/", 15) == 0)
@@ -658,7 +676,101 @@ static int run_container(const char *dump, double *diameter, double *height, cha
         return 0;
     if (!(*height > 0))
         *height = 0;
+    snprintf(src, cap, "%s", path); /* only now: otherwise the caller's text stays */
     return 1;
+}
+
+/* The root string attribute name of an HDF5 file (variable- or fixed-length),
+ * malloc'd; NULL when the file, the attribute or memory is missing. */
+static char *h5_root_string(const char *path, const char *name)
+{
+    H5E_auto2_t fn;
+    void *fd;
+    H5Eget_auto2(H5E_DEFAULT, &fn, &fd);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* an absent run file is no error here */
+    char *out = NULL;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t at = f >= 0 ? H5Aopen(f, name, H5P_DEFAULT) : -1;
+    hid_t ty = at >= 0 ? H5Aget_type(at) : -1;
+    if (ty >= 0 && H5Tget_class(ty) == H5T_STRING) {
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        if (H5Tis_variable_str(ty) > 0) {
+            char *v = NULL;
+            H5Tset_size(mt, H5T_VARIABLE);
+            H5Tset_cset(mt, H5Tget_cset(ty));
+            if (H5Aread(at, mt, &v) >= 0 && v) {
+                out = strdup(v);
+                H5free_memory(v);
+            }
+        } else {
+            size_t n = H5Tget_size(ty);
+            H5Tset_size(mt, n + 1);
+            out = calloc(1, n + 2);
+            if (out && H5Aread(at, mt, out) < 0) {
+                free(out);
+                out = NULL;
+            }
+        }
+        H5Tclose(mt);
+    }
+    if (ty >= 0)
+        H5Tclose(ty);
+    if (at >= 0)
+        H5Aclose(at);
+    if (f >= 0)
+        H5Fclose(f);
+    H5Eset_auto2(H5E_DEFAULT, fn, fd);
+    return out;
+}
+
+/* The run's own section parameters for a run's dump (results/STUDY/ID.dump):
+ * from the parameters of its run file ID.h5 beside it, the PSD's D_max (the
+ * length the run's resolution and spacing refer to, not the largest sphere
+ * of the packing) and measure.sections (px_per_dmax, spacing_dmax, max_div,
+ * compat, fractions), so that `ch --packing RUN.dump` reproduces the run's
+ * C_H.  Options given on the command line win.  1 when read, else 0. */
+static int run_parameters(ch_args *a)
+{
+    size_t n = strlen(a->packing);
+    if (n < 6 || strcmp(a->packing + n - 5, ".dump") != 0)
+        return 0;
+    snprintf(a->run_params_source, sizeof a->run_params_source, "%.*s.h5", (int)(n - 5),
+             a->packing);
+    char *json = h5_root_string(a->run_params_source, "parameters");
+    if (!json)
+        return 0;
+    io_doc *doc = NULL;
+    core_errlist errs;
+    core_errlist_init(&errs);
+    int ok = 0;
+    if (io_yaml_load_string(a->run_params_source, json, strlen(json), &doc, &errs) == CORE_OK) {
+        const io_node *root = io_doc_root(doc);
+        psd p;
+        if (io_psd_read(doc, io_map_get(root, "psd"), "psd", &p, NULL, &errs) == CORE_OK &&
+            psd_dmax(&p) > 0) {
+            a->run_dmax = 1e-3 * psd_dmax(&p);
+            const io_node *sec = io_path_get(root, "measure.sections");
+            a->run_spacing_dmax = io_num(io_map_get(sec, "spacing_dmax"), 0.5);
+            if (!a->given_ppd)
+                a->px_per_dmax = io_num(io_map_get(sec, "px_per_dmax"), 20);
+            if (!a->given_div)
+                a->ch.max_div = (int)io_num(io_map_get(sec, "max_div"), 5);
+            if (!a->given_compat)
+                a->ch.mode = strcmp(io_str(io_map_get(sec, "compat"), "corrected"), "matlab") == 0
+                                 ? AN_CH_MATLAB
+                                 : AN_CH_CORRECTED;
+            const io_node *fr = io_map_get(sec, "fractions");
+            if (!a->given_fractions)
+                for (size_t i = 0; fr && i < fr->count; i++)
+                    if (fr->items[i]->num >= 1 && fr->items[i]->num <= 64)
+                        a->fractions |= 1ull << ((int)fr->items[i]->num - 1);
+            ok = 1;
+        }
+    }
+    io_doc_free(doc);
+    core_errlist_free(&errs);
+    free(json);
+    return ok;
 }
 
 static void json_stats(io_json *j, const an_sections *ss, int k)
@@ -700,6 +812,10 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
                p->n, ss->dmax * mm, (p->hi[0] - p->lo[0]) * mm, (p->hi[1] - p->lo[1]) * mm,
                (p->hi[2] - p->lo[2]) * mm,
                p->periodic[0] || p->periodic[1] || p->periodic[2] ? " (periodic)" : "");
+        if (a->run_params)
+            printf("sections as the run's own: D_max of its PSD, measure.sections of %s (options "
+                   "given here win)\n",
+                   a->run_params_source);
         if (a->from_run)
             printf("region: %s inside the run's cylinder container (diameter %.6g mm, %s %.6g "
                    "mm; from %s)\n",
@@ -748,6 +864,13 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     io_json_int(&j, (long long)p->n);
     io_json_key(&j, "d_max_mm");
     io_json_number(&j, ss->dmax * mm);
+    io_json_key(&j, "d_max_source");
+    io_json_string(&j, a->run_params ? "run" : "packing");
+    io_json_key(&j, "run_parameters");
+    if (a->run_params)
+        io_json_string(&j, a->run_params_source);
+    else
+        io_json_null(&j);
     io_json_key(&j, "box_mm");
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++) {
@@ -897,20 +1020,6 @@ static int run_packing(ch_args *a)
         core_error_locate(&err, a->packing, err.line, 0, "");
         goto out;
     }
-    an_section_options so = AN_SECTION_OPTIONS_INIT;
-    so.slice.axis = a->axis;
-    so.slice.fractions = a->fractions;
-    so.slice.supersample = a->supersample;
-    so.spacing = a->spacing_mm * 1e-3;
-    so.px_per_dmax = a->px_per_dmax;
-    so.px_across = a->px;
-    so.ch = a->ch;
-    if (a->sections_dir) {
-        if ((rc = make_dirs(a->sections_dir, &err)))
-            goto out;
-        so.on_section = write_section;
-        so.ctx = a;
-    }
     double lo[3], hi[3];
     an_region_box(&p, lo, hi);
     snprintf(a->region_source, sizeof a->region_source, "the box of %s", a->packing);
@@ -923,6 +1032,7 @@ static int run_packing(ch_args *a)
         /* as the run's own sections: axis through x = y = 0, from the floor */
         a->from_run = a->cylinder = 1;
         a->cyl[2] = 0.5e3 * a->container_d;
+        a->run_params = a->axis == 2 && run_parameters(a);
         rc = an_region_cylinder(0.0, 0.0, 0.5 * a->container_d, 0.0,
                                 a->container_h > 0 ? a->container_h : p.hi[2], a->cube, lo, hi,
                                 &err);
@@ -935,6 +1045,26 @@ static int run_packing(ch_args *a)
     }
     if (rc)
         goto out;
+    /* after the region: a run's dump brings the run's section parameters */
+    an_section_options so = AN_SECTION_OPTIONS_INIT;
+    so.slice.axis = a->axis;
+    so.slice.fractions = a->fractions;
+    so.slice.supersample = a->supersample;
+    so.spacing = a->spacing_mm * 1e-3;
+    so.px_per_dmax = a->px_per_dmax;
+    so.px_across = a->px;
+    so.ch = a->ch;
+    if (a->run_params) {
+        so.dmax = a->run_dmax;
+        if (!a->given_spacing)
+            so.spacing = a->run_spacing_dmax * a->run_dmax;
+    }
+    if (a->sections_dir) {
+        if ((rc = make_dirs(a->sections_dir, &err)))
+            goto out;
+        so.on_section = write_section;
+        so.ctx = a;
+    }
     if ((rc = an_sections_ch(&p, lo, hi, &so, &ss, &err)))
         goto out;
     if (a->cells) {

@@ -7,7 +7,9 @@
 # valgrind (skipped with SUFFSIM_NO_VALGRIND=1 or without valgrind).
 # Then --packing: every option the parser knows is in --help, --cube alone
 # is an error naming what it needs, a run's dump is analysed in the run's
-# cylinder container (not the bounding box), and --sections-dir is created.
+# cylinder container (not the bounding box) with the run's section
+# parameters (its PSD's D_max, measure.sections from ID.h5), giving the
+# run's own C_H and COV per division, and --sections-dir is created.
 . "$(dirname "$0")/../cli/lib.sh"
 cd "$T"
 PY=/usr/bin/python3
@@ -166,7 +168,8 @@ dump=$(ls r/ch-container/*.dump 2>/dev/null | head -1)
 if [ -z "$dump" ]; then
     fail "the pour wrote no dump"
 else
-    run "$S" ch --packing "$dump" --px-per-dmax 10 --max-div 3 --json --sections-dir new/deep/sections
+    # no section options: the run's own (its PSD's D_max and measure.sections, from ID.h5)
+    run "$S" ch --packing "$dump" --json --sections-dir new/deep/sections
     expect_rc 0 "ch --packing RUN.dump"
     cp "$T/out" run.json
     run "$S" ch --packing "$dump" --px-per-dmax 10 --max-div 3 --json --box
@@ -192,10 +195,43 @@ pr, pb = r['mean_section_porosity'], b['mean_section_porosity']
 # (the square inside the cylinder misses the wall zone, so it is denser
 # than the whole bed: compare loosely)
 assert abs(pr - P) < 0.12 and pb - pr > 0.15, (pr, pb, P)
+# the run's own sections: D_max of the PSD (20 mm, not the largest sphere), its grid, its C_H
+assert r['d_max_source'] == 'run' and r['d_max_mm'] == 20 and r['run_parameters'].endswith('.h5'), r
+assert b['d_max_source'] == 'packing' and b['d_max_mm'] < 20, b['d_max_mm']
+assert len(r['divisions']) == 3, len(r['divisions'])                  # max_div 3 of the job
 chr_ = r['divisions'][2]['mean_ch_percent']
-assert abs(chr_ - CH) < 10, (chr_, CH)                                # the run's own C_H, at ~ its grid
-print('container region: porosity %.4f (run %.4f, box %.4f), C_H j=3 %.2f %% (run %.2f %%)' % (pr, P, pb, chr_, CH))
+assert abs(chr_ - CH) <= 1e-9 * CH, (chr_, CH)
+print('container region: porosity %.4f (run %.4f, box %.4f), C_H j=3 %.6f %% (run %.6f %%)' % (pr, P, pb, chr_, CH))
 EOF
+    # every division's mean and COV equal the run's metrics ch.jK.mean, ch.jK.cov
+    sqlite3 -readonly r/s.db "SELECT name, value FROM metrics WHERE name LIKE 'ch.j%'" > run_ch.txt
+    $PY - <<'EOF' || fail "ch --packing RUN.dump does not reproduce the run's C_H per division"
+import json
+r = json.load(open('run.json'))
+m = dict((l.split('|')[0], float(l.split('|')[1])) for l in open('run_ch.txt') if l.strip())
+assert len(m) == 6, m
+for d in r['divisions']:
+    k = d['j']
+    for key, name in (('mean_ch_percent', 'mean'), ('cov_ch_percent', 'cov')):
+        want, got = m['ch.j%d.%s' % (k, name)], d[key]
+        assert abs(got - want) <= 1e-9 * max(1, abs(want)), (k, name, got, want)
+print("ch --packing RUN.dump: C_H and COV of j = 1..3 equal the run's metrics")
+EOF
+    # an option given on the command line wins over the run's
+    run "$S" ch --packing "$dump" --json --max-div 2
+    expect_rc 0 "ch --packing RUN.dump --max-div 2"
+    $PY -c "
+import json
+r = json.load(open('$T/out'))
+assert len(r['divisions']) == 2 and r['d_max_source'] == 'run', r['divisions']
+" || fail "--max-div given with a run's dump: not used"
+    # the run file's parameters read (HDF5) under valgrind too
+    if [ "${SUFFSIM_NO_VALGRIND:-0}" != 1 ] && command -v valgrind >/dev/null; then
+        valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+            "$S" ch --packing "$dump" --json > vg.out 2> vg.err ||
+            fail "valgrind on ch --packing RUN.dump: $(head -c 1500 vg.err)"
+        ! grep -q "==[0-9]*==" vg.err || fail "valgrind on ch --packing RUN.dump reports: $(head -c 1500 vg.err)"
+    fi
     run "$S" ch --packing "$dump" --cube --json
     expect_rc 0 "ch --packing RUN.dump --cube"
     grep -q '"region": "cube in cylinder"' "$T/out" || fail "--cube on a run's dump: not the cube in the run's cylinder"
