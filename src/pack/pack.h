@@ -149,11 +149,30 @@ double pack_mfba_growrate_base(double pressure, double target, double log_base);
 
 typedef struct pack_cursor pack_cursor; /* a resumable protocol's state (resume.c) */
 
+/* How far a resumable protocol (a pour, an SFT) has got, for people: given
+ * to pack_monitor.report at every safe point (every settle_every steps) and
+ * when a phase ends.  Reporting only: nothing a run computes depends on it. */
+typedef struct pack_progress {
+    /* of the whole protocol in [0, 1], never smaller than the one before: a
+     * pour's phases (insert by grains placed, settle, compact, unload) in
+     * fixed shares; an SFT's steps weighted by their particle counts */
+    double fraction;
+    /* "insert 120 of 683 grains", "pour", "settle", "compact", "unload";
+     * an SFT's prefixed "step 2 of 3: " */
+    const char *phase;
+    double time;                /* simulated time of the world now (an SFT step's own), s */
+    double particle_steps;      /* done so far: steps x particles, an SFT's steps summed */
+    size_t sft_step, sft_steps; /* 1-based step and the count; 0, 0 outside an SFT */
+} pack_progress;
+
 /* What a long protocol reports while it runs (all members optional). */
 typedef struct pack_monitor {
     void *ctx;
     int (*should_stop)(void *ctx);                 /* non-zero: stop with CORE_EINTR */
-    void (*progress)(void *ctx, double fraction);  /* in [0, 1] */
+    /* in [0, 1]; the resumable protocols call it (with report's fraction)
+     * only when report is NULL */
+    void (*progress)(void *ctx, double fraction);
+    void (*report)(void *ctx, const pack_progress *p);
     /* A time series sample: name is "plate_force", "plate_z", "kinetic",
      * "pressure", "solid_fraction" ... */
     void (*series)(void *ctx, const char *name, double t, double value);
@@ -176,9 +195,9 @@ typedef struct pack_monitor {
     size_t resume_len;
 } pack_monitor;
 #define PACK_MONITOR_INIT                                                                          \
-    {.ctx = NULL, .should_stop = NULL, .progress = NULL, .series = NULL, .frame_every = 0.0,      \
-     .frame = NULL, .checkpoint_due = NULL, .checkpoint = NULL, .resume_from = NULL,              \
-     .resume_len = 0}
+    {.ctx = NULL, .should_stop = NULL, .progress = NULL, .report = NULL, .series = NULL,          \
+     .frame_every = 0.0, .frame = NULL, .checkpoint_due = NULL, .checkpoint = NULL,               \
+     .resume_from = NULL, .resume_len = 0}
 
 /* The particles of a PSD for a total mass: per fraction, radii drawn
  * uniformly in [d_min/2, d_max/2] (stream `stream` of seed, sub-stream per

@@ -75,11 +75,22 @@ enum {
     PACK_FRAME_METHOD
 };
 
+/* The pour's phases (its frame's phase, pour.c): 1 depositing, 2 deposited
+ * (compacting), 3 compacted (unloading), 4 unloaded. */
+enum { POUR_DEPOSIT = 1, POUR_DEPOSITED, POUR_COMPACTED, POUR_UNLOADED };
+
 struct pack_cursor {
     pack_frame fr[PACK_MAX_FRAMES];
     int depth;          /* frames in use */
     int restored;       /* frames that came from a checkpoint and are not yet entered */
     dem_world *world;   /* the checkpoint's world, until the pour takes it */
+    /* For pack_report only (never saved in a checkpoint, never read by a
+     * protocol): set by pack_sft and pack_pour as they begin. */
+    size_t sft_steps;                     /* 0 outside an SFT */
+    double sft_weight[PSD_MAX_FRACTIONS]; /* step k + 1's share of the SFT, summing to 1 */
+    size_t pour_n;                        /* grains of the pour now */
+    int pour_compacts, pour_unloads;      /* its compaction and unloading are on */
+    double reported;                      /* the last fraction reported */
 };
 
 pack_cursor *pack_cursor_create(void);
@@ -100,6 +111,11 @@ dem_world *pack_cursor_take_world(pack_cursor *c);
  * and the world go to its checkpoint callback. */
 int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, int force,
                     core_error *err);
+/* Report how far the protocol has got (pack_progress) to the monitor's
+ * report callback, or its fraction to progress when report is NULL; called
+ * by pack_safe_point and when a pour's phase ends.  Reads the cursor and the
+ * world, changes neither (but the cursor's reporting fields). */
+void pack_report(pack_cursor *c, const pack_monitor *m, const dem_world *w);
 /* The stop request honoured at a safe point: a checkpoint (when the monitor
  * takes them), then CORE_EINTR. */
 int pack_stop_here(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err);

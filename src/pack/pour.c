@@ -442,11 +442,10 @@ int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
                            &res->coordination, res->coordination_fraction, err);
 }
 
-/* The pour's phases (its frame's phase): 1 depositing, 2 deposited (poured
- * height and porosity in d[0], d[1]), 3 compacted (plate stress, travel and
- * ratio in d[2..4], the plate in i[0]), 4 unloaded.  u[0]: the steps so far;
- * bytes: the deposition's statistics. */
-enum { POUR_DEPOSIT = 1, POUR_DEPOSITED, POUR_COMPACTED, POUR_UNLOADED };
+/* The pour's phases (its frame's phase, POUR_* of pack_internal.h): 1
+ * depositing, 2 deposited (poured height and porosity in d[0], d[1]), 3
+ * compacted (plate stress, travel and ratio in d[2..4], the plate in i[0]),
+ * 4 unloaded.  u[0]: the steps so far; bytes: the deposition's statistics. */
 
 int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
               pack_pour_result *res, core_error *err)
@@ -497,6 +496,9 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
         res->mass_kg += p->density * 4.0 / 3.0 * M_PI * radii[i] * radii[i] * radii[i];
     }
     res->n = n;
+    o.cursor->pour_n = n;
+    o.cursor->pour_compacts = pack_compaction_active(&o.compaction);
+    o.cursor->pour_unloads = o.cursor->pour_compacts && o.compaction.unload;
     if (2.0 * rmax >= o.container_diameter) {
         rc = core_error_set(err, CORE_EINVAL,
                             "the container (%g mm) is not wider than the largest particle (%g mm)",
@@ -540,8 +542,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
         f->i[0] = -1;
         f->phase = POUR_DEPOSITED;
     }
-    if (o.monitor.progress)
-        o.monitor.progress(o.monitor.ctx, pack_compaction_active(&o.compaction) ? 0.5 : 1.0);
+    pack_report(o.cursor, &o.monitor, w);
     res->bed_height_poured = f->d[0];
     res->porosity_poured = f->d[1];
 
@@ -575,8 +576,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
             goto out;
     }
     f->phase = POUR_UNLOADED;
-    if (o.monitor.progress)
-        o.monitor.progress(o.monitor.ctx, 1.0);
+    pack_report(o.cursor, &o.monitor, w);
 
     res->deposit = *stats;
     res->steps = *steps;

@@ -134,9 +134,97 @@ static const char *const kFrameNames[] = {
     "", "SFT", "pour", "settling", "cloud", "rain", "tube", "layers", "compaction",
     "plate held", "plate driven", "unloading", "stepping", "deposition"};
 
+/* A pour's own fraction in [0, 1] from its frame's phase and the frames
+ * under it: without compaction the deposition is 0.9 of it (grains placed
+ * up to 0.8 of that, its settling the rest), with compaction 0.5, the
+ * compaction up to 0.9 (1 without unloading), the unloading the rest. */
+static double pour_fraction(const pack_cursor *c, const pack_frame *pour, size_t placed,
+                            int settling)
+{
+    double dep = c->pour_compacts ? 0.5 : 0.9, comp = c->pour_unloads ? 0.9 : 1.0;
+    if (pour->phase >= POUR_UNLOADED)
+        return 1.0;
+    if (pour->phase == POUR_COMPACTED)
+        return c->pour_unloads ? comp : 1.0;
+    if (pour->phase == POUR_DEPOSITED)
+        return c->pour_compacts ? dep : 1.0;
+    size_t n = c->pour_n ? c->pour_n : 1;
+    double share = settling && placed >= n ? 0.9 : 0.8 * (double)(placed < n ? placed : n) / n;
+    return dep * share;
+}
+
+void pack_report(pack_cursor *c, const pack_monitor *m, const dem_world *w)
+{
+    if (!c || (!m->report && !m->progress))
+        return;
+    const pack_frame *sft = NULL, *pour = NULL;
+    int settling = 0, deposit = 0;
+    for (int k = 0; k < c->depth; k++) {
+        const pack_frame *f = &c->fr[k];
+        if (f->kind == PACK_FRAME_SFT)
+            sft = f;
+        else if (f->kind == PACK_FRAME_POUR)
+            pour = f;
+        else if (f->kind == PACK_FRAME_SETTLE)
+            settling = 1;
+        else if (f->kind != PACK_FRAME_COMPACT && f->kind != PACK_FRAME_HOLD &&
+                 f->kind != PACK_FRAME_DRIVE && f->kind != PACK_FRAME_UNLOAD)
+            deposit = 1;
+    }
+    if (!pour)
+        return;
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    size_t placed = p.n;
+    pack_progress pr = {0};
+    pr.time = dem_world_get_time(w);
+    pr.particle_steps = (double)pour->u[0] * (double)c->pour_n;
+    double f = pour_fraction(c, pour, placed, settling);
+    char phase[160];
+    size_t at = 0;
+    if (sft && c->sft_steps) {
+        size_t done = (size_t)sft->u[0];
+        pr.sft_step = done + 1 <= c->sft_steps ? done + 1 : c->sft_steps;
+        pr.sft_steps = c->sft_steps;
+        const pack_sft_result *r =
+            sft->nbytes >= sizeof *r ? (const pack_sft_result *)sft->bytes : NULL;
+        double before = 0.0;
+        for (size_t j = 0; j < done && j < c->sft_steps; j++) {
+            before += c->sft_weight[j];
+            if (r)
+                pr.particle_steps += r->step[j].particle_steps;
+        }
+        f = before + c->sft_weight[pr.sft_step - 1] * f;
+        at = (size_t)snprintf(phase, sizeof phase, "step %zu of %zu: ", pr.sft_step,
+                              pr.sft_steps);
+    }
+    const char *what = pour->phase >= POUR_UNLOADED    ? "done"
+                       : pour->phase == POUR_COMPACTED ? "unload"
+                       : pour->phase == POUR_DEPOSITED ? (c->pour_compacts ? "compact" : "done")
+                       : settling                      ? "settle"
+                       : deposit && placed < c->pour_n ? NULL
+                                                       : "pour";
+    if (what)
+        snprintf(phase + at, sizeof phase - at, "%s", what);
+    else
+        snprintf(phase + at, sizeof phase - at, "insert %zu of %zu grains", placed, c->pour_n);
+    pr.phase = phase;
+    if (f > 1.0)
+        f = 1.0;
+    if (f < c->reported)
+        f = c->reported;
+    c->reported = f;
+    pr.fraction = f;
+    if (m->report)
+        m->report(m->ctx, &pr);
+    else
+        m->progress(m->ctx, f);
+}
+
 int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, int force,
                     core_error *err)
 {
+    pack_report(c, m, w);
     if (!c || !m->checkpoint || !(force || (m->checkpoint_due && m->checkpoint_due(m->ctx))))
         return CORE_OK;
     /* where: the frames' names (the SFT's step), the world's step, time and size */

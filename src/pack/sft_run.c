@@ -10,6 +10,36 @@
 #include <stdio.h>
 #include <string.h>
 
+/* For progress reports only: each step's share of the SFT's work, by its
+ * particle count (the same draw its pour makes); equal shares where a count
+ * cannot be had (the step's pour then reports the error itself). */
+static void sft_weights(const psd *p, double total_mass_kg, size_t nsteps,
+                        const pack_pour_options *opt, pack_cursor *cur)
+{
+    double sum = 0.0;
+    for (size_t k = 1; k <= nsteps; k++) {
+        double m[PSD_MAX_FRACTIONS], tot;
+        psd step_psd;
+        double *r = NULL;
+        int *fr = NULL;
+        size_t n = 0;
+        core_error e;
+        core_error_clear(&e);
+        if (pack_sft_step_masses(p, total_mass_kg, k, m, &tot, &e) ||
+            psd_first(p, k, &step_psd, &e) ||
+            pack_psd_particles(&step_psd, tot, opt->seed, core_rng_substream(opt->stream, k), &r,
+                               &fr, &n, &e))
+            n = 0;
+        core_free(r);
+        core_free(fr);
+        cur->sft_weight[k - 1] = (double)n;
+        sum += (double)n;
+    }
+    for (size_t k = 0; k < nsteps; k++)
+        cur->sft_weight[k] = sum > 0 ? cur->sft_weight[k] / sum : 1.0 / (double)nsteps;
+    cur->sft_steps = nsteps;
+}
+
 int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_options *opt,
              double plateau_tol, pack_sft_step_fn on_step, void *ctx, pack_sft_result *res,
              core_error *err)
@@ -35,6 +65,7 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
     }
     if ((rc = pack_frame_bytes(f, sizeof *res, err)))
         goto out;
+    sft_weights(p, total_mass_kg, nsteps, opt, cur);
     pack_sft_result *done = (pack_sft_result *)f->bytes;
     done->plateau_tol = plateau_tol;
     for (size_t k = (size_t)f->u[0] + 1; k <= nsteps; k++) {
