@@ -12,7 +12,8 @@
  * the fork server and the workers write text lines, each shorter than
  * PIPE_BUF so that they never interleave, to the event pipe:
  *   S <run> <pid>       the worker of run started
- *   P <run> <fraction>  the worker reports progress (sink.c)
+ *   P <run> <fraction> [<particle-steps> <sim. time> [<phase>]]
+ *                       the worker reports progress (sink.c)
  *   X <run> <wstatus>   the worker ended (waitpid status)
  * The fork server dies with the scheduler, the workers with the fork server
  * (PR_SET_PDEATHSIG).
@@ -202,9 +203,10 @@ int sched_fs_read(sched_fs *fs, sched_fs_event_fn fn, void *ctx)
             *nl = '\0';
             char kind = line[0];
             unsigned long run = 0;
-            char rest[64] = "";
-            if (sscanf(line, "%*c %lu %63s", &run, rest) == 2)
-                fn(ctx, kind, (size_t)run, rest);
+            int at = 0;
+            /* the argument: the rest of the line (a progress line has several) */
+            if (sscanf(line, "%*c %lu %n", &run, &at) == 1 && at > 0 && line[at])
+                fn(ctx, kind, (size_t)run, line + at);
             line = nl + 1;
         }
         fs->blen = strlen(line);

@@ -240,6 +240,12 @@ static void mon_progress(void *ctx, double f)
     sched_sink_progress(s->sink, f);
 }
 
+static void mon_report(void *ctx, const pack_progress *p)
+{
+    jd_series *s = ctx;
+    sched_sink_report(s->sink, p->fraction, p->phase, p->time, p->particle_steps);
+}
+
 static void mon_series(void *ctx, const char *name, double t, double v)
 {
     jd_series *s = ctx;
@@ -351,6 +357,7 @@ void jd_series_monitor(jd_series *s, pack_monitor *m)
     m->ctx = s;
     m->should_stop = mon_stop;
     m->progress = mon_progress;
+    m->report = mon_report;
     m->series = mon_series;
     m->frame = mon_frame; /* used when m->frame_every > 0 */
     m->checkpoint_due = mon_checkpoint_due;

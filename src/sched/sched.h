@@ -82,6 +82,11 @@ int sched_sink_frame(sched_sink *s, const sched_frame *frame);
 void sched_sink_counts(sched_sink *s, long long particles, long long steps);
 /* Progress of the run in [0, 1], shown by the scheduler for long runs. */
 void sched_sink_progress(sched_sink *s, double fraction);
+/* The same with what people read besides: the phase ("step 2 of 3:
+ * settle"; NULL or "" none), the simulated time in s and the particle-steps
+ * done (< 0: not known), which the scheduler's ETA is made of. */
+void sched_sink_report(sched_sink *s, double fraction, const char *phase, double sim_time,
+                       double particle_steps);
 /* Non-zero once the run should stop (Ctrl-C, time limit): the job type then
  * returns CORE_EINTR as soon as it can, and the run is recorded interrupted. */
 int sched_sink_should_stop(const sched_sink *s);
@@ -170,6 +175,16 @@ long sched_plan_find(const sched_plan *plan, const char *id);
 
 /* ---- running ---------------------------------------------------------------------- */
 
+/* A running run as its worker last reported it (sched_sink_report). */
+typedef struct sched_run_progress {
+    const char *id;
+    double elapsed_s;      /* wall time since it started */
+    double fraction;       /* in [0, 1], never decreasing; < 0 when it reports none */
+    const char *phase;     /* "step 2 of 3: settle"; "" when it reports none */
+    double sim_time;       /* simulated time, s; < 0 when not known */
+    double particle_steps; /* done so far; < 0 when not known */
+} sched_run_progress;
+
 /* The scheduler's state, passed to the progress callback whenever a run
  * starts or ends and about every 0.2 s while runs go on; the CLI renders it
  * (a live line on a terminal, periodic plain lines otherwise). */
@@ -180,7 +195,16 @@ typedef struct sched_progress {
     size_t finished; /* of the queued ones: done + failed + interrupted */
     size_t done, failed, interrupted, running;
     double elapsed_s;
-    double eta_s;         /* < 0: not known yet */
+    /* from particle-steps where the runs report them (DEM runs): the work
+     * left (the running runs' by their fractions, each run still to start
+     * as the mean of the runs done in this session, else of the running
+     * ones' estimates) over the rate per worker; else from run counts */
+    double eta_s;          /* < 0: not known yet */
+    double fraction;       /* of this session's work by particle-steps, never
+                            * decreasing; < 0: not known */
+    double particle_steps; /* done in this session, finished and running runs */
+    size_t nruns;          /* the running runs, longest-running first */
+    const sched_run_progress *runs;
     const char *long_id;  /* the longest-running run now (NULL: none) */
     double long_fraction; /* its progress in [0, 1], < 0 when it reports none */
     double long_elapsed_s;

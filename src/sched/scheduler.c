@@ -25,6 +25,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <glob.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -57,7 +58,10 @@ typedef struct slot {
     pid_t pid;  /* 0 until the fork server says it started */
     size_t run; /* plan index */
     double t0;
-    double fraction; /* last progress reported, < 0 none */
+    double fraction;  /* last progress reported (the largest), < 0 none */
+    double ps;        /* particle-steps done, < 0 not known */
+    double sim_time;  /* simulated time, < 0 not known */
+    char phase[168];  /* "" none */
 } slot;
 
 typedef struct sched_state {
@@ -69,6 +73,14 @@ typedef struct sched_state {
     sched_progress prog;
     double t0;
     double last_report;
+    /* the ETA's record of the runs finished in this session */
+    double fin_ps;        /* particle-steps of every finished run that reported them */
+    double fin_busy;      /* their wall time */
+    size_t nfin_ps;       /* how many */
+    double done_ps;       /* particle-steps of the done ones among them */
+    size_t ndone_ps;      /* how many */
+    int nslots;
+    sched_run_progress runs[256];
     unsigned char *tried; /* per plan index: started before (may have left files) */
     sched_fs fs;          /* forks the workers */
 } sched_state;
@@ -229,6 +241,61 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
     return rc;
 }
 
+/* The ETA and the session's fraction from particle-steps (sched_progress);
+ * from run counts where no run reports particle-steps. */
+static void estimate(sched_state *s, sched_progress *p)
+{
+    double done = s->fin_ps, busy = s->fin_busy, est_sum = 0.0;
+    size_t nest = 0, known = s->nfin_ps;
+    for (size_t k = 0; k < p->nruns; k++) {
+        const sched_run_progress *r = &p->runs[k];
+        if (r->particle_steps < 0)
+            continue;
+        known++;
+        done += r->particle_steps;
+        busy += r->elapsed_s;
+        if (r->fraction >= 0.01 && r->particle_steps > 0) {
+            est_sum += r->particle_steps / r->fraction;
+            nest++;
+        }
+    }
+    p->particle_steps = done;
+    /* a run still to start: the mean of the done ones, else of the estimates */
+    double mean = s->ndone_ps ? s->done_ps / (double)s->ndone_ps
+                  : nest      ? est_sum / (double)nest
+                              : -1.0;
+    double rate = busy > 0 ? done / busy : 0.0; /* particle-steps per second per worker */
+    if (!known || !(rate > 0) || !(mean >= 0)) {
+        p->eta_s = p->finished ? p->elapsed_s / (double)p->finished *
+                                     (double)(p->queued - p->finished)
+                               : -1.0;
+        return;
+    }
+    double left = 0.0, longest = 0.0;
+    for (size_t k = 0; k < p->nruns; k++) {
+        const sched_run_progress *r = &p->runs[k];
+        double ps = r->particle_steps > 0 ? r->particle_steps : 0.0;
+        double total = r->fraction >= 0.01 && ps > 0 ? ps / r->fraction : mean;
+        double rest = total > ps ? total - ps : 0.0;
+        left += rest;
+        if (rest > longest)
+            longest = rest;
+    }
+    size_t waiting =
+        p->queued > p->finished + p->running ? p->queued - p->finished - p->running : 0;
+    left += (double)waiting * mean;
+    double workers = (double)(p->running + waiting);
+    if (workers > s->nslots)
+        workers = s->nslots;
+    if (workers < 1)
+        workers = 1;
+    /* every worker busy while there is work for it; the longest run left last */
+    p->eta_s = fmax(left / (rate * workers), longest / rate);
+    double f = done + left > 0 ? done / (done + left) : 1.0;
+    if (f > p->fraction)
+        p->fraction = f;
+}
+
 static void report(sched_state *s, slot *slots, int nslots, int final)
 {
     double now = core_time_wall();
@@ -241,6 +308,8 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
     p->long_id = NULL;
     p->long_fraction = -1;
     p->long_elapsed_s = 0;
+    p->nruns = 0;
+    p->runs = s->runs;
     for (int k = 0; k < nslots; k++) {
         if (!slots[k].active)
             continue;
@@ -251,9 +320,17 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
             p->long_id = s->plan->runs[slots[k].run].id;
             p->long_fraction = slots[k].fraction;
         }
+        /* insertion by elapsed time, longest first */
+        sched_run_progress r = {s->plan->runs[slots[k].run].id, el, slots[k].fraction,
+                                slots[k].phase, slots[k].sim_time, slots[k].ps};
+        size_t at = p->nruns++;
+        while (at > 0 && s->runs[at - 1].elapsed_s < el) {
+            s->runs[at] = s->runs[at - 1];
+            at--;
+        }
+        s->runs[at] = r;
     }
-    p->eta_s =
-        p->finished ? p->elapsed_s / (double)p->finished * (double)(p->queued - p->finished) : -1.0;
+    estimate(s, p);
     p->final = final;
     s->opt->progress(p, s->opt->progress_ctx);
 }
@@ -317,7 +394,7 @@ static int launch(sched_state *s, slot *sl, size_t i, core_error *err)
         return rc;
     if ((rc = sched_fs_launch(&s->fs, i, err)))
         return rc;
-    *sl = (slot){1, 0, i, core_time_wall(), -1.0};
+    *sl = (slot){1, 0, i, core_time_wall(), -1.0, -1.0, -1.0, ""};
     return CORE_OK;
 }
 
@@ -457,9 +534,32 @@ static void on_event(void *vctx, char kind, size_t run, const char *arg)
         if (c->signalled && sl->pid > 0)
             kill(sl->pid, c->signalled > 1 ? SIGKILL : SIGTERM);
     } else if (kind == 'P') {
-        sl->fraction = strtod(arg, NULL);
+        /* "<fraction> [<particle-steps> <simulated time> [<phase>]]" (sink.c) */
+        char *end;
+        double f = strtod(arg, &end);
+        if (f > sl->fraction) /* never backwards (a resumed run starts again from 0) */
+            sl->fraction = f;
+        double ps = strtod(end, &end);
+        if (end != arg && *end) {
+            sl->ps = ps;
+            sl->sim_time = strtod(end, &end);
+            while (*end == ' ')
+                end++;
+            snprintf(sl->phase, sizeof sl->phase, "%s", strcmp(end, "-") ? end : "");
+        }
     } else if (kind == 'X') {
+        sched_state *s = c->s;
+        size_t done0 = s->sum->done;
         int r2 = reap(c->s, sl, (int)strtol(arg, NULL, 10), c->err);
+        if (sl->ps >= 0) {
+            s->fin_ps += sl->ps;
+            s->fin_busy += core_time_wall() - sl->t0;
+            s->nfin_ps++;
+            if (s->sum->done > done0) {
+                s->done_ps += sl->ps;
+                s->ndone_ps++;
+            }
+        }
         if (r2 && !c->rc)
             c->rc = r2;
         sl->active = 0;
@@ -572,6 +672,8 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
     int nslots = opt->jobs > 0 ? opt->jobs : ncores();
     if (nslots > 256)
         nslots = 256;
+    s.nslots = nslots;
+    s.prog.fraction = -1.0;
     struct sigaction sa, old_int, old_term;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_stop_signal; /* no SA_RESTART: poll() returns at once */

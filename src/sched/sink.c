@@ -126,17 +126,35 @@ void sched_sink_counts(sched_sink *s, long long particles, long long steps)
 
 void sched_sink_progress(sched_sink *s, double fraction)
 {
+    sched_sink_report(s, fraction, NULL, -1.0, -1.0);
+}
+
+void sched_sink_report(sched_sink *s, double fraction, const char *phase, double sim_time,
+                       double particle_steps)
+{
     if (s->progress_fd < 0)
         return;
     double now = core_time_wall();
     if (now - s->last_progress < 0.25 && fraction < 1.0)
         return;
     s->last_progress = now;
-    char line[64];
-    int n = snprintf(line, sizeof line, "P %ld %.4f\n", sched_worker_progress_run,
-                     fraction < 0   ? 0
-                     : fraction > 1 ? 1
-                                    : fraction);
+    /* "P <run> <fraction> [<particle-steps> <simulated time> [<phase>]]", one
+     * line shorter than PIPE_BUF (forkserver.c); the phase has no newline */
+    char line[256];
+    double f = fraction < 0 ? 0 : fraction > 1 ? 1 : fraction;
+    int n;
+    if (particle_steps < 0 && !(phase && *phase))
+        n = snprintf(line, sizeof line, "P %ld %.6f\n", sched_worker_progress_run, f);
+    else
+        n = snprintf(line, sizeof line, "P %ld %.6f %.17g %.17g %.160s\n",
+                     sched_worker_progress_run, f, particle_steps, sim_time,
+                     phase && *phase ? phase : "-");
+    if (n >= (int)sizeof line)
+        n = (int)sizeof line - 1;
+    for (int k = 0; k < n - 1; k++)
+        if (line[k] == '\n' || line[k] == '\r')
+            line[k] = ' ';
+    line[n - 1] = '\n';
     if (write(s->progress_fd, line, (size_t)n) < 0) {
         /* the scheduler is gone or slow: progress is best effort */
     }
