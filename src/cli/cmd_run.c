@@ -9,6 +9,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 static void help(FILE *out)
@@ -17,7 +18,7 @@ static void help(FILE *out)
         out,
         "usage: suffsim run JOB [-j N] [--db PATH] [--results DIR] [--retry-failed]\n"
         "                   [--rerun-stale] [--progress auto|live|plain|off] [--json]\n"
-        "                   [--checkpoint-every S]\n"
+        "                   [--progress-every S] [--checkpoint-every S]\n"
         "       suffsim run JOB --backend slurm [--partition P] [--time T]\n"
         "                   [--max-parallel K] [--no-collect-job] [--db PATH] [--results DIR]\n"
         "                   [--retry-failed] [--rerun-stale] [--json]\n"
@@ -38,7 +39,14 @@ static void help(FILE *out)
         "  --json           with --dry-run: a JSON array of {\"id\", \"parameters\"};\n"
         "                   otherwise the summary as one JSON object\n"
         "  --progress MODE  live line (terminal), plain periodic lines, or off\n"
-        "                   (default auto: live on a terminal, plain otherwise)\n"
+        "                   (default auto: live on a terminal, plain otherwise), on\n"
+        "                   stderr: runs finished, the work done by particle-steps (a\n"
+        "                   fraction that never goes back), elapsed, ETA; per running\n"
+        "                   run its fraction, phase (insert, pour, settle, compact,\n"
+        "                   unload; an SFT's \"step k of n: \" before it), simulated time\n"
+        "                   and particle-steps (the live line: the longest-running run)\n"
+        "  --progress-every S  plain: a block of lines every S seconds (default 10; 0:\n"
+        "                   about every 0.2 s), and one at the end\n"
         "  --checkpoint-every S  a DEM run (pa, sft) writes a checkpoint every S seconds\n"
         "                   of wall time (default 600; 0: only when it is stopped); a run\n"
         "                   that was killed or stopped goes on from its last checkpoint the\n"
@@ -60,7 +68,7 @@ static void help(FILE *out)
 
 typedef struct progress_ctx {
     int live;
-    double interval;
+    double interval; /* plain: seconds between lines (--progress-every) */
     double last;
     int printed_live;
 } progress_ctx;
@@ -77,33 +85,84 @@ static void fmt_time(double s, char *buf, size_t n)
         snprintf(buf, n, "%.1f h", s / 3600);
 }
 
+/* A count of particle-steps, 4.2 M */
+static void fmt_count(double x, char *buf, size_t n)
+{
+    const char *unit[] = {"", " k", " M", " G", " T", " P"};
+    int u = 0;
+    while (x >= 999.95 && u < 5) {
+        x /= 1000.0;
+        u++;
+    }
+    snprintf(buf, n, u ? "%.1f%s" : "%.0f%s", x, unit[u]);
+}
+
+/* One running run: "0123abcd 41.0 %, step 2 of 3: settle, t = 0.84 s, 2.3 M
+ * particle-steps, 11.8 s" (what it reports of it); brief: up to t. */
+static void fmt_run(const sched_run_progress *r, int brief, char *buf, size_t n)
+{
+    char el[32], cnt[32];
+    size_t at = (size_t)snprintf(buf, n, "%.8s", r->id);
+    if (r->fraction >= 0 && at < n)
+        at += (size_t)snprintf(buf + at, n - at, " %.1f %%", 100 * r->fraction);
+    if (r->phase && r->phase[0] && at < n)
+        at += (size_t)snprintf(buf + at, n - at, "%s %s", r->fraction >= 0 ? "," : "", r->phase);
+    if (r->sim_time >= 0 && at < n)
+        at += (size_t)snprintf(buf + at, n - at, ", t = %.3g s", r->sim_time);
+    if (brief)
+        return;
+    if (r->particle_steps >= 0 && at < n) {
+        fmt_count(r->particle_steps, cnt, sizeof cnt);
+        at += (size_t)snprintf(buf + at, n - at, ", %s particle-steps", cnt);
+    }
+    fmt_time(r->elapsed_s, el, sizeof el);
+    if (at < n)
+        snprintf(buf + at, n - at, "%s%s", at > 8 ? ", " : " ", el);
+}
+
 static void on_progress(const sched_progress *p, void *vctx)
 {
     progress_ctx *c = vctx;
-    char el[32], eta[32];
+    char el[32], eta[32], work[96] = "", run[320];
     if (!c->live && !p->final && p->elapsed_s - c->last < c->interval)
         return;
     c->last = p->elapsed_s;
     fmt_time(p->elapsed_s, el, sizeof el);
     fmt_time(p->eta_s, eta, sizeof eta);
+    if (p->fraction >= 0) {
+        char cnt[32];
+        fmt_count(p->particle_steps, cnt, sizeof cnt);
+        snprintf(work, sizeof work, "%.1f %% (%s particle-steps), ", 100 * p->fraction, cnt);
+    }
     if (c->live) {
-        fprintf(stderr,
-                "\r\033[K[%zu/%zu] done %zu, running %zu, failed %zu, interrupted %zu | %s, ETA %s",
-                p->finished, p->queued, p->done, p->running, p->failed, p->interrupted, el, eta);
-        if (p->long_id && p->long_elapsed_s > 2.0) {
-            if (p->long_fraction >= 0)
-                fprintf(stderr, " | %.8s %.0f%%", p->long_id, 100 * p->long_fraction);
-            else
-                fprintf(stderr, " | %.8s %.0f s", p->long_id, p->long_elapsed_s);
+        char line[512], bad[64] = "";
+        if (p->failed || p->interrupted)
+            snprintf(bad, sizeof bad, ", failed %zu, interrupted %zu", p->failed, p->interrupted);
+        int at = snprintf(line, sizeof line, "[%zu/%zu] done %zu, running %zu%s | %s%s, ETA %s",
+                          p->finished, p->queued, p->done, p->running, bad, work, el, eta);
+        if (p->nruns && p->runs[0].elapsed_s > 2.0 && at > 0 && at < (int)sizeof line) {
+            fmt_run(&p->runs[0], 1, run, sizeof run);
+            snprintf(line + at, sizeof line - (size_t)at, " | %s", run);
         }
+        /* one terminal line: a wrapped one would not be redrawn in place */
+        struct winsize ws;
+        size_t cols = ioctl(2, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20 ? ws.ws_col : 100;
+        if (strlen(line) > cols - 1)
+            line[cols - 1] = '\0';
+        fprintf(stderr, "\r\033[K%s", line);
         if (p->final)
             fputc('\n', stderr);
         c->printed_live = 1;
     } else {
         fprintf(stderr,
                 "suffsim run: %zu/%zu finished (done %zu, failed %zu, interrupted %zu), "
-                "%zu running, %s elapsed, ETA %s\n",
-                p->finished, p->queued, p->done, p->failed, p->interrupted, p->running, el, eta);
+                "%zu running, %s%s elapsed, ETA %s\n",
+                p->finished, p->queued, p->done, p->failed, p->interrupted, p->running, work, el,
+                eta);
+        for (size_t k = 0; k < p->nruns; k++) {
+            fmt_run(&p->runs[k], 0, run, sizeof run);
+            fprintf(stderr, "suffsim run:   run %s\n", run);
+        }
     }
     fflush(stderr);
 }
@@ -222,6 +281,7 @@ static int run(int argc, char **argv)
     const char *job = NULL, *mode = "auto", *backend = "local", *slurm_only = NULL,
                *local_only = NULL;
     int dry = 0, json = 0;
+    double every = 10.0;
     sched_options opt = SCHED_OPTIONS_INIT;
     sched_slurm_options so = SCHED_SLURM_OPTIONS_INIT;
     for (int i = 1; i < argc; i++) {
@@ -290,6 +350,13 @@ static int run(int argc, char **argv)
                                        v);
             /* the workers (and Slurm tasks, which inherit the environment) read it */
             setenv("SUFFSIM_CHECKPOINT_EVERY", v, 1);
+        } else if (strcmp(a, "--progress-every") == 0 && i + 1 < argc) {
+            const char *v = argv[++i];
+            char *end;
+            every = strtod(v, &end);
+            if (!*v || *end || !(every >= 0) || every > 1e9)
+                return cli_usage_error("run", "--progress-every: expected seconds >= 0, found '%s'",
+                                       v);
         } else if (strcmp(a, "--progress") == 0 && i + 1 < argc) {
             mode = argv[++i];
             if (strcmp(mode, "auto") && strcmp(mode, "live") && strcmp(mode, "plain") &&
@@ -338,7 +405,7 @@ static int run(int argc, char **argv)
         sched_plan_free(plan);
         return rc;
     }
-    progress_ctx pc = {0, 10.0, -1e9, 0};
+    progress_ctx pc = {0, every, -1e9, 0};
     if (strcmp(mode, "off") != 0) {
         pc.live = strcmp(mode, "live") == 0 || (strcmp(mode, "auto") == 0 && isatty(2));
         opt.progress = on_progress;
