@@ -12,6 +12,8 @@ set_tests_properties(bench.scheduler_smoke PROPERTIES LABELS bench-smoke TIMEOUT
   ENVIRONMENT "SUFFSIM_BINARY=$<TARGET_FILE:suffsim>")
 suffsim_add_script_test(sched.stale_lock_task ${CMAKE_CURRENT_SOURCE_DIR}/stale.sh LABELS sched TIMEOUT 60)
 suffsim_add_script_test(sched.h5files ${CMAKE_CURRENT_SOURCE_DIR}/h5files.sh LABELS sched TIMEOUT 60)
+# Progress lines off a terminal: phase, SFT step, fractions that never go back.
+suffsim_add_script_test(sched.progress ${CMAKE_CURRENT_SOURCE_DIR}/progress.sh LABELS sched TIMEOUT 180)
 # The Slurm back end against a real single-node Slurm it starts itself
 # (root, slurm-wlm and munge); exit 77 (skipped) where Slurm cannot start.
 suffsim_add_script_test(sched.slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh LABELS "sched;slurm" TIMEOUT 2400)
