@@ -74,6 +74,8 @@ static void help(FILE *out)
         "                   (D_max of its PSD, px_per_dmax, spacing_dmax, max_div, compat\n"
         "                   and fractions of measure.sections; options given here win),\n"
         "                   so that the C_H is the run's own (axis z)\n"
+        "                   a run's periodic dump (MFBA): its box, the run's container,\n"
+        "                   with the run's section parameters of ID.h5 likewise\n"
         "                   any other file: its BOX BOUNDS (the spheres' bounding box for\n"
         "                   'x y z r' lines)\n"
         "  --box            the file's BOX BOUNDS even for a run's dump\n"
@@ -1043,6 +1045,10 @@ static int run_packing(ch_args *a)
                             "cylinder container)",
                             a->packing);
     }
+    /* a periodic dump's box is its container (an MFBA cube): the run's sections too */
+    if (!rc && !a->box && !a->cylinder && a->axis == 2 &&
+        (p.periodic[0] || p.periodic[1] || p.periodic[2]))
+        a->run_params = run_parameters(a);
     if (rc)
         goto out;
     /* after the region: a run's dump brings the run's section parameters */

@@ -239,4 +239,40 @@ assert len(r['divisions']) == 2 and r['d_max_source'] == 'run', r['divisions']
     run "$S" ch --packing lone.dump --json
     grep -q '"region_source": "box"' "$T/out" || fail "a dump without its run file: not its box"
 fi
+# an MFBA run's periodic dump: its box is the container; the run's section
+# parameters give the run's own C_H and COV per division
+cat > mf.yaml <<YAML
+study: ch-mfba
+type: mfba
+psd:
+  file: $SRC/jobs/soils/psd2.yaml
+  truncate: {below: 4.0, rule: lump}
+mfba: {box_dmax: 3}
+measure:
+  sections: {spacing_dmax: 0.5, px_per_dmax: 10, max_div: 3}
+output: {dump: liggghts}
+YAML
+run "$S" run mf.yaml -j 1 --progress off --db m/s.db --results m
+expect_rc 0 "the MFBA packing with a dump"
+mdump=$(ls m/ch-mfba/*.dump 2>/dev/null | head -1)
+if [ -z "$mdump" ]; then
+    fail "the MFBA run wrote no dump"
+else
+    run "$S" ch --packing "$mdump" --json
+    expect_rc 0 "ch --packing MFBA.dump"
+    cp "$T/out" mfba.json
+    sqlite3 -readonly m/s.db "SELECT name, value FROM metrics WHERE name LIKE 'ch.j%'" > mfba_ch.txt
+    $PY - <<'EOF' || fail "ch --packing MFBA.dump does not reproduce the run's C_H"
+import json
+r = json.load(open('mfba.json'))
+assert r['region_source'] == 'box' and all(r['periodic']) and r['d_max_source'] == 'run', r
+m = dict((l.split('|')[0], float(l.split('|')[1])) for l in open('mfba_ch.txt') if l.strip())
+assert len(m) == 6 and len(r['divisions']) == 3, (m, r['divisions'])
+for d in r['divisions']:
+    for key, name in (('mean_ch_percent', 'mean'), ('cov_ch_percent', 'cov')):
+        want, got = m['ch.j%d.%s' % (d['j'], name)], d[key]
+        assert abs(got - want) <= 1e-9 * max(1, abs(want)), (d['j'], name, got, want)
+print("ch --packing MFBA.dump: C_H and COV of j = 1..3 equal the run's metrics")
+EOF
+fi
 finish
