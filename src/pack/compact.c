@@ -63,6 +63,7 @@ static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double 
         f->i[0] = 0;
         rc = dem_world_set_wall_servo(w, pid, 1, err);
         f->phase = 1;
+        pack_note_settle(o->cursor, 1, 0.0, 0.0);
     }
     while (!rc) {
         if ((rc = pack_step_block(w, o, steps, err)))
@@ -70,6 +71,7 @@ static int hold_plate(dem_world *w, const pack_pour_options *o, int pid, double 
         double fc = plate_sample(w, o, pid);
         double t = dem_world_get_time(w);
         double v = pack_veq(w, o->settle_exclude);
+        pack_note_settle(o->cursor, 0, v, o->settle_speed);
         int within = fabs(fc / area - target) < tol;
         if (t - f->t0 >= o->settle_tmin && within && v < o->settle_speed) {
             *plate_stress = fc / area;
@@ -177,6 +179,7 @@ static int drive_plate(dem_world *w, const pack_pour_options *o, int pid, double
             break;
         double fc = plate_sample(w, o, pid);
         double t = dem_world_get_time(w), ve = pack_veq(w, o->settle_exclude);
+        pack_note_settle(o->cursor, 0, ve, o->settle_speed);
         if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed) {
             *plate_stress = fc / area;
             break;

@@ -369,6 +369,7 @@ int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
     if (f->phase == 0) {
         f->t0 = dem_world_get_time(c->w);
         f->phase = 1;
+        pack_note_settle(o->cursor, 1, 0.0, 0.0);
     }
     int rc;
     for (;;) {
@@ -378,6 +379,7 @@ int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
         if (v > c->stats->impact_speed_max)
             c->stats->impact_speed_max = v;
         double t = dem_world_get_time(c->w), ve = pack_veq(c->w, o->settle_exclude);
+        pack_note_settle(o->cursor, 0, ve, o->settle_speed);
         if (o->monitor.series)
             o->monitor.series(o->monitor.ctx, "v_eq", t, ve);
         if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed)

@@ -90,6 +90,8 @@ struct pack_cursor {
     double sft_weight[PSD_MAX_FRACTIONS]; /* step k + 1's share of the SFT, summing to 1 */
     size_t pour_n;                        /* grains of the pour now */
     int pour_compacts, pour_unloads;      /* its compaction and unloading are on */
+    double settle_vmax, settle_progress;  /* of the settling loop now (pack_note_settle) */
+    int settle_phase;                     /* the pour's phase it belongs to */
     double reported;                      /* the last fraction reported */
 };
 
@@ -116,6 +118,11 @@ int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, i
  * by pack_safe_point and when a pour's phase ends.  Reads the cursor and the
  * world, changes neither (but the cursor's reporting fields). */
 void pack_report(pack_cursor *c, const pack_monitor *m, const dem_world *w);
+/* For pack_report: a settling loop (settle, hold or drive the plate) has
+ * begun (begin) or measured v_eq against its target speed; its progress is
+ * log(v_max / v_eq) / log(v_max / target), v_max the largest v_eq since it
+ * began.  Reporting only. */
+void pack_note_settle(pack_cursor *c, int begin, double veq, double target);
 /* The stop request honoured at a safe point: a checkpoint (when the monitor
  * takes them), then CORE_EINTR. */
 int pack_stop_here(pack_cursor *c, const pack_monitor *m, const dem_world *w, core_error *err);

@@ -315,6 +315,7 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
     if (f->phase == 0) {
         f->t0 = dem_world_get_time(w);
         f->phase = 1;
+        pack_note_settle(o->cursor, 1, 0.0, 0.0);
     }
     int rc;
     for (;;) {
@@ -322,6 +323,7 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
             break;
         double t = dem_world_get_time(w);
         double v = pack_veq(w, o->settle_exclude);
+        pack_note_settle(o->cursor, 0, v, o->settle_speed);
         series(&o->monitor, "v_eq", t, v);
         if (t - f->t0 >= o->settle_tmin && v < o->settle_speed)
             break;

@@ -21,6 +21,7 @@
  */
 #include "pack_internal.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -142,15 +143,42 @@ static double pour_fraction(const pack_cursor *c, const pack_frame *pour, size_t
                             int settling)
 {
     double dep = c->pour_compacts ? 0.5 : 0.9, comp = c->pour_unloads ? 0.9 : 1.0;
+    double sp = c->settle_phase == pour->phase ? c->settle_progress : 0.0;
     if (pour->phase >= POUR_UNLOADED)
         return 1.0;
     if (pour->phase == POUR_COMPACTED)
-        return c->pour_unloads ? comp : 1.0;
+        return c->pour_unloads ? comp + (1.0 - comp) * sp : 1.0;
     if (pour->phase == POUR_DEPOSITED)
-        return c->pour_compacts ? dep : 1.0;
+        return c->pour_compacts ? dep + (comp - dep) * sp : 1.0;
     size_t n = c->pour_n ? c->pour_n : 1;
-    double share = settling && placed >= n ? 0.9 : 0.8 * (double)(placed < n ? placed : n) / n;
+    double share = 0.5 * (double)(placed < n ? placed : n) / (double)n;
+    if (settling && placed >= n)
+        share += 0.5 * sp;
     return dep * share;
+}
+
+void pack_note_settle(pack_cursor *c, int begin, double veq, double target)
+{
+    if (!c)
+        return;
+    int phase = 0;
+    for (int k = 0; k < c->depth; k++)
+        if (c->fr[k].kind == PACK_FRAME_POUR)
+            phase = c->fr[k].phase;
+    if (begin || phase != c->settle_phase) {
+        c->settle_vmax = 0.0;
+        c->settle_progress = 0.0;
+        c->settle_phase = phase;
+    }
+    if (begin || !(veq >= 0) || !(target > 0))
+        return;
+    if (veq > c->settle_vmax)
+        c->settle_vmax = veq;
+    double p = veq <= target ? 1.0
+               : c->settle_vmax > target ? log(c->settle_vmax / veq) / log(c->settle_vmax / target)
+                                         : 1.0;
+    if (p > c->settle_progress)
+        c->settle_progress = p < 1.0 ? p : 1.0;
 }
 
 void pack_report(pack_cursor *c, const pack_monitor *m, const dem_world *w)
