@@ -353,3 +353,62 @@ TEST(foreign_and_broken_files_name_the_file_and_the_formats_known)
     free(p);
     free(s);
 }
+
+TEST(tiff8_stack_pages_and_min_is_white_match_their_png_slices)
+{
+    const int w = 70, h = 50, n = 4;
+    char tif[1200];
+    path_in_tmp(tif, sizeof tif, "stack8.tif");
+    uint16_t *s = malloc(sizeof *s * w * h * n);
+    const unsigned on[1] = {210}, off[1] = {40};
+    for (int k = 0; k < n; k++)
+        grains(s + (size_t)k * w * h, w, h, 1, on, off, 20, 255, 77u + (uint32_t)k);
+    TIFF *t = TIFFOpen(tif, "w");
+    CHECK(t != NULL);
+    uint8_t row[70];
+    for (int k = 0; t && k < n; k++) {
+        int white = k == 2; /* page 3 stored min-is-white: 0 is white */
+        TIFFSetField(t, TIFFTAG_IMAGEWIDTH, (uint32_t)w);
+        TIFFSetField(t, TIFFTAG_IMAGELENGTH, (uint32_t)h);
+        TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, 8);
+        TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, 1);
+        TIFFSetField(t, TIFFTAG_PHOTOMETRIC,
+                     white ? PHOTOMETRIC_MINISWHITE : PHOTOMETRIC_MINISBLACK);
+        TIFFSetField(t, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+        TIFFSetField(t, TIFFTAG_COMPRESSION, COMPRESSION_LZW);
+        TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, 8);
+        for (int y = 0; y < h; y++) {
+            for (int x = 0; x < w; x++) {
+                uint16_t v = s[((size_t)k * h + y) * w + x];
+                row[x] = (uint8_t)(white ? 255 - v : v);
+            }
+            CHECK(TIFFWriteScanline(t, row, (uint32_t)y, 0) == 1);
+        }
+        CHECK(TIFFWriteDirectory(t) == 1);
+    }
+    if (t)
+        TIFFClose(t);
+    pages *st = calloc(1, sizeof *st), *one = calloc(1, sizeof *one);
+    int np = 0;
+    core_error err;
+    CHECK_MSG(io_image_read_pages(tif, on_page, st, NULL, &np, &err) == CORE_OK, "%s: %s", tif,
+              err.msg);
+    CHECK_EQ_INT(np, n);
+    for (int k = 0; k < n && k < st->n; k++) {
+        char png[1200], name[32];
+        snprintf(name, sizeof name, "slice8_%d.png", k);
+        path_in_tmp(png, sizeof png, name);
+        CHECK(write_png(png, w, h, 1, 8, s + (size_t)k * w * h) == 0);
+        memset(one, 0, sizeof *one);
+        int n1 = 0;
+        CHECK_MSG(io_image_read_pages(png, on_page, one, NULL, &n1, &err) == CORE_OK, "%s: %s", png,
+                  err.msg);
+        CHECK_EQ_INT(st->maxval[k], 255);
+        CHECK_MSG(st->hash[k] == one->hash[0], "page %d: other grey values than its PNG", k + 1);
+        CHECK(st->solid[k] > 0.05 && st->solid[k] < 0.95);
+        same_ch(&st->res[k], &one->res[0], tif, k);
+    }
+    free(st);
+    free(one);
+    free(s);
+}
