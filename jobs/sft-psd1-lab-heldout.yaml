@@ -48,20 +48,23 @@ measure:
   sections: {enabled: false}
 compaction: {stress: 20}
 sweep:
-  # seed by seed, so that a study stopped early has every cell at the same seeds
+  # seed by seed, so that a study stopped early has every cell at the same
+  # seeds.  Cell 2 (layers of tubes) has seed 1 only: its tubes could not be
+  # lifted clear of the grains once F4 (5 mm) was in them ("the tube did not
+  # clear the grains within 30 s of lifting at 0.1 m/s", step F1..F4, seed 1),
+  # and each such run costs a quarter of an hour before it fails.
   combine: zip
   parameters:
     material.profile: [b1-scripts, b1-scripts, b1-scripts, table-4.1, table-4.1, b1-scripts,
-                       b1-scripts, b1-scripts, table-4.1, table-4.1, b1-scripts, b1-scripts,
-                       b1-scripts, table-4.1, table-4.1, b1-scripts, b1-scripts, b1-scripts,
-                       table-4.1, table-4.1, b1-scripts, b1-scripts, b1-scripts, table-4.1,
-                       table-4.1]
+                       b1-scripts, b1-scripts, table-4.1, b1-scripts, b1-scripts, b1-scripts,
+                       table-4.1, b1-scripts, b1-scripts, b1-scripts, table-4.1, b1-scripts,
+                       b1-scripts, b1-scripts, table-4.1]
     deposition: [&stream {method: stream}, *stream, *stream, &cloud {method: cloud},
                  &srt {method: layers, layers: {method: tube}}, *stream, *stream, *stream, *cloud,
-                 *srt, *stream, *stream, *stream, *cloud, *srt, *stream, *stream, *stream, *cloud,
-                 *srt, *stream, *stream, *stream, *cloud, *srt]
-    material.friction: [0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1,
-                        0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1]
-    material.rolling_friction: [0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1,
-                                0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0]
-    seed: [1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5]
+                 *stream, *stream, *stream, *cloud, *stream, *stream, *stream, *cloud, *stream,
+                 *stream, *stream, *cloud]
+    material.friction: [0.1, 0.3, 0.1, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1, 0.3, 0.1, 0.1, 0.1, 0.3,
+                        0.1, 0.1, 0.1, 0.3, 0.1, 0.1]
+    material.rolling_friction: [0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.1, 0.0,
+                                0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.1, 0.0]
+    seed: [1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5]
