@@ -1,0 +1,340 @@
+/*
+ * ch_image.c - the image path of `suffsim ch IMAGE`: every page of a PNG,
+ * JPEG or TIFF binarised and its C_H computed, printed as a table or as the
+ * "suffsim.ch/1" object, a multi-page TIFF as the "suffsim.ch-stack/1"
+ * object (docs/analysis.md).  The options are parsed in cmd_ch.c.
+ */
+#include "analysis.h"
+#include "ch.h"
+#include "cli.h"
+#include "io.h"
+#include "suffsim_version.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* One image (page) of the input: its size, the binarisation applied and
+ * its C_H. */
+typedef struct page_result {
+    int w, h;
+    unsigned maxval;
+    double level, solid;
+    an_ch_result res;
+} page_result;
+
+typedef struct pages {
+    const ch_args *a;
+    page_result *p;
+    size_t n, cap;
+} pages;
+
+static int on_page(void *vctx, int page, int w, int h, const uint16_t *px, unsigned maxval,
+                   core_error *err)
+{
+    pages *c = vctx;
+    if (core_grow((void **)&c->p, &c->cap, c->n + 1, sizeof *c->p))
+        return core_error_set(err, CORE_ENOMEM, "out of memory for %d pages", page + 1);
+    page_result *r = &c->p[c->n];
+    an_gray g = {w, h, (uint16_t *)px, maxval};
+    an_binarize_options bo = c->a->bin;
+    an_image img = {0, 0, NULL};
+    int rc = c->a->otsu ? an_otsu_level(&g, &bo.level, err) : CORE_OK;
+    if (!rc)
+        rc = an_binarize(&g, &bo, &img, err);
+    if (!rc)
+        rc = an_ch_compute(&img, &c->a->ch, &r->res, err);
+    if (!rc) {
+        r->w = w;
+        r->h = h;
+        r->maxval = maxval;
+        r->level = bo.level;
+        r->solid = an_image_solid_fraction(&img);
+        c->n++;
+    } else {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err->msg);
+        if (page > 0)
+            core_error_set(err, rc, "%s, page %d: %s", c->a->file, page + 1, msg);
+        else
+            core_error_set(err, rc, "%s: %s", c->a->file, msg);
+    }
+    an_image_destroy(&img);
+    return rc;
+}
+
+static void json_divisions(io_json *j, const ch_args *a, const an_ch_result *res)
+{
+    io_json_key(j, "divisions");
+    io_json_begin_array(j);
+    for (int k = 0; k < res->ndiv; k++) {
+        const an_ch_division *d = &res->div[k];
+        io_json_begin_object(j);
+        io_json_key(j, "j");
+        io_json_int(j, d->j);
+        io_json_key(j, "subimages");
+        io_json_int(j, (long long)d->j * d->j);
+        io_json_key(j, "side_px");
+        io_json_int(j, d->side_px);
+        io_json_key(j, "crop_px");
+        io_json_int(j, d->crop_px);
+        io_json_key(j, "defined");
+        io_json_bool(j, d->defined);
+        io_json_key(j, "ch_percent");
+        if (d->defined)
+            io_json_number(j, d->ch);
+        else
+            io_json_null(j);
+        io_json_key(j, "undefined_because");
+        if (d->defined)
+            io_json_null(j);
+        else
+            io_json_string(j, a->ch.params[d->undefined_param]);
+        io_json_end_object(j);
+    }
+    io_json_end_array(j);
+}
+
+/* The keys every image object starts with: format, version, input,
+ * binarisation. */
+static void json_head(io_json *j, const ch_args *a, const char *format, io_image_format fmt)
+{
+    io_json_key(j, "format");
+    io_json_string(j, format);
+    io_json_key(j, "suffsim_version");
+    io_json_string(j, SUFFSIM_VERSION);
+    io_json_key(j, "image");
+    io_json_string(j, a->file);
+    io_json_key(j, "image_format");
+    io_json_string(j, io_image_format_name(fmt));
+}
+
+static void json_binarize(io_json *j, const ch_args *a, double level)
+{
+    io_json_key(j, "particles");
+    io_json_string(j, a->bin.particles_dark ? "dark" : "bright");
+    io_json_key(j, "threshold");
+    io_json_number(j, level);
+    io_json_key(j, "threshold_method");
+    io_json_string(j, a->otsu ? "otsu" : "global");
+    io_json_key(j, "min_area_px");
+    io_json_int(j, a->bin.min_area);
+    io_json_key(j, "fill_holes");
+    io_json_bool(j, a->bin.fill_holes);
+}
+
+static void json_method(io_json *j, const ch_args *a, const an_ch_result *res)
+{
+    io_json_key(j, "mode");
+    io_json_string(j, an_ch_mode_name(res->mode));
+    io_json_key(j, "connectivity");
+    io_json_int(j, res->conn);
+    io_json_key(j, "params");
+    io_json_begin_array(j);
+    for (int p = 0; p < a->ch.nparams; p++)
+        io_json_string(j, a->ch.params[p]);
+    io_json_end_array(j);
+}
+
+static void json_flush(core_buf *b)
+{
+    fputs(b->data ? b->data : "{}", stdout);
+    fputc('\n', stdout);
+    core_buf_free(b);
+}
+
+static void print_json(const ch_args *a, io_image_format fmt, const page_result *r)
+{
+    core_buf b;
+    io_json j;
+    core_buf_init(&b);
+    io_json_init(&j, &b, 1);
+    io_json_begin_object(&j);
+    json_head(&j, a, "suffsim.ch/1", fmt);
+    io_json_key(&j, "width_px");
+    io_json_int(&j, r->w);
+    io_json_key(&j, "height_px");
+    io_json_int(&j, r->h);
+    io_json_key(&j, "bit_depth");
+    io_json_int(&j, r->maxval == 65535 ? 16 : 8);
+    json_binarize(&j, a, r->level);
+    io_json_key(&j, "solid_fraction");
+    io_json_number(&j, r->solid);
+    json_method(&j, a, &r->res);
+    json_divisions(&j, a, &r->res);
+    io_json_end_object(&j);
+    json_flush(&b);
+}
+
+static void print_text(const ch_args *a, io_image_format fmt, const page_result *r)
+{
+    printf("image: %s (%s), %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
+           a->file, io_image_format_name(fmt), r->w, r->h, r->maxval == 65535 ? 16 : 8,
+           a->bin.particles_dark ? "dark" : "bright", r->level, a->otsu ? "otsu" : "global",
+           r->solid);
+    const an_ch_result *res = &r->res;
+    printf("C_H (%s mode, %d-connectivity, parameters:", an_ch_mode_name(res->mode), res->conn);
+    for (int p = 0; p < a->ch.nparams; p++)
+        printf(" %s", a->ch.params[p]);
+    printf(")\n  %3s %10s %10s %12s\n", "j", "sub-images", "side [px]", "C_H [%]");
+    for (int k = 0; k < res->ndiv; k++) {
+        const an_ch_division *d = &res->div[k];
+        if (d->defined)
+            printf("  %3d %10d %10d %12.4f\n", d->j, d->j * d->j, d->side_px, d->ch);
+        else
+            printf("  %3d %10d %10d    undefined (%s is 0 in every sub-image)\n", d->j, d->j * d->j,
+                   d->side_px, a->ch.params[d->undefined_param]);
+    }
+}
+
+/* A stack (multi-page TIFF): C_H per page, then per j the statistics over
+ * the pages, as over the sections of a packing. */
+static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, core_error *err)
+{
+    int ndiv = pg->p[0].res.ndiv;
+    an_ch_stats st[AN_CH_MAX_DIV];
+    int strc[AN_CH_MAX_DIV];
+    double *ch = core_malloc(pg->n * sizeof *ch);
+    int *def = core_malloc(pg->n * sizeof *def);
+    if (!ch || !def) {
+        core_free(ch);
+        core_free(def);
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    }
+    for (int k = 0; k < ndiv; k++) {
+        for (size_t i = 0; i < pg->n; i++) {
+            ch[i] = pg->p[i].res.div[k].ch;
+            def[i] = pg->p[i].res.div[k].defined;
+        }
+        core_error e;
+        memset(&st[k], 0, sizeof st[k]);
+        strc[k] = an_ch_stats_compute(ch, def, pg->n, &st[k], &e);
+        if (strc[k] != CORE_OK) {
+            st[k].n = st[k].undefined = 0;
+            for (size_t i = 0; i < pg->n; i++)
+                st[k].n += def[i] != 0, st[k].undefined += def[i] == 0;
+        }
+    }
+    core_free(ch);
+    core_free(def);
+    const page_result *p0 = &pg->p[0];
+    if (!a->json) {
+        printf("image: %s (%s stack of %zu pages), %d x %d px, %d-bit; particles %s, threshold "
+               "%s\n",
+               a->file, io_image_format_name(fmt), pg->n, p0->w, p0->h,
+               p0->maxval == 65535 ? 16 : 8, a->bin.particles_dark ? "dark" : "bright",
+               a->otsu ? "otsu per page" : "global");
+        printf("C_H per page (%s mode, %d-connectivity):\n  %5s %8s", an_ch_mode_name(p0->res.mode),
+               p0->res.conn, "page", "solid");
+        for (int k = 0; k < ndiv; k++)
+            printf("   j=%d [%%]", k + 1);
+        printf("\n");
+        for (size_t i = 0; i < pg->n; i++) {
+            printf("  %5zu %8.4f", i + 1, pg->p[i].solid);
+            for (int k = 0; k < ndiv; k++)
+                if (pg->p[i].res.div[k].defined)
+                    printf(" %10.4f", pg->p[i].res.div[k].ch);
+                else
+                    printf(" %10s", "undefined");
+            printf("\n");
+        }
+        printf("over the pages:\n  %3s %9s %12s %10s  %s\n", "j", "side[px]", "mean C_H[%]",
+               "COV[%]", "quality");
+        for (int k = 0; k < ndiv; k++) {
+            if (strc[k] == CORE_OK)
+                printf("  %3d %9d %12.4f %10.4f  %s\n", k + 1, p0->res.div[k].side_px, st[k].mean,
+                       st[k].cov, an_quality_name(st[k].quality));
+            else
+                printf("  %3d %9d    undefined (%zu of %zu pages defined)\n", k + 1,
+                       p0->res.div[k].side_px, st[k].n, pg->n);
+        }
+        return CORE_OK;
+    }
+    core_buf b;
+    io_json j;
+    core_buf_init(&b);
+    io_json_init(&j, &b, 1);
+    io_json_begin_object(&j);
+    json_head(&j, a, "suffsim.ch-stack/1", fmt);
+    io_json_key(&j, "pages");
+    io_json_int(&j, (long long)pg->n);
+    json_binarize(&j, a, a->bin.level);
+    json_method(&j, a, &p0->res);
+    io_json_key(&j, "divisions");
+    io_json_begin_array(&j);
+    for (int k = 0; k < ndiv; k++) {
+        io_json_begin_object(&j);
+        io_json_key(&j, "j");
+        io_json_int(&j, k + 1);
+        io_json_key(&j, "pages_defined");
+        io_json_int(&j, (long long)st[k].n);
+        io_json_key(&j, "pages_undefined");
+        io_json_int(&j, (long long)st[k].undefined);
+        const char *keys[3] = {"mean_ch_percent", "sd_ch_percent", "cov_ch_percent"};
+        double vals[3] = {st[k].mean, st[k].sd, st[k].cov};
+        for (int q = 0; q < 3; q++) {
+            io_json_key(&j, keys[q]);
+            if (strc[k] == CORE_OK)
+                io_json_number(&j, vals[q]);
+            else
+                io_json_null(&j);
+        }
+        io_json_key(&j, "quality");
+        if (strc[k] == CORE_OK)
+            io_json_string(&j, an_quality_name(st[k].quality));
+        else
+            io_json_null(&j);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "page_results");
+    io_json_begin_array(&j);
+    for (size_t i = 0; i < pg->n; i++) {
+        const page_result *r = &pg->p[i];
+        io_json_begin_object(&j);
+        io_json_key(&j, "page");
+        io_json_int(&j, (long long)i + 1);
+        io_json_key(&j, "width_px");
+        io_json_int(&j, r->w);
+        io_json_key(&j, "height_px");
+        io_json_int(&j, r->h);
+        io_json_key(&j, "bit_depth");
+        io_json_int(&j, r->maxval == 65535 ? 16 : 8);
+        io_json_key(&j, "threshold");
+        io_json_number(&j, r->level);
+        io_json_key(&j, "solid_fraction");
+        io_json_number(&j, r->solid);
+        json_divisions(&j, a, &r->res);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_end_object(&j);
+    json_flush(&b);
+    return CORE_OK;
+}
+
+int ch_run_image(ch_args *a)
+{
+    core_error err;
+    core_error_clear(&err);
+    pages pg = {a, NULL, 0, 0};
+    io_image_format fmt;
+    int npages = 0;
+    int rc = io_image_read_pages(a->file, on_page, &pg, &fmt, &npages, &err);
+    if (!rc && pg.n == 1) {
+        if (a->json)
+            print_json(a, fmt, &pg.p[0]);
+        else
+            print_text(a, fmt, &pg.p[0]);
+    } else if (!rc && pg.n > 1) {
+        rc = print_stack(a, fmt, &pg, &err);
+    } else if (!rc) {
+        rc = core_error_set(&err, CORE_EINVAL, "%s: no image in the file", a->file);
+    }
+    if (rc) {
+        fprintf(stderr, "suffsim ch: %s\n", err.msg);
+        rc = rc == CORE_ENOMEM ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+    }
+    core_free(pg.p);
+    return rc;
+}
+

@@ -1,0 +1,522 @@
+/*
+ * ch_packing.c - the packing path of `suffsim ch --packing FILE`: the
+ * packing read (a LIGGGHTS/LAMMPS dump or 'x y z r' lines), the region
+ * analysed (the file's box, --cylinder-mm, or the container of the run that
+ * wrote the dump, with that run's section parameters), C_H per section and
+ * division, the statistics over the sections, printed as a table or as the
+ * "suffsim.ch-packing/1" object (docs/analysis.md).  The options are parsed
+ * in cmd_ch.c.
+ */
+#include "analysis.h"
+#include "ch.h"
+#include "cli.h"
+#include "io.h"
+#include "psd.h"
+#include "suffsim_version.h"
+
+#include <errno.h>
+#include <hdf5.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static int write_section(void *ctx, size_t index, int layer, const an_image *img, core_error *err)
+{
+    const ch_args *a = ctx;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/section_%c%05d.png", a->sections_dir, 'x' + a->axis, layer);
+    return io_png_write_gray(path, img->w, img->h, img->px, 1, 1, err);
+}
+
+/* mkdir -p: dir and its missing parents. */
+static int make_dirs(const char *dir, core_error *err)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s", dir);
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/')
+        path[--n] = '\0';
+    for (char *q = path + 1;; q++) {
+        int last = *q == '\0';
+        if (*q == '/' || last) {
+            char c = *q;
+            *q = '\0';
+            struct stat sb;
+            if (mkdir(path, 0777) != 0 && errno != EEXIST)
+                return core_error_set(err, CORE_EIO, "--sections-dir: cannot create %s: %s", path,
+                                      strerror(errno));
+            if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))
+                return core_error_set(err, CORE_EINVAL,
+                                      "--sections-dir: %s exists and is not a directory", path);
+            *q = c;
+        }
+        if (last)
+            break;
+    }
+    return CORE_OK;
+}
+
+/* The container of the run that wrote a dump (results/STUDY/ID.dump, of
+ * `output.dump: liggghts`): the dump itself records only the box, so it is
+ * read from the run's result file ID.result beside it: the metrics
+ * container.diameter and bed_height (m; for an SFT the last step's
+ * stepK.bed_height, the step the dump's last snapshot shows).  1 when found
+ * (*height 0 when the file names no bed height), 0 when there is no such
+ * file or it names no cylinder. */
+static int run_container(const char *dump, double *diameter, double *height, char *src, size_t cap)
+{
+    size_t n = strlen(dump);
+    *diameter = *height = 0;
+    if (n < 6 || strcmp(dump + n - 5, ".dump") != 0)
+        return 0;
+    char path[1200];
+    snprintf(path, sizeof path, "%.*s.result", (int)(n - 5), dump);
+    char *text = NULL;
+    size_t len;
+    core_error e;
+    if (io_read_file(path, (size_t)64 << 20, &text, &len, &e))
+        return 0;
+    long best = -2; /* -1: the unprefixed bed_height, which wins */
+    if (strncmp(text, "suffsim.result/", 15) == 0)
+        for (char *line = text; line && *line;) {
+            char *nl = strchr(line, '\n');
+            if (nl)
+                *nl = '\0';
+            char name[128], unit[32];
+            double v;
+            if (sscanf(line, "metric\t%127[^\t]\t%31[^\t]\t%lf", name, unit, &v) == 3) {
+                long k;
+                int used = 0;
+                if (strcmp(name, "container.diameter") == 0)
+                    *diameter = v;
+                else if (strcmp(name, "bed_height") == 0) {
+                    *height = v;
+                    best = -1;
+                } else if (best != -1 && sscanf(name, "step%ld.bed_height%n", &k, &used) == 1 &&
+                           name[used] == '\0' && k > best) {
+                    *height = v;
+                    best = k;
+                }
+            }
+            line = nl ? nl + 1 : NULL;
+        }
+    core_free(text);
+    if (!(*diameter > 0))
+        return 0;
+    if (!(*height > 0))
+        *height = 0;
+    snprintf(src, cap, "%s", path); /* only now: otherwise the caller's text stays */
+    return 1;
+}
+
+/* The root string attribute name of an HDF5 file (variable- or fixed-length),
+ * malloc'd; NULL when the file, the attribute or memory is missing. */
+static char *h5_root_string(const char *path, const char *name)
+{
+    H5E_auto2_t fn;
+    void *fd;
+    H5Eget_auto2(H5E_DEFAULT, &fn, &fd);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* an absent run file is no error here */
+    char *out = NULL;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t at = f >= 0 ? H5Aopen(f, name, H5P_DEFAULT) : -1;
+    hid_t ty = at >= 0 ? H5Aget_type(at) : -1;
+    if (ty >= 0 && H5Tget_class(ty) == H5T_STRING) {
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        if (H5Tis_variable_str(ty) > 0) {
+            char *v = NULL;
+            H5Tset_size(mt, H5T_VARIABLE);
+            H5Tset_cset(mt, H5Tget_cset(ty));
+            if (H5Aread(at, mt, &v) >= 0 && v) {
+                out = strdup(v);
+                H5free_memory(v);
+            }
+        } else {
+            size_t n = H5Tget_size(ty);
+            H5Tset_size(mt, n + 1);
+            out = calloc(1, n + 2);
+            if (out && H5Aread(at, mt, out) < 0) {
+                free(out);
+                out = NULL;
+            }
+        }
+        H5Tclose(mt);
+    }
+    if (ty >= 0)
+        H5Tclose(ty);
+    if (at >= 0)
+        H5Aclose(at);
+    if (f >= 0)
+        H5Fclose(f);
+    H5Eset_auto2(H5E_DEFAULT, fn, fd);
+    return out;
+}
+
+/* The run's own section parameters for a run's dump (results/STUDY/ID.dump):
+ * from the parameters of its run file ID.h5 beside it, the PSD's D_max (the
+ * length the run's resolution and spacing refer to, not the largest sphere
+ * of the packing) and measure.sections (px_per_dmax, spacing_dmax, max_div,
+ * compat, fractions), so that `ch --packing RUN.dump` reproduces the run's
+ * C_H.  Options given on the command line win.  1 when read, else 0. */
+static int run_parameters(ch_args *a)
+{
+    size_t n = strlen(a->packing);
+    if (n < 6 || strcmp(a->packing + n - 5, ".dump") != 0)
+        return 0;
+    snprintf(a->run_params_source, sizeof a->run_params_source, "%.*s.h5", (int)(n - 5),
+             a->packing);
+    char *json = h5_root_string(a->run_params_source, "parameters");
+    if (!json)
+        return 0;
+    io_doc *doc = NULL;
+    core_errlist errs;
+    core_errlist_init(&errs);
+    int ok = 0;
+    if (io_yaml_load_string(a->run_params_source, json, strlen(json), &doc, &errs) == CORE_OK) {
+        const io_node *root = io_doc_root(doc);
+        psd p;
+        if (io_psd_read(doc, io_map_get(root, "psd"), "psd", &p, NULL, &errs) == CORE_OK &&
+            psd_dmax(&p) > 0) {
+            a->run_dmax = 1e-3 * psd_dmax(&p);
+            const io_node *sec = io_path_get(root, "measure.sections");
+            a->run_spacing_dmax = io_num(io_map_get(sec, "spacing_dmax"), 0.5);
+            if (!a->given_ppd)
+                a->px_per_dmax = io_num(io_map_get(sec, "px_per_dmax"), 20);
+            if (!a->given_div)
+                a->ch.max_div = (int)io_num(io_map_get(sec, "max_div"), 5);
+            if (!a->given_compat)
+                a->ch.mode = strcmp(io_str(io_map_get(sec, "compat"), "corrected"), "matlab") == 0
+                                 ? AN_CH_MATLAB
+                                 : AN_CH_CORRECTED;
+            const io_node *fr = io_map_get(sec, "fractions");
+            if (!a->given_fractions)
+                for (size_t i = 0; fr && i < fr->count; i++)
+                    if (fr->items[i]->num >= 1 && fr->items[i]->num <= 64)
+                        a->fractions |= 1ull << ((int)fr->items[i]->num - 1);
+            ok = 1;
+        }
+    }
+    io_doc_free(doc);
+    core_errlist_free(&errs);
+    free(json);
+    return ok;
+}
+
+static void json_stats(io_json *j, const an_sections *ss, int k)
+{
+    const an_ch_stats *st = &ss->stats[k];
+    io_json_key(j, "sections_defined");
+    io_json_int(j, (long long)st->n);
+    io_json_key(j, "sections_undefined");
+    io_json_int(j, (long long)st->undefined);
+    int ok = ss->stats_rc[k] == CORE_OK;
+    io_json_key(j, "mean_ch_percent");
+    if (st->n > 0)
+        io_json_number(j, st->mean);
+    else
+        io_json_null(j);
+    io_json_key(j, "sd_ch_percent");
+    if (ok)
+        io_json_number(j, st->sd);
+    else
+        io_json_null(j);
+    io_json_key(j, "cov_ch_percent");
+    if (ok)
+        io_json_number(j, st->cov);
+    else
+        io_json_null(j);
+    io_json_key(j, "quality");
+    if (ok)
+        io_json_string(j, an_quality_name(st->quality));
+    else
+        io_json_null(j);
+}
+
+static void print_packing(const ch_args *a, const an_packing *p, const an_sections *ss,
+                          const an_cells *cells)
+{
+    const double mm = 1e3;
+    if (!a->json) {
+        printf("packing: %s, %zu spheres, D_max %.6g mm, box %.6g x %.6g x %.6g mm%s\n", a->packing,
+               p->n, ss->dmax * mm, (p->hi[0] - p->lo[0]) * mm, (p->hi[1] - p->lo[1]) * mm,
+               (p->hi[2] - p->lo[2]) * mm,
+               p->periodic[0] || p->periodic[1] || p->periodic[2] ? " (periodic)" : "");
+        if (a->run_params)
+            printf("sections as the run's own: D_max of its PSD, measure.sections of %s (options "
+                   "given here win)\n",
+                   a->run_params_source);
+        if (a->from_run)
+            printf("region: %s inside the run's cylinder container (diameter %.6g mm, %s %.6g "
+                   "mm; from %s)\n",
+                   a->cube ? "the largest cube" : "the largest square prism", a->container_d * mm,
+                   a->container_h > 0 ? "bed height" : "no bed height in the run file: packing top",
+                   (a->container_h > 0 ? a->container_h : p->hi[2]) * mm, a->region_source);
+        else if (a->cylinder)
+            printf("region: %s inside the cylinder of --cylinder-mm\n",
+                   a->cube ? "the largest cube" : "the largest square prism");
+        else
+            printf("region: %s\n", a->region_source);
+        printf(
+            "grid: %d x %d x %d voxels of %.6g mm (%.4g px per D_max); %zu sections perpendicular "
+            "to %c, mean section porosity %.4f\n",
+            ss->grid.n[0], ss->grid.n[1], ss->grid.n[2], ss->grid.h * mm, ss->dmax / ss->grid.h,
+            ss->n, 'x' + ss->axis, ss->mean_porosity);
+        printf("C_H over sections (%s mode):\n  %3s %9s %10s %12s %10s  %s\n",
+               an_ch_mode_name(a->ch.mode), "j", "side[px]", "side[mm]", "mean C_H[%]", "COV[%]",
+               "quality");
+        for (int k = 0; k < ss->ndiv; k++) {
+            int side = ss->s[0].ch.div[k].side_px;
+            if (ss->stats_rc[k] == CORE_OK)
+                printf("  %3d %9d %10.4g %12.4f %10.4f  %s\n", k + 1, side, side * ss->grid.h * mm,
+                       ss->stats[k].mean, ss->stats[k].cov, an_quality_name(ss->stats[k].quality));
+            else
+                printf("  %3d %9d %10.4g    undefined (%zu of %zu sections defined)\n", k + 1, side,
+                       side * ss->grid.h * mm, ss->stats[k].n, ss->n);
+        }
+        if (cells)
+            printf("Laguerre cells: mean cell porosity %.4f, COV %.4f %% (1 - COV = %.2f %%)\n",
+                   cells->mean_porosity, cells->cov_porosity, 100 - cells->cov_porosity);
+        return;
+    }
+    core_buf b;
+    io_json j;
+    core_buf_init(&b);
+    io_json_init(&j, &b, 1);
+    io_json_begin_object(&j);
+    io_json_key(&j, "format");
+    io_json_string(&j, "suffsim.ch-packing/1");
+    io_json_key(&j, "suffsim_version");
+    io_json_string(&j, SUFFSIM_VERSION);
+    io_json_key(&j, "packing");
+    io_json_string(&j, a->packing);
+    io_json_key(&j, "spheres");
+    io_json_int(&j, (long long)p->n);
+    io_json_key(&j, "d_max_mm");
+    io_json_number(&j, ss->dmax * mm);
+    io_json_key(&j, "d_max_source");
+    io_json_string(&j, a->run_params ? "run" : "packing");
+    io_json_key(&j, "run_parameters");
+    if (a->run_params)
+        io_json_string(&j, a->run_params_source);
+    else
+        io_json_null(&j);
+    io_json_key(&j, "box_mm");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++) {
+        io_json_begin_array(&j);
+        io_json_number(&j, p->lo[k] * mm);
+        io_json_number(&j, p->hi[k] * mm);
+        io_json_end_array(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "periodic");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++)
+        io_json_bool(&j, p->periodic[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "region");
+    io_json_string(&j, !a->cylinder ? "box"
+                       : a->cube    ? "cube in cylinder"
+                                    : "square prism in cylinder");
+    io_json_key(&j, "region_source");
+    io_json_string(&j, a->from_run ? "run" : a->cylinder ? "cylinder-mm" : "box");
+    if (a->from_run) {
+        io_json_key(&j, "container");
+        io_json_begin_object(&j);
+        io_json_key(&j, "shape");
+        io_json_string(&j, "cylinder");
+        io_json_key(&j, "diameter_mm");
+        io_json_number(&j, a->container_d * mm);
+        io_json_key(&j, "bed_height_mm");
+        if (a->container_h > 0)
+            io_json_number(&j, a->container_h * mm);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "file");
+        io_json_string(&j, a->region_source);
+        io_json_end_object(&j);
+    }
+    io_json_key(&j, "region_lo_mm");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++)
+        io_json_number(&j, ss->grid.lo[k] * mm);
+    io_json_end_array(&j);
+    io_json_key(&j, "axis");
+    char ax[2] = {(char)('x' + ss->axis), 0};
+    io_json_string(&j, ax);
+    io_json_key(&j, "voxel_mm");
+    io_json_number(&j, ss->grid.h * mm);
+    io_json_key(&j, "px_per_dmax");
+    io_json_number(&j, ss->dmax / ss->grid.h);
+    io_json_key(&j, "grid");
+    io_json_begin_array(&j);
+    for (int k = 0; k < 3; k++)
+        io_json_int(&j, ss->grid.n[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "fractions");
+    if (!a->fractions) {
+        io_json_string(&j, "all");
+    } else {
+        io_json_begin_array(&j);
+        for (int f = 0; f < 64; f++)
+            if (a->fractions >> f & 1)
+                io_json_int(&j, f + 1);
+        io_json_end_array(&j);
+    }
+    io_json_key(&j, "mode");
+    io_json_string(&j, an_ch_mode_name(a->ch.mode));
+    io_json_key(&j, "connectivity");
+    io_json_int(&j, a->ch.conn);
+    io_json_key(&j, "params");
+    io_json_begin_array(&j);
+    for (int k = 0; k < a->ch.nparams; k++)
+        io_json_string(&j, a->ch.params[k]);
+    io_json_end_array(&j);
+    io_json_key(&j, "mean_section_porosity");
+    io_json_number(&j, ss->mean_porosity);
+    io_json_key(&j, "divisions");
+    io_json_begin_array(&j);
+    for (int k = 0; k < ss->ndiv; k++) {
+        int side = ss->s[0].ch.div[k].side_px;
+        io_json_begin_object(&j);
+        io_json_key(&j, "j");
+        io_json_int(&j, k + 1);
+        io_json_key(&j, "side_px");
+        io_json_int(&j, side);
+        io_json_key(&j, "side_mm");
+        io_json_number(&j, side * ss->grid.h * mm);
+        json_stats(&j, ss, k);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    io_json_key(&j, "sections");
+    io_json_begin_array(&j);
+    for (size_t i = 0; i < ss->n; i++) {
+        const an_section *s = &ss->s[i];
+        io_json_begin_object(&j);
+        io_json_key(&j, "layer");
+        io_json_int(&j, s->layer);
+        io_json_key(&j, "coord_mm");
+        io_json_number(&j, s->coord * mm);
+        io_json_key(&j, "porosity");
+        io_json_number(&j, 1 - s->solid_fraction);
+        io_json_key(&j, "ch_percent");
+        io_json_begin_array(&j);
+        for (int k = 0; k < s->ch.ndiv; k++)
+            if (s->ch.div[k].defined)
+                io_json_number(&j, s->ch.div[k].ch);
+            else
+                io_json_null(&j);
+        io_json_end_array(&j);
+        io_json_end_object(&j);
+    }
+    io_json_end_array(&j);
+    if (cells) {
+        io_json_key(&j, "laguerre_cells");
+        io_json_begin_object(&j);
+        io_json_key(&j, "mean_porosity");
+        io_json_number(&j, cells->mean_porosity);
+        io_json_key(&j, "cov_porosity_percent");
+        io_json_number(&j, cells->cov_porosity);
+        io_json_key(&j, "total_volume_mm3");
+        io_json_number(&j, cells->total_volume * 1e9);
+        io_json_end_object(&j);
+    }
+    io_json_end_object(&j);
+    fputs(b.data ? b.data : "{}", stdout);
+    fputc('\n', stdout);
+    core_buf_free(&b);
+}
+
+int ch_run_packing(ch_args *a)
+{
+    core_error err;
+    core_error_clear(&err);
+    char *text = NULL;
+    size_t len;
+    an_packing p;
+    an_sections ss;
+    an_cells cells;
+    int have_cells = 0;
+    an_packing_init(&p);
+    memset(&ss, 0, sizeof ss);
+    int rc = io_read_file(a->packing, (size_t)1 << 30, &text, &len, &err);
+    if (rc)
+        goto out;
+    rc = strstr(text, "ITEM:") ? an_packing_parse_dump(text, len, a->scale, &p, &err)
+                               : an_packing_parse_xyzr(text, len, a->scale, &p, &err);
+    if (rc) {
+        core_error_locate(&err, a->packing, err.line, 0, "");
+        goto out;
+    }
+    double lo[3], hi[3];
+    an_region_box(&p, lo, hi);
+    snprintf(a->region_source, sizeof a->region_source, "the box of %s", a->packing);
+    if (a->cylinder) {
+        snprintf(a->region_source, sizeof a->region_source, "--cylinder-mm");
+        rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p.lo[2],
+                                p.hi[2], a->cube, lo, hi, &err);
+    } else if (!a->box && run_container(a->packing, &a->container_d, &a->container_h,
+                                        a->region_source, sizeof a->region_source)) {
+        /* as the run's own sections: axis through x = y = 0, from the floor */
+        a->from_run = a->cylinder = 1;
+        a->cyl[2] = 0.5e3 * a->container_d;
+        a->run_params = a->axis == 2 && run_parameters(a);
+        rc = an_region_cylinder(0.0, 0.0, 0.5 * a->container_d, 0.0,
+                                a->container_h > 0 ? a->container_h : p.hi[2], a->cube, lo, hi,
+                                &err);
+    } else if (a->cube) {
+        rc = core_error_set(&err, CORE_EINVAL,
+                            "--cube takes the largest cube inside a cylinder, and %s names none: "
+                            "give --cylinder-mm CX,CY,R (or a run's dump whose .result names its "
+                            "cylinder container)",
+                            a->packing);
+    }
+    /* a periodic dump's box is its container (an MFBA cube): the run's sections too */
+    if (!rc && !a->box && !a->cylinder && a->axis == 2 &&
+        (p.periodic[0] || p.periodic[1] || p.periodic[2]))
+        a->run_params = run_parameters(a);
+    if (rc)
+        goto out;
+    /* after the region: a run's dump brings the run's section parameters */
+    an_section_options so = AN_SECTION_OPTIONS_INIT;
+    so.slice.axis = a->axis;
+    so.slice.fractions = a->fractions;
+    so.slice.supersample = a->supersample;
+    so.spacing = a->spacing_mm * 1e-3;
+    so.px_per_dmax = a->px_per_dmax;
+    so.px_across = a->px;
+    so.ch = a->ch;
+    if (a->run_params) {
+        so.dmax = a->run_dmax;
+        if (!a->given_spacing)
+            so.spacing = a->run_spacing_dmax * a->run_dmax;
+    }
+    if (a->sections_dir) {
+        if ((rc = make_dirs(a->sections_dir, &err)))
+            goto out;
+        so.on_section = write_section;
+        so.ctx = a;
+    }
+    if ((rc = an_sections_ch(&p, lo, hi, &so, &ss, &err)))
+        goto out;
+    if (a->cells) {
+        if ((rc = an_laguerre_cells(&p, &cells, &err)))
+            goto out;
+        have_cells = 1;
+    }
+    print_packing(a, &p, &ss, have_cells ? &cells : NULL);
+out:
+    if (rc) {
+        char buf[2048];
+        fprintf(stderr, "suffsim ch: %s\n", core_error_format(&err, buf, sizeof buf));
+        rc = rc == CORE_ENOMEM || rc == CORE_EIO ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+    }
+    if (have_cells)
+        an_cells_free(&cells);
+    an_sections_free(&ss);
+    an_packing_free(&p);
+    core_free(text);
+    return rc;
+}
+
