@@ -337,4 +337,3 @@ int ch_run_image(ch_args *a)
     core_free(pg.p);
     return rc;
 }
-

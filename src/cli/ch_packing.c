@@ -519,4 +519,3 @@ out:
     core_free(text);
     return rc;
 }
-

@@ -84,7 +84,6 @@ static void help(FILE *out)
         "                   cylinder container (an error otherwise)\n");
 }
 
-
 static int parse_int(const char *s, long lo, long hi, long *out)
 {
     char *end;
