@@ -1,9 +1,9 @@
 /*
  * cmd_report.c - `suffsim report STUDY [--db PATH] -o DIR`: the study as a
- * self-contained HTML page with SVG charts (src/sched/report.c).
+ * self-contained HTML page with SVG charts (src/report/, report.h).
  */
 #include "cli.h"
-#include "sched.h"
+#include "report.h"
 
 #include <string.h>
 
@@ -51,11 +51,11 @@ static int run(int argc, char **argv)
         snprintf(outbuf, sizeof outbuf, "%s/%s/report", results, study);
         out = outbuf;
     }
-    sched_report_options o = {db, study, out};
-    sched_report_summary sum;
+    report_options o = {db, study, out};
+    report_summary sum;
     core_error err;
     core_error_clear(&err);
-    int rc = sched_report(&o, &sum, &err);
+    int rc = report_study(&o, &sum, &err);
     if (rc) {
         cli_print_error(&err);
         return rc == CORE_EINVAL ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;

@@ -202,4 +202,8 @@ double core_t_quantile(double p, double df);
 /* Levenshtein edit distance between two short strings (for "did you mean"). */
 int core_edit_distance(const char *a, const char *b);
 
+/* Create the directory path and its parents (is_file: those of the file
+ * path); an existing one is fine.  CORE_EIO with the directory named. */
+int core_mkdirs(const char *path, int is_file, core_error *err);
+
 #endif /* SUFFSIM_CORE_H */

@@ -3,7 +3,10 @@
  */
 #include "core.h"
 
+#include <errno.h>
+#include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 int core_edit_distance(const char *a, const char *b)
 {
@@ -29,4 +32,29 @@ int core_edit_distance(const char *a, const char *b)
         }
     }
     return row[lb];
+}
+
+int core_mkdirs(const char *path, int is_file, core_error *err)
+{
+    char buf[2048];
+    snprintf(buf, sizeof buf, "%s", path);
+    if (is_file) {
+        char *slash = strrchr(buf, '/');
+        if (!slash)
+            return CORE_OK;
+        *slash = '\0';
+    }
+    for (char *p = buf + 1;; p++) {
+        if (*p == '/' || *p == '\0') {
+            char c = *p;
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return core_error_set(err, CORE_EIO, "cannot create directory %s: %s", buf,
+                                      strerror(errno));
+            if (!c)
+                break;
+            *p = c;
+        }
+    }
+    return CORE_OK;
 }

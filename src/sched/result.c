@@ -303,25 +303,5 @@ int sched_result_from_text(const char *text, size_t len, const char *name, sched
 
 int sched_mkdirs(const char *path, int is_file, core_error *err)
 {
-    char buf[2048];
-    snprintf(buf, sizeof buf, "%s", path);
-    if (is_file) {
-        char *slash = strrchr(buf, '/');
-        if (!slash)
-            return CORE_OK;
-        *slash = '\0';
-    }
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || *p == '\0') {
-            char c = *p;
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return core_error_set(err, CORE_EIO, "cannot create directory %s: %s", buf,
-                                      strerror(errno));
-            if (!c)
-                break;
-            *p = c;
-        }
-    }
-    return CORE_OK;
+    return core_mkdirs(path, is_file, err);
 }

@@ -414,20 +414,4 @@ typedef struct sched_replay_summary {
 int sched_replay(const sched_replay_options *opt, sched_replay_fn fn, void *ctx,
                  sched_replay_summary *sum, core_error *err);
 
-/* ---- report ------------------------------------------------------------------------ */
-
-/* `suffsim report`: the study's runs, read from the database only, as
- * out_dir/index.html (inline SVG charts, no scripts, no network) and each
- * chart as out_dir/figNN-<name>.svg (report.c lists the charts). */
-typedef struct sched_report_options {
-    const char *db_path;
-    const char *study;
-    const char *out_dir;
-} sched_report_options;
-typedef struct sched_report_summary {
-    size_t runs, figures;
-    char index[1200];
-} sched_report_summary;
-int sched_report(const sched_report_options *opt, sched_report_summary *sum, core_error *err);
-
 #endif /* SUFFSIM_SCHED_H */

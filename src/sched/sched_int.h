@@ -192,7 +192,8 @@ void sched_fs_stop(sched_fs *fs);
 /* The run index the worker's progress lines carry (worker.c). */
 extern long sched_worker_progress_run;
 
-/* Create the directories of a path (mkdir -p of its dirname when file). */
+/* Create the directories of a path (mkdir -p of its dirname when file):
+ * core_mkdirs. */
 int sched_mkdirs(const char *path, int is_file, core_error *err);
 
 /* The criteria job's assessment of the run's psd as given (before any

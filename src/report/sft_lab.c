@@ -1,5 +1,5 @@
 /*
- * report_sft_lab.c - the report's section on sequential fill tests with
+ * sft_lab.c - the report's section on sequential fill tests with
  * laboratory data (sft.lab, e.g. PSD1's Tables A.2-A.5): per cell of runs
  * that differ only in their seed, the simulated height of every step as
  * mean +- sd over the seeds against the laboratory's tests, its error, the
@@ -156,7 +156,7 @@ static double mean_of(const double *v, size_t n, double *sd)
     return mu;
 }
 
-int rp_sft_lab(report *R)
+int rp_section_sft_lab(report *R)
 {
     static const char *const kSql =
         "SELECT h.row, h.value, n.value, lo.value, hi.value FROM cells h "
