@@ -19,202 +19,17 @@
  * discriminating constants (a "const" or single-value "enum" property, such
  * as type: criteria) match the value is taken as the one meant, and its
  * errors are reported; otherwise one error lists what was expected.
+ *
+ * This file: the validator; the schema files (loading, $ref, defaults,
+ * lookups) are schema_load.c, what both share schema_int.h.
  */
 #include "io.h"
+#include "schema_int.h"
 
 #include <math.h>
 #include <regex.h>
 #include <stdlib.h>
 #include <string.h>
-
-#ifndef SUFFSIM_SCHEMA_DIR_DEFAULT
-#define SUFFSIM_SCHEMA_DIR_DEFAULT "schemas"
-#endif
-
-#define MAX_SCHEMA_FILES 8
-
-typedef struct schema_file {
-    char *name;   /* "job.schema.json" */
-    io_doc *doc;
-} schema_file;
-
-struct io_schema {
-    schema_file files[MAX_SCHEMA_FILES];
-    int nfiles;
-};
-
-typedef struct vctx {
-    io_schema *s;
-    const io_doc *doc;
-    core_errlist *errs;
-    int depth;
-} vctx;
-
-const char *io_schema_dir(void)
-{
-    const char *d = getenv("SUFFSIM_SCHEMA_DIR");
-    return d && *d ? d : SUFFSIM_SCHEMA_DIR_DEFAULT;
-}
-
-/* ---- loading ------------------------------------------------------------------ */
-
-static const char *const known_keywords[] = {
-    "type", "properties", "required", "additionalProperties", "enum", "const", "minimum",
-    "maximum", "exclusiveMinimum", "exclusiveMaximum", "minItems", "maxItems", "items",
-    "minLength", "maxLength", "pattern", "oneOf", "anyOf", "allOf", "$ref", "default",
-    "description", "title", "$comment", "$schema", "$id", "$defs", "examples", NULL};
-
-static int is_known_keyword(const char *k)
-{
-    for (int i = 0; known_keywords[i]; i++)
-        if (strcmp(known_keywords[i], k) == 0)
-            return 1;
-    return strncmp(k, "x-", 2) == 0; /* extension annotations */
-}
-
-/* Check that a schema node uses only supported keywords (recursively). */
-static int check_keywords(const io_doc *doc, const io_node *s, const char *where,
-                          core_error *err, int depth)
-{
-    if (depth > 40 || !s || s->kind != IO_MAP)
-        return CORE_OK;
-    for (size_t i = 0; i < s->count; i++) {
-        const char *k = s->pairs[i].key->str;
-        const io_node *v = s->pairs[i].value;
-        if (!is_known_keyword(k)) {
-            io_error_at(err, doc, s->pairs[i].key, where);
-            return core_error_set(err, CORE_EINVAL,
-                                  "schema keyword '%s' is not supported by suffsim's validator", k);
-        }
-        if (strcmp(k, "properties") == 0 || strcmp(k, "$defs") == 0) {
-            if (v->kind != IO_MAP)
-                continue;
-            for (size_t j = 0; j < v->count; j++)
-                if (check_keywords(doc, v->pairs[j].value, where, err, depth + 1))
-                    return err->code;
-        } else if (strcmp(k, "items") == 0 || strcmp(k, "additionalProperties") == 0) {
-            if (check_keywords(doc, v, where, err, depth + 1))
-                return err->code;
-        } else if (strcmp(k, "oneOf") == 0 || strcmp(k, "anyOf") == 0 ||
-                   strcmp(k, "allOf") == 0) {
-            if (v->kind != IO_SEQ)
-                continue;
-            for (size_t j = 0; j < v->count; j++)
-                if (check_keywords(doc, v->items[j], where, err, depth + 1))
-                    return err->code;
-        } else if (strcmp(k, "pattern") == 0 && v->kind == IO_STRING) {
-            regex_t re;
-            if (regcomp(&re, v->str, REG_EXTENDED | REG_NOSUB) != 0) {
-                io_error_at(err, doc, v, where);
-                return core_error_set(err, CORE_EINVAL, "invalid pattern '%s'", v->str);
-            }
-            regfree(&re);
-        }
-    }
-    return CORE_OK;
-}
-
-static int load_file(io_schema *s, const char *name, core_error *err)
-{
-    char path[1024];
-    core_errlist errs;
-    io_doc *doc = NULL;
-    if (s->nfiles >= MAX_SCHEMA_FILES)
-        return core_error_set(err, CORE_ERANGE, "too many schema files referenced");
-    snprintf(path, sizeof path, "%s/%s", io_schema_dir(), name);
-    core_errlist_init(&errs);
-    int rc = io_yaml_load_file(path, &doc, &errs);
-    if (rc) {
-        if (errs.count)
-            *err = errs.items[0];
-        else
-            core_error_set(err, rc, "cannot read schema %s", path);
-        core_errlist_free(&errs);
-        return rc;
-    }
-    core_errlist_free(&errs);
-    rc = check_keywords(doc, io_doc_root(doc), "", err, 0);
-    if (rc) {
-        io_doc_free(doc);
-        return rc;
-    }
-    s->files[s->nfiles].name = core_strdup(name);
-    s->files[s->nfiles].doc = doc;
-    if (!s->files[s->nfiles].name) {
-        io_doc_free(doc);
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
-    }
-    s->nfiles++;
-    return CORE_OK;
-}
-
-int io_schema_load(const char *name, io_schema **out, core_error *err)
-{
-    char file[256];
-    *out = NULL;
-    io_schema *s = core_calloc(1, sizeof *s);
-    if (!s)
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
-    snprintf(file, sizeof file, "%s.schema.json", name);
-    int rc = load_file(s, file, err);
-    if (rc) {
-        io_schema_free(s);
-        return rc;
-    }
-    *out = s;
-    return CORE_OK;
-}
-
-void io_schema_free(io_schema *s)
-{
-    if (!s)
-        return;
-    for (int i = 0; i < s->nfiles; i++) {
-        core_free(s->files[i].name);
-        io_doc_free(s->files[i].doc);
-    }
-    core_free(s);
-}
-
-/* Resolve a $ref from the schema file `from`.  Returns the target node and
- * the file that holds it (through *file), or NULL. */
-static const io_node *resolve_ref(io_schema *s, int from, const char *ref, int *file)
-{
-    const char *hash = strchr(ref, '#');
-    int target = from;
-    if (hash != ref) {
-        size_t n = hash ? (size_t)(hash - ref) : strlen(ref);
-        char name[256];
-        if (n >= sizeof name)
-            return NULL;
-        memcpy(name, ref, n);
-        name[n] = '\0';
-        target = -1;
-        for (int i = 0; i < s->nfiles; i++)
-            if (strcmp(s->files[i].name, name) == 0)
-                target = i;
-        if (target < 0) {
-            core_error e;
-            core_error_clear(&e);
-            if (load_file(s, name, &e))
-                return NULL;
-            target = s->nfiles - 1;
-        }
-    }
-    const io_node *n = io_doc_root(s->files[target].doc);
-    const char *p = hash ? hash + 1 : "";
-    while (n && *p == '/') {
-        char key[128];
-        size_t k = 0;
-        p++;
-        while (*p && *p != '/' && k + 1 < sizeof key)
-            key[k++] = *p++;
-        key[k] = '\0';
-        n = io_map_get(n, key);
-    }
-    *file = target;
-    return n;
-}
 
 /* ---- helpers -------------------------------------------------------------------- */
 
@@ -308,8 +123,6 @@ static int values_equal(const io_node *a, const io_node *b)
     }
 }
 
-static int validate(vctx *c, int file, const io_node *schema, const io_node *node,
-                    const char *path);
 
 /* Does the value satisfy the branch's discriminating constants?  Returns 1 if
  * the branch has such constants and they all match, 0 if it has none, -1 if
@@ -322,7 +135,7 @@ static int discriminator_match(vctx *c, int file, const io_node *branch, const i
     const io_node *ref = io_map_get(branch, "$ref");
     if (ref && ref->kind == IO_STRING) {
         int f2;
-        const io_node *t = resolve_ref(c->s, file, ref->str, &f2);
+        const io_node *t = io_schema_resolve_ref(c->s, file, ref->str, &f2);
         if (t)
             return discriminator_match(c, f2, t, node, depth + 1);
     }
@@ -354,7 +167,7 @@ static int discriminator_reported(vctx *c, int file, const io_node *branch, cons
     const io_node *ref = io_map_get(branch, "$ref");
     if (ref && ref->kind == IO_STRING) {
         int f2;
-        const io_node *t = resolve_ref(c->s, file, ref->str, &f2);
+        const io_node *t = io_schema_resolve_ref(c->s, file, ref->str, &f2);
         return t && t != branch ? discriminator_reported(c, f2, t, node, path) : 0;
     }
     const io_node *props = io_map_get(branch, "properties");
@@ -407,7 +220,8 @@ static int validate_alternatives(vctx *c, int file, const io_node *list, const i
     for (size_t i = 0; i < n; i++) {
         core_errlist_init(&branch_errs[i]);
         c->errs = &branch_errs[i];
-        if (validate(c, file, list->items[i], node, path) == 0 && branch_errs[i].count == 0)
+        if (io_schema_validate_rec(c, file, list->items[i], node, path) == 0 &&
+            branch_errs[i].count == 0)
             passed++;
     }
     c->errs = saved;
@@ -506,7 +320,7 @@ static int validate_object(vctx *c, int file, const io_node *schema, const io_no
         const io_node *ps = io_map_get(props, k);
         join_key(sub, sizeof sub, path, k);
         if (ps) {
-            nerr += validate(c, file, ps, v, sub);
+            nerr += io_schema_validate_rec(c, file, ps, v, sub);
         } else if (addl && addl->kind == IO_BOOL && !addl->bval) {
             /* An unknown key is usually a typo: suggest the nearest known key. */
             const char *best = NULL;
@@ -538,14 +352,14 @@ static int validate_object(vctx *c, int file, const io_node *schema, const io_no
             core_errlist_push(c->errs, &e);
             nerr++;
         } else if (addl && addl->kind == IO_MAP) {
-            nerr += validate(c, file, addl, v, sub);
+            nerr += io_schema_validate_rec(c, file, addl, v, sub);
         }
     }
     return nerr;
 }
 
-static int validate(vctx *c, int file, const io_node *schema, const io_node *node,
-                    const char *path)
+int io_schema_validate_rec(vctx *c, int file, const io_node *schema, const io_node *node,
+                           const char *path)
 {
     int nerr = 0;
     char found[160], sub[CORE_ERR_PATH];
@@ -562,13 +376,13 @@ static int validate(vctx *c, int file, const io_node *schema, const io_node *nod
     const io_node *ref = io_map_get(schema, "$ref");
     if (ref && ref->kind == IO_STRING) {
         int f2 = file;
-        const io_node *target = resolve_ref(c->s, file, ref->str, &f2);
+        const io_node *target = io_schema_resolve_ref(c->s, file, ref->str, &f2);
         if (!target) {
             report(c, node, path, "internal error: schema reference '%s' cannot be resolved",
                    ref->str);
             nerr++;
         } else {
-            nerr += validate(c, f2, target, node, path);
+            nerr += io_schema_validate_rec(c, f2, target, node, path);
         }
     }
 
@@ -700,7 +514,7 @@ static int validate(vctx *c, int file, const io_node *schema, const io_node *nod
         if (items && items->kind == IO_MAP)
             for (size_t i = 0; i < node->count; i++) {
                 join_index(sub, sizeof sub, path, i);
-                nerr += validate(c, file, items, node->items[i], sub);
+                nerr += io_schema_validate_rec(c, file, items, node->items[i], sub);
             }
     }
 
@@ -710,7 +524,7 @@ static int validate(vctx *c, int file, const io_node *schema, const io_node *nod
     const io_node *all = io_map_get(schema, "allOf");
     if (all && all->kind == IO_SEQ)
         for (size_t i = 0; i < all->count; i++)
-            nerr += validate(c, file, all->items[i], node, path);
+            nerr += io_schema_validate_rec(c, file, all->items[i], node, path);
     const io_node *one = io_map_get(schema, "oneOf");
     if (one)
         nerr += validate_alternatives(c, file, one, node, path, 1);
@@ -728,7 +542,7 @@ int io_schema_validate_at(const io_schema *schema, const char *pointer, const io
     int file = 0;
     const io_node *s = io_doc_root(schema->files[0].doc);
     if (pointer && *pointer) {
-        s = resolve_ref(c.s, 0, pointer, &file);
+        s = io_schema_resolve_ref(c.s, 0, pointer, &file);
         if (!s) {
             core_error e;
             core_error_clear(&e);
@@ -738,7 +552,7 @@ int io_schema_validate_at(const io_schema *schema, const char *pointer, const io
         }
     }
     size_t before = errs->count + errs->dropped;
-    validate(&c, file, s, node, prefix ? prefix : "");
+    io_schema_validate_rec(&c, file, s, node, prefix ? prefix : "");
     return (int)(errs->count + errs->dropped - before);
 }
 
@@ -748,136 +562,3 @@ int io_schema_validate(const io_schema *schema, const io_doc *doc, const io_node
     return io_schema_validate_at(schema, NULL, doc, node, prefix, errs);
 }
 
-/* ---- defaults ---------------------------------------------------------------------- */
-
-static int defaults_rec(io_schema *s, int file, const io_node *schema, io_doc *doc,
-                        io_node *node, int depth)
-{
-    if (!schema || schema->kind != IO_MAP || !node || depth > 2 * IO_YAML_MAX_DEPTH)
-        return CORE_OK;
-    const io_node *ref = io_map_get(schema, "$ref");
-    if (ref && ref->kind == IO_STRING) {
-        int f2;
-        const io_node *t = resolve_ref(s, file, ref->str, &f2);
-        int rc = defaults_rec(s, f2, t, doc, node, depth + 1);
-        if (rc)
-            return rc;
-    }
-    if (node->kind == IO_MAP) {
-        const io_node *props = io_map_get(schema, "properties");
-        for (size_t i = 0; props && props->kind == IO_MAP && i < props->count; i++) {
-            const char *k = props->pairs[i].key->str;
-            const io_node *ps = props->pairs[i].value;
-            io_node *v = io_map_get(node, k);
-            if (!v) {
-                const io_node *def = io_map_get(ps, "default");
-                if (!def)
-                    continue;
-                v = io_doc_copy(doc, def);
-                if (!v || io_doc_map_set(doc, node, k, v))
-                    return CORE_ENOMEM;
-                v->line = node->line;
-                v->column = node->column;
-                v->defaulted = 1;
-            }
-            int rc = defaults_rec(s, file, ps, doc, v, depth + 1);
-            if (rc)
-                return rc;
-        }
-    }
-    if (node->kind == IO_SEQ) {
-        const io_node *items = io_map_get(schema, "items");
-        for (size_t i = 0; items && i < node->count; i++) {
-            int rc = defaults_rec(s, file, items, doc, node->items[i], depth + 1);
-            if (rc)
-                return rc;
-        }
-    }
-    static const char *const alts[] = {"oneOf", "anyOf", NULL};
-    for (int a = 0; alts[a]; a++) {
-        const io_node *list = io_map_get(schema, alts[a]);
-        if (!list || list->kind != IO_SEQ)
-            continue;
-        for (size_t i = 0; i < list->count; i++) {
-            core_errlist tmp;
-            core_errlist_init(&tmp);
-            vctx c = {s, doc, &tmp, 0};
-            int bad = validate(&c, file, list->items[i], node, "");
-            core_errlist_free(&tmp);
-            if (bad == 0) {
-                int rc = defaults_rec(s, file, list->items[i], doc, node, depth + 1);
-                if (rc)
-                    return rc;
-                break;
-            }
-        }
-    }
-    const io_node *all = io_map_get(schema, "allOf");
-    for (size_t i = 0; all && all->kind == IO_SEQ && i < all->count; i++) {
-        int rc = defaults_rec(s, file, all->items[i], doc, node, depth + 1);
-        if (rc)
-            return rc;
-    }
-    return CORE_OK;
-}
-
-int io_schema_apply_defaults(const io_schema *schema, io_doc *doc, io_node *node)
-{
-    return defaults_rec((io_schema *)schema, 0, io_doc_root(schema->files[0].doc), doc, node, 0);
-}
-
-/* ---- lookups ----------------------------------------------------------------------- */
-
-/* The schema of property `key` of an object schema (following $ref). */
-static const io_node *prop_schema(io_schema *s, int *file, const io_node *schema, const char *key)
-{
-    for (int hop = 0; schema && hop < 16; hop++) {
-        const io_node *props = io_map_get(schema, "properties");
-        const io_node *ps = io_map_get(props, key);
-        if (ps)
-            return ps;
-        const io_node *ref = io_map_get(schema, "$ref");
-        if (!ref || ref->kind != IO_STRING)
-            return NULL;
-        int f2;
-        schema = resolve_ref(s, *file, ref->str, &f2);
-        *file = f2;
-    }
-    return NULL;
-}
-
-const io_node *io_schema_node(const io_schema *schema, const char *path)
-{
-    io_schema *s = (io_schema *)schema;
-    int file = 0;
-    const io_node *n = io_doc_root(s->files[0].doc);
-    const char *p = path;
-    while (n && *p) {
-        char key[128];
-        size_t k = 0;
-        while (*p && *p != '.' && k + 1 < sizeof key)
-            key[k++] = *p++;
-        key[k] = '\0';
-        if (*p == '.')
-            p++;
-        n = prop_schema(s, &file, n, key);
-    }
-    /* the property's own schema may be a $ref to a definition */
-    for (int hop = 0; n && hop < 16; hop++) {
-        const io_node *ref = io_map_get(n, "$ref");
-        if (!ref || ref->kind != IO_STRING || io_map_get(n, "default"))
-            break;
-        int f2;
-        const io_node *t = resolve_ref(s, file, ref->str, &f2);
-        if (!t)
-            break;
-        n = t;
-        file = f2;
-    }
-    return n;
-}
-
-const io_node *io_schema_default(const io_schema *schema, const char *path)
-{
-    return io_map_get(io_schema_node(schema, path), "default");
-}
