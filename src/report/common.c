@@ -91,16 +91,31 @@ int rp_on_value(void *ctx, int ncol, const char *const *names, const io_value *v
     return 0;
 }
 
-/* A metric of a run: NaN when absent. */
-double rp_metric(report *R, const rrun *u, const char *name)
+double rp_run_value(report *R, const char *what, const char *sql, const rrun *u, const char *name)
 {
     const char *p[2] = {u->id, name};
     one_value o = {0, NAN, ""};
     core_error e;
     core_error_clear(&e);
-    io_store_query(R->st, "SELECT value FROM metrics WHERE run_id = ?1 AND name = ?2", 2, p,
-                   rp_on_value, &o, &e);
+    int rc = io_store_query(R->st, sql, name ? 2 : 1, p, rp_on_value, &o, &e);
+    if (rc) {
+        /* the SQL is the report's own: a statement that does not compile
+         * (CORE_EINVAL, "no such table") is the database's fault, not the
+         * user's */
+        if (!R->dberr) {
+            R->dberr = rc == CORE_EINVAL ? CORE_EIO : rc;
+            core_error_set(R->err, R->dberr, "%s: run %s: %s%s%s: %s", R->opt->db_path, u->id, what,
+                           name ? " " : "", name ? name : "", e.msg);
+        }
+        return NAN;
+    }
     return o.found ? o.v : NAN;
+}
+
+double rp_metric(report *R, const rrun *u, const char *name)
+{
+    return rp_run_value(R, "metric", "SELECT value FROM metrics WHERE run_id = ?1 AND name = ?2", u,
+                        name);
 }
 
 static int on_rows(void *ctx, int ncol, const char *const *names, const io_value *v)

@@ -31,15 +31,10 @@ static double last_step_metric(report *R, const rrun *u, const char *what)
 
 static double particle_steps(report *R, const rrun *u)
 {
-    const char *p[1] = {u->id};
-    one_value o = {0, NAN, ""};
-    core_error e;
-    core_error_clear(&e);
-    io_store_query(R->st,
-                   "SELECT sum(value) FROM metrics WHERE run_id = ?1 AND name GLOB "
-                   "'step*.particle_steps'",
-                   1, p, rp_on_value, &o, &e);
-    return o.found ? o.v : NAN;
+    return rp_run_value(R, "particle-steps",
+                        "SELECT sum(value) FROM metrics WHERE run_id = ?1 AND name GLOB "
+                        "'step*.particle_steps'",
+                        u, NULL);
 }
 
 enum { NTR = 5 };

@@ -138,7 +138,7 @@ int report_study(const report_options *opt, report_summary *sum, core_error *err
         core_buf_puts(&R.html, ".</p>\n");
     }
     for (size_t k = 0; k < sizeof kSections / sizeof kSections[0]; k++)
-        if ((rc = kSections[k].fn(&R)))
+        if ((rc = kSections[k].fn(&R)) || (rc = R.dberr))
             goto out;
     core_buf_puts(&R.html, "<h2>Job file</h2>\n<pre>");
     if ((rc = io_store_query(R.st, "SELECT job_text FROM studies WHERE name = ?1", 1, p, on_text,

@@ -43,6 +43,9 @@ typedef struct report {
     char written[100][64]; /* the chart files of this report (the first 100) */
     size_t nwritten;
     core_error *err;
+    /* the first database error of a lookup that gives a value (rp_metric,
+     * rp_run_value; its message in err): the report fails with it */
+    int dberr;
     /* the runs of earlier versions of the job file that did not end done
      * (failed, interrupted, pending): listed apart, in nothing else */
     rrun *old;
@@ -83,7 +86,15 @@ void rp_mass_label(double s, char *buf, size_t n);
 const char *rp_knob(const rrun *u, const char *key);
 /* io_store_query's row callback for one_value. */
 int rp_on_value(void *ctx, int ncol, const char *const *names, const io_value *v);
-/* A metric of a run: NaN when absent. */
+/* A value of a run: the first column of the first row of sql (?1 = the
+ * run's id, ?2 = name unless name is NULL), NaN when there is none.  A
+ * database error is the report's error ("<db>: run <id>: <what> <name>:
+ * <why>"): the value is NaN, the first such error is kept in R->dberr and
+ * R->err, and the report fails after the section (report.c), writing no
+ * page. */
+double rp_run_value(report *R, const char *what, const char *sql, const rrun *u, const char *name);
+/* A metric of a run: NaN when the run has none; a database error as
+ * rp_run_value. */
 double rp_metric(report *R, const rrun *u, const char *name);
 /* The rows of sql (?1 = the run's id), up to 5 numeric columns each. */
 int rp_query_rows(report *R, const char *sql, const rrun *u, rows *out);

@@ -183,11 +183,12 @@ int rp_section_sft_lab(report *R)
         const char *p[1] = {R->opt->study};
         core_buf text;
         core_buf_init(&text);
-        core_error e;
-        core_error_clear(&e);
-        if (io_store_query(R->st, "SELECT job_text FROM studies WHERE name = ?1", 1, p, on_raw_text,
-                           &text, &e) == CORE_OK &&
-            text.data) {
+        if ((rc = io_store_query(R->st, "SELECT job_text FROM studies WHERE name = ?1", 1, p,
+                                 on_raw_text, &text, R->err))) {
+            core_buf_free(&text);
+            return rc;
+        }
+        if (text.data) {
             core_errlist errs;
             core_errlist_init(&errs);
             if (io_yaml_load_string("job", text.data, text.len, &job, &errs) == CORE_OK)

@@ -73,6 +73,18 @@ echo "not a database" >"$T/bad.db"
 run "$S" report report-test --db "$T/bad.db" -o "$T/rep4"
 [ "$rc" -ne 0 ] || fail "a corrupt database must fail"
 grep -q "bad.db" "$T/err" || fail "a corrupt database is not named: $(cat "$T/err")"
+# a database that fails a metric's lookup is an error naming the database,
+# the run and the metric (not a missing metric, drawn as none)
+if command -v sqlite3 >/dev/null 2>&1; then
+    cp "$T/db/suffsim.db" "$T/nometrics.db"
+    sqlite3 "$T/nometrics.db" "ALTER TABLE metrics RENAME TO metrics_gone" ||
+        fail "cannot rename the metrics table"
+    run "$S" report report-test --db "$T/nometrics.db" -o "$T/rep5"
+    expect_rc 1 "a database whose metrics cannot be read"
+    grep -q "nometrics.db: run [0-9a-f]*: metric [a-z_.]*: .*no such table: metrics" "$T/err" ||
+        fail "a failed metric lookup is not named: $(cat "$T/err")"
+    [ -e "$T/rep5/index.html" ] && fail "a failed report must write no page"
+fi
 : >"$T/file"
 run "$S" report report-test --db "$T/db/suffsim.db" -o "$T/file/sub"
 expect_rc 1 "output below a file"
