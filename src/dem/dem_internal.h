@@ -241,6 +241,9 @@ int dem_world_reserve(dem_world *w, size_t n, core_error *err);
 /* Make room for `slots` walls' history per particle. */
 int dem_world_wall_slots(dem_world *w, int slots, core_error *err);
 void dem_pair_props_update(dem_world *w);
+/* Particle i's mass, inverse mass and inverse inertia from its radius and
+ * material (world.c; world_save.c on load). */
+void dem_world_set_mass_at(dem_world *w, size_t i);
 int dem_world_ensure_timestep(dem_world *w, core_error *err);
 
 /* grid.c */
