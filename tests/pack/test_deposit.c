@@ -234,6 +234,36 @@ TEST(compaction_by_displacement_drives_the_plate_its_distance_and_lowers_the_bed
     pack_pour_result_free(&dense);
 }
 
+/* Issue 12, acceptance 3: at E = 5e7 the thesis's 20 kPa, applied as given
+ * under gravity (the job layer's default stress rule keeps the plate's ratio
+ * to the bed's self-weight instead of scaling it with E), lowers a poured
+ * bed measurably: by more than a hundredth of its height, far more than the
+ * Hertz overlaps of 20 kPa alone (about (p/E)^(2/3) ~ 0.5 % of a radius). */
+TEST(twenty_kpa_at_e_5e7_lowers_the_poured_bed_measurably)
+{
+    psd p = two();
+    pack_pour_options o = small("cloud");
+    pack_pour_result loose, dense;
+    core_error e;
+    int rc = pack_pour(&p, 0.1, &o, &loose, &e);
+    CHECK_MSG(rc == CORE_OK, "pour: %s", e.msg);
+    o.compaction.stress = 20e3;
+    rc = pack_pour(&p, 0.1, &o, &dense, &e);
+    CHECK_MSG(rc == CORE_OK, "compaction: %s", e.msg);
+    if (rc == CORE_OK) {
+        CHECK_NEAR(dense.bed_height_poured, loose.bed_height, 1e-12); /* the same pour */
+        double drop = (loose.bed_height - dense.bed_height) / loose.bed_height;
+        CHECK_MSG(drop > 0.01, "20 kPa lowered the bed by %.4f of its height", drop);
+        CHECK(dense.porosity < loose.porosity);
+        CHECK_NEAR(dense.plate_stress, 20e3, 0.05 * 20e3);
+        /* recorded for every compaction: 20 kPa is far above the few hundred
+         * pascals of self-weight at the base of a bed a few cm high */
+        CHECK_MSG(dense.stress_ratio_selfweight > 10, "ratio %g", dense.stress_ratio_selfweight);
+    }
+    pack_pour_result_free(&loose);
+    pack_pour_result_free(&dense);
+}
+
 TEST(a_bed_that_does_not_settle_says_what_moves_and_which_knobs_help)
 {
     /* 0.1 s of simulated time is too short for the cloud to land: the error
