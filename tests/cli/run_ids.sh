@@ -16,7 +16,7 @@ for j in *.yaml; do
     awk -v j="$j" 'NR > 1 && $1 ~ /^[0-9a-f]+$/ { print j, $1 }' "$T/out" | sort >>"$got"
     [ -s "$T/out" ] && [ "$(awk 'NR > 1' "$T/out" | wc -l)" -gt 0 ] || fail "jobs/$j: no runs"
 done
-if [ "${SUFFSIM_RUN_IDS_WRITE:-0}" = 1 ]; then
+if [ "${SUFFSIM_RUN_IDS_WRITE:-0}" = 1 ] && [ "$fails" -eq 0 ]; then
     cp "$got" "$want"
     echo "wrote $want"
 fi
