@@ -7,7 +7,8 @@
 # study places each step as four batches of the GSD2 stream (deposition
 # layers of stream), with and without rolling friction 0.1, 5 seeds, all
 # five steps: does F4 lift the bed then, and is D_s = F4?
-# Not yet run (about 10 min per run on one core of this machine):
+# 5 of the 10 runs done on 2026-12-17 (docs/VALIDATION.md: F4 still does not
+# lift the bed); about 25 min per run on one core of this machine:
 #   suffsim run jobs/sft-psd1-lab-layers.yaml -j 2 && suffsim report sft-psd1-lab-layers
 #   /usr/bin/python3 scripts/sft-fines-by-height.py DB RESULTS/sft-psd1-lab-layers
 study: sft-psd1-lab-layers
