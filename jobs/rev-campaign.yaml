@@ -3,8 +3,12 @@
 #   sample mass {M, 1/2 M, 2/5 M, 1/4 M, 1/5 M} x cylinder diameter {3..7} x D_max
 # = 50 runs.  M is the experimental mass of the full mixture (5.405 kg PSD2,
 # 5.397 kg PSD3).  Each step F1, F1..2, ... is poured with the fractions'
-# masses of the sample and compacted to 20 kPa (scaled with E: at E = 5e7 Pa
-# the plate presses with 20 Pa, see docs/FIDELITY.md).  Per run the database
+# masses of the sample and compacted to 20 kPa.  Placement and material are
+# the protocol calibrated on PSD1's laboratory SFTs (docs/VALIDATION.md, issue
+# 12): the appendix B.1 scripts' material (b1-scripts), poured as a stream
+# (the GSD2 script's pour/dev), the plate stress applied as given under
+# gravity (material.stresses: auto; at E = 5e7 Pa 20 kPa overlaps a grain by
+# about 0.5 % of its radius).  Per run the database
 # gets the SFT curve (table sft_steps), the separation point, whether the
 # skeleton formed (a height plateau before the last step) and whether the
 # sample satisfies the REV rule of eqs. 4.3/4.4; `suffsim report rev-campaign`
@@ -29,6 +33,9 @@ psd:
   file: soils/psd2.yaml
   mass_scale: 0.5
 container: {diameter_dmax: 5}
+material: {profile: b1-scripts}
+deposition: {method: stream}
+dem: {overlap_limit: 1.0}
 compaction: {stress: 20}
 sft: {plateau_tolerance: 0.02}
 measure:
