@@ -40,19 +40,22 @@ typedef struct frac {
 
 typedef struct bcase {
     const char *name;
-    double density, mass;    /* kg/m^3, kg (0: count given) */
-    size_t count;            /* monodisperse count */
+    double density, mass; /* kg/m^3, kg (0: count given) */
+    size_t count;         /* monodisperse count */
     double R, ins_R, zlo, zhi;
-    double t_min;            /* settling not checked before this time */
+    double t_min; /* settling not checked before this time */
     int nfrac;
     frac f[6];
-    uint64_t fixed_steps;    /* 0: run to the settling criterion */
-    int dense;               /* D: translational criterion, then a window */
+    uint64_t fixed_steps; /* 0: run to the settling criterion */
+    int dense;            /* D: translational criterion, then a window */
 } bcase;
 
 static int make_case(const char *name, int smoke, bcase *c)
 {
     memset(c, 0, sizeof *c);
+    /* The cases as a table, a case per block: clang-format would put each of the
+     * 13 fields of an initializer on a line of its own. */
+    /* clang-format off */
     if (strcmp(name, "A") == 0) {
         *c = (bcase){"A", 2500, 0, smoke ? 600 : 10000, 0.070, 0.068, 0.010, 0.100, 0.3, 1,
                      {{0.002, 0.002, 1.0}}, 0, 0};
@@ -96,6 +99,7 @@ static int make_case(const char *name, int smoke, bcase *c)
     } else {
         return -1;
     }
+    /* clang-format on */
     return 0;
 }
 
@@ -146,7 +150,8 @@ static int write_data(const char *file, const dem_world *w, const bcase *c, int 
     double top = 0.0;
     for (size_t i = 0; i < p.n; i++)
         top = fmax(top, p.x[i][2] + p.radius[i]);
-    fprintf(f, "suffsim bench case %s: inserted state\n\n%zu atoms\n1 atom types\n\n", c->name, p.n);
+    fprintf(f, "suffsim bench case %s: inserted state\n\n%zu atoms\n1 atom types\n\n", c->name,
+            p.n);
     fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n",
             -c->R - 0.001, c->R + 0.001, -c->R - 0.001, c->R + 0.001, -0.001,
             fmax(top, c->zhi) + 0.5);
@@ -157,8 +162,8 @@ static int write_data(const char *file, const dem_world *w, const bcase *c, int 
         fprintf(f, "\nVelocities\n\n");
         for (size_t i = 0; i < p.n; i++)
             fprintf(f, "%llu %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                    (unsigned long long)p.id[i] + 1, p.v[i][0], p.v[i][1], p.v[i][2],
-                    p.omega[i][0], p.omega[i][1], p.omega[i][2]);
+                    (unsigned long long)p.id[i] + 1, p.v[i][0], p.v[i][1], p.v[i][2], p.omega[i][0],
+                    p.omega[i][1], p.omega[i][2]);
     }
     return fclose(f);
 }
@@ -283,8 +288,8 @@ static dem_world *setup_world(const bcase *cp, int threads, const char *data, do
     double *radii;
     int *groups;
     size_t n = make_radii(&c, &radii, &groups);
-    dem_insert_spec ins = {DEM_REGION_CYLINDER, {0, 0, c.zlo}, {0, 0, c.zhi}, {0, 0}, c.ins_R,
-                           42, 1, 100000};
+    dem_insert_spec ins = {
+        DEM_REGION_CYLINDER, {0, 0, c.zlo}, {0, 0, c.zhi}, {0, 0}, c.ins_R, 42, 1, 100000};
     double t0 = core_time_wall();
     if (dem_world_insert(w, &ins, n, radii, NULL, groups, NULL, &e))
         die("insert", &e);
@@ -388,8 +393,8 @@ static int dense_run(const bcase *c, int smoke, int threads, const char *data, u
             double vmax = 0, rv = 0, zv = 0;
             size_t fast = 0;
             for (size_t i = 0; i < q.n; i++) {
-                double v = sqrt(q.v[i][0] * q.v[i][0] + q.v[i][1] * q.v[i][1] +
-                                q.v[i][2] * q.v[i][2]);
+                double v =
+                    sqrt(q.v[i][0] * q.v[i][0] + q.v[i][1] * q.v[i][1] + q.v[i][2] * q.v[i][2]);
                 fast += v > 0.1;
                 if (v > vmax) {
                     vmax = v;
@@ -437,18 +442,19 @@ static int dense_run(const bcase *c, int smoke, int threads, const char *data, u
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     double n = (double)p.n;
-    printf("case=%s particles=%zu steps=%llu dt=%.6g settled=%d bed_seconds=%.3f bed_cpu_seconds=%.3f "
-           "bed_rebuilds=%llu window_steps=%llu window_seconds=%.3f window_cpu_seconds=%.3f "
-           "window_rebuilds=%llu pps=%.6g cpu_pps=%.6g window_pps=%.6g window_cpu_pps=%.6g "
-           "cpu_seconds=%.3f maxrss_kb=%ld bytes_per_particle=%.0f bed_height=%.6g porosity=%.6g "
-           "coordination=%.4g insert_seconds=%.3f threads=%d R=%.6g d_max=%.6g fixed=0 "
-           "t_min=%.6g window=%llu\n",
-           c->name, p.n, (unsigned long long)steps, ti.dt, settled, bed_s, bed_cpu,
-           (unsigned long long)rb_bed, (unsigned long long)window, win_s, win_cpu,
-           (unsigned long long)rb_win, n * steps / bed_s, n * steps / bed_cpu,
-           window ? n * window / win_s : 0.0, window ? n * window / win_cpu : 0.0,
-           bed_cpu + win_cpu, ru.ru_maxrss, ru.ru_maxrss * 1024.0 / n, H, por, cs.coordination,
-           t_ins, threads, c->R, dmax, smoke ? 0.0 : c->t_min, (unsigned long long)window);
+    printf(
+        "case=%s particles=%zu steps=%llu dt=%.6g settled=%d bed_seconds=%.3f bed_cpu_seconds=%.3f "
+        "bed_rebuilds=%llu window_steps=%llu window_seconds=%.3f window_cpu_seconds=%.3f "
+        "window_rebuilds=%llu pps=%.6g cpu_pps=%.6g window_pps=%.6g window_cpu_pps=%.6g "
+        "cpu_seconds=%.3f maxrss_kb=%ld bytes_per_particle=%.0f bed_height=%.6g porosity=%.6g "
+        "coordination=%.4g insert_seconds=%.3f threads=%d R=%.6g d_max=%.6g fixed=0 "
+        "t_min=%.6g window=%llu\n",
+        c->name, p.n, (unsigned long long)steps, ti.dt, settled, bed_s, bed_cpu,
+        (unsigned long long)rb_bed, (unsigned long long)window, win_s, win_cpu,
+        (unsigned long long)rb_win, n * steps / bed_s, n * steps / bed_cpu,
+        window ? n * window / win_s : 0.0, window ? n * window / win_cpu : 0.0, bed_cpu + win_cpu,
+        ru.ru_maxrss, ru.ru_maxrss * 1024.0 / n, H, por, cs.coordination, t_ins, threads, c->R,
+        dmax, smoke ? 0.0 : c->t_min, (unsigned long long)window);
     dem_world_destroy(w);
     return settled ? 0 : 3;
 }
@@ -489,9 +495,10 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc)
             scale = (size_t)atoll(argv[++i]);
         else {
-            fprintf(stderr, "usage: suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] "
-                            "[--data FILE] [--steps N] [--mass KG] [--window N] [--skin M] "
-                            "[--skin-steps N] [--save-bed FILE] [--load-bed FILE] [--bed-time T]\n");
+            fprintf(stderr,
+                    "usage: suffsim_dem_bench --case A|B|C|D|D6 [--smoke] [--threads N] "
+                    "[--data FILE] [--steps N] [--mass KG] [--window N] [--skin M] "
+                    "[--skin-steps N] [--save-bed FILE] [--load-bed FILE] [--bed-time T]\n");
             return 2;
         }
     }
@@ -508,7 +515,9 @@ int main(int argc, char **argv)
         c.fixed_steps = (uint64_t)steps_opt;
     if (c.dense && steps_opt < 0)
         return dense_run(&c, smoke, threads, data,
-                         window_opt >= 0 ? (uint64_t)window_opt : smoke ? 200 : 5000);
+                         window_opt >= 0 ? (uint64_t)window_opt
+                         : smoke         ? 200
+                                         : 5000);
     double t_ins;
     dem_timestep_info ti;
     dem_world *w = setup_world(&c, threads, data, &t_ins, &ti);
@@ -554,9 +563,8 @@ int main(int argc, char **argv)
            "bed_height=%.6g porosity=%.6g coordination=%.4g insert_seconds=%.3f threads=%d R=%.6g "
            "d_max=%.6g fixed=%llu t_min=%.6g\n",
            c.name, p.n, (unsigned long long)steps, ti.dt, loop, (double)p.n * steps / loop, cpu,
-           (double)p.n * steps / cpu, settled,
-           H, por, cs.coordination, t_ins, threads, c.R, dmax, (unsigned long long)c.fixed_steps,
-           smoke ? 0.0 : c.t_min);
+           (double)p.n * steps / cpu, settled, H, por, cs.coordination, t_ins, threads, c.R, dmax,
+           (unsigned long long)c.fixed_steps, smoke ? 0.0 : c.t_min);
     dem_world_destroy(w);
     return 0;
 }

@@ -88,7 +88,8 @@ static int p_fractal(const an_subimage *s, double *out, core_error *err)
 }
 
 static const an_ch_param k_number = {"number", "particle number (PND)", p_number, AN_NEED_AREA};
-static const an_ch_param k_porosity = {"porosity", "pore area / sub-image area", p_porosity, AN_NEED_AREA};
+static const an_ch_param k_porosity = {"porosity", "pore area / sub-image area", p_porosity,
+                                       AN_NEED_AREA};
 static const an_ch_param k_diameter = {"diameter", "mean equivalent diameter sqrt(4A/pi)",
                                        p_diameter, AN_NEED_AREA};
 static const an_ch_param k_distance = {"distance", "mean centroid distance (Dist_p, eq. 5.3)",
@@ -97,8 +98,8 @@ static const an_ch_param k_orientation = {"orientation", "mean orientation (deg,
                                           p_orientation, AN_NEED_MOMENTS};
 static const an_ch_param k_eccentricity = {"eccentricity", "mean eccentricity (regionprops)",
                                            p_eccentricity, AN_NEED_MOMENTS};
-static const an_ch_param k_fractal = {"fractal", "box-counting dimension (appendix C.4)",
-                                      p_fractal, AN_NEED_AREA};
+static const an_ch_param k_fractal = {"fractal", "box-counting dimension (appendix C.4)", p_fractal,
+                                      AN_NEED_AREA};
 
 const an_ch_param *const an_ch_params[] = {
     &k_number,      &k_porosity,     &k_diameter, &k_distance,

@@ -18,9 +18,9 @@ enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2, CLI_EXIT_BUSY = 3
 
 typedef struct cli_command {
     const char *name;
-    const char *summary;                /* one line for `suffsim --help` */
-    int (*run)(int argc, char **argv);  /* argv[0] is the command name */
-    void (*help)(FILE *out);            /* full help for `suffsim CMD --help` */
+    const char *summary;               /* one line for `suffsim --help` */
+    int (*run)(int argc, char **argv); /* argv[0] is the command name */
+    void (*help)(FILE *out);           /* full help for `suffsim CMD --help` */
 } cli_command;
 
 /* The table, NULL-terminated, in the order `suffsim --help` lists them. */

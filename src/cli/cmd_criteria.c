@@ -132,7 +132,8 @@ static void print_text(FILE *out, const char *file, const assessment *a)
                 r->three_d[i], r->ra[i], r->f_ra[i], r->pdf[i], r->dra[i]);
         if (a->extra.total_mass_kg > 0)
             fprintf(out, "  %.0f", a->counts[i]);
-        fprintf(out, "%s%s\n", r->suffusive[i] ? "  suffusive" : "", r->mobile[i] ? "  mobile" : "");
+        fprintf(out, "%s%s\n", r->suffusive[i] ? "  suffusive" : "",
+                r->mobile[i] ? "  mobile" : "");
     }
     double sf = 0, sp = 0, sd = 0;
     for (size_t i = 0; i < p->n; i++) {
@@ -142,7 +143,8 @@ static void print_text(FILE *out, const char *file, const assessment *a)
     }
     if (fabs(sd) < 5e-9)
         sd = 0.0;
-    fprintf(out, "  %-5s %8s %8s %10.6g %8.2f %8.2f %+8.2f\n", "sum", "", "", r->sum_ra, sf, sp, sd);
+    fprintf(out, "  %-5s %8s %8s %10.6g %8.2f %8.2f %+8.2f\n", "sum", "", "", r->sum_ra, sf, sp,
+            sd);
     fprintf(out, "positive areas:");
     for (size_t k = 0; k < r->nareas; k++) {
         size_t f0 = r->area_first[k], f1 = r->area_last[k];
@@ -499,8 +501,10 @@ static int run(int argc, char **argv)
                 return cli_usage_error("criteria", "--separation needs a diameter in mm");
             separation = strtod(argv[++i], &end);
             if (*end || !(separation > 0))
-                return cli_usage_error("criteria", "--separation: expected a positive number "
-                                                   "of mm, found '%s'", argv[i]);
+                return cli_usage_error("criteria",
+                                       "--separation: expected a positive number "
+                                       "of mm, found '%s'",
+                                       argv[i]);
         } else if (strcmp(argv[i], "--washout-limit") == 0) {
             char *end;
             if (i + 1 >= argc)
@@ -543,5 +547,5 @@ static int run(int argc, char **argv)
     return CLI_EXIT_OK;
 }
 
-const cli_command cli_cmd_criteria = {"criteria", "internal-stability assessment of a soil (suffusion criteria)",
-                                      run, help};
+const cli_command cli_cmd_criteria = {
+    "criteria", "internal-stability assessment of a soil (suffusion criteria)", run, help};

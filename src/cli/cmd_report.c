@@ -9,17 +9,16 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim report STUDY [--db PATH] [--results DIR] [-o DIR]\n\n"
-            "Write DIR/index.html: the study's soils (PSD curves), SFT curves (h_r and ANNP\n"
-            "per step), the REV map (mass x cylinder diameter), C_H against REV size and the\n"
-            "COV of C_H with the quality bands of Table 5.1, the Delta R_A bars of the\n"
-            "packing-model criterion, and a table of the runs; each chart also as\n"
-            "DIR/figNN-<name>.svg.  Everything is read from the database; the page needs no\n"
-            "network and no scripts.\n\n"
-            "  --db PATH      results database (default DIR/suffsim.db of --results)\n"
-            "  --results DIR  results directory (default results)\n"
-            "  -o DIR         where to write (default <results>/<study>/report)\n");
+    fprintf(out, "usage: suffsim report STUDY [--db PATH] [--results DIR] [-o DIR]\n\n"
+                 "Write DIR/index.html: the study's soils (PSD curves), SFT curves (h_r and ANNP\n"
+                 "per step), the REV map (mass x cylinder diameter), C_H against REV size and the\n"
+                 "COV of C_H with the quality bands of Table 5.1, the Delta R_A bars of the\n"
+                 "packing-model criterion, and a table of the runs; each chart also as\n"
+                 "DIR/figNN-<name>.svg.  Everything is read from the database; the page needs no\n"
+                 "network and no scripts.\n\n"
+                 "  --db PATH      results database (default DIR/suffsim.db of --results)\n"
+                 "  --results DIR  results directory (default results)\n"
+                 "  -o DIR         where to write (default <results>/<study>/report)\n");
 }
 
 static int run(int argc, char **argv)

@@ -346,8 +346,8 @@ static int run(int argc, char **argv)
             char *end;
             double sec = strtod(v, &end);
             if (!*v || *end || !(sec >= 0) || sec > 1e9)
-                return cli_usage_error("run", "--checkpoint-every: expected seconds >= 0, found '%s'",
-                                       v);
+                return cli_usage_error("run",
+                                       "--checkpoint-every: expected seconds >= 0, found '%s'", v);
             /* the workers (and Slurm tasks, which inherit the environment) read it */
             setenv("SUFFSIM_CHECKPOINT_EVERY", v, 1);
         } else if (strcmp(a, "--progress-every") == 0 && i + 1 < argc) {

@@ -24,21 +24,22 @@
 
 static void help(FILE *out)
 {
-    fprintf(out, "usage: suffsim run-task JOB --run ID [--results DIR] [--log]\n"
-                 "       suffsim run-task --study S --runs FILE (--index K | --run ID)\n"
-                 "                        [--results DIR] [--log]\n\n"
-                 "Run one run of JOB's study (ID: its run id, or a unique prefix of at least 6\n"
-                 "characters, as `suffsim run JOB --dry-run` lists them) in this process.  Writes\n"
-                 "DIR/<study>/<id>.result (and .h5/.xdmf when the job writes bulk data); does not\n"
-                 "touch the database.  The second form runs line K (0-based) of a Slurm\n"
-                 "submission's runs file (what `suffsim run --backend slurm` writes and each\n"
-                 "array task calls with K = $SLURM_ARRAY_TASK_ID).  SIGTERM or SIGINT stops the\n"
-                 "run; it is then recorded interrupted.\n\n"
-                 "  --results DIR  default results\n"
-                 "  --log          write log lines to DIR/<study>/<id>.log, not stderr\n"
-                 "  --checkpoint-every S  a checkpoint every S s of wall time (default 600, or\n"
-                 "                 $SUFFSIM_CHECKPOINT_EVERY); the run goes on from its last one\n\n"
-                 "Exit status: 0 the run is done, 1 it failed or was interrupted, 2 bad input.\n");
+    fprintf(out,
+            "usage: suffsim run-task JOB --run ID [--results DIR] [--log]\n"
+            "       suffsim run-task --study S --runs FILE (--index K | --run ID)\n"
+            "                        [--results DIR] [--log]\n\n"
+            "Run one run of JOB's study (ID: its run id, or a unique prefix of at least 6\n"
+            "characters, as `suffsim run JOB --dry-run` lists them) in this process.  Writes\n"
+            "DIR/<study>/<id>.result (and .h5/.xdmf when the job writes bulk data); does not\n"
+            "touch the database.  The second form runs line K (0-based) of a Slurm\n"
+            "submission's runs file (what `suffsim run --backend slurm` writes and each\n"
+            "array task calls with K = $SLURM_ARRAY_TASK_ID).  SIGTERM or SIGINT stops the\n"
+            "run; it is then recorded interrupted.\n\n"
+            "  --results DIR  default results\n"
+            "  --log          write log lines to DIR/<study>/<id>.log, not stderr\n"
+            "  --checkpoint-every S  a checkpoint every S s of wall time (default 600, or\n"
+            "                 $SUFFSIM_CHECKPOINT_EVERY); the run goes on from its last one\n\n"
+            "Exit status: 0 the run is done, 1 it failed or was interrupted, 2 bad input.\n");
 }
 
 static void on_stop(int sig)

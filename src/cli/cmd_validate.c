@@ -14,17 +14,16 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim validate [--quiet] FILE...\n\n"
-            "Check job and soil files.  Every problem is reported on stderr as\n"
-            "  FILE:LINE:COLUMN: KEY.PATH: what was expected, what was found\n"
-            "A job file is a mapping with 'study' and 'type' (schemas/job.schema.json);\n"
-            "a soil file one with 'fractions' or 'curve' (schemas/psd.schema.json).\n"
-            "A job is checked as `suffsim run` plans it: every point of its sweep (an error\n"
-            "of some points names them), its soil file, and what its job type would reject\n"
-            "before the first step (a pour without a mass, a container without a size);\n"
-            "every error once, all at once.\n"
-            "Nothing is printed on stdout.  Exit status: 0 all valid, 2 otherwise.\n");
+    fprintf(out, "usage: suffsim validate [--quiet] FILE...\n\n"
+                 "Check job and soil files.  Every problem is reported on stderr as\n"
+                 "  FILE:LINE:COLUMN: KEY.PATH: what was expected, what was found\n"
+                 "A job file is a mapping with 'study' and 'type' (schemas/job.schema.json);\n"
+                 "a soil file one with 'fractions' or 'curve' (schemas/psd.schema.json).\n"
+                 "A job is checked as `suffsim run` plans it: every point of its sweep (an error\n"
+                 "of some points names them), its soil file, and what its job type would reject\n"
+                 "before the first step (a pour without a mass, a container without a size);\n"
+                 "every error once, all at once.\n"
+                 "Nothing is printed on stdout.  Exit status: 0 all valid, 2 otherwise.\n");
 }
 
 /* A mapping with study and type: a job, whatever its mistakes. */

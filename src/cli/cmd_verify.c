@@ -16,22 +16,21 @@
 
 static void help(FILE *out)
 {
-    fprintf(out,
-            "usage: suffsim verify [--json] [--full] [GROUP...]\n\n"
-            "Run the DEM verification suite and compare with theory.  Groups:\n"
-            "  impact    normal impact sphere-sphere and sphere-wall: Hertz contact duration\n"
-            "            and restitution for e = 0.1, 0.3, 0.5, 0.9 (1 %%)\n"
-            "  hooke     the same impacts with the linear spring-dashpot (dem.contact_law:\n"
-            "            hooke): closed-form duration and restitution, also at 2 m/s (1 %%)\n"
-            "  oblique   oblique impacts of Chung & Ooi (2011) in gross sliding: rebound\n"
-            "            angle and spin (2 %%)\n"
-            "  energy    e = 1, no friction: total energy over 1e5 steps (1e-4)\n"
-            "  column    a settled column in a cylinder: floor force = weight (0.1 %%)\n"
-            "  pour      monodisperse pour: core solid fraction (poured range / RCP)\n"
-            "  extremes  size ratio 100:1, E 1e5..7e10 Pa, dt 0.5/0.9/1.5 x limit\n\n"
-            "  --json    one JSON object (format suffsim.verify/1)\n"
-            "  --full    the longer variants (more particles)\n\n"
-            "Exit status: 0 all checks pass, 1 a check failed, 2 bad usage.\n");
+    fprintf(out, "usage: suffsim verify [--json] [--full] [GROUP...]\n\n"
+                 "Run the DEM verification suite and compare with theory.  Groups:\n"
+                 "  impact    normal impact sphere-sphere and sphere-wall: Hertz contact duration\n"
+                 "            and restitution for e = 0.1, 0.3, 0.5, 0.9 (1 %%)\n"
+                 "  hooke     the same impacts with the linear spring-dashpot (dem.contact_law:\n"
+                 "            hooke): closed-form duration and restitution, also at 2 m/s (1 %%)\n"
+                 "  oblique   oblique impacts of Chung & Ooi (2011) in gross sliding: rebound\n"
+                 "            angle and spin (2 %%)\n"
+                 "  energy    e = 1, no friction: total energy over 1e5 steps (1e-4)\n"
+                 "  column    a settled column in a cylinder: floor force = weight (0.1 %%)\n"
+                 "  pour      monodisperse pour: core solid fraction (poured range / RCP)\n"
+                 "  extremes  size ratio 100:1, E 1e5..7e10 Pa, dt 0.5/0.9/1.5 x limit\n\n"
+                 "  --json    one JSON object (format suffsim.verify/1)\n"
+                 "  --full    the longer variants (more particles)\n\n"
+                 "Exit status: 0 all checks pass, 1 a check failed, 2 bad usage.\n");
 }
 
 typedef struct verify_out {

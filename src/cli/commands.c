@@ -8,8 +8,8 @@
 extern const cli_command cli_cmd_validate;
 extern const cli_command cli_cmd_criteria;
 /* run engine (sched), issue 3: */
-extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query, cli_cmd_archive, cli_cmd_replay,
-    cli_cmd_run_task;
+extern const cli_command cli_cmd_run, cli_cmd_status, cli_cmd_query, cli_cmd_archive,
+    cli_cmd_replay, cli_cmd_run_task;
 /* forgetting runs, issue 16: */
 extern const cli_command cli_cmd_forget;
 /* Slurm back end, issue 8: */
@@ -25,7 +25,12 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_validate,
     &cli_cmd_criteria,
     /* run engine (sched), issue 3: */
-    &cli_cmd_run, &cli_cmd_status, &cli_cmd_query, &cli_cmd_archive, &cli_cmd_replay, &cli_cmd_run_task,
+    &cli_cmd_run,
+    &cli_cmd_status,
+    &cli_cmd_query,
+    &cli_cmd_archive,
+    &cli_cmd_replay,
+    &cli_cmd_run_task,
     /* forgetting runs, issue 16: */
     &cli_cmd_forget,
     /* Slurm back end, issue 8: */

@@ -23,9 +23,12 @@ static void print_usage(FILE *out)
 int cli_exit_code(int rc)
 {
     switch (rc) {
-    case CORE_OK: return CLI_EXIT_OK;
-    case CORE_EINVAL: return CLI_EXIT_USAGE;
-    default: return CLI_EXIT_FAIL;
+    case CORE_OK:
+        return CLI_EXIT_OK;
+    case CORE_EINVAL:
+        return CLI_EXIT_USAGE;
+    default:
+        return CLI_EXIT_FAIL;
     }
 }
 

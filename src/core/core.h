@@ -23,14 +23,14 @@
 
 enum {
     CORE_OK = 0,
-    CORE_ENOMEM = -1,   /* an allocation failed */
-    CORE_EINVAL = -2,   /* invalid input: bad file, bad value, bad usage */
-    CORE_EIO = -3,      /* an operating-system or library I/O call failed */
-    CORE_ERANGE = -4,   /* a value is outside what the computation supports */
-    CORE_EFAIL = -5,    /* a computation failed (instability, no convergence) */
-    CORE_EUNDEF = -6,   /* a result is mathematically undefined (e.g. 0/0) */
-    CORE_EINTR = -7,    /* interrupted by a signal or a stop request */
-    CORE_EEXIST = -8    /* the thing already exists or is locked by another */
+    CORE_ENOMEM = -1, /* an allocation failed */
+    CORE_EINVAL = -2, /* invalid input: bad file, bad value, bad usage */
+    CORE_EIO = -3,    /* an operating-system or library I/O call failed */
+    CORE_ERANGE = -4, /* a value is outside what the computation supports */
+    CORE_EFAIL = -5,  /* a computation failed (instability, no convergence) */
+    CORE_EUNDEF = -6, /* a result is mathematically undefined (e.g. 0/0) */
+    CORE_EINTR = -7,  /* interrupted by a signal or a stop request */
+    CORE_EEXIST = -8  /* the thing already exists or is locked by another */
 };
 
 /* The name of a return code, e.g. "CORE_EINVAL" (PETSc/SUNDIALS style). */
@@ -46,12 +46,12 @@ const char *core_strerror(int code);
  * (line and column are 1-based; 0 means unknown), path is the key path inside
  * a structured document ("psd.fractions[3].mass"), empty when not applicable. */
 typedef struct core_error {
-    int code;                  /* a CORE_E* code, CORE_OK when clear */
-    char msg[CORE_ERR_MSG];    /* what was expected and what was found */
-    char file[CORE_ERR_FILE];  /* the input file, "" when none */
-    int line;                  /* 1-based line, 0 unknown */
-    int column;                /* 1-based column, 0 unknown */
-    char path[CORE_ERR_PATH];  /* key path, "" when none */
+    int code;                 /* a CORE_E* code, CORE_OK when clear */
+    char msg[CORE_ERR_MSG];   /* what was expected and what was found */
+    char file[CORE_ERR_FILE]; /* the input file, "" when none */
+    int line;                 /* 1-based line, 0 unknown */
+    int column;               /* 1-based column, 0 unknown */
+    char path[CORE_ERR_PATH]; /* key path, "" when none */
 } core_error;
 
 void core_error_clear(core_error *err);
@@ -72,8 +72,8 @@ typedef struct core_errlist {
     core_error *items;
     size_t count;
     size_t cap;
-    size_t limit;      /* stop recording after this many (0 = 100) */
-    size_t dropped;    /* errors not recorded because of the limit */
+    size_t limit;   /* stop recording after this many (0 = 100) */
+    size_t dropped; /* errors not recorded because of the limit */
 } core_errlist;
 
 void core_errlist_init(core_errlist *list);
@@ -119,10 +119,10 @@ int core_grow(void **items, size_t *cap, size_t need, size_t elem);
 /* ---- string buffer ----------------------------------------------------- */
 
 typedef struct core_buf {
-    char *data;   /* always NUL-terminated when non-NULL */
+    char *data; /* always NUL-terminated when non-NULL */
     size_t len;
     size_t cap;
-    int failed;   /* set once an append failed for lack of memory */
+    int failed; /* set once an append failed for lack of memory */
 } core_buf;
 
 void core_buf_init(core_buf *b);
@@ -144,9 +144,9 @@ char *core_buf_take(core_buf *b);
 typedef struct core_rng {
     uint64_t seed;
     uint64_t stream;
-    uint64_t counter;   /* next block */
-    uint32_t block[4];  /* current output block */
-    int used;           /* words of block consumed, 4 = empty */
+    uint64_t counter;  /* next block */
+    uint32_t block[4]; /* current output block */
+    int used;          /* words of block consumed, 4 = empty */
 } core_rng;
 
 void core_rng_init(core_rng *rng, uint64_t seed, uint64_t stream);
@@ -185,9 +185,9 @@ void core_sha256_final(core_sha256_ctx *c, uint8_t out[32]);
 
 /* ---- time -------------------------------------------------------------- */
 
-double core_time_wall(void);   /* seconds, monotonic clock */
-double core_time_cpu(void);    /* seconds of CPU used by this process */
-double core_time_epoch(void);  /* seconds since 1970 (real-time clock) */
+double core_time_wall(void);  /* seconds, monotonic clock */
+double core_time_cpu(void);   /* seconds of CPU used by this process */
+double core_time_epoch(void); /* seconds since 1970 (real-time clock) */
 /* ISO 8601 UTC ("2026-12-13T19:20:42Z") into buf (>= 21 bytes). */
 char *core_time_iso(double epoch, char *buf, size_t size);
 

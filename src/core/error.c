@@ -9,16 +9,26 @@
 const char *core_strerror(int code)
 {
     switch (code) {
-    case CORE_OK: return "CORE_OK";
-    case CORE_ENOMEM: return "CORE_ENOMEM";
-    case CORE_EINVAL: return "CORE_EINVAL";
-    case CORE_EIO: return "CORE_EIO";
-    case CORE_ERANGE: return "CORE_ERANGE";
-    case CORE_EFAIL: return "CORE_EFAIL";
-    case CORE_EUNDEF: return "CORE_EUNDEF";
-    case CORE_EINTR: return "CORE_EINTR";
-    case CORE_EEXIST: return "CORE_EEXIST";
-    default: return "CORE_E(unknown)";
+    case CORE_OK:
+        return "CORE_OK";
+    case CORE_ENOMEM:
+        return "CORE_ENOMEM";
+    case CORE_EINVAL:
+        return "CORE_EINVAL";
+    case CORE_EIO:
+        return "CORE_EIO";
+    case CORE_ERANGE:
+        return "CORE_ERANGE";
+    case CORE_EFAIL:
+        return "CORE_EFAIL";
+    case CORE_EUNDEF:
+        return "CORE_EUNDEF";
+    case CORE_EINTR:
+        return "CORE_EINTR";
+    case CORE_EEXIST:
+        return "CORE_EEXIST";
+    default:
+        return "CORE_E(unknown)";
     }
 }
 

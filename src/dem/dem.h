@@ -58,43 +58,47 @@ typedef struct dem_material {
 } dem_material;
 /* Table 4.1 of the thesis with E reduced to 5e6 Pa (dem-benchmarks.md). */
 #define DEM_MATERIAL_INIT                                                                          \
-    {.youngs = 5e6, .poisson = 0.3, .density = 2500.0, .restitution = 0.3, .friction = 0.1,       \
-     .rolling_friction = 0.0, .cohesion = 0.0}
+    {                                                                                              \
+        .youngs = 5e6, .poisson = 0.3, .density = 2500.0, .restitution = 0.3, .friction = 0.1,     \
+        .rolling_friction = 0.0, .cohesion = 0.0                                                   \
+    }
 
 /* ---- options ------------------------------------------------------------ */
 
 typedef struct dem_options {
-    double gravity[3];        /* m/s^2 */
-    double dt;                /* s; 0 = dt_fraction * Rayleigh time */
-    double dt_fraction;       /* default dt as a fraction of t_R (0.2) */
-    double skin;              /* Verlet skin, m; 0 = the smallest radius */
-    double skin_steps;        /* adaptive skin: at each list build a particle moving at v
-                                 gets the skin 2 v skin_steps dt, so that it may fly
-                                 skin_steps steps before it forces the next build (at least
-                                 `skin`, at most skin_max times it; pairs use the mean of
-                                 their two skins); 0 = one skin for all.  Not for periodic
-                                 worlds */
-    double skin_max;          /* the adaptive skin's cap, as a multiple of `skin` (8) */
-    double v_impact;          /* largest expected impact speed for the Hertz time, m/s (2);
-                                 also the "hooke" law's characteristic velocity */
-    double overlap_limit;     /* instability: overlap above this fraction of the smaller
-                                 radius stops the run (0.4; at most 2: above 1 a small
-                                 sphere may be pressed into a big one, as LIGGGHTS,
-                                 which has no such check, lets happen) */
-    int energy_check;         /* steps between energy-growth checks, 0 = off (1000) */
-    int allow_unsafe_dt;      /* accept a dt above the safe limit (for tests) */
-    const char *contact_law;  /* registry name (dem_contact_law_name), NULL = "hertz" */
-    int periodic[3];          /* periodic axes */
+    double gravity[3];           /* m/s^2 */
+    double dt;                   /* s; 0 = dt_fraction * Rayleigh time */
+    double dt_fraction;          /* default dt as a fraction of t_R (0.2) */
+    double skin;                 /* Verlet skin, m; 0 = the smallest radius */
+    double skin_steps;           /* adaptive skin: at each list build a particle moving at v
+                                    gets the skin 2 v skin_steps dt, so that it may fly
+                                    skin_steps steps before it forces the next build (at least
+                                    `skin`, at most skin_max times it; pairs use the mean of
+                                    their two skins); 0 = one skin for all.  Not for periodic
+                                    worlds */
+    double skin_max;             /* the adaptive skin's cap, as a multiple of `skin` (8) */
+    double v_impact;             /* largest expected impact speed for the Hertz time, m/s (2);
+                                    also the "hooke" law's characteristic velocity */
+    double overlap_limit;        /* instability: overlap above this fraction of the smaller
+                                    radius stops the run (0.4; at most 2: above 1 a small
+                                    sphere may be pressed into a big one, as LIGGGHTS,
+                                    which has no such check, lets happen) */
+    int energy_check;            /* steps between energy-growth checks, 0 = off (1000) */
+    int allow_unsafe_dt;         /* accept a dt above the safe limit (for tests) */
+    const char *contact_law;     /* registry name (dem_contact_law_name), NULL = "hertz" */
+    int periodic[3];             /* periodic axes */
     double box_lo[3], box_hi[3]; /* the periodic box (only the periodic axes are used) */
-    int threads;              /* OpenMP threads, 0 = the OpenMP default */
-    int no_rotation;          /* 1: the spheres only translate (their spins stay zero: an
-                                 infinite rolling and twisting resistance), a fidelity knob */
+    int threads;                 /* OpenMP threads, 0 = the OpenMP default */
+    int no_rotation;             /* 1: the spheres only translate (their spins stay zero: an
+                                    infinite rolling and twisting resistance), a fidelity knob */
 } dem_options;
 #define DEM_OPTIONS_INIT                                                                           \
-    {.gravity = {0.0, 0.0, -9.81}, .dt = 0.0, .dt_fraction = 0.2, .skin = 0.0, .skin_steps = 0.0,  \
-     .skin_max = 8.0, .v_impact = 2.0, .overlap_limit = 0.4, .energy_check = 1000, .allow_unsafe_dt = 0, .contact_law = NULL,       \
-     .periodic = {0, 0, 0}, .box_lo = {0, 0, 0}, .box_hi = {0, 0, 0}, .threads = 0,               \
-     .no_rotation = 0}
+    {                                                                                              \
+        .gravity = {0.0, 0.0, -9.81}, .dt = 0.0, .dt_fraction = 0.2, .skin = 0.0,                  \
+        .skin_steps = 0.0, .skin_max = 8.0, .v_impact = 2.0, .overlap_limit = 0.4,                 \
+        .energy_check = 1000, .allow_unsafe_dt = 0, .contact_law = NULL, .periodic = {0, 0, 0},    \
+        .box_lo = {0, 0, 0}, .box_hi = {0, 0, 0}, .threads = 0, .no_rotation = 0                   \
+    }
 
 /* ---- walls -------------------------------------------------------------- */
 
@@ -115,23 +119,25 @@ typedef enum dem_wall_motion {
  *               insertion_tube.stl, appendix B.1).  */
 
 typedef struct dem_wall_spec {
-    const char *type;     /* registry name: "plane" (a plane or disc plate), "cylinder" */
-    double point[3];      /* plane: a point on it; cylinder: a point on the axis */
-    double normal[3];     /* plane: unit normal into the particles; cylinder: axis (0,0,1) */
-    double radius;        /* cylinder radius; plane: disc radius (0 = infinite plane) */
-    int material;         /* material id */
+    const char *type; /* registry name: "plane" (a plane or disc plate), "cylinder" */
+    double point[3];  /* plane: a point on it; cylinder: a point on the axis */
+    double normal[3]; /* plane: unit normal into the particles; cylinder: axis (0,0,1) */
+    double radius;    /* cylinder radius; plane: disc radius (0 = infinite plane) */
+    int material;     /* material id */
     dem_wall_motion motion;
-    double velocity[3];   /* DEM_WALL_VELOCITY, m/s */
-    double target_force;  /* DEM_WALL_SERVO: compressive force wanted on the wall, N */
-    double servo_gain;    /* m/s per N of force error; the engine uses less when the plate's
-                             contacts (damping + stiffness dt) would make the loop oscillate */
-    double servo_vmax;    /* servo speed limit, m/s */
-    double length;        /* tube: its length along the axis from point, m */
+    double velocity[3];  /* DEM_WALL_VELOCITY, m/s */
+    double target_force; /* DEM_WALL_SERVO: compressive force wanted on the wall, N */
+    double servo_gain;   /* m/s per N of force error; the engine uses less when the plate's
+                            contacts (damping + stiffness dt) would make the loop oscillate */
+    double servo_vmax;   /* servo speed limit, m/s */
+    double length;       /* tube: its length along the axis from point, m */
 } dem_wall_spec;
 #define DEM_WALL_SPEC_INIT                                                                         \
-    {.type = "plane", .point = {0, 0, 0}, .normal = {0, 0, 1}, .radius = 0.0, .material = 0,      \
-     .motion = DEM_WALL_FIXED, .velocity = {0, 0, 0}, .target_force = 0.0, .servo_gain = 0.0,     \
-     .servo_vmax = 0.0, .length = 0.0}
+    {                                                                                              \
+        .type = "plane", .point = {0, 0, 0}, .normal = {0, 0, 1}, .radius = 0.0, .material = 0,    \
+        .motion = DEM_WALL_FIXED, .velocity = {0, 0, 0}, .target_force = 0.0, .servo_gain = 0.0,   \
+        .servo_vmax = 0.0, .length = 0.0                                                           \
+    }
 
 /* ---- observer ----------------------------------------------------------- */
 
@@ -150,11 +156,11 @@ typedef enum dem_region_kind { DEM_REGION_BOX = 0, DEM_REGION_CYLINDER = 1 } dem
 
 typedef struct dem_insert_spec {
     dem_region_kind region;
-    double lo[3], hi[3];  /* box; for the cylinder lo[2]..hi[2] is the z range */
-    double center[2];     /* cylinder axis (x, y) */
-    double radius;        /* cylinder radius */
-    uint64_t seed, stream;/* core_rng key */
-    unsigned max_tries;   /* per particle (default 10000 when 0) */
+    double lo[3], hi[3];   /* box; for the cylinder lo[2]..hi[2] is the z range */
+    double center[2];      /* cylinder axis (x, y) */
+    double radius;         /* cylinder radius */
+    uint64_t seed, stream; /* core_rng key */
+    unsigned max_tries;    /* per particle (default 10000 when 0) */
 } dem_insert_spec;
 
 /* ---- lifecycle ---------------------------------------------------------- */
@@ -212,10 +218,10 @@ int dem_world_insert_some(dem_world *w, const dem_insert_spec *spec, size_t n, c
 /* ---- time step ---------------------------------------------------------- */
 
 typedef struct dem_timestep_info {
-    double rayleigh;   /* t_R = pi r sqrt(rho/G)/(0.1631 nu + 0.8766), smallest particle, s */
-    double hertz;      /* Hertz contact time of the smallest pair at v_impact, s */
-    double limit;      /* the safe limit: min(0.5 t_R, t_H / 8), s */
-    double dt;         /* the step in use (0 before particles exist) */
+    double rayleigh; /* t_R = pi r sqrt(rho/G)/(0.1631 nu + 0.8766), smallest particle, s */
+    double hertz;    /* Hertz contact time of the smallest pair at v_impact, s */
+    double limit;    /* the safe limit: min(0.5 t_R, t_H / 8), s */
+    double dt;       /* the step in use (0 before particles exist) */
 } dem_timestep_info;
 
 /* Compute t_R, t_H and the limit from the particles present; if dt is still
@@ -225,8 +231,8 @@ int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err);
  * in the world: the step a deposition that adds its grains over time needs
  * from the start (info->dt is the default step, dt_fraction t_R or the
  * limit). */
-int dem_world_timestep_for(const dem_world *w, double radius, int material,
-                           dem_timestep_info *info, core_error *err);
+int dem_world_timestep_for(const dem_world *w, double radius, int material, dem_timestep_info *info,
+                           core_error *err);
 /* Set dt explicitly: refused (CORE_ERANGE, message with both numbers) above
  * the safe limit unless allow_unsafe_dt. */
 int dem_world_set_dt(dem_world *w, double dt, core_error *err);
@@ -293,7 +299,7 @@ typedef struct dem_energy {
 void dem_world_get_energy(const dem_world *w, dem_energy *e);
 
 typedef struct dem_contact_stats {
-    size_t contacts;        /* particle-particle contacts */
+    size_t contacts; /* particle-particle contacts */
     size_t wall_contacts;
     size_t rattlers;        /* particles with fewer than 2 contacts */
     double coordination;    /* 2 contacts / particles */
@@ -331,11 +337,11 @@ void dem_world_reset_overlap_max(dem_world *w);
 /* ---- verification suite ------------------------------------------------- */
 
 typedef struct dem_verify_result {
-    char name[64];        /* "impact.wall.restitution.e0.3" */
-    char quantity[64];    /* "restitution", "contact duration (s)" */
+    char name[64];     /* "impact.wall.restitution.e0.3" */
+    char quantity[64]; /* "restitution", "contact duration (s)" */
     double measured, theory, rel_err, tolerance;
     int pass;
-    char note[160];       /* where the theory comes from, or the error */
+    char note[160]; /* where the theory comes from, or the error */
 } dem_verify_result;
 
 typedef int (*dem_verify_sink)(void *ctx, const dem_verify_result *r);

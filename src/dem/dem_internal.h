@@ -25,54 +25,56 @@
 #define DEM_MAX_LEVELS 16
 #define DEM_MAX_THREADS 64
 #define DEM_BLOCK 2048
-#define DEM_PAR_MIN 2048 /* loops shorter than this run on one thread */ /* particles per block of the fixed-order reductions */
+#define DEM_PAR_MIN                                                                                \
+    2048 /* loops shorter than this run on one thread */ /* particles per block of the fixed-order \
+                                                            reductions */
 
 /* Properties of a material pair (LIGGGHTS normal_model_hertz.h,
  * mixing rules of its property/global peratomtype). */
 typedef struct dem_pair_props {
-    double Y;      /* Y* = 1 / ((1-nu_i^2)/E_i + (1-nu_j^2)/E_j) */
-    double G;      /* G* = 1 / (2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j) */
-    double beta;   /* ln e / sqrt(ln^2 e + pi^2) */
-    double mu;     /* Coulomb friction */
-    double mu_r;   /* epsd2 rolling friction */
-    double e;      /* restitution */
+    double Y;          /* Y* = 1 / ((1-nu_i^2)/E_i + (1-nu_j^2)/E_j) */
+    double G;          /* G* = 1 / (2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j) */
+    double beta;       /* ln e / sqrt(ln^2 e + pi^2) */
+    double mu;         /* Coulomb friction */
+    double mu_r;       /* epsd2 rolling friction */
+    double e;          /* restitution */
     double sqrt_st_sn; /* sqrt(S_t / S_n) = sqrt(4 G* / Y*) */
-    double coh;    /* SJKR cohesion energy density sqrt(k_a k_b), J/m^3 (0: none) */
+    double coh;        /* SJKR cohesion energy density sqrt(k_a k_b), J/m^3 (0: none) */
 } dem_pair_props;
 
 typedef struct dem_wall {
-    int type;            /* index in the wall registry */
+    int type; /* index in the wall registry */
     dem_wall_spec spec;
-    double p[3], n[3];   /* current point and unit normal / axis */
-    double v[3];         /* current velocity */
-    double force[3];     /* force of the particles on the wall, last step */
-    double work;         /* cumulative work of the wall on the particles, J */
-    double stiff, damp;  /* sums over its contacts, last step: dF_n/d delta (N/m) and the
-                            normal damping coefficient (N s/m), for the servo's gain */
+    double p[3], n[3];  /* current point and unit normal / axis */
+    double v[3];        /* current velocity */
+    double force[3];    /* force of the particles on the wall, last step */
+    double work;        /* cumulative work of the wall on the particles, J */
+    double stiff, damp; /* sums over its contacts, last step: dF_n/d delta (N/m) and the
+                           normal damping coefficient (N s/m), for the servo's gain */
 } dem_wall;
 /* Per wall and block of the force loop: force[3], power, stiff, damp. */
 #define DEM_WACC 6
 
 /* A contact law: a loop over a pair range and a particle-wall evaluation. */
 typedef struct dem_contact_in {
-    double delta;        /* overlap > 0 */
-    double n[3];         /* unit normal, from partner to i */
-    double vr[3];        /* relative velocity of i's centre to partner's */
-    double wr[3];        /* r_i w_i + r_j w_j (wall: r_i w_i) */
-    double wroll[3];     /* w_i - w_j (wall: w_i) */
+    double delta;    /* overlap > 0 */
+    double n[3];     /* unit normal, from partner to i */
+    double vr[3];    /* relative velocity of i's centre to partner's */
+    double wr[3];    /* r_i w_i + r_j w_j (wall: r_i w_i) */
+    double wroll[3]; /* w_i - w_j (wall: w_i) */
     double reff, meff;
-    double ri, rj;       /* the radii (wall: rj = 0), for the cohesion's contact area */
+    double ri, rj; /* the radii (wall: rj = 0), for the cohesion's contact area */
     const dem_pair_props *pp;
     double dt;
 } dem_contact_in;
 
 typedef struct dem_contact_out {
-    double f[3];         /* force on i */
-    double t_arm[3];     /* n x F_t: torque on i is -r_i t_arm, on j -r_j t_arm */
-    double t_roll[3];    /* rolling torque on i (on j: minus) */
-    double fn;           /* normal force (signed) */
-    double stiff;        /* dF_n/d delta of the elastic part (Hertz: S_n = 2 Y* a), N/m */
-    double damp;         /* normal damping coefficient gamma_n >= 0, N s/m */
+    double f[3];      /* force on i */
+    double t_arm[3];  /* n x F_t: torque on i is -r_i t_arm, on j -r_j t_arm */
+    double t_roll[3]; /* rolling torque on i (on j: minus) */
+    double fn;        /* normal force (signed) */
+    double stiff;     /* dF_n/d delta of the elastic part (Hertz: S_n = 2 Y* a), N/m */
+    double damp;      /* normal damping coefficient gamma_n >= 0, N s/m */
 } dem_contact_out;
 
 typedef struct dem_world dem_world;
@@ -80,8 +82,8 @@ typedef struct dem_world dem_world;
  * dem_law_<name>`; the registry is contact.c's list).  Its file defines the
  * evaluation of one contact and includes forces_impl.h for `forces`. */
 typedef struct dem_contact_law {
-    const char *name;                              /* the job file's dem.contact_law */
-    int (*forces)(dem_world *w, core_error *err);  /* all forces of a step (forces_impl.h) */
+    const char *name;                             /* the job file's dem.contact_law */
+    int (*forces)(dem_world *w, core_error *err); /* all forces of a step (forces_impl.h) */
     /* the elastic energy of a contact's normal and tangential springs (no
      * cohesion), J, for dem_world_get_energy and the energy check; meff and
      * v_char (opt.v_impact) for laws whose stiffness depends on them */
@@ -107,22 +109,22 @@ const dem_wall_type *dem_wall_type_get(int index);
 /* The multilevel grid (grid.c). */
 typedef struct dem_grid {
     int nlevels;
-    double cell[DEM_MAX_LEVELS][3];   /* cell side per level and axis */
-    int ncell[DEM_MAX_LEVELS][3];     /* periodic axes: cells across the box */
-    double rmax[DEM_MAX_LEVELS];      /* largest enlarged radius in the level */
-    int *level;                       /* per particle */
-    int32_t *next;                    /* linked list within a cell */
-    uint64_t *keys;                   /* hash table keys (UINT64_MAX = empty) */
-    int32_t *heads;                   /* first particle of the cell */
-    size_t hcap;                      /* power of two */
-    size_t cap;                       /* particles allocated */
-    int32_t *tbuf[DEM_MAX_THREADS];   /* per-thread partner buffers of the build */
+    double cell[DEM_MAX_LEVELS][3]; /* cell side per level and axis */
+    int ncell[DEM_MAX_LEVELS][3];   /* periodic axes: cells across the box */
+    double rmax[DEM_MAX_LEVELS];    /* largest enlarged radius in the level */
+    int *level;                     /* per particle */
+    int32_t *next;                  /* linked list within a cell */
+    uint64_t *keys;                 /* hash table keys (UINT64_MAX = empty) */
+    int32_t *heads;                 /* first particle of the cell */
+    size_t hcap;                    /* power of two */
+    size_t cap;                     /* particles allocated */
+    int32_t *tbuf[DEM_MAX_THREADS]; /* per-thread partner buffers of the build */
     size_t tcap[DEM_MAX_THREADS];
-    uint64_t *sort_key;               /* spatial sort scratch */
+    uint64_t *sort_key; /* spatial sort scratch */
     size_t *perm;
-    void *scratch;                    /* permutation scratch, 3 doubles per particle */
-    size_t scratch_cap;               /* doubles in scratch */
-    size_t *at;                       /* id -> index */
+    void *scratch;      /* permutation scratch, 3 doubles per particle */
+    size_t scratch_cap; /* doubles in scratch */
+    size_t *at;         /* id -> index */
     size_t atcap;
 } dem_grid;
 
@@ -178,7 +180,7 @@ struct dem_world {
     dem_material mat[DEM_MAX_MATERIALS];
     dem_pair_props pp[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
     int pair_set[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
-    int rolling;   /* any mu_r > 0 */
+    int rolling; /* any mu_r > 0 */
 
     /* walls */
     int nwalls;
@@ -187,21 +189,21 @@ struct dem_world {
     /* particles (SoA) */
     size_t n, cap;
     double (*x)[3], (*v)[3], (*w)[3], (*f)[3], (*t)[3];
-    double (*xref)[3];     /* positions at the last list build */
-    double *sk;            /* per-particle Verlet skin of the last list build, m */
+    double (*xref)[3]; /* positions at the last list build */
+    double *sk;        /* per-particle Verlet skin of the last list build, m */
     double *r, *m, *inv_m, *inv_I;
     int *mat_of, *group;
     uint64_t *id;
     uint64_t next_id;
-    double (*whist)[3];    /* wall tangential history, n * wstride */
-    int wstride;           /* wall history slots per particle (>= nwalls) */
-    double (*wrhist)[3];   /* wall rolling history */
+    double (*whist)[3];  /* wall tangential history, n * wstride */
+    int wstride;         /* wall history slots per particle (>= nwalls) */
+    double (*wrhist)[3]; /* wall rolling history */
 
     /* pairs (half list, CSR by owner) */
     size_t npairs, pcap;
     int32_t *pi, *pj;
     double (*hist)[3], (*rhist)[3];
-    double (*pf)[3], (*pta)[3], (*ptr)[3];  /* per-pair outputs */
+    double (*pf)[3], (*pta)[3], (*ptr)[3]; /* per-pair outputs */
     double *pfn;                           /* normal force */
     unsigned char *pcontact;               /* in contact this step */
     size_t *row;                           /* n + 1 */
@@ -210,7 +212,7 @@ struct dem_world {
     size_t rcap;
 
     dem_grid grid;
-    double *wblk;          /* per block x wall: force, power */
+    double *wblk; /* per block x wall: force, power */
     size_t wblk_cap;
     int forces_valid;
     int need_rebuild;
@@ -219,17 +221,17 @@ struct dem_world {
 
     /* time */
     double dt;
-    double dt_user;        /* the dt asked for, 0 = default */
-    int ts_dirty;          /* particles changed: recompute t_R, t_H */
+    double dt_user; /* the dt asked for, 0 = default */
+    int ts_dirty;   /* particles changed: recompute t_R, t_H */
     double t_rayleigh, t_hertz, dt_limit;
     uint64_t step;
     double time;
     double box_lo[3], box_hi[3], box_len[3];
 
     /* instability */
-    double overlap_max;    /* the largest overlap / smaller radius since the last reset */
-    double e_ref;          /* total energy at the last reference */
-    double e_scale;        /* largest kinetic + elastic seen */
+    double overlap_max; /* the largest overlap / smaller radius since the last reset */
+    double e_ref;       /* total energy at the last reference */
+    double e_scale;     /* largest kinetic + elastic seen */
     int e_ref_set;
 
     dem_observer obs;

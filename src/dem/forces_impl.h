@@ -33,8 +33,9 @@ static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
 
 /* One pair: 1 and its force when in contact; a pair that has separated
  * loses its history. */
-static inline __attribute__((always_inline)) int DEM_CAT(DEM_FORCES_NAME, _pair)(
-    dem_world *w, size_t p, int rolling, dem_contact_out *out, double *delta)
+static inline __attribute__((always_inline)) int DEM_CAT(DEM_FORCES_NAME,
+                                                         _pair)(dem_world *w, size_t p, int rolling,
+                                                                dem_contact_out *out, double *delta)
 {
     const int32_t i = w->pi[p], j = w->pj[p];
     double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
@@ -113,7 +114,9 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 bad_pair = p;
         }
     } else {
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_pair) reduction(max : omax)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min                            \
+                                                                    : bad_pair) reduction(max      \
+                                                                                          : omax)
         for (size_t p = 0; p < np; p++) {
             dem_contact_out out;
             double delta;
@@ -154,7 +157,10 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     if (rc)
         return rc;
     size_t bad_wall = SIZE_MAX;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min : bad_wall) reduction(max : omax) if (!serial && nblk > 1)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(min                            \
+                                                                    : bad_wall)                    \
+    reduction(max                                                                                  \
+              : omax) if (!serial && nblk > 1)
     for (size_t b = 0; b < nblk; b++) {
         double *acc = &w->wblk[b * stride];
         memset(acc, 0, stride * sizeof *acc);
@@ -259,4 +265,3 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     w->forces_valid = 1;
     return CORE_OK;
 }
-

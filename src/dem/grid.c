@@ -82,9 +82,9 @@ int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err)
         cap *= 2;
 #define GROWP(field, flags)                                                                        \
     do {                                                                                           \
-        void *p_ = core_realloc(w->field, cap * sizeof *w->field);                                \
+        void *p_ = core_realloc(w->field, cap * sizeof *w->field);                                 \
         if (!p_)                                                                                   \
-            return core_error_set(err, CORE_ENOMEM, "out of memory for %zu neighbour pairs", np); \
+            return core_error_set(err, CORE_ENOMEM, "out of memory for %zu neighbour pairs", np);  \
         w->field = p_;                                                                             \
     } while (0);
     DEM_PAIR_FIELDS(GROWP)
@@ -150,7 +150,7 @@ static int cmp_item(const void *a, const void *b)
         unsigned char *tmp_ = g->scratch, *src_ = (unsigned char *)w->field;                       \
         for (size_t k_ = 0; k_ < n; k_++)                                                          \
             memcpy(tmp_ + k_ * b_, src_ + perm[k_] * b_, b_);                                      \
-        memcpy(src_, tmp_, n * b_);                                                                \
+        memcpy(src_, tmp_, n *b_);                                                                 \
     }
 
 static int spatial_sort(dem_world *w, double cell, core_error *err)
@@ -397,7 +397,8 @@ static size_t search_one(const dem_world *w, size_t i, int32_t **buf, size_t *le
         for (int64_t cx = a[0]; cx <= b[0]; cx++)
             for (int64_t cy = a[1]; cy <= b[1]; cy++)
                 for (int64_t cz = a[2]; cz <= b[2]; cz++) {
-                    uint64_t key = cell_key(m, wrap(w, m, 0, cx), wrap(w, m, 1, cy), wrap(w, m, 2, cz));
+                    uint64_t key =
+                        cell_key(m, wrap(w, m, 0, cx), wrap(w, m, 1, cy), wrap(w, m, 2, cz));
                     for (int32_t j = cell_head(g, key); j >= 0; j = g->next[j]) {
                         if (m == li && (size_t)j <= i)
                             continue;

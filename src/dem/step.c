@@ -103,8 +103,7 @@ int dem_world_step(dem_world *w, uint64_t nsteps, core_error *err)
                 return core_error_set(err, CORE_ERANGE,
                                       "periodic length %.4g m along %c is too small for particles "
                                       "of diameter %.4g m (needs > 2 (d_max + skin) = %.4g m)",
-                                      w->box_len[k], "xyz"[k], 2 * rmax,
-                                      2 * (2 * rmax + w->skin));
+                                      w->box_len[k], "xyz"[k], 2 * rmax, 2 * (2 * rmax + w->skin));
         }
     const int nt = DEM_NT(w);
     const int check_energy = w->opt.energy_check > 0 && !gravity_along_periodic(w);
@@ -119,7 +118,10 @@ int dem_world_step(dem_world *w, uint64_t nsteps, core_error *err)
         const size_t n = w->n;
         int rebuild = 0;
         size_t bad = SIZE_MAX;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(|| : rebuild) reduction(min : bad) if (n > DEM_PAR_MIN)
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(||                             \
+                                                                    : rebuild)                     \
+    reduction(min                                                                                  \
+              : bad) if (n > DEM_PAR_MIN)
         for (size_t i = 0; i < n; i++) {
             double d[3];
             for (int k = 0; k < 3; k++) {

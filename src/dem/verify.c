@@ -223,7 +223,8 @@ static int verify_impact(dem_verify_ctx *c, core_error *err)
             snprintf(name, sizeof name, "impact.%s.duration.e%g", kind, es[k]);
             if (es[k] == 1.0) {
                 double tc = 2.868 * pow(meff * meff / (reff * pp->Y * pp->Y * vrel), 0.2);
-                snprintf(note, sizeof note, "Hertz: t_c = 2.868 (m*^2/(R* Y*^2 v))^(1/5); dt = %.3g s",
+                snprintf(note, sizeof note,
+                         "Hertz: t_c = 2.868 (m*^2/(R* Y*^2 v))^(1/5); dt = %.3g s",
                          dem_world_get_dt(w));
                 rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note);
             } else {
@@ -231,7 +232,8 @@ static int verify_impact(dem_verify_ctx *c, core_error *err)
                          "theory: LIGGGHTS damped Hertz oscillator integrated numerically (RK4); "
                          "dt = %.3g s",
                          dem_world_get_dt(w));
-                rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, t_th, 0.01, note);
+                rc =
+                    dem_verify_emit(c, name, "contact duration (s)", io.duration, t_th, 0.01, note);
             }
             if (rc)
                 goto out_one;

@@ -25,8 +25,8 @@ static double max_overlap_ratio(const dem_world *w)
     for (size_t i = 0; i < w->n; i++)
         for (int k = 0; k < w->nwalls; k++) {
             double delta, nrm[3];
-            if (dem_wall_type_get(w->walls[k].type)->overlap(&w->walls[k], w->x[i], w->r[i], &delta,
-                                                             nrm))
+            if (dem_wall_type_get(w->walls[k].type)
+                    ->overlap(&w->walls[k], w->x[i], w->r[i], &delta, nrm))
                 m = fmax(m, delta / w->r[i]);
         }
     return m;
@@ -41,8 +41,8 @@ static int all_finite(const dem_world *w)
     return 1;
 }
 
-static int add_box_walls(dem_world *w, const double lo[3], const double hi[3], int mat, int floor_only,
-                         core_error *err)
+static int add_box_walls(dem_world *w, const double lo[3], const double hi[3], int mat,
+                         int floor_only, core_error *err)
 {
     int rc = CORE_OK;
     for (int k = 0; k < 3 && !rc; k++)
@@ -143,7 +143,8 @@ int dem_verify_energy(dem_verify_ctx *c, core_error *err)
              "27 spheres in a box, e = 1, mu = 0, %llu steps of dt = %.3g s (%g t_R); E = kinetic "
              "+ Hertz elastic",
              (unsigned long long)steps, dem_world_get_dt(w), ENERGY_DT_FRACTION);
-    rc = dem_verify_emit(c, "energy.e1_mu0.drift_1e5_steps", "total energy (J)", E1, E0, 1e-4, note);
+    rc =
+        dem_verify_emit(c, "energy.e1_mu0.drift_1e5_steps", "total energy (J)", E1, E0, 1e-4, note);
 out:
     dem_world_destroy(w);
     return rc;
@@ -218,7 +219,8 @@ int dem_verify_column(dem_verify_ctx *c, core_error *err)
         weight += w->m[i] * -w->opt.gravity[2];
     char note[160];
     snprintf(note, sizeof note,
-             "%zu spheres settled (%llu steps, translational v_eq < 1e-5 m/s) in a frictionless cylinder; floor "
+             "%zu spheres settled (%llu steps, translational v_eq < 1e-5 m/s) in a frictionless "
+             "cylinder; floor "
              "force averaged over %d steps",
              n, (unsigned long long)steps, avg);
     rc = dem_verify_emit(c, "column.floor_force_equals_weight", "floor force (N)", fz, weight, 1e-3,
@@ -300,10 +302,11 @@ static int pour_one(dem_verify_ctx *c, double mu, core_error *err)
                  "0.58-0.64 (Scott 1960, Onoda & Liniger 1990); Z = %.2f",
                  n, (unsigned long long)steps, cs.coordination);
     else
-        snprintf(note, sizeof note,
-                 "%zu spheres, frictionless, E = 5e7 Pa, settled in %llu steps; random close packing "
-                 "0.62-0.645 (Scott & Kilgour 1969, O'Hern 2003); Z = %.2f",
-                 n, (unsigned long long)steps, cs.coordination);
+        snprintf(
+            note, sizeof note,
+            "%zu spheres, frictionless, E = 5e7 Pa, settled in %llu steps; random close packing "
+            "0.62-0.645 (Scott & Kilgour 1969, O'Hern 2003); Z = %.2f",
+            n, (unsigned long long)steps, cs.coordination);
     rc = mu > 0 ? range_result(c, name, "solid fraction", phi, 0.58, 0.64, note)
                 : range_result(c, name, "solid fraction", phi, 0.62, 0.645, note);
 out:
@@ -338,8 +341,13 @@ static int drop(dem_verify_ctx *c, const char *name, double E, double big, doubl
     double side = big > 0 ? 0.01 : 0.03;
     double lo[3] = {-side, -side, 0}, hi[3] = {side, side, 1.0};
     double zlo = big > 0 ? 2 * big + 0.0005 : 0.003;
-    dem_insert_spec ins = {DEM_REGION_BOX, {-0.5 * side, -0.5 * side, zlo},
-                           {0.5 * side, 0.5 * side, zlo + (big > 0 ? 0.004 : 0.02)}, {0, 0}, 0, 3, 4,
+    dem_insert_spec ins = {DEM_REGION_BOX,
+                           {-0.5 * side, -0.5 * side, zlo},
+                           {0.5 * side, 0.5 * side, zlo + (big > 0 ? 0.004 : 0.02)},
+                           {0, 0},
+                           0,
+                           3,
+                           4,
                            0};
     double *radii = core_malloc(n * sizeof *radii);
     char note[160];

@@ -11,7 +11,7 @@
 typedef struct dem_verify_ctx {
     dem_verify_sink sink;
     void *ctx;
-    int full;    /* the longer variants of `suffsim verify` */
+    int full; /* the longer variants of `suffsim verify` */
     int failed;
 } dem_verify_ctx;
 
@@ -23,7 +23,8 @@ int dem_verify_emit_result(dem_verify_ctx *c, dem_verify_result *r);
 /* The LIGGGHTS damped Hertz oscillator from d = 0, d' = v0: duration,
  * restitution, integral of |F_n| and largest overlap. */
 void dem_verify_oscillator(double Y, double reff, double meff, double e, double v0,
-                           double *duration, double *e_out, double *int_abs_fn, double *max_overlap);
+                           double *duration, double *e_out, double *int_abs_fn,
+                           double *max_overlap);
 
 int dem_verify_energy(dem_verify_ctx *c, core_error *err);
 int dem_verify_column(dem_verify_ctx *c, core_error *err);

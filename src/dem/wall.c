@@ -27,7 +27,8 @@ static int plane_check(const dem_wall_spec *s, core_error *err)
 
 /* Signed distance from the plane along n; a disc (radius > 0) touches only
  * spheres whose centre projects inside it. */
-static int plane_overlap(const dem_wall *wl, const double x[3], double r, double *delta, double n[3])
+static int plane_overlap(const dem_wall *wl, const double x[3], double r, double *delta,
+                         double n[3])
 {
     double d[3] = {x[0] - wl->p[0], x[1] - wl->p[1], x[2] - wl->p[2]};
     double h = dem_dot(d, wl->n);
@@ -165,7 +166,8 @@ int dem_world_add_wall(dem_world *w, const dem_wall_spec *spec, int *id, core_er
     if ((rc = dem_world_wall_slots(w, w->nwalls + 1, err)))
         return rc;
     if (spec->motion == DEM_WALL_SERVO && !(spec->servo_gain > 0.0 && spec->servo_vmax > 0.0))
-        return core_error_set(err, CORE_EINVAL, "servo plate: servo_gain and servo_vmax must be > 0");
+        return core_error_set(err, CORE_EINVAL,
+                              "servo plate: servo_gain and servo_vmax must be > 0");
     dem_wall *wl = &w->walls[w->nwalls];
     memset(wl, 0, sizeof *wl);
     wl->type = type;

@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 int dem_world_create(dem_world **out, const dem_options *opt, core_error *err)
 {
     dem_options def = DEM_OPTIONS_INIT;
@@ -120,8 +119,8 @@ static int material_check(const dem_material *m, core_error *err)
     if (!(m->density > 0.0))
         return core_error_set(err, CORE_EINVAL, "material: density must be > 0");
     if (!(m->restitution > 0.0 && m->restitution <= 1.0))
-        return core_error_set(err, CORE_EINVAL, "material: restitution must be in (0, 1] (found %g)",
-                              m->restitution);
+        return core_error_set(err, CORE_EINVAL,
+                              "material: restitution must be in (0, 1] (found %g)", m->restitution);
     if (!(m->friction >= 0.0 && m->rolling_friction >= 0.0))
         return core_error_set(err, CORE_EINVAL, "material: friction coefficients must be >= 0");
     if (!(m->cohesion >= 0.0 && isfinite(m->cohesion)))
@@ -147,13 +146,14 @@ int dem_world_add_material(dem_world *w, const dem_material *m, int *id, core_er
     return CORE_OK;
 }
 
-int dem_world_set_pair(dem_world *w, int a, int b, double e, double mu, double mu_r, core_error *err)
+int dem_world_set_pair(dem_world *w, int a, int b, double e, double mu, double mu_r,
+                       core_error *err)
 {
     if (a < 0 || b < 0 || a >= w->nmat || b >= w->nmat)
         return core_error_set(err, CORE_EINVAL, "no material pair (%d, %d)", a, b);
     if (!(e > 0.0 && e <= 1.0) || !(mu >= 0.0) || !(mu_r >= 0.0))
-        return core_error_set(err, CORE_EINVAL, "pair (%d, %d): need 0 < e <= 1, mu >= 0, mu_r >= 0",
-                              a, b);
+        return core_error_set(err, CORE_EINVAL,
+                              "pair (%d, %d): need 0 < e <= 1, mu >= 0, mu_r >= 0", a, b);
     for (int s = 0; s < 2; s++) {
         int p = s ? b : a, q = s ? a : b;
         w->pair_set[p][q] = 1;
@@ -176,12 +176,12 @@ int dem_world_reserve(dem_world *w, size_t n, core_error *err)
         cap *= 2;
 #define GROW_N(field, count)                                                                       \
     do {                                                                                           \
-        void *p_ = core_realloc(w->field, (count) * sizeof *w->field);                            \
+        void *p_ = core_realloc(w->field, (count) * sizeof *w->field);                             \
         if (!p_)                                                                                   \
-            return core_error_set(err, CORE_ENOMEM, "out of memory for %zu particles", n);        \
+            return core_error_set(err, CORE_ENOMEM, "out of memory for %zu particles", n);         \
         w->field = p_;                                                                             \
     } while (0);
-#define GROW(field, flags) GROW_N(field, cap * ((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1))
+#define GROW(field, flags) GROW_N(field, cap *((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1))
     if (w->wstride < 1)
         w->wstride = w->nwalls > 0 ? w->nwalls : 1;
     DEM_PARTICLE_FIELDS(GROW)
@@ -384,7 +384,8 @@ int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err)
             if (t < tr)
                 tr = t;
             /* the pair of two equal smallest spheres has the shortest contact */
-            double h = hertz_time(0.5 * w->m[i], 0.5 * w->r[i], Ymax[w->mat_of[i]], w->opt.v_impact);
+            double h =
+                hertz_time(0.5 * w->m[i], 0.5 * w->r[i], Ymax[w->mat_of[i]], w->opt.v_impact);
             if (h < th)
                 th = h;
         }
@@ -420,8 +421,8 @@ int dem_world_timestep(dem_world *w, dem_timestep_info *info, core_error *err)
     return CORE_OK;
 }
 
-int dem_world_timestep_for(const dem_world *w, double radius, int material,
-                           dem_timestep_info *info, core_error *err)
+int dem_world_timestep_for(const dem_world *w, double radius, int material, dem_timestep_info *info,
+                           core_error *err)
 {
     if (material < 0 || material >= w->nmat)
         return core_error_set(err, CORE_EINVAL, "material %d is not defined", material);
@@ -491,11 +492,26 @@ void dem_world_get_particles(const dem_world *w, dem_particles *p)
     p->id = w->id;
 }
 
-uint64_t dem_world_get_step(const dem_world *w) { return w->step; }
-double dem_world_get_time(const dem_world *w) { return w->time; }
-uint64_t dem_world_rebuilds(const dem_world *w) { return w->rebuilds; }
-void dem_world_set_threads(dem_world *w, int threads) { w->nthreads = threads < 0 ? 0 : threads; }
-double dem_world_get_dt(const dem_world *w) { return w->dt; }
+uint64_t dem_world_get_step(const dem_world *w)
+{
+    return w->step;
+}
+double dem_world_get_time(const dem_world *w)
+{
+    return w->time;
+}
+uint64_t dem_world_rebuilds(const dem_world *w)
+{
+    return w->rebuilds;
+}
+void dem_world_set_threads(dem_world *w, int threads)
+{
+    w->nthreads = threads < 0 ? 0 : threads;
+}
+double dem_world_get_dt(const dem_world *w)
+{
+    return w->dt;
+}
 
 void dem_world_get_box(const dem_world *w, double lo[3], double hi[3], int periodic[3])
 {

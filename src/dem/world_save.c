@@ -219,8 +219,8 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
     if (rc)
         return rc;
     memcpy(&sc, d, sizeof sc);
-    if (sc.nmat < 0 || sc.nmat > DEM_MAX_MATERIALS || sc.nwalls < 0 ||
-        sc.nwalls > DEM_MAX_WALLS || sc.wstride < 0 || sc.wstride > 4 * DEM_MAX_WALLS)
+    if (sc.nmat < 0 || sc.nmat > DEM_MAX_MATERIALS || sc.nwalls < 0 || sc.nwalls > DEM_MAX_WALLS ||
+        sc.wstride < 0 || sc.wstride > 4 * DEM_MAX_WALLS)
         return core_error_set(err, CORE_EINVAL, "DEM state is corrupt (counts)");
     char law[64];
     if ((rc = get_record(&b, "law", 1, -1, &d, &cnt, err)))
@@ -237,7 +237,7 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
         return core_error_set(err, CORE_ENOMEM, "out of memory loading the DEM state");
 #define TAKE(name, dst, elem, count)                                                               \
     do {                                                                                           \
-        if ((rc = get_record(&b, name, (uint32_t)(elem), (int64_t)(count), &d, NULL, err)))       \
+        if ((rc = get_record(&b, name, (uint32_t)(elem), (int64_t)(count), &d, NULL, err)))        \
             goto fail;                                                                             \
         memcpy(dst, d, (size_t)(elem) * (size_t)(count));                                          \
     } while (0)
@@ -267,7 +267,7 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
     const size_t ws = (size_t)w->wstride;
 #define LOADP(field, flags)                                                                        \
     if (!((flags)&DEM_PF_DERIVED))                                                                 \
-        TAKE(#field, w->field, sizeof *w->field, n * ((flags)&DEM_PF_WALLS ? ws : 1));
+        TAKE(#field, w->field, sizeof *w->field, n *((flags)&DEM_PF_WALLS ? ws : 1));
 #define LOADQ(field, flags)                                                                        \
     if (!((flags)&DEM_PF_DERIVED))                                                                 \
         TAKE("pair." #field, w->field, sizeof *w->field, np);

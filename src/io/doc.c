@@ -234,13 +234,20 @@ io_node *io_path_get(const io_node *root, const char *path)
 const char *io_kind_name(io_kind kind)
 {
     switch (kind) {
-    case IO_NULL: return "null";
-    case IO_BOOL: return "a boolean";
-    case IO_INT: return "an integer";
-    case IO_FLOAT: return "a number";
-    case IO_STRING: return "a string";
-    case IO_SEQ: return "a list";
-    case IO_MAP: return "a mapping";
+    case IO_NULL:
+        return "null";
+    case IO_BOOL:
+        return "a boolean";
+    case IO_INT:
+        return "an integer";
+    case IO_FLOAT:
+        return "a number";
+    case IO_STRING:
+        return "a string";
+    case IO_SEQ:
+        return "a list";
+    case IO_MAP:
+        return "a mapping";
     }
     return "?";
 }
@@ -291,6 +298,5 @@ const char *io_str(const io_node *node, const char *def)
 
 void io_error_at(core_error *err, const io_doc *doc, const io_node *node, const char *path)
 {
-    core_error_locate(err, io_doc_file(doc), node ? node->line : 0, node ? node->column : 0,
-                      path);
+    core_error_locate(err, io_doc_file(doc), node ? node->line : 0, node ? node->column : 0, path);
 }

@@ -386,8 +386,8 @@ int io_h5run_snapshot(io_h5run *h, const char *dst, core_buf *meta, core_error *
     return io_copy_file(h->tmp_path, dst, err);
 }
 
-int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta,
-                    io_h5run **out, core_error *err)
+int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta, io_h5run **out,
+                    core_error *err)
 {
     *out = NULL;
     io_h5run *h = core_calloc(1, sizeof *h);

@@ -23,20 +23,12 @@
  * nodes) per document. */
 #define IO_YAML_MAX_NODES 4000000u
 
-typedef enum io_kind {
-    IO_NULL = 0,
-    IO_BOOL,
-    IO_INT,
-    IO_FLOAT,
-    IO_STRING,
-    IO_SEQ,
-    IO_MAP
-} io_kind;
+typedef enum io_kind { IO_NULL = 0, IO_BOOL, IO_INT, IO_FLOAT, IO_STRING, IO_SEQ, IO_MAP } io_kind;
 
 typedef struct io_node io_node;
 
 typedef struct io_pair {
-    io_node *key;    /* always a scalar */
+    io_node *key; /* always a scalar */
     io_node *value;
 } io_pair;
 
@@ -46,17 +38,17 @@ typedef struct io_pair {
  * node (the tree is a DAG); merge keys (<<) are expanded into the mapping. */
 struct io_node {
     io_kind kind;
-    int line;          /* 1-based */
-    int column;        /* 1-based */
-    char *str;         /* scalar text (NULL for collections) */
-    int quoted;        /* scalar was quoted or block literal */
-    int defaulted;     /* filled in from a schema default, not written by the user */
-    int bval;          /* IO_BOOL */
-    long long ival;    /* IO_INT (also set for integral IO_FLOAT) */
-    double num;        /* IO_INT and IO_FLOAT: the numeric value */
-    size_t count;      /* items (IO_SEQ) or pairs (IO_MAP) */
-    io_node **items;   /* IO_SEQ */
-    io_pair *pairs;    /* IO_MAP */
+    int line;        /* 1-based */
+    int column;      /* 1-based */
+    char *str;       /* scalar text (NULL for collections) */
+    int quoted;      /* scalar was quoted or block literal */
+    int defaulted;   /* filled in from a schema default, not written by the user */
+    int bval;        /* IO_BOOL */
+    long long ival;  /* IO_INT (also set for integral IO_FLOAT) */
+    double num;      /* IO_INT and IO_FLOAT: the numeric value */
+    size_t count;    /* items (IO_SEQ) or pairs (IO_MAP) */
+    io_node **items; /* IO_SEQ */
+    io_pair *pairs;  /* IO_MAP */
 };
 
 typedef struct io_doc io_doc;
@@ -143,7 +135,7 @@ typedef struct io_json {
     core_buf *out;
     int pretty;
     int depth;
-    int first[64];   /* per level: nothing written yet at this level */
+    int first[64]; /* per level: nothing written yet at this level */
     int after_key;
 } io_json;
 
@@ -169,7 +161,7 @@ int io_json_canonical(const io_node *node, core_buf *out);
 #include "psd.h"
 
 typedef enum io_doc_kind { IO_DOC_UNKNOWN = 0, IO_DOC_JOB, IO_DOC_PSD } io_doc_kind;
-const char *io_doc_kind_name(io_doc_kind kind);   /* "job", "psd" */
+const char *io_doc_kind_name(io_doc_kind kind); /* "job", "psd" */
 
 /* Load a job or soil file, tell which it is (a job has `study` or `type`, a
  * soil `fractions` or `curve`), validate it against schemas/<kind>.schema.json,
@@ -187,8 +179,8 @@ typedef struct io_psd_extra {
     double total_mass_kg;
     double mass_scale;
     double separation_mm;
-    char source_file[512];   /* the soil file read, "" for an inline PSD */
-    int truncated;           /* `truncate` applied: full is the psd before it */
+    char source_file[512]; /* the soil file read, "" for an inline PSD */
+    int truncated;         /* `truncate` applied: full is the psd before it */
     psd full;
 } io_psd_extra;
 int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *out,
@@ -244,14 +236,14 @@ typedef enum io_image_format {
     IO_IMAGE_JPEG,
     IO_IMAGE_TIFF
 } io_image_format;
-const char *io_image_format_name(io_image_format f);   /* "PNG", "JPEG", "TIFF" */
+const char *io_image_format_name(io_image_format f); /* "PNG", "JPEG", "TIFF" */
 /* The format of a file from its first bytes (at least 8 for PNG). */
 io_image_format io_image_sniff(const uint8_t *head, size_t n);
 /* Called once per page (image) of a file: px is w x h grey values of at most
  * maxval (255 or 65535), valid during the call only.  A non-zero return
  * stops the reading and is returned. */
-typedef int (*io_page_fn)(void *ctx, int page, int w, int h, const uint16_t *px,
-                          unsigned maxval, core_error *err);
+typedef int (*io_page_fn)(void *ctx, int page, int w, int h, const uint16_t *px, unsigned maxval,
+                          core_error *err);
 /* A JPEG as one grey channel (RGB by io_rgb2gray, maxval 255); CMYK JPEGs,
  * and files libjpeg warns about (truncated, corrupt), are CORE_EINVAL. */
 int io_jpeg_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *maxval,
@@ -268,7 +260,6 @@ int io_tiff_read_pages(const char *path, io_page_fn fn, void *ctx, int *npages, 
 int io_image_read_pages(const char *path, io_page_fn fn, void *ctx, io_image_format *format,
                         int *npages, core_error *err);
 
-
 /* ---- SVG charts (plot.c), for `suffsim report` ------------------------- */
 
 /* A chart: x-y series (lines and/or markers, optional log x axis, shaded
@@ -281,8 +272,7 @@ io_plot *io_plot_create(const char *title, const char *xlabel, const char *ylabe
 void io_plot_destroy(io_plot *p);
 void io_plot_logx(io_plot *p, int on);
 void io_plot_yrange(io_plot *p, double lo, double hi);
-int io_plot_xy(io_plot *p, const char *name, size_t n, const double *x, const double *y,
-               int style);
+int io_plot_xy(io_plot *p, const char *name, size_t n, const double *x, const double *y, int style);
 /* A series with error bars: e[k] is the half-length of the bar at point k
  * (NaN or 0: none), e.g. a standard deviation over seeds. */
 int io_plot_xy_err(io_plot *p, const char *name, size_t n, const double *x, const double *y,
@@ -313,8 +303,8 @@ int io_store_commit(io_store *st, core_error *err);
 void io_store_rollback(io_store *st);
 
 /* A study: created or its job text and hash updated. */
-int io_store_study_put(io_store *st, const char *name, const char *job_path,
-                       const char *job_text, const char *job_hash, core_error *err);
+int io_store_study_put(io_store *st, const char *name, const char *job_path, const char *job_text,
+                       const char *job_hash, core_error *err);
 /* Before the runs of the study's job are put: every run of the study loses
  * its position in the sweep (runs.idx NULL), so that the runs the job no
  * longer has (an earlier version's) are told from its own. */
@@ -324,7 +314,7 @@ int io_store_study_unindex(io_store *st, const char *name, core_error *err);
 typedef struct io_store_run {
     const char *id, *study, *job_type, *cell, *params_json;
     long long seed;
-    long idx;   /* position in the sweep */
+    long idx; /* position in the sweep */
 } io_store_run;
 int io_store_run_put(io_store *st, const io_store_run *run, core_error *err);
 /* The state of a run: status ("" when absent), version and commit. */
@@ -351,13 +341,13 @@ typedef struct io_store_metric {
     double value, rel_tol;
 } io_store_metric;
 typedef struct io_store_cell {
-    const char *table, *column, *text;   /* text NULL: a number */
+    const char *table, *column, *text; /* text NULL: a number */
     long row;
     double value;
 } io_store_cell;
 typedef struct io_store_finish {
-    const char *status;   /* done, failed or interrupted */
-    const char *error;    /* NULL when none */
+    const char *status; /* done, failed or interrupted */
+    const char *error;  /* NULL when none */
     double start_epoch, end_epoch, wall_s, cpu_s;
     long long particles, steps;
     const char *h5_path, *result_path;
@@ -366,8 +356,7 @@ typedef struct io_store_finish {
     size_t ncells;
     const io_store_cell *cells;
 } io_store_finish;
-int io_store_run_finish(io_store *st, const char *id, const io_store_finish *fin,
-                        core_error *err);
+int io_store_run_finish(io_store *st, const char *id, const io_store_finish *fin, core_error *err);
 
 /* One value of a result row. */
 typedef enum io_value_type { IO_VAL_NULL = 0, IO_VAL_INT, IO_VAL_REAL, IO_VAL_TEXT } io_value_type;
@@ -375,7 +364,7 @@ typedef struct io_value {
     io_value_type type;
     long long i;
     double d;
-    const char *s;   /* IO_VAL_TEXT (also set for numbers: their text) */
+    const char *s; /* IO_VAL_TEXT (also set for numbers: their text) */
 } io_value;
 /* Called once per row; a non-zero return stops the query and is returned. */
 typedef int (*io_store_row_fn)(void *ctx, int ncol, const char *const *names,
@@ -387,8 +376,7 @@ int io_store_query(io_store *st, const char *sql, int nparams, const char *const
                    io_store_row_fn fn, void *ctx, core_error *err);
 /* Copy one study (its row, runs, metrics and cells) into a new database
  * file at dst_path (which must not exist). */
-int io_store_export_study(io_store *st, const char *study, const char *dst_path,
-                          core_error *err);
+int io_store_export_study(io_store *st, const char *study, const char *dst_path, core_error *err);
 /* PRAGMA integrity_check: CORE_OK when "ok", else CORE_EFAIL with its text. */
 int io_store_check(io_store *st, core_error *err);
 
@@ -402,13 +390,13 @@ int io_h5run_create(const char *final_path, io_h5run **out, core_error *err);
  * a variable-length UTF-8 string. */
 int io_h5run_attr(io_h5run *h, const char *name, const char *value, core_error *err);
 /* A dataset at an absolute path; groups on the way are created. */
-int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims,
-                     io_h5_type type, const void *data, core_error *err);
+int io_h5run_dataset(io_h5run *h, const char *path, int ndims, const size_t *dims, io_h5_type type,
+                     const void *data, core_error *err);
 /* The next frame /frames/<k>: position (n x 3), radius, fraction,
  * velocity (n x 3, may be NULL), contacts (may be NULL); attribute time. */
-int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position,
-                   const double *radius, const int *fraction, const double *velocity,
-                   const int *contacts, core_error *err);
+int io_h5run_frame(io_h5run *h, double time, size_t n, const double *position, const double *radius,
+                   const int *fraction, const double *velocity, const int *contacts,
+                   core_error *err);
 /* The `units` attribute io_h5run_dataset gives a dataset at path: frames'
  * position and radius "m", velocity "m/s", fraction and contacts "1",
  * /sections/z "m", section images "1", /series/<name> by the series' name
@@ -422,8 +410,8 @@ void io_h5run_abort(io_h5run *h);
  * and the frames' list (for the XDMF file) appended to meta as text; a
  * later process goes on writing from such a copy with io_h5run_resume. */
 int io_h5run_snapshot(io_h5run *h, const char *dst, core_buf *meta, core_error *err);
-int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta,
-                    io_h5run **out, core_error *err);
+int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta, io_h5run **out,
+                    core_error *err);
 /* Copy a file to dst through dst.tmp.<pid>, fsync and rename. */
 int io_copy_file(const char *src, const char *dst, core_error *err);
 /* LIGGGHTS-style text dumps (dump.c): `dump custom` with the columns
@@ -468,10 +456,10 @@ typedef struct io_tar io_tar;
 int io_tar_create(const char *path, io_tar **out, core_error *err);
 int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_error *err);
 int io_tar_add_data(io_tar *t, const char *name, const void *data, size_t len, core_error *err);
-int io_tar_close(io_tar *t, core_error *err);   /* finishes the archive; frees t */
+int io_tar_close(io_tar *t, core_error *err); /* finishes the archive; frees t */
 /* Extract every member into dir (created when absent); the names extracted
  * are passed to fn when non-NULL. */
-int io_tar_extract(const char *path, const char *dir,
-                   int (*fn)(void *ctx, const char *name), void *ctx, core_error *err);
+int io_tar_extract(const char *path, const char *dir, int (*fn)(void *ctx, const char *name),
+                   void *ctx, core_error *err);
 
 #endif /* SUFFSIM_IO_H */

@@ -45,11 +45,21 @@ static void write_escaped(core_buf *b, const char *s)
     core_buf_puts(b, "\"");
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
         switch (*p) {
-        case '"': core_buf_puts(b, "\\\""); break;
-        case '\\': core_buf_puts(b, "\\\\"); break;
-        case '\n': core_buf_puts(b, "\\n"); break;
-        case '\r': core_buf_puts(b, "\\r"); break;
-        case '\t': core_buf_puts(b, "\\t"); break;
+        case '"':
+            core_buf_puts(b, "\\\"");
+            break;
+        case '\\':
+            core_buf_puts(b, "\\\\");
+            break;
+        case '\n':
+            core_buf_puts(b, "\\n");
+            break;
+        case '\r':
+            core_buf_puts(b, "\\r");
+            break;
+        case '\t':
+            core_buf_puts(b, "\\t");
+            break;
         default:
             if (*p < 0x20)
                 core_buf_printf(b, "\\u%04x", *p);
@@ -165,11 +175,21 @@ static void node_rec(io_json *j, const io_node *n, int depth)
         return;
     }
     switch (n->kind) {
-    case IO_NULL: io_json_null(j); break;
-    case IO_BOOL: io_json_bool(j, n->bval); break;
-    case IO_INT: io_json_int(j, n->ival); break;
-    case IO_FLOAT: io_json_number(j, n->num); break;
-    case IO_STRING: io_json_string(j, n->str); break;
+    case IO_NULL:
+        io_json_null(j);
+        break;
+    case IO_BOOL:
+        io_json_bool(j, n->bval);
+        break;
+    case IO_INT:
+        io_json_int(j, n->ival);
+        break;
+    case IO_FLOAT:
+        io_json_number(j, n->num);
+        break;
+    case IO_STRING:
+        io_json_string(j, n->str);
+        break;
     case IO_SEQ:
         io_json_begin_array(j);
         for (size_t i = 0; i < n->count; i++)
@@ -204,8 +224,10 @@ static int canon_rec(const io_node *n, core_buf *out, int depth)
     if (depth > IO_YAML_MAX_DEPTH + 4)
         return CORE_ERANGE;
     switch (n->kind) {
-    case IO_NULL: return core_buf_puts(out, "null");
-    case IO_BOOL: return core_buf_puts(out, n->bval ? "true" : "false");
+    case IO_NULL:
+        return core_buf_puts(out, "null");
+    case IO_BOOL:
+        return core_buf_puts(out, n->bval ? "true" : "false");
     case IO_INT:
     case IO_FLOAT:
         /* Integers and integral floats print alike: 1 and 1.0 are one value. */

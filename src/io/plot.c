@@ -42,8 +42,8 @@ struct io_plot {
     /* bars and maps */
     size_t nx, ny;
     char **xl, **yl;
-    double *v;     /* bars: nx values; map: ny * nx, row-major, row 0 at the bottom */
-    char **text;   /* map: a label per cell, or NULL */
+    double *v;   /* bars: nx values; map: ny * nx, row-major, row 0 at the bottom */
+    char **text; /* map: a label per cell, or NULL */
     char *legend[2];
 };
 
@@ -243,10 +243,18 @@ static void esc(core_buf *b, const char *s)
 {
     for (; *s; s++) {
         switch (*s) {
-        case '<': core_buf_puts(b, "&lt;"); break;
-        case '>': core_buf_puts(b, "&gt;"); break;
-        case '&': core_buf_puts(b, "&amp;"); break;
-        case '"': core_buf_puts(b, "&quot;"); break;
+        case '<':
+            core_buf_puts(b, "&lt;");
+            break;
+        case '>':
+            core_buf_puts(b, "&gt;");
+            break;
+        case '&':
+            core_buf_puts(b, "&amp;");
+            break;
+        case '"':
+            core_buf_puts(b, "&quot;");
+            break;
         default:
             if ((unsigned char)*s >= 0x20 || *s == '\t')
                 core_buf_append(b, s, 1);
@@ -382,36 +390,40 @@ static void write_xy(core_buf *b, const io_plot *p)
         f.x1 = ceil(f.x1 / xs - 1e-9) * xs;
     }
     double L = ML, R = W - MR, T = MT, B = H - MB;
-    core_buf_printf(b, "<clipPath id=\"c\"><rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\"/>"
-                       "</clipPath>\n",
+    core_buf_printf(b,
+                    "<clipPath id=\"c\"><rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\"/>"
+                    "</clipPath>\n",
                     ML, MT, W - ML - MR, H - MT - MB);
     /* bands */
     for (size_t i = 0; i < p->nband; i++) {
         double y0 = fmax(p->band[i].y0, f.y0), y1 = fmin(p->band[i].y1, f.y1);
         if (!(y1 > y0))
             continue;
-        core_buf_printf(b,
-                        "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"/>\n",
-                        L, py(&f, y1), R - L, py(&f, y0) - py(&f, y1), kBandFill[i % 4]);
+        core_buf_printf(
+            b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"/>\n", L,
+            py(&f, y1), R - L, py(&f, y0) - py(&f, y1), kBandFill[i % 4]);
         text(b, R - 4, py(&f, y1) + 13, "end", "fill=\"#555\" font-size=\"11\"", p->band[i].label);
     }
     /* grid and ticks */
     char buf[64];
     for (double y = f.y0; y <= f.y1 + 1e-9 * ys; y += ys) {
-        core_buf_printf(b, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
+        core_buf_printf(b,
+                        "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
                         L, R, py(&f, y), py(&f, y));
         fmt_num(buf, sizeof buf, y);
         text(b, L - 6, py(&f, y) + 4, "end", NULL, buf);
     }
     for (double x = f.x0; x <= f.x1 + 1e-9 * xs; x += xs) {
         double X = ML + (x - f.x0) / (f.x1 - f.x0) * (W - ML - MR);
-        core_buf_printf(b, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
+        core_buf_printf(b,
+                        "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
                         X, X, T, B);
         fmt_num(buf, sizeof buf, p->logx ? pow(10, x) : x);
         text(b, X, B + 16, "middle", NULL, buf);
     }
-    core_buf_printf(b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-                       "stroke=\"#333\"/>\n",
+    core_buf_printf(b,
+                    "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+                    "stroke=\"#333\"/>\n",
                     L, T, R - L, B - T);
     axes_labels(b, p);
     if (!npts)
@@ -432,8 +444,9 @@ static void write_xy(core_buf *b, const io_plot *p)
                     continue;
                 }
                 if (!open)
-                    core_buf_printf(b, "<polyline clip-path=\"url(#c)\" fill=\"none\" stroke=\"%s\" "
-                                       "stroke-width=\"1.8\" points=\"",
+                    core_buf_printf(b,
+                                    "<polyline clip-path=\"url(#c)\" fill=\"none\" stroke=\"%s\" "
+                                    "stroke-width=\"1.8\" points=\"",
                                     col);
                 core_buf_printf(b, "%s%.1f,%.1f", open ? " " : "", px(&f, x), py(&f, y));
                 open = 1;
@@ -444,8 +457,7 @@ static void write_xy(core_buf *b, const io_plot *p)
         if (s->style & IO_PLOT_MARKERS)
             for (size_t k = 0; k < s->n; k++) {
                 double x = s->x[k], y = s->y[k];
-                if (!isfinite(x) || !isfinite(y) || (p->logx && !(x > 0)) || y < f.y0 ||
-                    y > f.y1)
+                if (!isfinite(x) || !isfinite(y) || (p->logx && !(x > 0)) || y < f.y0 || y > f.y1)
                     continue;
                 core_buf_printf(b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
                                 px(&f, x), py(&f, y), col);
@@ -467,8 +479,9 @@ static void write_xy(core_buf *b, const io_plot *p)
         double ly = T + 8 + 18.0 * (double)i;
         if (ly > B)
             continue;
-        core_buf_printf(b, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                           "stroke-width=\"3\"/>\n",
+        core_buf_printf(b,
+                        "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                        "stroke-width=\"3\"/>\n",
                         R + 10, R + 30, ly, ly, col);
         text(b, R + 36, ly + 4, "start", "font-size=\"11\"", s->name);
     }
@@ -493,7 +506,8 @@ static void write_bars(core_buf *b, const io_plot *p)
     double L = ML, R = W - MR, T = MT, B = H - MB;
     char buf[64];
     for (double y = f.y0; y <= f.y1 + 1e-9 * ys; y += ys) {
-        core_buf_printf(b, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
+        core_buf_printf(b,
+                        "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
                         L, R, py(&f, y), py(&f, y), fabs(y) < 1e-9 * ys ? "#333" : "#ddd");
         fmt_num(buf, sizeof buf, y);
         text(b, L - 6, py(&f, y) + 4, "end", NULL, buf);
@@ -506,16 +520,18 @@ static void write_bars(core_buf *b, const io_plot *p)
         if (!isfinite(v))
             continue;
         double y0 = py(&f, fmax(fmin(0, f.y1), f.y0)), y1 = py(&f, v);
-        core_buf_printf(b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\">"
-                           "<title>",
+        core_buf_printf(b,
+                        "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\">"
+                        "<title>",
                         x + 0.15 * w, fmin(y0, y1), 0.7 * w, fabs(y0 - y1),
                         v >= 0 ? kColour[0] : kColour[1]);
         esc(b, p->xl[i]);
         fmt_num(buf, sizeof buf, v);
         core_buf_printf(b, ": %s</title></rect>\n", buf);
     }
-    core_buf_printf(b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-                       "stroke=\"#333\"/>\n",
+    core_buf_printf(b,
+                    "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+                    "stroke=\"#333\"/>\n",
                     L, T, R - L, B - T);
     axes_labels(b, p);
     if (!p->nx)
@@ -538,8 +554,9 @@ static void write_map(core_buf *b, const io_plot *p)
             double v = p->v[j * p->nx + i];
             double x = L + cw * (double)i, y = B - ch * (double)(j + 1);
             const char *c = !isfinite(v) ? "#eeeeee" : v >= 0.5 ? fill[1] : fill[0];
-            core_buf_printf(b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
-                               "fill=\"%s\" stroke=\"white\" stroke-width=\"2\"/>\n",
+            core_buf_printf(b,
+                            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
+                            "fill=\"%s\" stroke=\"white\" stroke-width=\"2\"/>\n",
                             x, y, cw, ch, c);
             const char *t = p->text ? p->text[j * p->nx + i] : "";
             if (t && *t)
@@ -557,7 +574,8 @@ static void write_map(core_buf *b, const io_plot *p)
                         R + 10, T + 4 + 18.0 * (1 - k), fill[k]);
         text(b, R + 30, T + 13 + 18.0 * (1 - k), "start", "font-size=\"11\"", p->legend[k]);
     }
-    core_buf_printf(b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#eeeeee\"/>\n",
+    core_buf_printf(b,
+                    "<rect x=\"%.1f\" y=\"%.1f\" width=\"14\" height=\"10\" fill=\"#eeeeee\"/>\n",
                     R + 10, T + 40);
     text(b, R + 30, T + 49, "start", "font-size=\"11\"", "no run");
 }
@@ -567,9 +585,15 @@ int io_plot_svg(const io_plot *p, core_buf *out)
     size_t before = out->len;
     header(out, p);
     switch (p->kind) {
-    case KIND_BARS: write_bars(out, p); break;
-    case KIND_MAP: write_map(out, p); break;
-    default: write_xy(out, p); break;
+    case KIND_BARS:
+        write_bars(out, p);
+        break;
+    case KIND_MAP:
+        write_map(out, p);
+        break;
+    default:
+        write_xy(out, p);
+        break;
     }
     core_buf_puts(out, "</svg>\n");
     return out->len > before && !out->failed ? CORE_OK : CORE_ENOMEM;

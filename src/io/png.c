@@ -161,7 +161,8 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
                     v[c] = p[0];
                 }
             }
-            out[(size_t)y * width + x] = channels >= 3 ? io_rgb2gray(v[0], v[1], v[2]) : (uint16_t)v[0];
+            out[(size_t)y * width + x] =
+                channels >= 3 ? io_rgb2gray(v[0], v[1], v[2]) : (uint16_t)v[0];
         }
     }
     *px = out;

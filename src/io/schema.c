@@ -116,13 +116,16 @@ static int values_equal(const io_node *a, const io_node *b)
     if (a->kind != b->kind)
         return 0;
     switch (a->kind) {
-    case IO_NULL: return 1;
-    case IO_BOOL: return a->bval == b->bval;
-    case IO_STRING: return strcmp(a->str, b->str) == 0;
-    default: return 0; /* collections are not used in enum/const here */
+    case IO_NULL:
+        return 1;
+    case IO_BOOL:
+        return a->bval == b->bval;
+    case IO_STRING:
+        return strcmp(a->str, b->str) == 0;
+    default:
+        return 0; /* collections are not used in enum/const here */
     }
 }
-
 
 /* Does the value satisfy the branch's discriminating constants?  Returns 1 if
  * the branch has such constants and they all match, 0 if it has none, -1 if
@@ -271,8 +274,9 @@ static int validate_alternatives(vctx *c, int file, const io_node *list, const i
             size_t m = 0;
             char found[120];
             io_node_describe(node, found, sizeof found);
-            m += (size_t)snprintf(msg + m, sizeof msg - m, "expected %s: ",
-                                  exactly_one ? "exactly one of these forms" : "one of these forms");
+            m += (size_t)snprintf(
+                msg + m, sizeof msg - m,
+                "expected %s: ", exactly_one ? "exactly one of these forms" : "one of these forms");
             for (size_t i = 0; i < n && m < sizeof msg; i++) {
                 branch_label(list->items[i], lab, sizeof lab);
                 m += (size_t)snprintf(msg + m, sizeof msg - m, "%s(%zu) %s", i ? "; " : "", i + 1,
@@ -475,8 +479,8 @@ int io_schema_validate_rec(vctx *c, int file, const io_node *schema, const io_no
         const io_node *mx = io_map_get(schema, "maxLength");
         size_t len = strlen(node->str);
         if (mn && (double)len < mn->num) {
-            report(c, node, path, "expected a string of at least %s characters, found %s",
-                   mn->str, found);
+            report(c, node, path, "expected a string of at least %s characters, found %s", mn->str,
+                   found);
             nerr++;
         }
         if (mx && (double)len > mx->num) {
@@ -561,4 +565,3 @@ int io_schema_validate(const io_schema *schema, const io_doc *doc, const io_node
 {
     return io_schema_validate_at(schema, NULL, doc, node, prefix, errs);
 }
-

@@ -11,7 +11,7 @@
 #define MAX_SCHEMA_FILES 8
 
 typedef struct schema_file {
-    char *name;   /* "job.schema.json" */
+    char *name; /* "job.schema.json" */
     io_doc *doc;
 } schema_file;
 

@@ -24,11 +24,35 @@ const char *io_schema_dir(void)
 
 /* ---- loading ------------------------------------------------------------------ */
 
-static const char *const known_keywords[] = {
-    "type", "properties", "required", "additionalProperties", "enum", "const", "minimum",
-    "maximum", "exclusiveMinimum", "exclusiveMaximum", "minItems", "maxItems", "items",
-    "minLength", "maxLength", "pattern", "oneOf", "anyOf", "allOf", "$ref", "default",
-    "description", "title", "$comment", "$schema", "$id", "$defs", "examples", NULL};
+static const char *const known_keywords[] = {"type",
+                                             "properties",
+                                             "required",
+                                             "additionalProperties",
+                                             "enum",
+                                             "const",
+                                             "minimum",
+                                             "maximum",
+                                             "exclusiveMinimum",
+                                             "exclusiveMaximum",
+                                             "minItems",
+                                             "maxItems",
+                                             "items",
+                                             "minLength",
+                                             "maxLength",
+                                             "pattern",
+                                             "oneOf",
+                                             "anyOf",
+                                             "allOf",
+                                             "$ref",
+                                             "default",
+                                             "description",
+                                             "title",
+                                             "$comment",
+                                             "$schema",
+                                             "$id",
+                                             "$defs",
+                                             "examples",
+                                             NULL};
 
 static int is_known_keyword(const char *k)
 {
@@ -39,8 +63,8 @@ static int is_known_keyword(const char *k)
 }
 
 /* Check that a schema node uses only supported keywords (recursively). */
-static int check_keywords(const io_doc *doc, const io_node *s, const char *where,
-                          core_error *err, int depth)
+static int check_keywords(const io_doc *doc, const io_node *s, const char *where, core_error *err,
+                          int depth)
 {
     if (depth > 40 || !s || s->kind != IO_MAP)
         return CORE_OK;
@@ -61,8 +85,7 @@ static int check_keywords(const io_doc *doc, const io_node *s, const char *where
         } else if (strcmp(k, "items") == 0 || strcmp(k, "additionalProperties") == 0) {
             if (check_keywords(doc, v, where, err, depth + 1))
                 return err->code;
-        } else if (strcmp(k, "oneOf") == 0 || strcmp(k, "anyOf") == 0 ||
-                   strcmp(k, "allOf") == 0) {
+        } else if (strcmp(k, "oneOf") == 0 || strcmp(k, "anyOf") == 0 || strcmp(k, "allOf") == 0) {
             if (v->kind != IO_SEQ)
                 continue;
             for (size_t j = 0; j < v->count; j++)
@@ -184,8 +207,8 @@ const io_node *io_schema_resolve_ref(io_schema *s, int from, const char *ref, in
 
 /* ---- defaults ---------------------------------------------------------------------- */
 
-static int defaults_rec(io_schema *s, int file, const io_node *schema, io_doc *doc,
-                        io_node *node, int depth)
+static int defaults_rec(io_schema *s, int file, const io_node *schema, io_doc *doc, io_node *node,
+                        int depth)
 {
     if (!schema || schema->kind != IO_MAP || !node || depth > 2 * IO_YAML_MAX_DEPTH)
         return CORE_OK;

@@ -12,9 +12,12 @@
 const char *io_doc_kind_name(io_doc_kind kind)
 {
     switch (kind) {
-    case IO_DOC_JOB: return "job";
-    case IO_DOC_PSD: return "psd";
-    default: return "unknown";
+    case IO_DOC_JOB:
+        return "job";
+    case IO_DOC_PSD:
+        return "psd";
+    default:
+        return "unknown";
     }
 }
 
@@ -256,11 +259,12 @@ int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *o
     }
     if (extra) {
         double scale = io_num(io_map_get(node, "mass_scale"), 1.0);
-        double total = io_num(io_map_get(node, "total_mass"), io_num(io_map_get(src, "total_mass"), 0.0));
+        double total =
+            io_num(io_map_get(node, "total_mass"), io_num(io_map_get(src, "total_mass"), 0.0));
         extra->mass_scale = scale;
         extra->total_mass_kg = total * scale;
-        extra->separation_mm =
-            io_num(io_map_get(node, "separation_mm"), io_num(io_map_get(src, "separation_mm"), 0.0));
+        extra->separation_mm = io_num(io_map_get(node, "separation_mm"),
+                                      io_num(io_map_get(src, "separation_mm"), 0.0));
     }
 out:
     io_doc_free(inc);
@@ -385,7 +389,8 @@ int io_load_document(const char *path, io_doc **out, io_doc_kind *kind, core_err
         int clean = 1;
         for (size_t i = before; i < errs->count && clean; i++) {
             const char *ep = errs->items[i].path;
-            clean = !(strncmp(ep, "psd", 3) == 0 && (ep[3] == '\0' || ep[3] == '.' || ep[3] == '['));
+            clean =
+                !(strncmp(ep, "psd", 3) == 0 && (ep[3] == '\0' || ep[3] == '.' || ep[3] == '['));
         }
         if (clean)
             io_psd_read(doc, io_map_get(root, "psd"), "psd", &p, NULL, errs);

@@ -460,8 +460,7 @@ int io_store_run_delete(io_store *st, const char *id, core_error *err)
 
 int io_store_study_delete(io_store *st, const char *name, core_error *err)
 {
-    return run_stmt(st, err, "removing a study", "DELETE FROM studies WHERE name = ?1", "s",
-                    name);
+    return run_stmt(st, err, "removing a study", "DELETE FROM studies WHERE name = ?1", "s", name);
 }
 
 int io_store_run_finish(io_store *st, const char *id, const io_store_finish *f, core_error *err)
@@ -544,7 +543,7 @@ int io_store_query(io_store *st, const char *sql, int nparams, const char *const
     sqlite3_stmt *s = NULL;
     const char *tail = NULL;
     int rc = sqlite3_prepare_v2(st->db, sql, -1, &s, &tail);
-    if (rc == SQLITE_ERROR)   /* SQL that does not compile: the caller's input */
+    if (rc == SQLITE_ERROR) /* SQL that does not compile: the caller's input */
         return core_error_set(err, CORE_EINVAL, "query: %s", sqlite3_errmsg(st->db));
     if (rc)
         return sql_err(st, err, rc, "query");

@@ -84,7 +84,7 @@ static int parse_int(const char *s, long long *out)
     if (!*p)
         return 0;
     for (const char *q = p; *q; q++) {
-        int ok = base == 16 ? (strchr("0123456789abcdefABCDEF", *q) != NULL)
+        int ok = base == 16  ? (strchr("0123456789abcdefABCDEF", *q) != NULL)
                  : base == 8 ? (*q >= '0' && *q <= '7')
                              : (*q >= '0' && *q <= '9');
         if (!ok)
@@ -239,8 +239,7 @@ static int next_event(builder *b, yaml_event_t *ev)
                        (int)b->parser.context_mark.line + 1,
                        (int)b->parser.context_mark.column + 1);
         } else {
-            push_error(b->errs, b->doc->file, line, col, CORE_EINVAL, "not valid YAML: %s",
-                       what);
+            push_error(b->errs, b->doc->file, line, col, CORE_EINVAL, "not valid YAML: %s", what);
         }
         return CORE_EINVAL;
     }
@@ -268,8 +267,7 @@ static int map_push(io_node *map, size_t *cap, io_node *key, io_node *value)
 }
 
 /* Merge key: add the pairs of src (a mapping) whose keys are not yet in map. */
-static int merge_into(builder *b, io_node *map, size_t *cap, const io_node *src,
-                      const io_node *at)
+static int merge_into(builder *b, io_node *map, size_t *cap, const io_node *src, const io_node *at)
 {
     if (src->kind != IO_MAP) {
         push_error(b->errs, b->doc->file, at->line, at->column, CORE_EINVAL,
@@ -472,7 +470,8 @@ static int check_utf8(const char *file, const char *s, size_t len, core_errlist 
         }
         if (ok && n == 4) {
             unsigned cp = ((c & 0x07u) << 18) | (((unsigned char)s[i + 1] & 0x3fu) << 12) |
-                          (((unsigned char)s[i + 2] & 0x3fu) << 6) | ((unsigned char)s[i + 3] & 0x3fu);
+                          (((unsigned char)s[i + 2] & 0x3fu) << 6) |
+                          ((unsigned char)s[i + 3] & 0x3fu);
             ok = cp >= 0x10000 && cp <= 0x10ffff;
         }
         if (!ok) {
@@ -481,8 +480,7 @@ static int check_utf8(const char *file, const char *s, size_t len, core_errlist 
             return CORE_EINVAL;
         }
         if (c == 0) {
-            push_error(errs, file, line, col, CORE_EINVAL,
-                       "a NUL byte: this is not a text file");
+            push_error(errs, file, line, col, CORE_EINVAL, "a NUL byte: this is not a text file");
             return CORE_EINVAL;
         }
         if (c == '\n') {

@@ -15,7 +15,7 @@ struct io_doc {
     char *text;
     size_t text_len;
     io_node *root;
-    io_node **nodes;   /* arena: every node, for freeing */
+    io_node **nodes; /* arena: every node, for freeing */
     size_t nnodes;
     size_t capnodes;
 };

@@ -251,8 +251,7 @@ int pack_compact(dem_world *w, const pack_pour_options *o, int mid, double rmax,
     return rc;
 }
 
-int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps,
-                core_error *err)
+int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *steps, core_error *err)
 {
     pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_UNLOAD, err);
     if (!f)
@@ -261,7 +260,8 @@ int pack_unload(dem_world *w, const pack_pour_options *o, int pid, uint64_t *ste
     if (f->phase == 0) {
         /* a plate held by displacement is simply taken off; a servo plate's
          * target becomes 0, so it rises until it no longer presses */
-        rc = disp ? dem_world_remove_wall(w, pid, err) : dem_world_set_wall_target(w, pid, 0.0, err);
+        rc =
+            disp ? dem_world_remove_wall(w, pid, err) : dem_world_set_wall_target(w, pid, 0.0, err);
         f->phase = 1;
     }
     double stress;

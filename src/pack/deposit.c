@@ -209,8 +209,8 @@ int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *er
             f->u[1] = next;
             f->u[2] = npend;
             double t = dem_world_get_time(c->w);
-            double lag = fabs(f->d[0] - fmin(rain->rate * (t - f->t0 + rain->interval),
-                                             c->stats->mass_total));
+            double lag = fabs(
+                f->d[0] - fmin(rain->rate * (t - f->t0 + rain->interval), c->stats->mass_total));
             if (lag > c->stats->mass_lag_max)
                 c->stats->mass_lag_max = lag;
             if (npend > 0 && !f->i[0]) {

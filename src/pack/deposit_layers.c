@@ -93,11 +93,11 @@ static int layers_run(pack_deposit_ctx *c, core_error *err)
                 double t = dem_world_get_time(c->w);
                 o->monitor.series(o->monitor.ctx, "layer_height", t,
                                   dem_world_bed_height(c->w, 0.0, 0.0, R, c->dmax));
-                o->monitor.series(o->monitor.ctx, "layer_veq", t, pack_veq(c->w, o->settle_exclude));
+                o->monitor.series(o->monitor.ctx, "layer_veq", t,
+                                  pack_veq(c->w, o->settle_exclude));
             }
-            fm->phase = d->layers.compact && b < k - 1 && pack_compaction_active(&o->compaction)
-                            ? 2
-                            : 4;
+            fm->phase =
+                d->layers.compact && b < k - 1 && pack_compaction_active(&o->compaction) ? 2 : 4;
         }
         if (fm->phase == 2) {
             double stress;

@@ -35,9 +35,12 @@ const char *pack_lattice_name(pack_lattice_kind kind)
 double pack_lattice_solid_fraction(pack_lattice_kind kind)
 {
     switch (kind) {
-    case PACK_LATTICE_SC: return M_PI / 6.0;
-    case PACK_LATTICE_BCC: return M_PI * sqrt(3.0) / 8.0;
-    case PACK_LATTICE_FCC: return M_PI / (3.0 * sqrt(2.0));
+    case PACK_LATTICE_SC:
+        return M_PI / 6.0;
+    case PACK_LATTICE_BCC:
+        return M_PI * sqrt(3.0) / 8.0;
+    case PACK_LATTICE_FCC:
+        return M_PI / (3.0 * sqrt(2.0));
     }
     return NAN;
 }
@@ -46,9 +49,12 @@ double pack_lattice_solid_fraction(pack_lattice_kind kind)
 static double cell_edge(pack_lattice_kind kind, double r)
 {
     switch (kind) {
-    case PACK_LATTICE_SC: return 2.0 * r;
-    case PACK_LATTICE_BCC: return 4.0 * r / sqrt(3.0);   /* touch along the body diagonal */
-    case PACK_LATTICE_FCC: return 2.0 * sqrt(2.0) * r;   /* touch along the face diagonal */
+    case PACK_LATTICE_SC:
+        return 2.0 * r;
+    case PACK_LATTICE_BCC:
+        return 4.0 * r / sqrt(3.0); /* touch along the body diagonal */
+    case PACK_LATTICE_FCC:
+        return 2.0 * sqrt(2.0) * r; /* touch along the face diagonal */
     }
     return NAN;
 }

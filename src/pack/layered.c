@@ -40,7 +40,7 @@ void pack_layered_result_free(pack_layered_result *r)
 /* One placement: the particles with place[i] == its index, poured onto the
  * bed, then (compact) compacted. */
 typedef struct placement {
-    int layer;   /* -1: the sample is placed in one go, layers are cut by height */
+    int layer; /* -1: the sample is placed in one go, layers are cut by height */
     int compact;
     int one_fraction; /* particles of one size range only */
 } placement;
@@ -64,8 +64,7 @@ static void sample_free(sample *s)
 /* Append the particles of mass_kg of the PSD (stream sub) to s; with
  * by_fraction each fraction becomes its own placement, coarsest first. */
 static int sample_draw(sample *s, const psd *p, double mass_kg, const pack_layered_options *o,
-                       uint64_t sub, int layer, int by_fraction, int compact_last,
-                       core_error *err)
+                       uint64_t sub, int layer, int by_fraction, int compact_last, core_error *err)
 {
     double *r = NULL;
     int *f = NULL;
@@ -230,7 +229,8 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
     if (n < 1 || n > PACK_MAX_LAYERS)
         return core_error_set(err, CORE_EINVAL, "layers must be 1..%d, found %d", PACK_MAX_LAYERS,
                               n);
-    if (o.preparation == PACK_PREP_SUBLAYERS && (o.sublayers < 1 || n * o.sublayers > PACK_MAX_LAYERS))
+    if (o.preparation == PACK_PREP_SUBLAYERS &&
+        (o.sublayers < 1 || n * o.sublayers > PACK_MAX_LAYERS))
         return core_error_set(err, CORE_EINVAL, "sublayers must be 1..%d for %d layers, found %d",
                               PACK_MAX_LAYERS / n, n, o.sublayers);
     if ((rc = sample_plan(&s, p, total_mass_kg, &o, err)))
@@ -238,7 +238,8 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
     if (s.n == 0) {
         rc = core_error_set(err, CORE_EINVAL,
                             "%g kg of this PSD makes no particle: the mass is below one particle "
-                            "of F1", total_mass_kg);
+                            "of F1",
+                            total_mass_kg);
         goto out;
     }
     double rmax = 0;
@@ -319,12 +320,12 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
         res->placements++;
         if (i == s.npl - 1) {
             res->pour.bed_height_poured = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
-            res->pour.porosity_poured = 1.0 - dem_world_solid_volume(w) /
-                                                  (area * res->pour.bed_height_poured);
+            res->pour.porosity_poured =
+                1.0 - dem_world_solid_volume(w) / (area * res->pour.bed_height_poured);
         }
         if (pl->compact && pack_compaction_active(&o.pour.compaction)) {
-            if ((rc = pack_compact(w, &o.pour, mid, rmax, p->density, &res->pour.plate_stress,
-                                   NULL, NULL, &st, err)))
+            if ((rc = pack_compact(w, &o.pour, mid, rmax, p->density, &res->pour.plate_stress, NULL,
+                                   NULL, &st, err)))
                 goto out;
             res->compactions++;
         }

@@ -35,8 +35,7 @@ static double mean_pressure(const dem_world *w)
     return (s[0] + s[4] + s[8]) / 3.0;
 }
 
-int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
-              core_error *err)
+int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res, core_error *err)
 {
     pack_mfba_options o = opt ? *opt : (pack_mfba_options)PACK_MFBA_OPTIONS_INIT;
     dem_world *w = NULL;

@@ -20,10 +20,10 @@
 typedef struct pack_spheres {
     size_t n;
     double *x, *y, *z, *r;
-    int *fraction;         /* fraction index (0 = F1), or NULL */
+    int *fraction; /* fraction index (0 = F1), or NULL */
     double box_lo[3], box_hi[3];
     int periodic[3];
-    size_t cap;            /* allocated length of the arrays */
+    size_t cap; /* allocated length of the arrays */
 } pack_spheres;
 
 void pack_spheres_init(pack_spheres *s);
@@ -35,9 +35,9 @@ void pack_spheres_free(pack_spheres *s);
 /* ---- lattices ------------------------------------------------------------ */
 
 typedef enum pack_lattice_kind {
-    PACK_LATTICE_SC = 0,   /* simple cubic, 1 sphere per cell, touching: a = 2r */
-    PACK_LATTICE_BCC,      /* body-centred cubic, 2 per cell, a = 4r/sqrt(3) */
-    PACK_LATTICE_FCC       /* face-centred cubic, 4 per cell, a = 2 sqrt(2) r */
+    PACK_LATTICE_SC = 0, /* simple cubic, 1 sphere per cell, touching: a = 2r */
+    PACK_LATTICE_BCC,    /* body-centred cubic, 2 per cell, a = 4r/sqrt(3) */
+    PACK_LATTICE_FCC     /* face-centred cubic, 4 per cell, a = 2 sqrt(2) r */
 } pack_lattice_kind;
 
 /* Name <-> kind: "sc", "bcc", "fcc" (the thesis's lattice packing of
@@ -65,7 +65,7 @@ double pack_lens_volume(double r1, double r2, double d);
 typedef struct pack_porosity {
     double apparent;
     double corrected;
-    double overlap_volume;   /* m^3, sum of pairwise lens volumes */
+    double overlap_volume; /* m^3, sum of pairwise lens volumes */
     size_t overlapping_pairs;
 } pack_porosity;
 int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error *err);
@@ -116,8 +116,8 @@ int pack_sft_plateau_determined(size_t k, size_t n);
  * tol; the skeleton is then F1..Fk.  h is nseeds x nsteps, row by seed. */
 typedef struct pack_sft_seed_rule {
     size_t nseeds, nsteps;
-    size_t skeleton;                       /* F1..Fk; 0: undetermined (no step is told fill) */
-    double lift_mean[PSD_MAX_FRACTIONS];   /* [k]: the lift of step k + 1 over step k */
+    size_t skeleton;                     /* F1..Fk; 0: undetermined (no step is told fill) */
+    double lift_mean[PSD_MAX_FRACTIONS]; /* [k]: the lift of step k + 1 over step k */
     double lift_sd[PSD_MAX_FRACTIONS];
     double lift_upper[PSD_MAX_FRACTIONS];
 } pack_sft_seed_rule;
@@ -127,7 +127,7 @@ int pack_sft_separation_seeds(const double *h, size_t nseeds, size_t nsteps, dou
 /* The REV rule of thesis eqs. 4.3 and 4.4 for the investigated PSDs:
  * M > 3.2 kg, M > 1.01 (D_cyl/D_max) - 1.66 kg and D_cyl/D_max >= 5. */
 typedef struct pack_rev_rule {
-    double mass_limit_kg;   /* max(3.2, 1.01 ratio - 1.66) */
+    double mass_limit_kg; /* max(3.2, 1.01 ratio - 1.66) */
     int mass_ok;
     int diameter_ok;
     int satisfied;
@@ -168,7 +168,7 @@ typedef struct pack_progress {
 /* What a long protocol reports while it runs (all members optional). */
 typedef struct pack_monitor {
     void *ctx;
-    int (*should_stop)(void *ctx);                 /* non-zero: stop with CORE_EINTR */
+    int (*should_stop)(void *ctx); /* non-zero: stop with CORE_EINTR */
     /* in [0, 1]; the resumable protocols call it (with report's fraction)
      * only when report is NULL */
     void (*progress)(void *ctx, double fraction);
@@ -195,9 +195,11 @@ typedef struct pack_monitor {
     size_t resume_len;
 } pack_monitor;
 #define PACK_MONITOR_INIT                                                                          \
-    {.ctx = NULL, .should_stop = NULL, .progress = NULL, .report = NULL, .series = NULL,          \
-     .frame_every = 0.0, .frame = NULL, .checkpoint_due = NULL, .checkpoint = NULL,               \
-     .resume_from = NULL, .resume_len = 0}
+    {                                                                                              \
+        .ctx = NULL, .should_stop = NULL, .progress = NULL, .report = NULL, .series = NULL,        \
+        .frame_every = 0.0, .frame = NULL, .checkpoint_due = NULL, .checkpoint = NULL,             \
+        .resume_from = NULL, .resume_len = 0                                                       \
+    }
 
 /* The particles of a PSD for a total mass: per fraction, radii drawn
  * uniformly in [d_min/2, d_max/2] (stream `stream` of seed, sub-stream per
@@ -228,38 +230,47 @@ int pack_psd_particles(const psd *p, double total_mass_kg, uint64_t seed, uint64
  *               SRT/ALS preparations of thesis 3.3), compacted after every batch
  *               when compact_layers. */
 typedef struct pack_deposition {
-    const char *method;          /* registry name; NULL = "cloud" */
+    const char *method; /* registry name; NULL = "cloud" */
     struct {
-        double rate;             /* kg/s */
-        double velocity;         /* start speed downwards, m/s */
-        double region_height;    /* m */
-        double region_bottom;    /* m above the floor; 0: a D_max above the bed the sample
-                                    would make at porosity 0.45 */
-        double fill;             /* solid fraction a batch may fill of the region at most */
+        double rate;          /* kg/s */
+        double velocity;      /* start speed downwards, m/s */
+        double region_height; /* m */
+        double region_bottom; /* m above the floor; 0: a D_max above the bed the sample
+                                 would make at porosity 0.45 */
+        double fill;          /* solid fraction a batch may fill of the region at most */
     } stream;
     struct {
-        double radius;           /* m */
-        double lift_speed;       /* m/s */
+        double radius;     /* m */
+        double lift_speed; /* m/s */
     } tube;
     struct {
-        double rate;             /* kg/s */
-        double velocity;         /* release speed downwards, m/s */
-        double drop_height;      /* m above the bed surface */
-        double fill;             /* solid fraction a batch may fill of its slab at most */
+        double rate;        /* kg/s */
+        double velocity;    /* release speed downwards, m/s */
+        double drop_height; /* m above the bed surface */
+        double fill;        /* solid fraction a batch may fill of its slab at most */
     } pluviation;
     struct {
-        int count;               /* batches */
-        const char *method;      /* how each batch is placed (not "layers") */
-        int compact;             /* compact every batch (the last always is) */
+        int count;          /* batches */
+        const char *method; /* how each batch is placed (not "layers") */
+        int compact;        /* compact every batch (the last always is) */
     } layers;
 } pack_deposition;
 #define PACK_DEPOSITION_INIT                                                                       \
-    {.method = "cloud",                                                                            \
-     .stream = {.rate = 4.2, .velocity = 1.1, .region_height = 0.09, .region_bottom = 0.0,        \
-                .fill = 0.6},                                                                      \
-     .tube = {.radius = 0.034, .lift_speed = 0.1},                                                 \
-     .pluviation = {.rate = 1.0, .velocity = 0.0, .drop_height = 0.05, .fill = 0.3},              \
-     .layers = {.count = 4, .method = "cloud", .compact = 0}}
+    {                                                                                              \
+        .method = "cloud",                                                                         \
+        .stream = {.rate = 4.2,                                                                    \
+                   .velocity = 1.1,                                                                \
+                   .region_height = 0.09,                                                          \
+                   .region_bottom = 0.0,                                                           \
+                   .fill = 0.6},                                                                   \
+        .tube = {.radius = 0.034, .lift_speed = 0.1},                                              \
+        .pluviation = {.rate = 1.0, .velocity = 0.0, .drop_height = 0.05, .fill = 0.3},            \
+        .layers = {                                                                                \
+            .count = 4,                                                                            \
+            .method = "cloud",                                                                     \
+            .compact = 0                                                                           \
+        }                                                                                          \
+    }
 
 /* Names of the deposition methods, NULL-terminated (the registry's order),
  * and their one-line summaries. */
@@ -274,109 +285,113 @@ const char *pack_deposition_summary(const char *method);
  *                 `distance` m at `speed` m/s and then held, the bed settled under
  *                 it (the KGV-1 Semar scripts' move/mesh linear, appendix B.1). */
 typedef struct pack_compaction {
-    const char *method;         /* "stress" (default) or "displacement"; NULL = "stress" */
-    double stress;              /* Pa on the plate (as applied: the job's stiffness rule has
-                                   been applied); stress method: 0 = no compaction */
-    double plate_speed;         /* stress: the plate's fastest approach, m/s */
-    double tolerance;           /* stress: done when |sigma - target| < tol target */
-    int unload;                 /* lift the plate off afterwards and let the bed settle */
-    double start;               /* displacement: m above the highest grain */
-    double distance;            /* displacement: m; 0 = no compaction */
-    double speed;               /* displacement: m/s */
+    const char *method; /* "stress" (default) or "displacement"; NULL = "stress" */
+    double stress;      /* Pa on the plate (as applied: the job's stiffness rule has
+                           been applied); stress method: 0 = no compaction */
+    double plate_speed; /* stress: the plate's fastest approach, m/s */
+    double tolerance;   /* stress: done when |sigma - target| < tol target */
+    int unload;         /* lift the plate off afterwards and let the bed settle */
+    double start;       /* displacement: m above the highest grain */
+    double distance;    /* displacement: m; 0 = no compaction */
+    double speed;       /* displacement: m/s */
 } pack_compaction;
 #define PACK_COMPACTION_INIT                                                                       \
-    {.method = "stress", .stress = 0.0, .plate_speed = 0.1, .tolerance = 0.05, .unload = 0,       \
-     .start = 0.0, .distance = 0.0, .speed = 0.01}
+    {                                                                                              \
+        .method = "stress", .stress = 0.0, .plate_speed = 0.1, .tolerance = 0.05, .unload = 0,     \
+        .start = 0.0, .distance = 0.0, .speed = 0.01                                               \
+    }
 /* Non-zero when the options compact at all. */
 int pack_compaction_active(const pack_compaction *c);
 
 typedef struct pack_pour_options {
-    dem_material material;      /* particles and walls (density: the PSD's); the walls get
-                                   the same material without cohesion */
-    double container_diameter;  /* m, vertical cylinder on a floor at z = 0 */
-    double insertion_fraction;  /* solid fraction of an inserted cloud (cloud, tube) (0.3) */
-    double settle_speed;        /* settled when v_eq = sqrt(2 KE / M) < this, m/s (1e-3) */
-    double settle_tmin;         /* s, not before (0.3) */
-    double settle_exclude;      /* v_eq leaves out the most energetic grains holding at most this
-                                   fraction of the mass (0.001; 0: every grain) */
-    uint64_t settle_every;      /* steps between checks (1000) */
-    double max_time;            /* s of simulated time allowed per phase (30) */
+    dem_material material;     /* particles and walls (density: the PSD's); the walls get
+                                  the same material without cohesion */
+    double container_diameter; /* m, vertical cylinder on a floor at z = 0 */
+    double insertion_fraction; /* solid fraction of an inserted cloud (cloud, tube) (0.3) */
+    double settle_speed;       /* settled when v_eq = sqrt(2 KE / M) < this, m/s (1e-3) */
+    double settle_tmin;        /* s, not before (0.3) */
+    double settle_exclude;     /* v_eq leaves out the most energetic grains holding at most this
+                                  fraction of the mass (0.001; 0: every grain) */
+    uint64_t settle_every;     /* steps between checks (1000) */
+    double max_time;           /* s of simulated time allowed per phase (30) */
     pack_deposition deposition;
     pack_compaction compaction;
-    double dt_fraction;         /* dt / Rayleigh time of the smallest particle (0.2) */
-    double overlap_limit;       /* the engine stops when an overlap exceeds this fraction of the
-                                   smaller radius (0.4): soft materials need stiffer E or more */
-    int layers;                 /* horizontal layers for the porosity COV (4) */
-    double annp_gap;            /* m: neighbours of the ANNP have a surface gap below this
-                                   (0.002, the neighbour skin of the thesis's LIGGGHTS runs) */
+    double dt_fraction;   /* dt / Rayleigh time of the smallest particle (0.2) */
+    double overlap_limit; /* the engine stops when an overlap exceeds this fraction of the
+                             smaller radius (0.4): soft materials need stiffer E or more */
+    int layers;           /* horizontal layers for the porosity COV (4) */
+    double annp_gap;      /* m: neighbours of the ANNP have a surface gap below this
+                             (0.002, the neighbour skin of the thesis's LIGGGHTS runs) */
     uint64_t seed, stream;
     int threads;
     pack_monitor monitor;
-    double dt;                  /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
-                                   refused above the engine's safe limit */
-    int no_rotation;            /* the engine's no_rotation: spheres only translate */
-    double skin_steps;          /* the engine's adaptive neighbour skin (dem_options.skin_steps;
-                                   0: one skin for all); speed only, never the physics */
-    const char *contact_law;    /* the engine's contact law (dem_options), NULL = hertz */
-    pack_cursor *cursor;        /* internal: the running protocol's state (NULL outside one) */
+    double dt;               /* s: a fixed time step instead of dt_fraction (0: use dt_fraction);
+                                refused above the engine's safe limit */
+    int no_rotation;         /* the engine's no_rotation: spheres only translate */
+    double skin_steps;       /* the engine's adaptive neighbour skin (dem_options.skin_steps;
+                                0: one skin for all); speed only, never the physics */
+    const char *contact_law; /* the engine's contact law (dem_options), NULL = hertz */
+    pack_cursor *cursor;     /* internal: the running protocol's state (NULL outside one) */
 } pack_pour_options;
 #define PACK_POUR_OPTIONS_INIT                                                                     \
-    {.material = DEM_MATERIAL_INIT, .container_diameter = 0.1, .insertion_fraction = 0.3,         \
-     .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_exclude = 0.0, .settle_every = 1000, .max_time = 30.0,            \
-     .deposition = PACK_DEPOSITION_INIT, .compaction = PACK_COMPACTION_INIT, .dt_fraction = 0.2,  \
-     .overlap_limit = 0.4, .layers = 4, .annp_gap = 0.002, .seed = 1, .stream = 0, .threads = 0,  \
-     .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0, .skin_steps = 0.0,               \
-     .cursor = NULL}
+    {                                                                                              \
+        .material = DEM_MATERIAL_INIT, .container_diameter = 0.1, .insertion_fraction = 0.3,       \
+        .settle_speed = 1e-3, .settle_tmin = 0.3, .settle_exclude = 0.0, .settle_every = 1000,     \
+        .max_time = 30.0, .deposition = PACK_DEPOSITION_INIT, .compaction = PACK_COMPACTION_INIT,  \
+        .dt_fraction = 0.2, .overlap_limit = 0.4, .layers = 4, .annp_gap = 0.002, .seed = 1,       \
+        .stream = 0, .threads = 0, .monitor = PACK_MONITOR_INIT, .dt = 0.0, .no_rotation = 0,      \
+        .skin_steps = 0.0, .cursor = NULL                                                          \
+    }
 
 /* What the deposition did (pack_pour_result.deposit). */
 typedef struct pack_deposit_stats {
-    double impact_speed_max;    /* m/s: the fastest grain seen while grains were placed and
-                                   fell (sampled every 20 steps for stream and pluviation,
-                                   every settle_every steps otherwise) */
-    double speed_bound;         /* pluviation: sqrt(v0^2 + 2 g (drop + slab + D_max)), m/s */
-    double placing_time;        /* s of simulated time until the last grain was placed */
-    size_t batches;             /* insertion batches (stream, pluviation) or layers */
-    double mass_lag_max;        /* stream, pluviation: the largest |inserted - rate t|, kg */
-    double grain_mass_max;      /* kg, the heaviest grain */
-    double mass_total;          /* kg placed */
-    size_t outside_tube;        /* tube: grains outside the tube before the lift (0) */
-    double tube_lift;           /* tube: m the tube was lifted */
+    double impact_speed_max; /* m/s: the fastest grain seen while grains were placed and
+                                fell (sampled every 20 steps for stream and pluviation,
+                                every settle_every steps otherwise) */
+    double speed_bound;      /* pluviation: sqrt(v0^2 + 2 g (drop + slab + D_max)), m/s */
+    double placing_time;     /* s of simulated time until the last grain was placed */
+    size_t batches;          /* insertion batches (stream, pluviation) or layers */
+    double mass_lag_max;     /* stream, pluviation: the largest |inserted - rate t|, kg */
+    double grain_mass_max;   /* kg, the heaviest grain */
+    double mass_total;       /* kg placed */
+    size_t outside_tube;     /* tube: grains outside the tube before the lift (0) */
+    double tube_lift;        /* tube: m the tube was lifted */
 } pack_deposit_stats;
 
 #define PACK_MAX_LAYERS 32
 
 typedef struct pack_pour_result {
     size_t n;
-    size_t count[PSD_MAX_FRACTIONS];      /* particles per fraction */
+    size_t count[PSD_MAX_FRACTIONS]; /* particles per fraction */
     double mass_kg;
-    double bed_height_poured;             /* m, after settling */
+    double bed_height_poured; /* m, after settling */
     double porosity_poured;
-    double bed_height;                    /* m, after compaction (= poured without) */
-    double porosity;                      /* 1 - V_s / (pi R^2 H) */
+    double bed_height; /* m, after compaction (= poured without) */
+    double porosity;   /* 1 - V_s / (pi R^2 H) */
     int layers;
     double layer_porosity[PACK_MAX_LAYERS];
-    double layer_porosity_cov;            /* %, sample sd / mean */
-    double annp;                          /* mean neighbours per particle */
+    double layer_porosity_cov; /* %, sample sd / mean */
+    double annp;               /* mean neighbours per particle */
     double annp_fraction[PSD_MAX_FRACTIONS];
-    double coordination;                  /* mean contacts per particle */
+    double coordination; /* mean contacts per particle */
     double coordination_fraction[PSD_MAX_FRACTIONS];
-    double plate_stress;                  /* Pa at the end of compaction (0 without) */
-    double plate_travel;                  /* m the plate moved down from where it started */
-    double overlap_max;                   /* the largest contact overlap seen, as a fraction of
-                                             the smaller radius (the engine's guard stops a
-                                             run above dem overlap_limit) */
-    double stress_ratio_selfweight;       /* plate stress / (rho_b g H) of the poured bed at its
-                                             base (0 without compaction) */
+    double plate_stress;            /* Pa at the end of compaction (0 without) */
+    double plate_travel;            /* m the plate moved down from where it started */
+    double overlap_max;             /* the largest contact overlap seen, as a fraction of
+                                       the smaller radius (the engine's guard stops a
+                                       run above dem overlap_limit) */
+    double stress_ratio_selfweight; /* plate stress / (rho_b g H) of the poured bed at its
+                                       base (0 without compaction) */
     pack_deposit_stats deposit;
-    char state_hash[65];                  /* SHA-256 of the final state (dem_world_state_hash):
-                                             equal runs have equal hashes */
-    double bed_height_loaded;             /* m, under the plate before unloading (0 without) */
+    char state_hash[65];      /* SHA-256 of the final state (dem_world_state_hash):
+                                 equal runs have equal hashes */
+    double bed_height_loaded; /* m, under the plate before unloading (0 without) */
     double porosity_loaded;
     uint64_t steps;
-    double sim_time;                      /* s */
-    double dt, t_rayleigh;                /* s */
-    double particle_steps;                /* sum over phases of n x steps */
-    pack_spheres final;                   /* positions at the end (m) */
+    double sim_time;       /* s */
+    double dt, t_rayleigh; /* s */
+    double particle_steps; /* sum over phases of n x steps */
+    pack_spheres final;    /* positions at the end (m) */
 } pack_pour_result;
 
 void pack_pour_result_free(pack_pour_result *r);
@@ -389,14 +404,14 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
 /* The sequential fill test (thesis 3.2, 4.3): for k = 1..steps, a pour of
  * F1..Fk with each fraction's mass in the full sample, compacted alike. */
 typedef struct pack_sft_step {
-    size_t k;                 /* F1..Fk */
+    size_t k; /* F1..Fk */
     double mass_kg;
     size_t n;
-    double height;            /* m */
-    double relative_height;   /* h_k / h_max */
+    double height;          /* m */
+    double relative_height; /* h_k / h_max */
     double porosity;
     double annp;
-    double annp_coarse;       /* ANNP of the F1 grains */
+    double annp_coarse; /* ANNP of the F1 grains */
     double coordination;
     double layer_porosity_cov;
     uint64_t steps;
@@ -406,11 +421,11 @@ typedef struct pack_sft_step {
 typedef struct pack_sft_result {
     size_t nsteps;
     pack_sft_step step[PSD_MAX_FRACTIONS];
-    size_t separation_plateau;  /* skeleton F1..Fk by the height plateau (0: none) */
-    int plateau_determined;     /* a later step confirms it (pack_sft_plateau_determined) */
-    size_t separation_annp;     /* skeleton F1..Fk by the largest rise of the ANNP (0: none) */
+    size_t separation_plateau;     /* skeleton F1..Fk by the height plateau (0: none) */
+    int plateau_determined;        /* a later step confirms it (pack_sft_plateau_determined) */
+    size_t separation_annp;        /* skeleton F1..Fk by the largest rise of the ANNP (0: none) */
     size_t separation_annp_coarse; /* the same on the ANNP of the F1 grains */
-    size_t separation_annp6;    /* the "ANNP > 6" reading (0: none) */
+    size_t separation_annp6;       /* the "ANNP > 6" reading (0: none) */
     double plateau_tol;
 } pack_sft_result;
 
@@ -424,34 +439,36 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
 
 typedef struct pack_mfba_options {
     dem_material material;
-    double box_side;            /* m, periodic cube */
-    double insertion_fraction;  /* solid fraction of the random sequential addition (0.35) */
-    double target_fraction;     /* the solid fraction the particle count is made for (0.65) */
-    double target_pressure;     /* Pa, grow until the mean stress is this */
-    double pressure_tolerance;  /* growth ends when |P - P_t| <= tol P_t (0.05) */
-    uint64_t grow_every;        /* steps between growth cycles (1000, as appendix B.2) */
-    int max_grows;              /* failsafe (2000) */
-    double settle_speed;        /* relaxation ends when v_eq < this, m/s (1e-3) */
-    double relax_time;          /* s of relaxation at most (5) */
+    double box_side;           /* m, periodic cube */
+    double insertion_fraction; /* solid fraction of the random sequential addition (0.35) */
+    double target_fraction;    /* the solid fraction the particle count is made for (0.65) */
+    double target_pressure;    /* Pa, grow until the mean stress is this */
+    double pressure_tolerance; /* growth ends when |P - P_t| <= tol P_t (0.05) */
+    uint64_t grow_every;       /* steps between growth cycles (1000, as appendix B.2) */
+    int max_grows;             /* failsafe (2000) */
+    double settle_speed;       /* relaxation ends when v_eq < this, m/s (1e-3) */
+    double relax_time;         /* s of relaxation at most (5) */
     double dt_fraction;
     uint64_t seed, stream;
     int threads;
     pack_monitor monitor;
 } pack_mfba_options;
 #define PACK_MFBA_OPTIONS_INIT                                                                     \
-    {.material = DEM_MATERIAL_INIT, .box_side = 0.08, .insertion_fraction = 0.35,                 \
-     .target_fraction = 0.65, .target_pressure = 1000.0, .pressure_tolerance = 0.05,              \
-     .grow_every = 1000, .max_grows = 2000, .settle_speed = 1e-3, .relax_time = 5.0,              \
-     .dt_fraction = 0.2, .seed = 1, .stream = 0, .threads = 0, .monitor = PACK_MONITOR_INIT}
+    {                                                                                              \
+        .material = DEM_MATERIAL_INIT, .box_side = 0.08, .insertion_fraction = 0.35,               \
+        .target_fraction = 0.65, .target_pressure = 1000.0, .pressure_tolerance = 0.05,            \
+        .grow_every = 1000, .max_grows = 2000, .settle_speed = 1e-3, .relax_time = 5.0,            \
+        .dt_fraction = 0.2, .seed = 1, .stream = 0, .threads = 0, .monitor = PACK_MONITOR_INIT     \
+    }
 
 typedef struct pack_mfba_result {
     size_t n;
     size_t count[PSD_MAX_FRACTIONS];
     int grows;
-    double pressure;            /* Pa after relaxation */
-    double pressure_grown;      /* Pa when growth stopped */
-    double radius_factor;       /* final radii / the PSD's radii */
-    pack_porosity porosity;     /* apparent and overlap-corrected */
+    double pressure;        /* Pa after relaxation */
+    double pressure_grown;  /* Pa when growth stopped */
+    double radius_factor;   /* final radii / the PSD's radii */
+    pack_porosity porosity; /* apparent and overlap-corrected */
     double coordination;
     double annp;
     uint64_t steps;
@@ -460,8 +477,7 @@ typedef struct pack_mfba_result {
 } pack_mfba_result;
 
 void pack_mfba_result_free(pack_mfba_result *r);
-int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res,
-              core_error *err);
+int pack_mfba(const psd *p, const pack_mfba_options *opt, pack_mfba_result *res, core_error *err);
 
 /* ---- layered sample preparations (the suffusion tests, thesis 6.4, Table 6.3) ---- */
 
@@ -496,19 +512,21 @@ int pack_prep_from_name(const char *name, pack_prep_kind *kind);
 const char *pack_prep_name(pack_prep_kind kind);
 
 typedef struct pack_layered_options {
-    pack_pour_options pour;     /* container, material, engine, compaction after each layer,
-                                   seed; pour.layers is not used */
+    pack_pour_options pour; /* container, material, engine, compaction after each layer,
+                               seed; pour.layers is not used */
     pack_prep_kind preparation;
-    int layers;                 /* the sample's layers n, 1..PACK_MAX_LAYERS (Table 6.4: 4) */
-    int sublayers;              /* pours per layer for SUBLAYERS (2) */
-    int descending_whole;       /* DESCENDING: the whole sample as one sequence (ST-D2) */
+    int layers;           /* the sample's layers n, 1..PACK_MAX_LAYERS (Table 6.4: 4) */
+    int sublayers;        /* pours per layer for SUBLAYERS (2) */
+    int descending_whole; /* DESCENDING: the whole sample as one sequence (ST-D2) */
 } pack_layered_options;
 #define PACK_LAYERED_OPTIONS_INIT                                                                  \
-    {.pour = PACK_POUR_OPTIONS_INIT, .preparation = PACK_PREP_LAYERS, .layers = 4,                \
-     .sublayers = 2, .descending_whole = 0}
+    {                                                                                              \
+        .pour = PACK_POUR_OPTIONS_INIT, .preparation = PACK_PREP_LAYERS, .layers = 4,              \
+        .sublayers = 2, .descending_whole = 0                                                      \
+    }
 
 typedef struct pack_layered_layer {
-    size_t n;            /* particles of this layer */
+    size_t n; /* particles of this layer */
     double mass_kg;
     double z_top;        /* m, in the final sample: the bed height of layers 1..k
                             (mean over D_max cells of the highest z + r); for a sample
@@ -519,13 +537,13 @@ typedef struct pack_layered_layer {
 } pack_layered_layer;
 
 typedef struct pack_layered_result {
-    pack_pour_result pour;   /* the final sample as pack_pour reports one; pour.layers and
-                                layer_porosity are the n equal slabs of H / n */
+    pack_pour_result pour; /* the final sample as pack_pour reports one; pour.layers and
+                              layer_porosity are the n equal slabs of H / n */
     int layers;
     pack_layered_layer layer[PACK_MAX_LAYERS];
-    int *layer_of;           /* per sphere of pour.final: its layer 0..n-1 (core_free'd by
-                                pack_layered_result_free) */
-    size_t placements;       /* pours made */
+    int *layer_of;     /* per sphere of pour.final: its layer 0..n-1 (core_free'd by
+                          pack_layered_result_free) */
+    size_t placements; /* pours made */
     size_t compactions;
 } pack_layered_result;
 

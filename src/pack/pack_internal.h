@@ -29,8 +29,7 @@ int pack_spheres_of_world(const dem_world *w, pack_spheres *s, core_error *err);
 int pack_world_open(const pack_pour_options *o, double density, dem_world **w, int *mid,
                     core_error *err);
 /* The time step: the engine's default, or o->dt when set. */
-int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *ti,
-                  core_error *err);
+int pack_world_dt(dem_world *w, const pack_pour_options *o, dem_timestep_info *ti, core_error *err);
 /* The step of a sample whose smallest grain has radius rmin (material
  * mid), set before its grains are placed: the engine's default for it, or
  * o->dt when set (refused above the safe limit); then the monitor's
@@ -49,13 +48,13 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
 
 /* A resumable function's state on the cursor's stack. */
 typedef struct pack_frame {
-    int kind;          /* PACK_FRAME_* of its owner */
-    int phase;         /* how far it got; 0: it has just begun */
-    double t0;         /* simulated time its current phase began */
+    int kind;  /* PACK_FRAME_* of its owner */
+    int phase; /* how far it got; 0: it has just begun */
+    double t0; /* simulated time its current phase began */
     double d[6];
     int64_t i[6];
-    uint64_t u[6];     /* counters; u[0] often a running step count */
-    size_t nbytes;     /* variable data */
+    uint64_t u[6]; /* counters; u[0] often a running step count */
+    size_t nbytes; /* variable data */
     unsigned char *bytes;
 } pack_frame;
 
@@ -81,9 +80,9 @@ enum { POUR_DEPOSIT = 1, POUR_DEPOSITED, POUR_COMPACTED, POUR_UNLOADED };
 
 struct pack_cursor {
     pack_frame fr[PACK_MAX_FRAMES];
-    int depth;          /* frames in use */
-    int restored;       /* frames that came from a checkpoint and are not yet entered */
-    dem_world *world;   /* the checkpoint's world, until the pour takes it */
+    int depth;        /* frames in use */
+    int restored;     /* frames that came from a checkpoint and are not yet entered */
+    dem_world *world; /* the checkpoint's world, until the pour takes it */
     /* For pack_report only (never saved in a checkpoint, never read by a
      * protocol): set by pack_sft and pack_pour as they begin. */
     size_t sft_steps;                     /* 0 outside an SFT */
@@ -147,22 +146,22 @@ int pack_hint(core_error *err, int rc, const char *fmt, ...) __attribute__((form
 typedef struct pack_deposit_ctx {
     dem_world *w;
     const pack_pour_options *o;
-    const pack_deposition *d;   /* o->deposition, or a layer's own copy */
-    int mid;                    /* material of the grains */
-    size_t n;                   /* the grains: radii (m) and fractions */
+    const pack_deposition *d; /* o->deposition, or a layer's own copy */
+    int mid;                  /* material of the grains */
+    size_t n;                 /* the grains: radii (m) and fractions */
     const double *r;
     const int *frac;
-    uint64_t stream;            /* RNG sub-stream of this deposition */
-    double dmax;                /* m, D_max of the sample (cells of the bed height) */
-    double rmax;                /* m, the largest radius in the whole sample */
-    double density;             /* kg/m^3 */
-    uint64_t *steps;            /* increased by the steps taken */
+    uint64_t stream; /* RNG sub-stream of this deposition */
+    double dmax;     /* m, D_max of the sample (cells of the bed height) */
+    double rmax;     /* m, the largest radius in the whole sample */
+    double density;  /* kg/m^3 */
+    uint64_t *steps; /* increased by the steps taken */
     pack_deposit_stats *stats;
 } pack_deposit_ctx;
 
 typedef struct pack_deposit_method {
     const char *name;
-    const char *summary;        /* one line, for the docs and messages */
+    const char *summary; /* one line, for the docs and messages */
     int (*run)(pack_deposit_ctx *c, core_error *err);
 } pack_deposit_method;
 
@@ -173,8 +172,7 @@ int pack_deposit_run(pack_deposit_ctx *c, core_error *err);
 /* Helpers of the methods (deposit.c). */
 /* The grains' indices in a random order (stream of c): a stream or a rain of
  * the mixture, as LIGGGHTS pour/dev draws from its distribution template. */
-int pack_deposit_shuffled(const pack_deposit_ctx *c, uint64_t sub, size_t **order,
-                          core_error *err);
+int pack_deposit_shuffled(const pack_deposit_ctx *c, uint64_t sub, size_t **order, core_error *err);
 /* Insert grains idx[0..m) (idx NULL: 0..m) in the region (the engine's
  * random placement without overlap, largest first), every one moving down
  * at v0 m/s; *mass is increased by the mass placed.  placed NULL: all or
@@ -189,9 +187,9 @@ int pack_deposit_batch(pack_deposit_ctx *c, const dem_insert_spec *region, const
  * stats->mass_lag_max records the largest lag). */
 typedef struct pack_rain {
     dem_insert_spec region;
-    double rate;             /* kg/s */
-    double interval;         /* s between batches */
-    double velocity;         /* start speed downwards, m/s */
+    double rate;     /* kg/s */
+    double interval; /* s between batches */
+    double velocity; /* start speed downwards, m/s */
     int above_surface;
     double above_surface_by; /* m */
     uint64_t sub;            /* sub-stream of the grain order */
@@ -234,7 +232,7 @@ int pack_unload(dem_world *w, const pack_pour_options *o, int plate_id, uint64_t
 
 /* The end of a pour: sim_time, bed height, porosity, layer porosities and
  * their COV, the final spheres, ANNP and coordination into res. */
-int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
-                      pack_pour_result *res, core_error *err);
+int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o, pack_pour_result *res,
+                      core_error *err);
 
 #endif

@@ -2,13 +2,12 @@
  * porosity.c - apparent and overlap-corrected porosity of a sphere packing.
  *
  * The overlap volume is the sum over overlapping pairs of the lens volume
- * (two spherical caps).  Pairs (pack_pairs, also used for neighbour counts) are found with a multilevel grid: each sphere
- * sits in the level of its size (level L holds radii in (r_max/2^(L+1),
- * r_max/2^L], cells of edge >= 2 r_max/2^L), and each sphere searches its
- * own and every coarser level over the cells within reach, so the cost per
- * sphere does not grow with the size ratio (Ogarko & Luding 2012).  Cells
- * are found by binary search in the spheres sorted by cell key, so fine
- * levels need no dense cell array.
+ * (two spherical caps).  Pairs (pack_pairs, also used for neighbour counts) are found with a
+ * multilevel grid: each sphere sits in the level of its size (level L holds radii in
+ * (r_max/2^(L+1), r_max/2^L], cells of edge >= 2 r_max/2^L), and each sphere searches its own and
+ * every coarser level over the cells within reach, so the cost per sphere does not grow with the
+ * size ratio (Ogarko & Luding 2012).  Cells are found by binary search in the spheres sorted by
+ * cell key, so fine levels need no dense cell array.
  */
 #include "pack.h"
 
@@ -32,10 +31,10 @@ double pack_lens_volume(double r1, double r2, double d)
 #define MAX_LEVELS 24
 
 typedef struct level {
-    double rmax;          /* largest radius in the level */
-    double cell[3];       /* cell edge per axis */
-    long ncell[3];        /* cells per axis on periodic axes */
-    size_t *idx;          /* sphere indices sorted by key */
+    double rmax;    /* largest radius in the level */
+    double cell[3]; /* cell edge per axis */
+    long ncell[3];  /* cells per axis on periodic axes */
+    size_t *idx;    /* sphere indices sorted by key */
     uint64_t *key;
     size_t n;
 } level;
@@ -203,7 +202,8 @@ int pack_pairs(const pack_spheres *s, double gap, pack_pair_fn fn, void *ctx, co
                             if (s->periodic[a])
                                 c[a] = wrap(c[a], L->ncell[a]);
                         uint64_t k = cell_key(c[0], c[1], c[2]);
-                        for (size_t p = lower_bound(L, k); p < L->n && L->key[L->idx[p]] == k; p++) {
+                        for (size_t p = lower_bound(L, k); p < L->n && L->key[L->idx[p]] == k;
+                             p++) {
                             size_t j = L->idx[p];
                             if (l == li && j <= i)
                                 continue; /* same level: each pair once */
@@ -248,8 +248,8 @@ int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error 
     double vs = 0;
     for (size_t i = 0; i < s->n; i++) {
         if (!(s->r[i] > 0) || !isfinite(s->x[i] + s->y[i] + s->z[i]))
-            return core_error_set(err, CORE_EINVAL, "sphere %zu has radius %g or a bad position",
-                                  i, s->r[i]);
+            return core_error_set(err, CORE_EINVAL, "sphere %zu has radius %g or a bad position", i,
+                                  s->r[i]);
         vs += 4.0 / 3.0 * M_PI * s->r[i] * s->r[i] * s->r[i];
     }
     overlap_acc acc = {s, 0.0, 0};

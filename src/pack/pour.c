@@ -415,8 +415,8 @@ int pack_world_dt_for(dem_world *w, const pack_pour_options *o, double rmin, int
     return pack_watch(w, &o->monitor, err);
 }
 
-int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o,
-                      pack_pour_result *res, core_error *err)
+int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o, pack_pour_result *res,
+                      core_error *err)
 {
     const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
     double dmax = 1e-3 * psd_dmax(p);
@@ -487,7 +487,8 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
     if (n == 0) {
         rc = core_error_set(err, CORE_EINVAL,
                             "%g kg of this PSD makes no particle: the mass is below one particle "
-                            "of F1", total_mass_kg);
+                            "of F1",
+                            total_mass_kg);
         goto out;
     }
     double rmax = 0, rmin = INFINITY;
@@ -532,10 +533,18 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
 
     /* Deposition: the grains placed by the method and settled. */
     if (f->phase == POUR_DEPOSIT) {
-        pack_deposit_ctx dc = {.w = w, .o = &o, .d = &o.deposition, .mid = mid, .n = n,
-                               .r = radii, .frac = frac,
-                               .stream = core_rng_substream(o.stream, 1000), .dmax = dmax,
-                               .rmax = rmax, .density = p->density, .steps = steps,
+        pack_deposit_ctx dc = {.w = w,
+                               .o = &o,
+                               .d = &o.deposition,
+                               .mid = mid,
+                               .n = n,
+                               .r = radii,
+                               .frac = frac,
+                               .stream = core_rng_substream(o.stream, 1000),
+                               .dmax = dmax,
+                               .rmax = rmax,
+                               .density = p->density,
+                               .steps = steps,
                                .stats = stats};
         if ((rc = pack_deposit_run(&dc, err)))
             goto out;

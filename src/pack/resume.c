@@ -132,8 +132,8 @@ static void put(wb *b, const void *src, size_t n)
 }
 
 static const char *const kFrameNames[] = {
-    "", "SFT", "pour", "settling", "cloud", "rain", "tube", "layers", "compaction",
-    "plate held", "plate driven", "unloading", "stepping", "deposition"};
+    "",       "SFT",        "pour",       "settling",     "cloud",     "rain",     "tube",
+    "layers", "compaction", "plate held", "plate driven", "unloading", "stepping", "deposition"};
 
 /* A pour's own fraction in [0, 1] from its frame's phase and the frames
  * under it: without compaction the deposition is 0.9 of it (grains placed
@@ -174,7 +174,7 @@ void pack_note_settle(pack_cursor *c, int begin, double veq, double target)
         return;
     if (veq > c->settle_vmax)
         c->settle_vmax = veq;
-    double p = veq <= target ? 1.0
+    double p = veq <= target             ? 1.0
                : c->settle_vmax > target ? log(c->settle_vmax / veq) / log(c->settle_vmax / target)
                                          : 1.0;
     if (p > c->settle_progress)
@@ -223,8 +223,7 @@ void pack_report(pack_cursor *c, const pack_monitor *m, const dem_world *w)
                 pr.particle_steps += r->step[j].particle_steps;
         }
         f = before + c->sft_weight[pr.sft_step - 1] * f;
-        at = (size_t)snprintf(phase, sizeof phase, "step %zu of %zu: ", pr.sft_step,
-                              pr.sft_steps);
+        at = (size_t)snprintf(phase, sizeof phase, "step %zu of %zu: ", pr.sft_step, pr.sft_steps);
     }
     const char *what = pour->phase >= POUR_UNLOADED    ? "done"
                        : pour->phase == POUR_COMPACTED ? "unload"

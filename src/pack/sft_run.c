@@ -120,8 +120,7 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
     for (size_t k = 0; k < res->nsteps; k++)
         res->step[k].relative_height = hmax > 0 ? h[k] / hmax : 0.0;
     res->separation_plateau = pack_sft_separation_plateau(h, res->nsteps, plateau_tol);
-    res->plateau_determined =
-        pack_sft_plateau_determined(res->separation_plateau, res->nsteps);
+    res->plateau_determined = pack_sft_plateau_determined(res->separation_plateau, res->nsteps);
     res->separation_annp = pack_sft_separation_annp(annp, res->nsteps);
     res->separation_annp_coarse = pack_sft_separation_annp(annp1, res->nsteps);
     res->separation_annp6 = pack_sft_separation_annp6(annp, res->nsteps);

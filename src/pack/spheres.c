@@ -23,8 +23,10 @@ int pack_spheres_reserve(pack_spheres *s, size_t n)
 {
     if (n <= s->cap)
         return CORE_OK;
-    if (grow_array((void **)&s->x, n, sizeof *s->x) || grow_array((void **)&s->y, n, sizeof *s->y) ||
-        grow_array((void **)&s->z, n, sizeof *s->z) || grow_array((void **)&s->r, n, sizeof *s->r) ||
+    if (grow_array((void **)&s->x, n, sizeof *s->x) ||
+        grow_array((void **)&s->y, n, sizeof *s->y) ||
+        grow_array((void **)&s->z, n, sizeof *s->z) ||
+        grow_array((void **)&s->r, n, sizeof *s->r) ||
         grow_array((void **)&s->fraction, n, sizeof *s->fraction))
         return CORE_ENOMEM;
     s->cap = n;

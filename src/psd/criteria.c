@@ -15,20 +15,28 @@
 const char *psd_verdict_name(psd_verdict v)
 {
     switch (v) {
-    case PSD_STABLE: return "stable";
-    case PSD_MARGINAL: return "marginal";
-    case PSD_UNSTABLE: return "unstable";
-    default: return "undefined";
+    case PSD_STABLE:
+        return "stable";
+    case PSD_MARGINAL:
+        return "marginal";
+    case PSD_UNSTABLE:
+        return "unstable";
+    default:
+        return "undefined";
     }
 }
 
 const char *psd_verdict_letter(psd_verdict v)
 {
     switch (v) {
-    case PSD_STABLE: return "S";
-    case PSD_MARGINAL: return "M";
-    case PSD_UNSTABLE: return "U";
-    default: return "-";
+    case PSD_STABLE:
+        return "S";
+    case PSD_MARGINAL:
+        return "M";
+    case PSD_UNSTABLE:
+        return "U";
+    default:
+        return "-";
     }
 }
 
@@ -41,8 +49,7 @@ double psd_filter_ratio(void)
     return 1.0 / (2.0 / sqrt(3.0) - 1.0);
 }
 
-int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
-                      core_error *err)
+int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r, core_error *err)
 {
     psd_pm_options o = PSD_PM_OPTIONS_INIT;
     if (opt)
@@ -77,11 +84,11 @@ int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
         sum_d += p->f[i].d_rep;
     for (size_t i = 0; i < p->n; i++) {
         r->three_d[i] = o.rows * p->f[i].d_rep;
-        r->ra[i] = r->three_d[i] * r->width;       /* R_A,i = 3 D_Fi W */
+        r->ra[i] = r->three_d[i] * r->width; /* R_A,i = 3 D_Fi W */
         r->sum_ra += r->ra[i];
         r->f_ra[i] = 100.0 * p->f[i].d_rep / sum_d; /* eq. 6.2 */
         r->pdf[i] = p->f[i].mass;
-        r->dra[i] = r->pdf[i] - r->f_ra[i];         /* Delta R_A = PDF - f(R_A) */
+        r->dra[i] = r->pdf[i] - r->f_ra[i]; /* Delta R_A = PDF - f(R_A) */
     }
     /* Positive areas: maximal runs of fractions with Delta R_A > 0. */
     for (size_t i = 0; i < p->n;) {

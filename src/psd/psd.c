@@ -79,8 +79,7 @@ size_t psd_check(const psd *p, double tol, psd_issue *issues, size_t max)
     return n;
 }
 
-int psd_from_curve(psd *p, const double *size_mm, const double *passing, size_t n,
-                   core_error *err)
+int psd_from_curve(psd *p, const double *size_mm, const double *passing, size_t n, core_error *err)
 {
     double s[PSD_MAX_FRACTIONS + 1], q[PSD_MAX_FRACTIONS + 1];
     if (n < 2)
@@ -265,9 +264,12 @@ void psd_expected_counts(const psd *p, double total_mass_kg, double *counts)
 const char *psd_cut_rule_name(psd_cut_rule r)
 {
     switch (r) {
-    case PSD_CUT_LUMP: return "lump";
-    case PSD_CUT_DROP: return "drop";
-    default: return "none";
+    case PSD_CUT_LUMP:
+        return "lump";
+    case PSD_CUT_DROP:
+        return "drop";
+    default:
+        return "none";
     }
 }
 

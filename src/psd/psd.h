@@ -25,13 +25,13 @@
 #define PSD_NAME 64
 
 typedef struct psd_fraction {
-    char name[16];   /* "F1", ... (or the name the soil file gives) */
-    double d_min;    /* mm */
-    double d_max;    /* mm; == d_min for a single diameter */
-    double d_rep;    /* mm, representative diameter D_Fi */
-    double mass;     /* % of the total mass */
-    int draw;        /* how diameters are drawn inside [d_min, d_max]: PSD_DRAW_RADIUS or
-                        PSD_DRAW_LOG_MASS */
+    char name[16]; /* "F1", ... (or the name the soil file gives) */
+    double d_min;  /* mm */
+    double d_max;  /* mm; == d_min for a single diameter */
+    double d_rep;  /* mm, representative diameter D_Fi */
+    double mass;   /* % of the total mass */
+    int draw;      /* how diameters are drawn inside [d_min, d_max]: PSD_DRAW_RADIUS or
+                      PSD_DRAW_LOG_MASS */
 } psd_fraction;
 
 /* How the sizes of a range fraction are drawn (pack_psd_particles):
@@ -42,20 +42,21 @@ enum { PSD_DRAW_RADIUS = 0, PSD_DRAW_LOG_MASS = 1 };
 
 typedef enum psd_cut_rule {
     PSD_CUT_NONE = 0,
-    PSD_CUT_LUMP,    /* mass below the cut becomes extra particles of the finest kept fraction (thesis 6.4.2) */
-    PSD_CUT_DROP     /* mass below the cut is left out; kept shares are renormalised to 100 % */
+    PSD_CUT_LUMP, /* mass below the cut becomes extra particles of the finest kept fraction
+                     (thesis 6.4.2) */
+    PSD_CUT_DROP  /* mass below the cut is left out; kept shares are renormalised to 100 % */
 } psd_cut_rule;
 
 typedef struct psd {
     char name[PSD_NAME];
-    double density;          /* kg/m^3 of the solid */
+    double density; /* kg/m^3 of the solid */
     size_t n;
     psd_fraction f[PSD_MAX_FRACTIONS];
     /* What truncation did to it (PSD_CUT_NONE when untouched). */
     psd_cut_rule cut_rule;
-    double cut_mm;           /* fractions with d_max < cut_mm were affected */
-    size_t cut_count;        /* how many fractions were removed */
-    double cut_mass;         /* % of the original mass moved (lump) or dropped */
+    double cut_mm;    /* fractions with d_max < cut_mm were affected */
+    size_t cut_count; /* how many fractions were removed */
+    double cut_mass;  /* % of the original mass moved (lump) or dropped */
 } psd;
 
 void psd_init(psd *p);
@@ -66,8 +67,8 @@ void psd_init(psd *p);
  * 100 within tol (in percentage points).  Each problem is reported with the
  * index of the fraction (-1: the whole PSD) and the field it concerns. */
 typedef struct psd_issue {
-    int fraction;        /* index, or -1 */
-    const char *field;   /* "mass", "d_min", "d_rep", ... */
+    int fraction;      /* index, or -1 */
+    const char *field; /* "mass", "d_min", "d_rep", ... */
     char msg[256];
 } psd_issue;
 /* Returns the number of issues (at most max are stored). */
@@ -79,8 +80,7 @@ size_t psd_check(const psd *p, double tol, psd_issue *issues, size_t max);
  * sieve it is retained on); intervals with zero mass are left out.  The curve
  * must be non-decreasing, reach 100 % at its largest size and 0 % at its
  * smallest (the pan).  Returns CORE_EINVAL with a message otherwise. */
-int psd_from_curve(psd *p, const double *size_mm, const double *passing, size_t n,
-                   core_error *err);
+int psd_from_curve(psd *p, const double *size_mm, const double *passing, size_t n, core_error *err);
 
 /* The gradation curve: up to 2n+2 points (d mm ascending, % passing). */
 size_t psd_curve(const psd *p, double *d, double *pass, size_t max);
@@ -120,17 +120,17 @@ typedef enum psd_verdict {
     PSD_STABLE = 0,
     PSD_MARGINAL = 1,
     PSD_UNSTABLE = 2,
-    PSD_UNDEFINED = 3   /* the criterion cannot be evaluated for this soil */
+    PSD_UNDEFINED = 3 /* the criterion cannot be evaluated for this soil */
 } psd_verdict;
 const char *psd_verdict_name(psd_verdict v);   /* "stable", ... */
 const char *psd_verdict_letter(psd_verdict v); /* "S", "M", "U", "-" (Table 1.1) */
 
 /* The packing-model criterion, thesis section 6.3 (Tables 6.1, 6.2, 6.5). */
 typedef struct psd_pm_options {
-    double rev_width_dmax;  /* W = rev_width_dmax * D_max (5) */
-    double rows;            /* R_A,i = rows * D_Fi * W (3) */
-    double filter_ratio;    /* coarse/fine ratio limit 1/(2/sqrt(3) - 1) = 6.464 (0: that) */
-    double separation_mm;   /* D_s when known (e.g. from an SFT), 0 = unknown */
+    double rev_width_dmax; /* W = rev_width_dmax * D_max (5) */
+    double rows;           /* R_A,i = rows * D_Fi * W (3) */
+    double filter_ratio;   /* coarse/fine ratio limit 1/(2/sqrt(3) - 1) = 6.464 (0: that) */
+    double separation_mm;  /* D_s when known (e.g. from an SFT), 0 = unknown */
     /* "The mass of the washout is more than 3 %. Therefore PSD1 is internally
      * Unstable" (section 6.3): a soil with suffusive fractions is unstable
      * when their mass exceeds washout_limit (%), marginal when it does not;
@@ -139,8 +139,10 @@ typedef struct psd_pm_options {
 } psd_pm_options;
 #define PSD_PM_WASHOUT_LIMIT 3.0
 #define PSD_PM_OPTIONS_INIT                                                                        \
-    {.rev_width_dmax = 5.0, .rows = 3.0, .filter_ratio = 0.0, .separation_mm = 0.0,               \
-     .washout_limit = PSD_PM_WASHOUT_LIMIT}
+    {                                                                                              \
+        .rev_width_dmax = 5.0, .rows = 3.0, .filter_ratio = 0.0, .separation_mm = 0.0,             \
+        .washout_limit = PSD_PM_WASHOUT_LIMIT                                                      \
+    }
 /* 1 / (2/sqrt(3) - 1): the largest sphere that passes the constriction of
  * three touching equal circles has diameter (2/sqrt(3) - 1) D. */
 double psd_filter_ratio(void);
@@ -149,15 +151,15 @@ double psd_filter_ratio(void);
 
 typedef struct psd_pm_result {
     size_t n;
-    double d_max;                       /* mm, D_max of the PSD */
-    double width;                       /* mm, W */
-    double three_d[PSD_MAX_FRACTIONS];  /* mm, rows * D_Fi */
-    double ra[PSD_MAX_FRACTIONS];       /* mm^2, reserved area */
-    double f_ra[PSD_MAX_FRACTIONS];     /* %, D_Fi / sum D_F */
-    double pdf[PSD_MAX_FRACTIONS];      /* %, mass share */
-    double dra[PSD_MAX_FRACTIONS];      /* %, PDF - f(R_A) */
-    double sum_ra;                      /* mm^2 */
-    size_t nareas;                      /* positive areas: runs of dra > 0 */
+    double d_max;                      /* mm, D_max of the PSD */
+    double width;                      /* mm, W */
+    double three_d[PSD_MAX_FRACTIONS]; /* mm, rows * D_Fi */
+    double ra[PSD_MAX_FRACTIONS];      /* mm^2, reserved area */
+    double f_ra[PSD_MAX_FRACTIONS];    /* %, D_Fi / sum D_F */
+    double pdf[PSD_MAX_FRACTIONS];     /* %, mass share */
+    double dra[PSD_MAX_FRACTIONS];     /* %, PDF - f(R_A) */
+    double sum_ra;                     /* mm^2 */
+    size_t nareas;                     /* positive areas: runs of dra > 0 */
     size_t area_first[PSD_PM_MAX_AREAS];
     size_t area_last[PSD_PM_MAX_AREAS];
     /* The filter check of area k+1: filter_area[k] is the area it is checked
@@ -168,26 +170,25 @@ typedef struct psd_pm_result {
     double ratio[PSD_PM_MAX_AREAS];
     int ratio_ok[PSD_PM_MAX_AREAS];
     double filter_ratio;
-    double washout_limit;               /* %, the threshold used (0 = none) */
+    double washout_limit; /* %, the threshold used (0 = none) */
     psd_verdict verdict;
-    int suffusive[PSD_MAX_FRACTIONS];   /* can be washed out */
-    int mobile[PSD_MAX_FRACTIONS];      /* can move, but is held */
-    double suffusive_mass;              /* % */
-    double separation_mm;               /* D_s used (0 = none given) */
+    int suffusive[PSD_MAX_FRACTIONS]; /* can be washed out */
+    int mobile[PSD_MAX_FRACTIONS];    /* can move, but is held */
+    double suffusive_mass;            /* % */
+    double separation_mm;             /* D_s used (0 = none given) */
 } psd_pm_result;
 
-int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
-                      core_error *err);
+int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r, core_error *err);
 
 /* Kenney & Lau (1985, 1986): H/F along the curve, H = P(4D) - P(D), F = P(D),
  * for F up to 20 % (C_U > 3, widely graded) or 30 % (C_U <= 3).  Stable when
  * min H/F >= 1.3 (the 1985 boundary), unstable below 1.0 (the 1986 boundary),
  * marginal between. */
 typedef struct psd_kl_result {
-    double f_max;     /* % */
-    double min_hf;    /* min H/F */
-    double at_f;      /* % passing where the minimum occurs */
-    double at_d;      /* mm */
+    double f_max;  /* % */
+    double min_hf; /* min H/F */
+    double at_f;   /* % passing where the minimum occurs */
+    double at_d;   /* mm */
     psd_verdict verdict;
 } psd_kl_result;
 int psd_kenney_lau(const psd *p, psd_kl_result *r);
@@ -196,8 +197,8 @@ int psd_kenney_lau(const psd *p, psd_kl_result *r);
  * over D85 of the fine part must not exceed 4. */
 typedef struct psd_kezdi_result {
     double max_ratio;
-    double at_d;      /* mm, split diameter of the maximum */
-    double at_p;      /* % passing at the split */
+    double at_d; /* mm, split diameter of the maximum */
+    double at_p; /* % passing at the split */
     psd_verdict verdict;
 } psd_kezdi_result;
 int psd_kezdi(const psd *p, psd_kezdi_result *r);
@@ -208,8 +209,8 @@ int psd_kezdi(const psd *p, psd_kezdi_result *r);
  * stable, 4..5 marginal, > 5 unstable. */
 typedef struct psd_sherard_result {
     double split_mm;
-    double passing;   /* % passing the split */
-    double ratio;     /* D15c / D85f */
+    double passing; /* % passing the split */
+    double ratio;   /* D15c / D85f */
     psd_verdict verdict;
 } psd_sherard_result;
 int psd_sherard(const psd *p, double split_mm, psd_sherard_result *r);
@@ -273,7 +274,10 @@ typedef struct psd_assess_options {
     int has_ch_exp;          /* ch holds a job's experimental_homogeneity */
     psd_ch_exp_input ch;
 } psd_assess_options;
-#define PSD_ASSESS_OPTIONS_INIT {.pm = PSD_PM_OPTIONS_INIT, .sherard_split_mm = 1.0, .has_ch_exp = 0}
+#define PSD_ASSESS_OPTIONS_INIT                                                                    \
+    {                                                                                              \
+        .pm = PSD_PM_OPTIONS_INIT, .sherard_split_mm = 1.0, .has_ch_exp = 0                        \
+    }
 
 typedef struct psd_assessment {
     psd_pm_options pm_opt; /* as used */

@@ -29,8 +29,9 @@ static int on_status(void *ctx, int ncol, const char *const *names, const io_val
     report *R = ctx;
     if (ncol < 4)
         return 0;
-    core_buf_printf(&R->html, "<tr><td class=\"%s\">%s</td><td>%lld</td><td>%.1f</td><td>%.1f"
-                              "</td></tr>\n",
+    core_buf_printf(&R->html,
+                    "<tr><td class=\"%s\">%s</td><td>%lld</td><td>%.1f</td><td>%.1f"
+                    "</td></tr>\n",
                     v[0].s ? v[0].s : "", v[0].s ? v[0].s : "", v[1].i,
                     v[2].type == IO_VAL_NULL ? 0.0 : v[2].d,
                     v[3].type == IO_VAL_NULL ? 0.0 : v[3].d);
@@ -101,8 +102,8 @@ int report_study(const report_options *opt, report_summary *sum, core_error *err
         goto out;
     const char *p[1] = {opt->study};
     one_value job = {0, NAN, ""};
-    if ((rc = io_store_query(R.st, "SELECT name FROM studies WHERE name = ?1", 1, p, rp_on_value, &job,
-                             err)))
+    if ((rc = io_store_query(R.st, "SELECT name FROM studies WHERE name = ?1", 1, p, rp_on_value,
+                             &job, err)))
         goto out;
     if (!job.found) {
         rc = core_error_set(err, CORE_EINVAL, "%s: no study '%s' in this database", opt->db_path,
@@ -122,10 +123,11 @@ int report_study(const report_options *opt, report_summary *sum, core_error *err
     core_buf_printf(&R.html, "</code>; made by suffsim %s.</p>\n", SUFFSIM_VERSION);
     core_buf_puts(&R.html, "<table><tr><th>status</th><th>runs</th><th>wall (s)</th>"
                            "<th>CPU (s)</th></tr>\n");
-    if ((rc = io_store_query(R.st,
-                             "SELECT status, runs, wall_s, cpu_s FROM study_status WHERE study = ?1 "
-                             "ORDER BY status",
-                             1, p, on_status, &R, err)))
+    if ((rc =
+             io_store_query(R.st,
+                            "SELECT status, runs, wall_s, cpu_s FROM study_status WHERE study = ?1 "
+                            "ORDER BY status",
+                            1, p, on_status, &R, err)))
         goto out;
     core_buf_puts(&R.html, "</table>\n");
     if (R.nvary) {

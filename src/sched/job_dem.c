@@ -278,8 +278,17 @@ static int mon_frame(void *ctx, const dem_world *w)
     double box[6];
     int periodic[3];
     dem_world_get_box(w, box, box + 3, periodic);
-    sched_frame f = {dem_world_get_time(w), p.n, p.n ? &p.x[0][0] : NULL, p.radius, p.group,
-                     p.n ? &p.v[0][0] : NULL, NULL, dem_world_get_step(w), p.id, box, periodic};
+    sched_frame f = {dem_world_get_time(w),
+                     p.n,
+                     p.n ? &p.x[0][0] : NULL,
+                     p.radius,
+                     p.group,
+                     p.n ? &p.v[0][0] : NULL,
+                     NULL,
+                     dem_world_get_step(w),
+                     p.id,
+                     box,
+                     periodic};
     return sched_sink_frame(s->sink, &f);
 }
 
@@ -415,10 +424,11 @@ int jd_frame(sched_sink *sink, const pack_spheres *s, double time, uint64_t step
      * pack_spheres_of_world (or the lattice) already holds */
     double box[6] = {s->box_lo[0], s->box_lo[1], s->box_lo[2],
                      s->box_hi[0], s->box_hi[1], s->box_hi[2]};
-    int has_box = s->box_hi[0] > s->box_lo[0] && s->box_hi[1] > s->box_lo[1] &&
-                  s->box_hi[2] > s->box_lo[2];
-    sched_frame f = {time, s->n, pos, s->r, s->fraction, NULL, NULL, step, NULL,
-                     has_box ? box : NULL, s->periodic};
+    int has_box =
+        s->box_hi[0] > s->box_lo[0] && s->box_hi[1] > s->box_lo[1] && s->box_hi[2] > s->box_lo[2];
+    sched_frame f = {time,       s->n, pos,  s->r, s->fraction,
+                     NULL,       NULL, step, NULL, has_box ? box : NULL,
+                     s->periodic};
     int rc = sched_sink_frame(sink, &f);
     core_free(pos);
     return rc;
@@ -631,7 +641,8 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
             sched_sink_cell(sink, tbl, row, "section", zc, NULL);
             sched_sink_cell(sink, tbl, row, "division", res.div[j].j, NULL);
             sched_sink_cell(sink, tbl, row, "side_px", res.div[j].side_px, NULL);
-            sched_sink_cell(sink, tbl, row, "solid_fraction", an_image_solid_fraction(&x.img), NULL);
+            sched_sink_cell(sink, tbl, row, "solid_fraction", an_image_solid_fraction(&x.img),
+                            NULL);
             if (res.div[j].defined)
                 sched_sink_cell(sink, tbl, row, "ch", res.div[j].ch, NULL);
             else

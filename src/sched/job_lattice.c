@@ -48,4 +48,5 @@ out:
 static const char *const kBlocks[] = {"measure", "output", "lattice", NULL};
 
 const sched_job_type sched_job_lattice = {
-    "lattice", "regular lattice of equal spheres, its porosity and section C_H", "lattice", run, kBlocks};
+    "lattice", "regular lattice of equal spheres, its porosity and section C_H", "lattice", run,
+    kBlocks};

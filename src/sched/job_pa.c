@@ -49,7 +49,8 @@ int sched_check_pa(const sched_run_ctx *ctx, core_errlist *errs)
 }
 
 /* the blocks this type reads, made by the plan when the job leaves them out */
-static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", NULL};
+static const char *const kBlocks[] = {"material", "dem",    "deposition", "compaction",
+                                      "measure",  "output", NULL};
 
-const sched_job_type sched_job_pa = {"pa", "pouring algorithm: pour and compact a PSD in a cylinder",
-                                     "pa", run, kBlocks};
+const sched_job_type sched_job_pa = {
+    "pa", "pouring algorithm: pour and compact a PSD in a cylinder", "pa", run, kBlocks};

@@ -37,8 +37,8 @@ static int on_step(void *c, const pack_sft_step *s, const pack_pour_result *pr)
     if (all || s->k == (size_t)io_num(io_path_get(x->ctx->params, "sft.steps"), (double)x->p->n)) {
         if ((rc = jd_frame(x->sink, &pr->final, pr->sim_time, pr->steps)))
             return rc;
-        if ((rc = jd_sections(x->ctx, &pr->final, x->p, x->cyl_r, pr->bed_height,
-                              all ? prefix : "", &x->ch_row, x->sink, x->err)))
+        if ((rc = jd_sections(x->ctx, &pr->final, x->p, x->cyl_r, pr->bed_height, all ? prefix : "",
+                              &x->ch_row, x->sink, x->err)))
             return rc;
     }
     return CORE_OK;
@@ -181,8 +181,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     }
     sched_sink_metric(sink, "separation.plateau_undetermined", !r.plateau_determined, "bool");
     sched_sink_metric(sink, "separation.annp", (double)r.separation_annp, "fraction");
-    sched_sink_metric(sink, "separation.annp_coarse", (double)r.separation_annp_coarse,
-                      "fraction");
+    sched_sink_metric(sink, "separation.annp_coarse", (double)r.separation_annp_coarse, "fraction");
     sched_sink_metric(sink, "separation.annp6", (double)r.separation_annp6, "fraction");
     /* The REV rule (eqs. 4.3, 4.4) for this sample, and whether the
      * skeleton formed: a plateau before the last step. */
@@ -191,8 +190,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     pack_rev_rule_eval(mass, ratio, &rule);
     sched_sink_metric(sink, "rev.mass_limit", rule.mass_limit_kg, "kg");
     sched_sink_metric(sink, "rev.rule_satisfied", rule.satisfied, "bool");
-    sched_sink_metric(sink, "rev.skeleton_formed",
-                      r.separation_plateau > 1 && r.plateau_determined, "bool");
+    sched_sink_metric(sink, "rev.skeleton_formed", r.separation_plateau > 1 && r.plateau_determined,
+                      "bool");
     sched_sink_metric(sink, "rev.diameter_ratio", ratio, "1");
     /* The suffusion criteria of the soil as given, when the job asks. */
     const io_node *cr = io_map_get(ctx->params, "criteria");
@@ -223,7 +222,9 @@ int sched_check_sft(const sched_run_ctx *ctx, core_errlist *errs)
 }
 
 /* the blocks this type reads, made by the plan when the job leaves them out */
-static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", "sft", NULL};
+static const char *const kBlocks[] = {"material", "dem",    "deposition", "compaction",
+                                      "measure",  "output", "sft",        NULL};
 
 const sched_job_type sched_job_sft = {
-    "sft", "sequential fill test: pours of F1, F1..2, ... and the separation point", "sft", run, kBlocks};
+    "sft", "sequential fill test: pours of F1, F1..2, ... and the separation point", "sft", run,
+    kBlocks};

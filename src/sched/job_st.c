@@ -91,7 +91,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     if (pack_prep_from_name(prep, &o.preparation))
         return core_error_set(err, CORE_EINVAL,
                               "st.preparation: unknown '%s' (at_once, layers, sublayers, "
-                              "descending)", prep);
+                              "descending)",
+                              prep);
     o.layers = (int)num(root, "st.layers", 4);
     o.sublayers = (int)num(root, "st.sublayers", 2);
     o.descending_whole =
@@ -160,7 +161,8 @@ out:
 }
 
 /* the blocks this type reads, made by the plan when the job leaves them out */
-static const char *const kBlocks[] = {"material", "dem", "deposition", "compaction", "measure", "output", NULL};
+static const char *const kBlocks[] = {"material", "dem",    "deposition", "compaction",
+                                      "measure",  "output", NULL};
 
 int sched_check_st(const sched_run_ctx *ctx, core_errlist *errs)
 {
@@ -169,5 +171,5 @@ int sched_check_st(const sched_run_ctx *ctx, core_errlist *errs)
 }
 
 const sched_job_type sched_job_st = {
-    "st", "suffusion-test validation case: a layered sample preparation and its layers' C_H",
-    "st", run, kBlocks};
+    "st", "suffusion-test validation case: a layered sample preparation and its layers' C_H", "st",
+    run, kBlocks};

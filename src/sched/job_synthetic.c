@@ -140,7 +140,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return rc;
     if (u_crash < io_num(io_map_get(p, "crash_rate"), 0)) {
         core_log(CORE_LOG_ERROR, "synthetic run %s crashes on purpose (crash_rate)", ctx->run_id);
-        signal(SIGSEGV, SIG_DFL);   /* a real crash even under a sanitizer's handler */
+        signal(SIGSEGV, SIG_DFL); /* a real crash even under a sanitizer's handler */
         raise(SIGSEGV);
     }
     if (u_invalid < io_num(io_map_get(p, "invalid_rate"), 0))
@@ -164,4 +164,5 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 }
 
 const sched_job_type sched_job_synthetic = {
-    "synthetic", "a cheap deterministic computation for testing the run engine", "synthetic", run, NULL};
+    "synthetic", "a cheap deterministic computation for testing the run engine", "synthetic", run,
+    NULL};

@@ -17,14 +17,8 @@ extern const sched_job_type sched_job_lattice;
 extern const sched_job_type sched_job_st;
 
 const sched_job_type *const sched_job_types[] = {
-    &sched_job_synthetic,
-    &sched_job_criteria,
-    &sched_job_pa,
-    &sched_job_sft,
-    &sched_job_mfba,
-    &sched_job_lattice,
-    &sched_job_st,
-    NULL,
+    &sched_job_synthetic, &sched_job_criteria, &sched_job_pa, &sched_job_sft,
+    &sched_job_mfba,      &sched_job_lattice,  &sched_job_st, NULL,
 };
 
 /* The input checks (sched_check_fn), by job type. */

@@ -478,12 +478,11 @@ static void point_label(const sweep *sw, size_t r, char *buf, size_t size)
     buf[0] = '\0';
     for (size_t k = 0; k < sw->n && at < size; k++) {
         const io_node *v = sw->values[k]->items[pick[k]];
-        const char *text = v->str                ? v->str
+        const char *text = v->str              ? v->str
                            : v->kind == IO_SEQ ? "[...]"
                            : v->kind == IO_MAP ? "{...}"
                                                : "null";
-        at += (size_t)snprintf(buf + at, size - at, "%s%s = %s", k ? ", " : "", sw->path[k],
-                               text);
+        at += (size_t)snprintf(buf + at, size - at, "%s%s = %s", k ? ", " : "", sw->path[k], text);
     }
 }
 

@@ -172,7 +172,6 @@ int sched_sink_resume(sched_sink *s, void **pack, size_t *plen, void **job, size
 /* Remove the run's checkpoint and its snapshots (a run that ended). */
 void sched_sink_checkpoint_clear(sched_sink *s);
 
-
 /* The fork server (forkserver.c): forks one worker per run on request. */
 typedef void (*sched_fs_child_fn)(void *ctx, size_t run, int event_fd); /* never returns */
 typedef void (*sched_fs_event_fn)(void *ctx, char kind, size_t run, const char *arg);
@@ -219,10 +218,10 @@ typedef enum jb_kind {
 #define JB_OPTIONAL 1u /* no schema default: absent keeps the struct's value */
 
 typedef struct jb_param {
-    const char *path;   /* job-file path, "dem.settle_speed" */
+    const char *path; /* job-file path, "dem.settle_speed" */
     jb_kind kind;
-    size_t offset;      /* offsetof in the options struct */
-    double scale;       /* job-file unit to SI (0 = 1) */
+    size_t offset; /* offsetof in the options struct */
+    double scale;  /* job-file unit to SI (0 = 1) */
     unsigned flags;
 } jb_param;
 

@@ -58,10 +58,10 @@ typedef struct slot {
     pid_t pid;  /* 0 until the fork server says it started */
     size_t run; /* plan index */
     double t0;
-    double fraction;  /* last progress reported (the largest), < 0 none */
-    double ps;        /* particle-steps done, < 0 not known */
-    double sim_time;  /* simulated time, < 0 not known */
-    char phase[168];  /* "" none */
+    double fraction; /* last progress reported (the largest), < 0 none */
+    double ps;       /* particle-steps done, < 0 not known */
+    double sim_time; /* simulated time, < 0 not known */
+    char phase[168]; /* "" none */
 } slot;
 
 typedef struct sched_state {
@@ -74,11 +74,11 @@ typedef struct sched_state {
     double t0;
     double last_report;
     /* the ETA's record of the runs finished in this session */
-    double fin_ps;        /* particle-steps of every finished run that reported them */
-    double fin_busy;      /* their wall time */
-    size_t nfin_ps;       /* how many */
-    double done_ps;       /* particle-steps of the done ones among them */
-    size_t ndone_ps;      /* how many */
+    double fin_ps;   /* particle-steps of every finished run that reported them */
+    double fin_busy; /* their wall time */
+    size_t nfin_ps;  /* how many */
+    double done_ps;  /* particle-steps of the done ones among them */
+    size_t ndone_ps; /* how many */
     int nslots;
     sched_run_progress runs[256];
     unsigned char *tried; /* per plan index: started before (may have left files) */
@@ -266,9 +266,9 @@ static void estimate(sched_state *s, sched_progress *p)
                               : -1.0;
     double rate = busy > 0 ? done / busy : 0.0; /* particle-steps per second per worker */
     if (!known || !(rate > 0) || !(mean >= 0)) {
-        p->eta_s = p->finished ? p->elapsed_s / (double)p->finished *
-                                     (double)(p->queued - p->finished)
-                               : -1.0;
+        p->eta_s = p->finished
+                       ? p->elapsed_s / (double)p->finished * (double)(p->queued - p->finished)
+                       : -1.0;
         return;
     }
     double left = 0.0, longest = 0.0;
@@ -321,8 +321,12 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
             p->long_fraction = slots[k].fraction;
         }
         /* insertion by elapsed time, longest first */
-        sched_run_progress r = {s->plan->runs[slots[k].run].id, el, slots[k].fraction,
-                                slots[k].phase, slots[k].sim_time, slots[k].ps};
+        sched_run_progress r = {s->plan->runs[slots[k].run].id,
+                                el,
+                                slots[k].fraction,
+                                slots[k].phase,
+                                slots[k].sim_time,
+                                slots[k].ps};
         size_t at = p->nruns++;
         while (at > 0 && s->runs[at - 1].elapsed_s < el) {
             s->runs[at] = s->runs[at - 1];

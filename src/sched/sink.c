@@ -87,8 +87,8 @@ static int dump_frame(sched_sink *s, const sched_frame *f)
     int rc = CORE_OK;
     if (!s->dump && (rc = io_dump_create(s->dump_path, &s->dump, &s->h5err)))
         return rc;
-    io_dump_frame_data d = {f->step, f->n, f->position, f->velocity, f->radius, f->fraction,
-                            f->id, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    io_dump_frame_data d = {f->step,     f->n,  f->position, f->velocity, f->radius,
+                            f->fraction, f->id, {0, 0, 0},   {0, 0, 0},   {0, 0, 0}};
     for (int a = 0; a < 3; a++) {
         d.periodic[a] = f->periodic && f->periodic[a];
         if (f->box) {

@@ -239,7 +239,7 @@ TEST(ch_equals_python_transcription_of_appendix_c3)
     an_image imgs[NIMG];
     core_error err;
     /* the last six: random sizes 20..150 and fills (a property sweep) */
-    int size[NIMG][2] = {{100, 100}, {131, 97}, {97, 131}, {64, 64}, {100, 100}, {100, 100},
+    int size[NIMG][2] = {{100, 100}, {131, 97}, {97, 131},  {64, 64}, {100, 100}, {100, 100},
                          {60, 60},   {60, 60},  {200, 200}, {73, 73}, {100, 100}};
     core_rng srng;
     core_rng_init(&srng, 55, 5);

@@ -168,7 +168,8 @@ static void brute_force_check(dem_world *w)
     CHECK_EQ_INT(w->npairs, expect);
 }
 
-static void random_spheres(dem_world *w, size_t n, double rmin, double rmax, double L, uint64_t seed)
+static void random_spheres(dem_world *w, size_t n, double rmin, double rmax, double L,
+                           uint64_t seed)
 {
     core_rng rng;
     core_error e;
@@ -406,7 +407,8 @@ TEST(without_rotation_an_oblique_impact_leaves_the_spin_zero)
         double x[3] = {0, 0, 0.0051}, v[3] = {1.0, 0, -0.5}, om[3] = {0, 3, 0};
         uint64_t id;
         CHECK(dem_world_add_particle(w, x, 0.005, 0, 0, &id, &e) == 0);
-        CHECK(dem_world_set_velocity(w, id, v, nr ? om : NULL, &e) == 0); /* ignored without rotation */
+        CHECK(dem_world_set_velocity(w, id, v, nr ? om : NULL, &e) ==
+              0); /* ignored without rotation */
         CHECK(dem_world_step(w, 2000, &e) == 0);
         dem_particles p;
         dem_world_get_particles(w, &p);
@@ -419,9 +421,9 @@ TEST(without_rotation_an_oblique_impact_leaves_the_spin_zero)
             CHECK(en.kinetic_rot == 0.0);
         dem_world_destroy(w);
     }
-    CHECK(fabs(spin[0]) > 1.0);  /* rolling: omega ~ v_t / r */
+    CHECK(fabs(spin[0]) > 1.0); /* rolling: omega ~ v_t / r */
     CHECK(spin[1] == 0.0);
-    CHECK(vt[1] < vt[0]);        /* sliding loses more of v_t */
+    CHECK(vt[1] < vt[0]); /* sliding loses more of v_t */
     CHECK(vt[1] > 0.0);
 }
 
@@ -661,16 +663,34 @@ static void run_group(const char *g)
     CHECK_EQ_INT(failed, 0);
 }
 
-TEST(verify_normal_impact_duration_and_restitution) { run_group("impact"); }
+TEST(verify_normal_impact_duration_and_restitution)
+{
+    run_group("impact");
+}
 TEST(verify_hooke_linear_spring_dashpot_impact)
 {
     run_group("hooke");
 }
-TEST(verify_oblique_impact_chung_ooi) { run_group("oblique"); }
-TEST(verify_energy_conserved_elastic_frictionless) { run_group("energy"); }
-TEST(verify_column_floor_force_equals_weight) { run_group("column"); }
-TEST(verify_pour_packing_fraction) { run_group("pour"); }
-TEST(verify_extremes_bounded_or_clear_error) { run_group("extremes"); }
+TEST(verify_oblique_impact_chung_ooi)
+{
+    run_group("oblique");
+}
+TEST(verify_energy_conserved_elastic_frictionless)
+{
+    run_group("energy");
+}
+TEST(verify_column_floor_force_equals_weight)
+{
+    run_group("column");
+}
+TEST(verify_pour_packing_fraction)
+{
+    run_group("pour");
+}
+TEST(verify_extremes_bounded_or_clear_error)
+{
+    run_group("extremes");
+}
 
 TEST(verify_unknown_group_is_an_error)
 {
@@ -791,10 +811,17 @@ TEST(tube_wall_pushes_from_inside_outside_and_at_its_rim)
     double F = (4.0 / 3.0) * (5e6 / (2 * (1 - 0.09))) * sqrt(r * d) * d;
     for (size_t i = 0; i < p.n; i++) {
         switch (p.group[i]) {
-        case 0: CHECK_NEAR(p.force[i][0], -F, 1e-9 * F); break; /* towards the axis */
-        case 1: CHECK_NEAR(p.force[i][1], F, 1e-9 * F); break;  /* away from it */
-        case 2: CHECK_NEAR(p.force[i][2], -F, 1e-9 * F); break; /* below the rim: down */
-        default: CHECK(p.force[i][0] == 0 && p.force[i][1] == 0 && p.force[i][2] == 0);
+        case 0:
+            CHECK_NEAR(p.force[i][0], -F, 1e-9 * F);
+            break; /* towards the axis */
+        case 1:
+            CHECK_NEAR(p.force[i][1], F, 1e-9 * F);
+            break; /* away from it */
+        case 2:
+            CHECK_NEAR(p.force[i][2], -F, 1e-9 * F);
+            break; /* below the rim: down */
+        default:
+            CHECK(p.force[i][0] == 0 && p.force[i][1] == 0 && p.force[i][2] == 0);
         }
     }
     t.length = 0;
@@ -878,7 +905,7 @@ TEST(removing_a_wall_renumbers_the_others_and_frees_what_it_held)
     CHECK_NEAR(pos, -1.0, 1e-15); /* the roof is wall 0 now */
     CHECK(dem_world_step(w, 2000, &e) == 0);
     dem_world_get_particles(w, &p);
-    CHECK(p.x[0][2] < 0.0);        /* nothing holds it any more */
+    CHECK(p.x[0][2] < 0.0); /* nothing holds it any more */
     CHECK_EQ_INT(dem_world_remove_wall(w, 1, &e), CORE_EINVAL);
     dem_world_destroy(w);
 }

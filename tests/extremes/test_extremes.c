@@ -267,8 +267,7 @@ TEST(size_ratio_200_pair_and_cluster_settle)
     for (int i = 0; i < 5; i++)
         for (int j = 0; j < 5; j++)
             for (int k = 0; k < 5; k++) {
-                double x[3] = {0.004 + 2.2 * rf * i, 2.2 * rf * j,
-                               2 * R + 4e-4 + 2.2 * rf * k};
+                double x[3] = {0.004 + 2.2 * rf * i, 2.2 * rf * j, 2 * R + 4e-4 + 2.2 * rf * k};
                 CHECK(dem_world_add_particle(w, x, rf, 0, 2, NULL, &e) == 0);
             }
     double E0 = 0;
@@ -462,8 +461,7 @@ TEST(dt_far_beyond_the_limit_when_forced_is_detected_or_bounded)
         core_error_clear(&e);
         int rc = lattice_drop(f[k], 1, 20000, &drift, &dt, &e);
         char cas[96];
-        snprintf(cas, sizeof cas, "dt = %g dt_limit (%.3g s) forced, 27 elastic spheres", f[k],
-                 dt);
+        snprintf(cas, sizeof cas, "dt = %g dt_limit (%.3g s) forced, 27 elastic spheres", f[k], dt);
         if (rc == 0) {
             CHECK_FINITE(drift);
             CHECK_MSG(fabs(drift) < 0.1, "%s: energy error %g undetected", cas, drift);
@@ -514,8 +512,8 @@ TEST(friction_0_slides_and_friction_1_rolls_at_five_sevenths)
     slide(1.0, &v, &wr);
     CHECK_NEAR(v, 0.1 * 5.0 / 7.0, 0.002);
     CHECK_NEAR(wr, v, 0.002); /* rolling without slip: omega_y r = v_x */
-    bounded("mu = 1, sphere sliding at 0.1 m/s", "v %.5f m/s (5/7 v0 = %.5f), omega r %.5f m/s",
-            v, 0.1 * 5.0 / 7.0, wr);
+    bounded("mu = 1, sphere sliding at 0.1 m/s", "v %.5f m/s (5/7 v0 = %.5f), omega r %.5f m/s", v,
+            0.1 * 5.0 / 7.0, wr);
 }
 
 /* ---- 5. restitution 0.05 and 0.99 ---------------------------------------- */
@@ -607,8 +605,8 @@ TEST(zero_particles_step_and_settle)
     dem_world_get_contact_stats(w, &cs);
     CHECK_FINITE(cs.coordination);
     CHECK_FINITE(cs.coordination_nr);
-    bounded("0 particles, step + settle", "%llu steps, coordination %g",
-            (unsigned long long)steps, cs.coordination);
+    bounded("0 particles, step + settle", "%llu steps, coordination %g", (unsigned long long)steps,
+            cs.coordination);
     dem_world_destroy(w);
 }
 
@@ -726,8 +724,8 @@ static size_t exercise_psd(const char *cas, const psd *p)
         CHECK_FINITE(dmax);
         CHECK_FINITE(dmin);
         CHECK_FINITE(pass);
-        len += snprintf(line + len, sizeof line - (size_t)len, "; D10 %.4g D60 %.4g Cu %.4g Cc %.4g",
-                        d10, d60, cu, cc);
+        len += snprintf(line + len, sizeof line - (size_t)len,
+                        "; D10 %.4g D60 %.4g Cu %.4g Cc %.4g", d10, d60, cu, cc);
     }
     psd_pm_options po = PSD_PM_OPTIONS_INIT;
     psd_pm_result pm;
@@ -756,17 +754,15 @@ static size_t exercise_psd(const char *cas, const psd *p)
     psd_burenkova_result bu;
     psd_wanfell_result wf;
     psd_istomina_result is;
-    int rcs[6] = {psd_kenney_lau(p, &kl),      psd_kezdi(p, &kz),  psd_sherard(p, 1.0, &sh),
-                  psd_burenkova(p, &bu),       psd_wan_fell(p, &wf), psd_istomina(p, &is)};
+    int rcs[6] = {psd_kenney_lau(p, &kl), psd_kezdi(p, &kz),    psd_sherard(p, 1.0, &sh),
+                  psd_burenkova(p, &bu),  psd_wan_fell(p, &wf), psd_istomina(p, &is)};
     psd_verdict vs[6] = {kl.verdict, kz.verdict, sh.verdict, bu.verdict, wf.verdict, is.verdict};
     /* every field, whatever the verdict: an undefined criterion says so by
      * its verdict, never with a NaN or Inf in its numbers */
-    double vals[6][4] = {{kl.f_max, kl.min_hf, kl.at_f, kl.at_d},
-                         {kz.max_ratio, kz.at_d, kz.at_p, 0},
-                         {sh.split_mm, sh.passing, sh.ratio, 0},
-                         {bu.h1, bu.h2, bu.lower, bu.upper},
-                         {wf.h1, wf.h2, wf.z, wf.probability},
-                         {is.cu, 0, 0, 0}};
+    double vals[6][4] = {
+        {kl.f_max, kl.min_hf, kl.at_f, kl.at_d}, {kz.max_ratio, kz.at_d, kz.at_p, 0},
+        {sh.split_mm, sh.passing, sh.ratio, 0},  {bu.h1, bu.h2, bu.lower, bu.upper},
+        {wf.h1, wf.h2, wf.z, wf.probability},    {is.cu, 0, 0, 0}};
     static const char *names[6] = {"K&L", "Kezdi", "Sherard", "Burenkova", "Wan&Fell", "Istomina"};
     for (int k = 0; k < 6; k++) {
         for (int q = 0; q < 4; q++)
@@ -902,9 +898,10 @@ static void exercise_image(const char *cas, const an_image *img, int expect_regi
                 CHECK_FINITE(res.div[j].ch);
                 def += res.div[j].defined;
             }
-            len += snprintf(line + len, sizeof line - (size_t)len,
-                            ", C_H(%s) j=1: %s %.4g, %d/%d divisions defined", an_ch_mode_name(o.mode),
-                            res.div[0].defined ? "" : "undefined", res.div[0].ch, def, res.ndiv);
+            len +=
+                snprintf(line + len, sizeof line - (size_t)len,
+                         ", C_H(%s) j=1: %s %.4g, %d/%d divisions defined", an_ch_mode_name(o.mode),
+                         res.div[0].defined ? "" : "undefined", res.div[0].ch, def, res.ndiv);
         } else {
             char c2[160];
             snprintf(c2, sizeof c2, "%s, C_H (%s)", cas, an_ch_mode_name(o.mode));

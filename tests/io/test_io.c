@@ -164,8 +164,8 @@ TEST(three_mistakes_give_three_located_errors)
 
 TEST(every_soil_of_the_library_and_the_valid_job_validate)
 {
-    static const char *files[] = {"jobs/soils/psd1.yaml", "jobs/soils/psd1-9.yaml",
-                                  "jobs/soils/psd2.yaml", "jobs/soils/psd3.yaml",
+    static const char *files[] = {"jobs/soils/psd1.yaml",   "jobs/soils/psd1-9.yaml",
+                                  "jobs/soils/psd2.yaml",   "jobs/soils/psd3.yaml",
                                   "jobs/soils/fuller.yaml", "tests/data/valid-job.yaml"};
     for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
         core_errlist errs;
@@ -255,8 +255,8 @@ TEST(defaults_are_filled_in_and_marked)
 TEST(semantic_psd_errors_point_at_the_fraction)
 {
     core_errlist errs;
-    io_doc *doc = parse("fractions:\n  - {d: 10, mass: 60}\n  - {range: [5, 12], mass: 30}\n",
-                        &errs);
+    io_doc *doc =
+        parse("fractions:\n  - {d: 10, mass: 60}\n  - {range: [5, 12], mass: 30}\n", &errs);
     psd p;
     CHECK(io_psd_read(doc, io_doc_root(doc), "", &p, NULL, &errs) == CORE_EINVAL);
     int saw_overlap = 0, saw_sum = 0;

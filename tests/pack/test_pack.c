@@ -335,8 +335,8 @@ TEST(sft_heights_rise_with_each_skeleton_fraction_and_give_a_separation_point)
         CHECK_EQ_INT(r.nsteps, 3);
         CHECK(r.step[1].height > r.step[0].height);
         CHECK(r.step[2].porosity < r.step[1].porosity); /* the fill goes into the pores */
-        CHECK_EQ_INT(r.separation_plateau, 2); /* the fill does not raise the bed */
-        CHECK_EQ_INT(r.separation_annp, 2);    /* the fines bring the ANNP jump */
+        CHECK_EQ_INT(r.separation_plateau, 2);          /* the fill does not raise the bed */
+        CHECK_EQ_INT(r.separation_annp, 2);             /* the fines bring the ANNP jump */
         CHECK_NEAR(r.step[0].mass_kg, 0.042, 0.005);
         CHECK_NEAR(r.step[2].relative_height, 1.0, 0.03);
     }

@@ -355,7 +355,8 @@ TEST(dx_is_log_linear_between_curve_points)
     p.f[1] = (psd_fraction){"F2", 1.0, 1.0, 1.0, 30.0, PSD_DRAW_RADIUS};
     CHECK_NEAR(psd_dx(&p, 10.0), 1.0, 1e-12);
     CHECK_NEAR(psd_dx(&p, 30.0), 1.0, 1e-12);
-    CHECK_NEAR(psd_dx(&p, 30.5), 1.0 * pow(4.0, 0.5 / 70.0 * 0.0) * 1.0 + 0.0, 4.0); /* in the gap */
+    CHECK_NEAR(psd_dx(&p, 30.5), 1.0 * pow(4.0, 0.5 / 70.0 * 0.0) * 1.0 + 0.0,
+               4.0); /* in the gap */
     CHECK_NEAR(psd_dx(&p, 60.0), 4.0, 1e-12);
     CHECK_NEAR(psd_passing(&p, 2.0), 30.0, 1e-12);
     CHECK_NEAR(psd_passing(&p, 4.0), 100.0, 1e-12);
@@ -491,8 +492,10 @@ TEST(geometric_criteria_rate_a_uniform_sand_stable_and_a_gap_graded_soil_unstabl
     psd_wanfell_result wf;
     psd_wan_fell(&g, &wf);
     CHECK(wf.probability > 0.0 && wf.probability < 1.0);
-    CHECK_NEAR(wf.z, 2.378 * log10(psd_dx(&g, 90) / psd_dx(&g, 15)) -
-                         3.648 * psd_dx(&g, 90) / psd_dx(&g, 60) + 3.701, 1e-12);
+    CHECK_NEAR(wf.z,
+               2.378 * log10(psd_dx(&g, 90) / psd_dx(&g, 15)) -
+                   3.648 * psd_dx(&g, 90) / psd_dx(&g, 60) + 3.701,
+               1e-12);
 }
 
 TEST(check_reports_mass_sum_order_and_overlap)
@@ -501,8 +504,8 @@ TEST(check_reports_mass_sum_order_and_overlap)
     psd_init(&p);
     p.n = 3;
     p.f[0] = (psd_fraction){"F1", 10, 20, 10, 50, PSD_DRAW_RADIUS};
-    p.f[1] = (psd_fraction){"F2", 5, 12, 5, 30, PSD_DRAW_RADIUS};  /* overlaps F1 */
-    p.f[2] = (psd_fraction){"F3", 6, 6, 6, 10, PSD_DRAW_RADIUS};   /* above F2, sum 90 */
+    p.f[1] = (psd_fraction){"F2", 5, 12, 5, 30, PSD_DRAW_RADIUS}; /* overlaps F1 */
+    p.f[2] = (psd_fraction){"F3", 6, 6, 6, 10, PSD_DRAW_RADIUS};  /* above F2, sum 90 */
     psd_issue iss[8];
     size_t n = psd_check(&p, 0.5, iss, 8);
     CHECK(n >= 3);

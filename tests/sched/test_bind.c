@@ -257,7 +257,8 @@ TEST(measure_written_or_left_out_is_one_run_for_every_poured_type)
             sched_plan *p = plan_of(text);
             if (!p)
                 continue;
-            const io_node *en = io_path_get(sched_plan_run_params(p, 0), "measure.sections.enabled");
+            const io_node *en =
+                io_path_get(sched_plan_run_params(p, 0), "measure.sections.enabled");
             CHECK_MSG(en && en->bval, "%s, '%s': sections not on", types[t], same[k]);
             if (k == 0)
                 snprintf(first, sizeof first, "%s", sched_plan_run_id(p, 0));
