@@ -64,15 +64,25 @@ static int bench_ch(int side, int reps, double *per_s)
     an_regions rs;
     an_regions_init(&rs);
     an_label(&img, 8, NULL, &rs, &err);
-    double *t = malloc(sizeof *t * (size_t)reps), *c = malloc(sizeof *c * (size_t)reps);
     an_ch_result res;
     an_ch_workspace *ws;
     if (an_ch_workspace_create(&ws, &err))
         return 1;
+    double *t = malloc(sizeof *t * (size_t)reps), *c = malloc(sizeof *c * (size_t)reps);
+    if (!t || !c) {
+        fprintf(stderr, "out of memory\n");
+        free(t);
+        free(c);
+        an_ch_workspace_destroy(ws);
+        return 1;
+    }
     for (int r = 0; r < reps; r++) {
         double t0 = core_time_wall(), c0 = core_time_cpu();
         if (an_ch_compute_ws(ws, &img, NULL, &res, &err)) {
             fprintf(stderr, "C_H failed: %s\n", err.msg);
+            free(t);
+            free(c);
+            an_ch_workspace_destroy(ws);
             return 1;
         }
         t[r] = core_time_wall() - t0;

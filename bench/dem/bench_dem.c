@@ -103,13 +103,24 @@ static int make_case(const char *name, int smoke, bcase *c)
     return 0;
 }
 
+/* realloc or exit: the benchmark has nothing to go on with when memory runs out. */
+static void *xrealloc(void *p, size_t size)
+{
+    void *q = realloc(p, size);
+    if (!q) {
+        fprintf(stderr, "suffsim_dem_bench: out of memory (%zu bytes)\n", size);
+        exit(1);
+    }
+    return q;
+}
+
 /* Radii of the case: per fraction, uniform radii drawn until its mass share
  * is reached (the last sphere is kept when it brings the mass closer). */
 static size_t make_radii(const bcase *c, double **out, int **groups)
 {
     size_t n = 0, cap = 1024;
-    double *r = malloc(cap * sizeof *r);
-    int *g = malloc(cap * sizeof *g);
+    double *r = xrealloc(NULL, cap * sizeof *r);
+    int *g = xrealloc(NULL, cap * sizeof *g);
     core_rng rng;
     core_rng_init(&rng, 2016, 4);
     for (int k = 0; k < c->nfrac; k++) {
@@ -124,8 +135,8 @@ static size_t make_radii(const bcase *c, double **out, int **groups)
                 break;
             if (n == cap) {
                 cap *= 2;
-                r = realloc(r, cap * sizeof *r);
-                g = realloc(g, cap * sizeof *g);
+                r = xrealloc(r, cap * sizeof *r);
+                g = xrealloc(g, cap * sizeof *g);
             }
             r[n] = rad;
             g[n] = k;

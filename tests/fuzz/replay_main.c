@@ -21,10 +21,22 @@ static int replay_file(const char *path)
     }
     size_t cap = 1 << 16, n = 0;
     unsigned char *buf = malloc(cap);
+    if (!buf) {
+        fprintf(stderr, "%s: out of memory\n", path);
+        fclose(f);
+        return 1;
+    }
     for (;;) {
         if (n == cap) {
             cap *= 2;
-            buf = realloc(buf, cap);
+            unsigned char *more = realloc(buf, cap);
+            if (!more) {
+                fprintf(stderr, "%s: out of memory\n", path);
+                free(buf);
+                fclose(f);
+                return 1;
+            }
+            buf = more;
         }
         size_t got = fread(buf + n, 1, cap - n, f);
         if (got == 0)
