@@ -314,6 +314,8 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     snprintf(dir, sizeof dir, "%s/sections", th_tmp_dir());
     FILE *f = fopen(file, "w");
     CHECK(f != NULL);
+    if (!f)
+        return; /* CHECK records the failure and goes on: the lines below write f */
     fprintf(f, "# SC lattice, mm\n");
     for (int i = 0; i < 5; i++)
         for (int j = 0; j < 5; j++)
@@ -333,6 +335,8 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     snprintf(cmd, sizeof cmd, "%s/pk.json", th_tmp_dir());
     f = fopen(cmd, "r");
     CHECK(f != NULL);
+    if (!f)
+        return; /* CHECK records the failure and goes on: the lines below read f */
     size_t len = fread(out, 1, sizeof out - 1, f);
     out[len] = 0;
     fclose(f);

@@ -23,6 +23,8 @@ TEST(nodes_carry_line_and_column)
     CHECK(doc != NULL);
     io_node *c = io_path_get(io_doc_root(doc), "b[1].c");
     CHECK(c && c->kind == IO_FLOAT && c->num == 2.5);
+    if (!c)
+        return; /* CHECK records the failure and goes on: the checks below read c */
     CHECK_EQ_INT(c->line, 4);
     CHECK_EQ_INT(c->column, 9);
     io_node *x = io_path_get(io_doc_root(doc), "b[0]");
