@@ -222,6 +222,8 @@ static void fill_disks(const an_slicer *s, const int32_t *ids, size_t n, int all
 static int render(an_slicer *s, const int32_t *ids, size_t n, int all, double c, an_image *img,
                   uint8_t *cov, core_error *err)
 {
+    if (!cov && !img)
+        return core_error_set(err, CORE_EINVAL, "no section image to render into");
     if (!cov && (img->w != s->w || img->h != s->h))
         return core_error_set(err, CORE_EINVAL, "the section image must be %d x %d, not %d x %d",
                               s->w, s->h, img->w, img->h);

@@ -158,6 +158,7 @@ static double layers_top(const pack_spheres *s, const int *layer_of, int k, doub
         return 0.0;
     for (int c = 0; c < nc * nc; c++)
         top[c] = -INFINITY;
+    /* cppcheck-suppress duplicateAssignExpression ; the grid is square, x0 = y0 by design */
     double x0 = -0.5 * nc * cell, y0 = -0.5 * nc * cell;
     for (size_t i = 0; i < s->n; i++) {
         if (layer_of[i] > k)

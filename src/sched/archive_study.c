@@ -419,9 +419,12 @@ static int compare_run(io_store *old_db, io_store *new_db, const char *id, sched
         int c = i >= a.n ? 1 : k >= b.n ? -1 : strcmp(a.m[i].name, b.m[k].name);
         const mrow *x = c <= 0 ? &a.m[i] : NULL, *y = c >= 0 ? &b.m[k] : NULL;
         assert(x || y);
+        /* The row named: x, or y where the old run lacks the metric (c > 0 only while b
+         * has rows left, so y is not NULL where x is). */
+        const mrow *named = x ? x : y;
         sched_replay_metric m = {id,
-                                 x ? x->name : y->name,
-                                 x ? x->unit : y->unit,
+                                 named->name,
+                                 named->unit,
                                  x ? x->has : 0,
                                  y ? y->has : 0,
                                  x ? x->value : 0,

@@ -477,6 +477,7 @@ static void point_label(const sweep *sw, size_t r, char *buf, size_t size)
     }
     buf[0] = '\0';
     for (size_t k = 0; k < sw->n && at < size; k++) {
+        /* cppcheck-suppress uninitvar ; the loop above writes pick[0..sw->n), sw->n <= 64 */
         const io_node *v = sw->values[k]->items[pick[k]];
         const char *text = v->str              ? v->str
                            : v->kind == IO_SEQ ? "[...]"
