@@ -294,7 +294,7 @@ int io_plot_svg(const io_plot *p, core_buf *out);
  * a busy timeout.  Opened read-only nothing is created or migrated and every
  * statement that could write is refused; an older version is read through
  * TEMP views with this version's definitions. */
-#define IO_STORE_SCHEMA_VERSION 3
+#define IO_STORE_SCHEMA_VERSION 4
 typedef struct io_store io_store;
 int io_store_open(const char *path, int readonly, io_store **out, core_error *err);
 void io_store_close(io_store *st);

@@ -21,8 +21,28 @@ struct io_store {
     int readonly;
 };
 
-/* The views that changed after version 1 (docs/database.md). */
-#define CELL_STATS_SELECT                                                                          \
+/* The views that changed after version 1 (docs/database.md).
+ *
+ * cell_stats: per study, cell and metric over the cell's done runs (its
+ * seeds): n, mean, sd, COV in %, min, max, and the 95 % confidence
+ * interval of the mean, mean -+ t(0.975, n - 1) sd / sqrt(n) (ci95 is the
+ * half-width; NULL for one run).  SQLite has no t quantile: T975 spells it
+ * out, exact to 1e-6 for n - 1 <= 30 (the values of core_t_quantile) and
+ * beyond by the Cornish-Fisher expansion to 1/df^3 around z = 1.959964
+ * (relative error below 1e-6), so the view works in any sqlite3. */
+#define T975(df)                                                                                   \
+    "(CASE " df " WHEN 1 THEN 12.706205 WHEN 2 THEN 4.302653 WHEN 3 THEN 3.182446"                 \
+    " WHEN 4 THEN 2.776445 WHEN 5 THEN 2.570582 WHEN 6 THEN 2.446912 WHEN 7 THEN 2.364624"         \
+    " WHEN 8 THEN 2.306004 WHEN 9 THEN 2.262157 WHEN 10 THEN 2.228139 WHEN 11 THEN 2.200985"       \
+    " WHEN 12 THEN 2.178813 WHEN 13 THEN 2.160369 WHEN 14 THEN 2.144787 WHEN 15 THEN 2.131450"     \
+    " WHEN 16 THEN 2.119905 WHEN 17 THEN 2.109816 WHEN 18 THEN 2.100922 WHEN 19 THEN 2.093024"     \
+    " WHEN 20 THEN 2.085963 WHEN 21 THEN 2.079614 WHEN 22 THEN 2.073873 WHEN 23 THEN 2.068658"     \
+    " WHEN 24 THEN 2.063899 WHEN 25 THEN 2.059539 WHEN 26 THEN 2.055529 WHEN 27 THEN 2.051831"     \
+    " WHEN 28 THEN 2.048407 WHEN 29 THEN 2.045230 WHEN 30 THEN 2.042272"                           \
+    " ELSE 1.959964 + 2.372271 / (" df ") + 2.822499 / ((" df ") * (" df "))"                      \
+    " + 2.555850 / ((" df ") * (" df ") * (" df ")) END)"
+/* version 2's cell_stats (kept for the 1 -> 2 migration as it was) */
+#define CELL_STATS_BASE                                                                            \
     "SELECT r.study, r.cell, m.name, m.unit, count(*) AS n, avg(m.value) AS mean,"                 \
     "  CASE WHEN count(*) > 1 THEN sqrt(max(0.0, (sum(m.value * m.value)"                          \
     "       - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) END AS sd,"               \
@@ -32,6 +52,10 @@ struct io_store {
     "  min(m.value) AS min, max(m.value) AS max"                                                   \
     " FROM runs r JOIN metrics m ON m.run_id = r.id"                                               \
     " WHERE r.status = 'done' GROUP BY r.study, r.cell, m.name"
+#define CELL_STATS_SELECT                                                                          \
+    "SELECT c.*, c.mean - c.ci95 AS ci95_lo, c.mean + c.ci95 AS ci95_hi FROM"                      \
+    " (SELECT s.*, CASE WHEN s.n > 1 THEN " T975("s.n - 1") " * s.sd / sqrt(s.n) END AS ci95"      \
+                                                            "  FROM (" CELL_STATS_BASE ") s) c"
 #define CH_SUMMARY_WHERE "name = 'ch' OR name LIKE 'ch.%' OR name LIKE 'ch_%'"
 
 static const char *const kMigrations[] = {
@@ -124,7 +148,7 @@ static const char *const kMigrations[] = {
     /* 1 -> 2: cell_stats.cov in %, like every other COV (issue 16) */
     "DROP VIEW ch_summary;"
     "DROP VIEW cell_stats;"
-    "CREATE VIEW cell_stats AS " CELL_STATS_SELECT ";"
+    "CREATE VIEW cell_stats AS " CELL_STATS_BASE ";"
     "CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE " CH_SUMMARY_WHERE ";",
     /* 2 -> 3: the status 'invalid', a run that failed for its input (issue
      * 16).  SQLite cannot change a CHECK constraint: the table is rebuilt
@@ -156,6 +180,11 @@ static const char *const kMigrations[] = {
     "CREATE INDEX runs_study_status ON runs(study, status);"
     "CREATE INDEX runs_cell ON runs(study, cell);"
     "PRAGMA legacy_alter_table = OFF;",
+    /* 3 -> 4: cell_stats gains the 95 % interval of the mean (issue 14) */
+    "DROP VIEW ch_summary;"
+    "DROP VIEW cell_stats;"
+    "CREATE VIEW cell_stats AS " CELL_STATS_SELECT ";"
+    "CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE " CH_SUMMARY_WHERE ";",
 };
 
 /* A read-only open of an older database (an archive's study.db, say) sees
@@ -165,10 +194,16 @@ static const char *const kMigrations[] = {
 static const char *const kTempViews[] = {
     NULL,
     /* 1: cell_stats.cov was a fraction */
-    "CREATE TEMP VIEW cell_stats AS " CELL_STATS_SELECT ";"
+    "CREATE TEMP VIEW cell_stats AS " CELL_STATS_BASE ";"
     "CREATE TEMP VIEW ch_summary AS SELECT * FROM temp.cell_stats WHERE " CH_SUMMARY_WHERE ";",
     /* 2: no view changed (the status 'invalid' is new; a read needs nothing) */
     NULL,
+    /* 3: cell_stats had no interval (a file of version 1 got its TEMP views
+     * above already: they are replaced) */
+    "DROP VIEW IF EXISTS temp.ch_summary;"
+    "DROP VIEW IF EXISTS temp.cell_stats;"
+    "CREATE TEMP VIEW cell_stats AS " CELL_STATS_SELECT ";"
+    "CREATE TEMP VIEW ch_summary AS SELECT * FROM temp.cell_stats WHERE " CH_SUMMARY_WHERE ";",
 };
 #define N_MIGRATIONS ((int)(sizeof kMigrations / sizeof *kMigrations))
 

@@ -237,6 +237,92 @@ TEST(store_refuses_writes_when_read_only_and_replaces_metrics_of_a_rerun)
     io_store_close(ro);
 }
 
+/* cell_stats, row by row: cell, n, mean, sd, ci95, ci95_lo, ci95_hi. */
+typedef struct stat_rows {
+    int n;
+    char cell[64][16];
+    double v[64][7];
+} stat_rows;
+
+static int stat_row(void *ctx, int ncol, const char *const *names, const io_value *v)
+{
+    (void)names;
+    stat_rows *r = ctx;
+    if (r->n >= 64 || ncol != 7)
+        return 1;
+    snprintf(r->cell[r->n], sizeof r->cell[0], "%s", v[0].s ? v[0].s : "");
+    for (int k = 1; k < 7; k++)
+        r->v[r->n][k] = v[k].type == IO_VAL_NULL ? NAN : v[k].d;
+    r->n++;
+    return 0;
+}
+
+/* The statistics view against numbers computed by hand (issue 14): a cell
+ * of three seeds with x = 1, 2, 4 has mean 7/3, sd sqrt(7/3) = 1.527525,
+ * and the 95 % interval mean -+ t(0.975, 2) sd / sqrt(3) = -+ 3.794583
+ * (t = 4.302653); a cell of one run has no sd and no interval; and cells
+ * of 2..60 seeds give t(0.975, n - 1) = ci95 sqrt(n) / sd as
+ * core_t_quantile computes it (the view's table to 30, its expansion
+ * beyond). */
+TEST(cell_stats_gives_the_95_percent_interval_of_the_mean_over_seeds)
+{
+    char db[1024];
+    snprintf(db, sizeof db, "%s/stats.db", th_tmp_dir());
+    unlink(db);
+    io_store *st = NULL;
+    core_error e;
+    core_error_clear(&e);
+    CHECK_EQ_INT(io_store_open(db, 0, &st, &e), 0);
+    if (!st)
+        return;
+    CHECK_EQ_INT(io_store_study_put(st, "s", "job.yaml", "study: s", "h", &e), 0);
+    static const int sizes[] = {2, 5, 10, 30, 31, 40, 60};
+    int nrun = 0;
+    for (int c = -2; c < (int)(sizeof sizes / sizeof *sizes); c++) {
+        int n = c == -2 ? 3 : c == -1 ? 1 : sizes[c];
+        char cell[16];
+        snprintf(cell, sizeof cell, c == -2 ? "hand" : c == -1 ? "one" : "n%02d", n);
+        for (int i = 0; i < n; i++) {
+            char id[16];
+            snprintf(id, sizeof id, "r%d", nrun++);
+            io_store_run run = {id, "s", "synthetic", cell, "{}", i + 1, nrun};
+            CHECK_EQ_INT(io_store_run_put(st, &run, &e), 0);
+            double x = c == -2 ? (double[]){1, 2, 4}[i] : c == -1 ? 5.0 : sqrt(i + 1.0);
+            io_store_metric m[1] = {{"x", "m", x, 0}};
+            io_store_finish fin = {"done", NULL, 0, 1, 1, 1, 0, 0, NULL, NULL, 1, m, 0, NULL};
+            CHECK_EQ_INT(io_store_run_finish(st, id, &fin, &e), 0);
+        }
+    }
+    stat_rows r = {0};
+    CHECK_EQ_INT(io_store_query(st,
+                                "SELECT cell, n, mean, sd, ci95, ci95_lo, ci95_hi FROM cell_stats "
+                                "WHERE name = 'x' ORDER BY cell",
+                                0, NULL, stat_row, &r, &e),
+                 0);
+    CHECK_EQ_INT(r.n, 9);
+    for (int k = 0; k < r.n; k++) {
+        const double *v = r.v[k];
+        if (strcmp(r.cell[k], "hand") == 0) {
+            CHECK_EQ_INT((int)v[1], 3);
+            CHECK_NEAR(v[2], 7.0 / 3.0, 1e-12);
+            CHECK_NEAR(v[3], 1.527525231651947, 1e-12);
+            CHECK_NEAR(v[4], 3.794583033739465, 1e-5);
+            CHECK_NEAR(v[5], 7.0 / 3.0 - 3.794583033739465, 1e-5);
+            CHECK_NEAR(v[6], 7.0 / 3.0 + 3.794583033739465, 1e-5);
+        } else if (strcmp(r.cell[k], "one") == 0) {
+            CHECK_EQ_INT((int)v[1], 1);
+            CHECK_NEAR(v[2], 5.0, 0);
+            CHECK(isnan(v[3]) && isnan(v[4]) && isnan(v[5]) && isnan(v[6]));
+        } else {
+            double n = v[1];
+            double t = v[4] * sqrt(n) / v[3], want = core_t_quantile(0.975, n - 1);
+            CHECK_NEAR(t / want, 1.0, 2e-6);
+            CHECK_NEAR(v[6] - v[5], 2 * v[4], 1e-12);
+        }
+    }
+    io_store_close(st);
+}
+
 TEST(synthetic_run_is_deterministic_and_writes_hdf5_and_result)
 {
     const char *path =
