@@ -40,6 +40,9 @@ grep -o 'https\?://[^"]*' "$html" | grep -v '^http://www.w3.org/2000/svg$' | gre
 grep -q 'PSD2: packing-model verdict <b>unstable</b>' "$html" ||
     fail "the criterion of the full PSD2 (unstable) is not in the page"
 grep -q 'nan\|inf<' "$html" && fail "NaN or Inf in the page"
+# the REV map says its seeds per cell and the decision per diameter
+[ "$(grep -o '>n=1<' "$T/rep"/fig*-rev-map.svg | wc -l)" -eq 4 ] || fail "the REV map should say n=1 in its 4 cells"
+grep -q 'PSD2, REV by the skeleton over seeds: 3 D_max: [a-z]' "$html" || fail "no REV decision per diameter"
 ls "$T/rep"/*.tmp >/dev/null 2>&1 && fail "temporary files left behind"
 if [ -x /usr/bin/python3 ]; then
     /usr/bin/python3 - "$T/rep" <<'PY' || fail "an SVG chart is not well-formed XML"
