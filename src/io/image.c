@@ -266,7 +266,7 @@ static int tiff_page(TIFF *tif, const char *path, int page, tiff_msg *m, uint32_
         if (!buf || !g)
             rc = core_error_set(err, CORE_EINVAL, "%s: page %d: cannot read the TIFF tiles: %s",
                                 path, page + 1, m->msg[0] ? m->msg : "bad tile size");
-        size_t rowbytes = tw ? (size_t)tsize / th : 0;
+        size_t rowbytes = tw && th ? (size_t)tsize / th : 0;
         for (uint32_t y0 = 0; !rc && y0 < h; y0 += th)
             for (uint32_t x0 = 0; !rc && x0 < w; x0 += tw) {
                 if (TIFFReadTile(tif, buf, x0, y0, 0, 0) < 0) {
