@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages suffsim needs to build and test.
 # Does nothing (and needs no network) when everything is already present.
-# Usage: scripts/install-deps.sh [--test]   (--test adds the test-only anchors)
+# Usage: scripts/install-deps.sh [--test]   (--test adds the test-only anchors and
+# the lint tools of scripts/lint.sh)
 set -euo pipefail
 build_pkgs=(build-essential cmake pkg-config libyaml-dev libsqlite3-dev libhdf5-dev
             libpng-dev libjpeg62-turbo-dev libtiff-dev zlib1g-dev librandom123-dev libomp-dev)
 test_pkgs=(valgrind sqlite3 hdf5-tools python3-numpy python3-skimage python3-h5py python3-pil python3-tifffile voro++ voro++-dev
            chromium-headless-shell
-           slurm-wlm munge)
+           slurm-wlm munge
+           clang-format clang-tidy cppcheck)
 want=("${build_pkgs[@]}")
 if [ "${1:-}" = "--test" ]; then want+=("${test_pkgs[@]}"); fi
 missing=()
