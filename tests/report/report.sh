@@ -95,6 +95,29 @@ run "$S" report
 expect_rc 2 "no study given"
 
 # render it
+# Seeds of one cell are one series: the mean over the seeds with its 95 %
+# interval as error bars (fig_ch.c), named "(3 seeds)"
+cat >"$T/seeds.yaml" <<YAML
+study: report-seeds
+type: sft
+psd:
+  file: $SRC/jobs/soils/psd2.yaml
+  mass_scale: 0.05
+  truncate: {below: 4.0, rule: lump}
+container: {diameter_dmax: 3}
+measure:
+  sections: {spacing_dmax: 0.5, px_per_dmax: 16}
+sweep:
+  parameters:
+    seed: [1, 2, 3]
+YAML
+run "$S" run "$T/seeds.yaml" -j 2 --db "$T/db/suffsim.db" --results "$T/res"
+expect_rc 0 "run the seeds study"
+run "$S" report report-seeds --db "$T/db/suffsim.db" -o "$T/rep-seeds"
+expect_rc 0 "report the seeds study"
+grep -q '>mean (3 seeds)<' "$T/rep-seeds"/fig*-ch-rev.svg || fail "C_H of 3 seeds is not one series with its interval"
+grep -q '>mean (3 seeds)<' "$T/rep-seeds"/fig*-ch-cov.svg || fail "the COV of C_H of 3 seeds is not one series"
+
 chrome=""
 for c in chromium-headless-shell chromium chromium-browser google-chrome; do
     if command -v "$c" >/dev/null 2>&1; then chrome=$c; break; fi
