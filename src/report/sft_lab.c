@@ -139,6 +139,17 @@ static void cell_label(report *R, const rrun *u, const io_node *sweep, char *out
         snprintf(out, size, "all runs");
 }
 
+/* " +- sd" as sym and precision give it, "" for one seed (sd NaN): a cell
+ * of one run has no spread to print. */
+static const char *pm(char *buf, size_t n, const char *sym, int prec, double sd)
+{
+    if (isfinite(sd))
+        snprintf(buf, n, " %s %.*f", sym, prec, sd);
+    else
+        buf[0] = 0;
+    return buf;
+}
+
 static double mean_of(const double *v, size_t n, double *sd)
 {
     double s = 0, q = 0;
@@ -316,10 +327,12 @@ int rp_section_sft_lab(report *R)
             double mu = mean_of(v, L->nseeds, &sd), lm = L->lab_mean[k];
             double e = (mu - lm) / lm;
             int in = mu >= L->lab_min[k] - 0.03 * lm && mu <= L->lab_max[k] + 0.03 * lm;
-            core_buf_printf(b, "<td>%.2f &plusmn; %.2f (%+.1f)%s</td>", 100 * mu, 100 * sd, 100 * e,
+            char p1[48], p2[48];
+            core_buf_printf(b, "<td>%.2f%s (%+.1f)%s</td>", 100 * mu,
+                            pm(p1, sizeof p1, "&plusmn;", 2, 100 * sd), 100 * e,
                             in ? " &#10003;" : "");
-            core_buf_printf(&md, " %.2f ± %.2f (%+.1f)%s |", 100 * mu, 100 * sd, 100 * e,
-                            in ? " ✓" : "");
+            core_buf_printf(&md, " %.2f%s (%+.1f)%s |", 100 * mu,
+                            pm(p2, sizeof p2, "±", 2, 100 * sd), 100 * e, in ? " ✓" : "");
             sq += e * e;
             na++;
             if (ncal && k < ncal) {
@@ -377,8 +390,9 @@ int rp_section_sft_lab(report *R)
         for (size_t s = 0; s < L->nseeds; s++)
             v2[s] = L->nsteps > 1 ? L->n[s][1] : NAN;
         double m2 = mean_of(v2, L->nseeds, &sd2);
-        core_buf_printf(b, "<td>%.3f &plusmn; %.3f</td></tr>\n", m2, sd2);
-        core_buf_printf(&md, " %.3f ± %.3f |\n", m2, sd2);
+        char p3[48], p4[48];
+        core_buf_printf(b, "<td>%.3f%s</td></tr>\n", m2, pm(p3, sizeof p3, "&plusmn;", 3, sd2));
+        core_buf_printf(&md, " %.3f%s |\n", m2, pm(p4, sizeof p4, "±", 3, sd2));
     }
     core_buf_puts(b, "</table>\n");
     if (md.failed) {

@@ -62,4 +62,14 @@ n2=$(q "SELECT c.porosity FROM sft_curve c JOIN runs r ON r.id = c.run_id
 grep '^| 2\. ' "$md" | grep -qF "$n2 |" || fail "porosity of cell 2: want '$n2' in $(grep '^| 2\. ' "$md")"
 grep -q 'deposition: method=pluviation' "$md" || fail "the cells are not labelled by the swept values"
 grep -q 'nan' "$md" && fail "NaN in sft-lab.md"
+# a cell of one seed has no spread: its heights and porosity are printed
+# without "± nan"
+sed -e 's/^study: lab-test/study: lab-one/' -e 's/^    seed: \[1, 2, 3\]/    seed: [1]/' \
+    -e 's/^    deposition: \[{method: cloud}, .*/    deposition: [{method: cloud}]/' "$T/job.yaml" >"$T/one.yaml"
+run "$S" run "$T/one.yaml" -j 1 --db "$T/suffsim.db" --results "$T/res"
+expect_rc 0 "run the one-seed study"
+run "$S" report lab-one --db "$T/suffsim.db" -o "$T/rep-one"
+expect_rc 0 "report the one-seed study"
+grep -q '^| 1\. ' "$T/rep-one/sft-lab.md" || fail "no cell row in the one-seed report"
+grep -qi 'nan' "$T/rep-one/sft-lab.md" && fail "NaN in the one-seed sft-lab.md: $(grep -i nan "$T/rep-one/sft-lab.md")"
 finish
