@@ -322,6 +322,12 @@ int dem_world_get_wall(const dem_world *w, int id, double force[3], double *posi
  * centres lie inside the circle (cx, cy, R) of the highest z + r in the cell
  * (cells without particles are skipped). */
 double dem_world_bed_height(const dem_world *w, double cx, double cy, double R, double cell);
+/* The same height of any n spheres, e.g. a subset of the world's or spheres
+ * not in a world: sphere(ctx, i, &x, &y, &top) gives sphere i's centre x, y
+ * and its top z + r, and returns 0 to leave it out. */
+typedef int (*dem_sphere_top_fn)(const void *ctx, size_t i, double *x, double *y, double *top);
+double dem_bed_height_of(size_t n, dem_sphere_top_fn sphere, const void *ctx, double cx, double cy,
+                         double R, double cell);
 /* Solid fraction in nbins horizontal slabs of height dz from z0, for a cross
  * section of the given area (exact spherical-cap volumes). */
 void dem_world_solid_fraction_profile(const dem_world *w, double z0, double dz, size_t nbins,

@@ -148,7 +148,8 @@ void dem_world_get_stress(const dem_world *w, double volume, double sigma[9])
         sigma[k] /= volume;
 }
 
-double dem_world_bed_height(const dem_world *w, double cx, double cy, double R, double cell)
+double dem_bed_height_of(size_t n, dem_sphere_top_fn sphere, const void *ctx, double cx, double cy,
+                         double R, double cell)
 {
     if (!(cell > 0.0) || !(R > 0.0))
         return 0.0;
@@ -159,11 +160,13 @@ double dem_world_bed_height(const dem_world *w, double cx, double cy, double R, 
     for (int k = 0; k < nc * nc; k++)
         top[k] = -INFINITY;
     double x0 = cx - 0.5 * nc * cell, y0 = cy - 0.5 * nc * cell;
-    for (size_t i = 0; i < w->n; i++) {
-        int a = (int)floor((w->x[i][0] - x0) / cell), b = (int)floor((w->x[i][1] - y0) / cell);
+    for (size_t i = 0; i < n; i++) {
+        double x, y, z;
+        if (!sphere(ctx, i, &x, &y, &z))
+            continue;
+        int a = (int)floor((x - x0) / cell), b = (int)floor((y - y0) / cell);
         if (a < 0 || b < 0 || a >= nc || b >= nc)
             continue;
-        double z = w->x[i][2] + w->r[i];
         if (z > top[a * nc + b])
             top[a * nc + b] = z;
     }
@@ -179,6 +182,20 @@ double dem_world_bed_height(const dem_world *w, double cx, double cy, double R, 
         }
     core_free(top);
     return cnt ? sum / (double)cnt : 0.0;
+}
+
+static int world_sphere_top(const void *ctx, size_t i, double *x, double *y, double *top)
+{
+    const dem_world *w = ctx;
+    *x = w->x[i][0];
+    *y = w->x[i][1];
+    *top = w->x[i][2] + w->r[i];
+    return 1;
+}
+
+double dem_world_bed_height(const dem_world *w, double cx, double cy, double R, double cell)
+{
+    return dem_bed_height_of(w->n, world_sphere_top, w, cx, cy, R, cell);
 }
 
 /* Volume of a sphere of radius r (centre at 0) below height h: the cap

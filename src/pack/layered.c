@@ -147,40 +147,28 @@ static int sample_plan(sample *s, const psd *p, double mass, const pack_layered_
     return core_error_set(err, CORE_EINVAL, "unknown preparation %d", (int)o->preparation);
 }
 
-/* Bed height of the spheres of layers 0..k: mean over square cells of side
- * `cell` inside the circle of radius R of the highest z + r (as
- * dem_world_bed_height). */
+/* The spheres of layers 0..k, for dem_bed_height_of. */
+typedef struct layers_upto {
+    const pack_spheres *s;
+    const int *layer_of;
+    int k;
+} layers_upto;
+
+static int layer_sphere_top(const void *ctx, size_t i, double *x, double *y, double *top)
+{
+    const layers_upto *L = ctx;
+    *x = L->s->x[i];
+    *y = L->s->y[i];
+    *top = L->s->z[i] + L->s->r[i];
+    return L->layer_of[i] <= L->k;
+}
+
+/* Bed height of the spheres of layers 0..k, as dem_world_bed_height
+ * measures a world's. */
 static double layers_top(const pack_spheres *s, const int *layer_of, int k, double R, double cell)
 {
-    int nc = (int)ceil(2.0 * R / cell);
-    double *top = core_malloc((size_t)nc * (size_t)nc * sizeof *top);
-    if (!top)
-        return 0.0;
-    for (int c = 0; c < nc * nc; c++)
-        top[c] = -INFINITY;
-    /* cppcheck-suppress duplicateAssignExpression ; the grid is square, x0 = y0 by design */
-    double x0 = -0.5 * nc * cell, y0 = -0.5 * nc * cell;
-    for (size_t i = 0; i < s->n; i++) {
-        if (layer_of[i] > k)
-            continue;
-        int a = (int)floor((s->x[i] - x0) / cell), b = (int)floor((s->y[i] - y0) / cell);
-        if (a < 0 || b < 0 || a >= nc || b >= nc)
-            continue;
-        if (s->z[i] + s->r[i] > top[a * nc + b])
-            top[a * nc + b] = s->z[i] + s->r[i];
-    }
-    double sum = 0.0;
-    size_t cnt = 0;
-    for (int a = 0; a < nc; a++)
-        for (int b = 0; b < nc; b++) {
-            double xc = x0 + (a + 0.5) * cell, yc = y0 + (b + 0.5) * cell;
-            if (xc * xc + yc * yc > R * R || !isfinite(top[a * nc + b]))
-                continue;
-            sum += top[a * nc + b];
-            cnt++;
-        }
-    core_free(top);
-    return cnt ? sum / (double)cnt : 0.0;
+    layers_upto L = {s, layer_of, k};
+    return dem_bed_height_of(s->n, layer_sphere_top, &L, 0.0, 0.0, R, cell);
 }
 
 /* The particles carried from one world to the next. */
