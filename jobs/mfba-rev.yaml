@@ -6,8 +6,8 @@
 # the tolerance rule (the smallest size from which the COV of the porosity
 # over the seeds stays at or below 1 %, the thesis's maximum-likelihood
 # reading; scripts/mfba-rev.py prints both).  The thesis found 4 x D_max.
-# Grows at the thesis's p/E (10 MPa at 50 GPa -> 1 kPa at E = 5e6 Pa,
-# stresses keep_ratio); 10 seeds per size (issue 14), 60 runs, about 10
+# Grows at the thesis's p/E = 2e-4 (10 MPa at 50 GPa -> 10 kPa at the
+# default E = 5e7 Pa, scaled as keep_ratio without gravity); 10 seeds per size (issue 14), 60 runs, about 10
 # minutes of CPU.
 study: mfba-rev
 type: mfba
