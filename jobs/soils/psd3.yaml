@@ -5,6 +5,13 @@
 # simulates this soil with constant radii 8.95, 5.0, 2.5, 1.5, 0.57, 0.31 mm
 # (diameters below) and the F1..F6 mass shares of template kgv6; density 2500.
 # The experimental mass M of F1..F6 is 5.397 kg (B.1 `frakmass`, fraknumber 6).
+# Caveats (issue 14): the KGV-1 Semar script is the one the thesis runs for
+# its PSD1 material, so these shares are the script's, not read from PSD3's
+# own curve (Fig. 4.5, which this file does not digitise); and the coarsest
+# beads are 17.9 mm, so a cylinder of k x D_max (container.diameter_dmax) is
+# k x 17.9 mm, 10 % narrower than the thesis's k x 20 mm.  jobs/rev-thesis.yaml
+# gives its cylinders in mm (k x 20) for both soils; jobs/rev-campaign.yaml
+# keeps k x D_max.
 name: PSD3
 description: widely graded soil of the REV simulations, 6 fractions, D_max 20 mm
 source: Salehi Sadaghiani (2016), Table 4.2 and appendix B.1 (KGV-1 Semar, kgv6, frakmass)
