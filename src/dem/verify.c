@@ -179,6 +179,30 @@ static int impact_run(dem_world *w, int wall, double r, impact_out *out, core_er
 
 /* ---- normal impact -------------------------------------------------------- */
 
+/* A head-on impact at speed v0, 0.1 mm before contact: one sphere of
+ * radius r falling on the floor (wall) or two approaching each other. */
+static int head_on(dem_world *w, int wall, double r, double v0, core_error *err)
+{
+    int rc;
+    if (wall) {
+        dem_wall_spec ws = DEM_WALL_SPEC_INIT;
+        double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
+        if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
+            (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
+            (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
+            return rc;
+        return CORE_OK;
+    }
+    double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
+    double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
+    if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
+        (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
+        (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
+        (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
+        return rc;
+    return CORE_OK;
+}
+
 static int verify_impact(dem_verify_ctx *c, core_error *err)
 {
     static const double es[] = {1.0, 0.1, 0.3, 0.5, 0.9};
@@ -189,26 +213,9 @@ static int verify_impact(dem_verify_ctx *c, core_error *err)
             dem_world *w = NULL;
             if ((rc = impact_world(&w, NULL, 5e6, es[k], 0.0, 0.002, err)))
                 goto out_one;
-            double vrel;
-            if (wall) {
-                dem_wall_spec ws = DEM_WALL_SPEC_INIT;
-                if ((rc = dem_world_add_wall(w, &ws, NULL, err)))
-                    goto out_one;
-                double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
-                if ((rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
-                    goto out_one;
-                vrel = v0;
-            } else {
-                double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
-                double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
-                if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
-                    goto out_one;
-                vrel = 2 * v0;
-            }
+            if ((rc = head_on(w, wall, r, v0, err)))
+                goto out_one;
+            double vrel = wall ? v0 : 2 * v0;
             impact_out io;
             if ((rc = impact_run(w, wall, r, &io, err)))
                 goto out_one;
@@ -345,22 +352,8 @@ static int verify_hooke(dem_verify_ctx *c, core_error *err)
             dem_world *w = NULL;
             if ((rc = impact_world(&w, "hooke", 5e6, e, 0.0, 0.002, err)))
                 goto out_one;
-            if (wall) {
-                dem_wall_spec ws = DEM_WALL_SPEC_INIT;
-                double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
-                if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
-                    (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
-                    goto out_one;
-            } else {
-                double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
-                double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
-                if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
-                    goto out_one;
-            }
+            if ((rc = head_on(w, wall, r, v0, err)))
+                goto out_one;
             impact_out io;
             if ((rc = impact_run(w, wall, r, &io, err)))
                 goto out_one;
