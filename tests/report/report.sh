@@ -97,20 +97,8 @@ expect_rc 2 "no study given"
 # render it
 # Seeds of one cell are one series: the mean over the seeds with its 95 %
 # interval as error bars (fig_ch.c), named "(3 seeds)"
-cat >"$T/seeds.yaml" <<YAML
-study: report-seeds
-type: sft
-psd:
-  file: $SRC/jobs/soils/psd2.yaml
-  mass_scale: 0.05
-  truncate: {below: 4.0, rule: lump}
-container: {diameter_dmax: 3}
-measure:
-  sections: {spacing_dmax: 0.5, px_per_dmax: 16}
-sweep:
-  parameters:
-    seed: [1, 2, 3]
-YAML
+sed -e 's/^study: report-test/study: report-seeds/' -e '/^sweep:/,$d' "$T/job.yaml" >"$T/seeds.yaml"
+printf 'sweep:\n  parameters:\n    seed: [1, 2, 3]\n' >>"$T/seeds.yaml"
 run "$S" run "$T/seeds.yaml" -j 2 --db "$T/db/suffsim.db" --results "$T/res"
 expect_rc 0 "run the seeds study"
 run "$S" report report-seeds --db "$T/db/suffsim.db" -o "$T/rep-seeds"
