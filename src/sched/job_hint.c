@@ -61,12 +61,19 @@ int jx_unstable_hint(const pack_pour_options *o, int rc, core_error *err)
                  "land slower)",
                  method);
     const char *p = strstr(err->msg, "overlap by ");
-    double delta, ratio, limit;
+    const char *q = strstr(err->msg, "(r = ");
+    double delta, ratio, limit, ri, rj;
     if (p &&
         sscanf(p, "overlap by %lg m, %lg of the smaller radius (limit %lg)", &delta, &ratio,
                &limit) == 3 &&
         ratio > 0 && limit > 0) {
+        /* The message prints the ratio to 3 digits, so 1.004 reads as the
+         * limit 1 itself; the overlap and the radii give it to 4. */
+        if (q && sscanf(q, "(r = %lg, %lg m)", &ri, &rj) == 2 && fmin(ri, rj) > 0 && delta > 0)
+            ratio = delta / fmin(ri, rj);
         double pass = up2(jx_youngs_for_overlap(E, ratio, limit));
+        if (!(pass > E)) /* a stiffer material, never the one that failed */
+            pass = up2(E * 1.01);
         double margin = up2(jx_youngs_for_overlap(E, ratio, 0.8 * limit));
         snprintf(h, sizeof h,
                  ". To pass, in the job file: material.youngs_modulus >= %.3g Pa (now %.3g; "

@@ -13,9 +13,9 @@ static core_error unstable_pair(double ratio, double limit)
     core_error_clear(&e);
     core_error_set(&e, CORE_EFAIL,
                    "unstable: at step 4145 particles 125 and 12 (r = 0.002039, 0.004414 m) "
-                   "overlap by 0.0006066 m, %.3g of the smaller radius (limit %.3g), dt = "
+                   "overlap by %.4g m, %.3g of the smaller radius (limit %.3g), dt = "
                    "1.197e-05 s (safe limit 1.792e-05 s)",
-                   ratio, limit);
+                   ratio * 0.002039, ratio, limit);
     return e;
 }
 
@@ -85,4 +85,28 @@ TEST(other_errors_are_left_as_they_are)
     jx_unstable_hint(&o, CORE_EINVAL, &e);
     CHECK_STR(e.msg, "unstable: but not the engine's code");
     CHECK_EQ_INT(jx_unstable_hint(&o, CORE_OK, NULL), CORE_OK);
+}
+
+/* The run that found it (sft-psd2-full at 1/5 M): an overlap of 1.004 radii
+ * prints as "1 of the smaller radius (limit 1)", and the hint asked for
+ * "youngs_modulus >= 5e+07 (now 5e+07)", the modulus that had just failed. */
+TEST(the_hint_never_asks_for_the_youngs_modulus_that_failed)
+{
+    pack_pour_options o = PACK_POUR_OPTIONS_INIT;
+    o.material.youngs = 5e7;
+    o.overlap_limit = 1.0;
+    o.deposition.method = "stream";
+    core_error e;
+    core_error_clear(&e);
+    core_error_set(&e, CORE_EFAIL,
+                   "unstable: at step 22457 particles 2025 and 8 (r = 0.0005888, 0.009281 m) "
+                   "overlap by 0.0005912 m, 1 of the smaller radius (limit 1), dt = 3.8e-06 s "
+                   "(safe limit 5.974e-06 s)");
+    jx_unstable_hint(&o, CORE_EFAIL, &e);
+    double pass = 0;
+    const char *p = strstr(e.msg, "material.youngs_modulus >= ");
+    CHECK(p && sscanf(p, "material.youngs_modulus >= %lg", &pass) == 1);
+    /* 5e7 (0.0005912 / 0.0005888)^(5/2) = 5.051e7, rounded up to 5.1e7 */
+    CHECK_NEAR(pass, 5.1e7, 1);
+    CHECK_CONTAINS(e.msg, "(now 5e+07;");
 }
