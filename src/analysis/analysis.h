@@ -195,6 +195,16 @@ void an_ch_workspace_destroy(an_ch_workspace *ws);
 int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
                      an_ch_result *res, core_error *err);
 
+/* C_H at one sub-image side instead of one number of divisions: the
+ * top-left square of j = floor(min(w, h) / side_px) sub-images a side, so
+ * that images of different widths are compared at the same physical scale
+ * (issue 14: side_px = k D_max).  The crop is the corrected mode's in both
+ * modes; opt->mode still picks the parameters' definitions, opt->max_div is
+ * not read.  CORE_ERANGE when fewer than 2 x 2 sub-images fit; ws may be
+ * NULL (one is made for the call). */
+int an_ch_at_side(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt, int side_px,
+                  an_ch_division *div, core_error *err);
+
 /* Statistics of C_H over sections (section 5.5, Table 5.1 after Phoon 2008). */
 typedef enum an_quality {
     AN_QUALITY_EXCELLENT = 0, /* COV < 10 % */

@@ -159,6 +159,40 @@ int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *r
     return rc;
 }
 
+/* What every way of dividing an image checks and builds: the options, the
+ * parameters, the image's runs and room for nsub sub-images' values. */
+static int ch_prepare(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
+                      const an_ch_param **par, size_t nsub, core_error *err)
+{
+    if (opt->conn != 4 && opt->conn != 8)
+        return core_error_set(err, CORE_EINVAL, "connectivity must be 4 or 8, not %d", opt->conn);
+    if (opt->nparams < 1 || opt->nparams > AN_CH_MAX_PARAMS)
+        return core_error_set(err, CORE_EINVAL, "C_H needs 1..%d parameters, not %d",
+                              AN_CH_MAX_PARAMS, opt->nparams);
+    for (int p = 0; p < opt->nparams; p++) {
+        par[p] = opt->params[p] ? an_ch_param_find(opt->params[p]) : NULL;
+        if (!par[p])
+            return core_error_set(err, CORE_EINVAL, "unknown C_H parameter \"%s\"",
+                                  opt->params[p] ? opt->params[p] : "(null)");
+    }
+    int rc = an_runs_build(img, &ws->runs, err);
+    if (rc)
+        return rc;
+    ws->lb.area_only = 1;
+    for (int p = 0; p < opt->nparams; p++)
+        if (par[p]->needs != AN_NEED_AREA)
+            ws->lb.area_only = 0;
+    size_t need = nsub * (size_t)opt->nparams;
+    if (need > ws->vals_cap) {
+        double *v = core_realloc(ws->vals, need * sizeof *v);
+        if (!v)
+            return core_error_set(err, CORE_ENOMEM, "no memory for C_H");
+        ws->vals = v;
+        ws->vals_cap = need;
+    }
+    return CORE_OK;
+}
+
 int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
                      an_ch_result *res, core_error *err)
 {
@@ -172,38 +206,15 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
     if (opt->max_div < 1 || opt->max_div > AN_CH_MAX_DIV)
         return core_error_set(err, CORE_EINVAL, "the number of divisions u must be 1..%d, not %d",
                               AN_CH_MAX_DIV, opt->max_div);
-    if (opt->conn != 4 && opt->conn != 8)
-        return core_error_set(err, CORE_EINVAL, "connectivity must be 4 or 8, not %d", opt->conn);
-    if (opt->nparams < 1 || opt->nparams > AN_CH_MAX_PARAMS)
-        return core_error_set(err, CORE_EINVAL, "C_H needs 1..%d parameters, not %d",
-                              AN_CH_MAX_PARAMS, opt->nparams);
-    for (int p = 0; p < opt->nparams; p++) {
-        par[p] = opt->params[p] ? an_ch_param_find(opt->params[p]) : NULL;
-        if (!par[p])
-            return core_error_set(err, CORE_EINVAL, "unknown C_H parameter \"%s\"",
-                                  opt->params[p] ? opt->params[p] : "(null)");
-    }
+    int rc = ch_prepare(ws, img, opt, par, (size_t)opt->max_div * (size_t)opt->max_div, err);
+    if (rc)
+        return rc;
     int n = opt->mode == AN_CH_MATLAB ? img->h : (img->w < img->h ? img->w : img->h);
     if (n < opt->max_div)
         return core_error_set(err, CORE_ERANGE,
                               "a %d x %d image is too small for %d divisions (a sub-image side "
                               "would be 0 px)",
                               img->w, img->h, opt->max_div);
-    int rc = an_runs_build(img, &ws->runs, err);
-    if (rc)
-        return rc;
-    ws->lb.area_only = 1;
-    for (int p = 0; p < opt->nparams; p++)
-        if (par[p]->needs != AN_NEED_AREA)
-            ws->lb.area_only = 0;
-    size_t need = (size_t)opt->max_div * (size_t)opt->max_div * (size_t)opt->nparams;
-    if (need > ws->vals_cap) {
-        double *v = core_realloc(ws->vals, need * sizeof *v);
-        if (!v)
-            return core_error_set(err, CORE_ENOMEM, "no memory for C_H");
-        ws->vals = v;
-        ws->vals_cap = need;
-    }
     const int n0 = n;
     for (int j = 1; j <= opt->max_div; j++) {
         int crop_w, crop_h;
@@ -222,6 +233,38 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
         res->ndiv = j;
     }
     return CORE_OK;
+}
+
+int an_ch_at_side(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt, int side_px,
+                  an_ch_division *div, core_error *err)
+{
+    static const an_ch_options defaults = AN_CH_OPTIONS_INIT;
+    const an_ch_param *par[AN_CH_MAX_PARAMS];
+    if (!opt)
+        opt = &defaults;
+    memset(div, 0, sizeof *div);
+    div->undefined_param = -1;
+    int n = img->w < img->h ? img->w : img->h;
+    if (side_px < 1)
+        return core_error_set(err, CORE_EINVAL, "a sub-image side must be at least 1 px, not %d",
+                              side_px);
+    int j = n / side_px;
+    if (j < 2)
+        return core_error_set(err, CORE_ERANGE,
+                              "a %d x %d image holds fewer than 2 x 2 sub-images of %d px", img->w,
+                              img->h, side_px);
+    an_ch_workspace *own = NULL;
+    int rc = CORE_OK;
+    if (!ws) {
+        if ((rc = an_ch_workspace_create(&own, err)))
+            return rc;
+        ws = own;
+    }
+    if (!(rc = ch_prepare(ws, img, opt, par, (size_t)j * (size_t)j, err)))
+        rc = ch_division(img, &ws->runs, opt, par, j, j * side_px, j * side_px, j * side_px,
+                         &ws->lb, &ws->regs, ws->vals, div, err);
+    an_ch_workspace_destroy(own);
+    return rc;
 }
 
 /* ---- statistics over sections ------------------------------------------------- */

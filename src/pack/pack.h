@@ -69,6 +69,14 @@ typedef struct pack_porosity {
     size_t overlapping_pairs;
 } pack_porosity;
 int pack_porosity_compute(const pack_spheres *s, pack_porosity *out, core_error *err);
+/* Volume of the spheres inside the cylinder of radius rc about the vertical
+ * axis through (cx, cy), between zlo and zhi (each sphere cut exactly by the
+ * planes, by quadrature against the cylinder: relative error ~1e-9 a
+ * sphere); overlaps are counted twice, as the porosity of pour results
+ * counts them.  The porosity of the core, r < R - D_max, against that of the
+ * ring along the wall measures the wall effect apart (issue 14). */
+double pack_cylinder_solid_volume(const pack_spheres *s, double cx, double cy, double rc,
+                                  double zlo, double zhi);
 
 /* Every pair (i < j in no particular order) whose surfaces are closer than
  * gap (d < r_i + r_j + gap, minimum image on periodic axes): fn(ctx, i, j, d).
@@ -368,6 +376,9 @@ typedef struct pack_pour_result {
     double porosity_poured;
     double bed_height; /* m, after compaction (= poured without) */
     double porosity;   /* 1 - V_s / (pi R^2 H) */
+    /* the same between the floor and H, the spheres cut by the planes: in the
+     * core r < R - D_max and in the ring R - D_max < r < R (0 when R <= D_max) */
+    double porosity_core, porosity_ring;
     int layers;
     double layer_porosity[PACK_MAX_LAYERS];
     double layer_porosity_cov; /* %, sample sd / mean */

@@ -293,3 +293,95 @@ int pack_neighbours(const pack_spheres *s, double gap, int *contacts, int *neigh
     neigh_acc acc = {s, gap, contacts, neighbours};
     return pack_pairs(s, gap, add_neighbour, &acc, err);
 }
+
+/* ---- solid volume inside a coaxial cylinder ---------------------------------- */
+
+/* Area of the intersection of two discs of radii a and c whose centres are d
+ * apart (the lens of two circles, e.g. Weisstein, MathWorld "Circle-Circle
+ * Intersection"). */
+static double disc_overlap(double a, double c, double d)
+{
+    if (d >= a + c)
+        return 0.0;
+    double m = a < c ? a : c;
+    if (d <= fabs(c - a))
+        return M_PI * m * m;
+    double ca = (d * d + a * a - c * c) / (2.0 * d * a),
+           cc = (d * d + c * c - a * a) / (2.0 * d * c);
+    ca = ca > 1 ? 1 : ca < -1 ? -1 : ca;
+    cc = cc > 1 ? 1 : cc < -1 ? -1 : cc;
+    double k = (-d + a + c) * (d + a - c) * (d - a + c) * (d + a + c);
+    return a * a * acos(ca) + c * c * acos(cc) - 0.5 * sqrt(k > 0 ? k : 0);
+}
+
+/* Eight-point Gauss-Legendre nodes and weights on [-1, 1]. */
+static const double gl_x[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                               -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                               0.7966664774136267,  0.9602898564975363};
+static const double gl_w[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                               0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
+
+/* Volume of one sphere (radius r, centre at distance d from the axis, z0)
+ * inside x^2 + y^2 < rc^2, zlo < z < zhi: the integral over z of the disc
+ * overlap, in z = z0 + r sin(phi) (which takes the square root off the
+ * sphere's poles), split where the cut circle's radius r cos(phi) passes
+ * |rc - d| or rc + d (where the overlap changes form), four 8-point panels
+ * a piece. */
+static double sphere_in_cylinder(double r, double d, double z0, double rc, double zlo, double zhi)
+{
+    double z1 = z0 - r > zlo ? z0 - r : zlo, z2 = z0 + r < zhi ? z0 + r : zhi;
+    if (!(z2 > z1))
+        return 0.0;
+    if (d + r <= rc) /* a slab of the sphere: pi (r^2 u - u^3 / 3) between the planes */
+        return M_PI *
+               (r * r * (z2 - z1) -
+                ((z2 - z0) * (z2 - z0) * (z2 - z0) - (z1 - z0) * (z1 - z0) * (z1 - z0)) / 3.0);
+    if (d - r >= rc)
+        return 0.0;
+    double p1 = asin(fmax(-1.0, fmin(1.0, (z1 - z0) / r)));
+    double p2 = asin(fmax(-1.0, fmin(1.0, (z2 - z0) / r)));
+    double cut[6];
+    int nc = 0;
+    cut[nc++] = p1;
+    const double at[2] = {fabs(rc - d), rc + d};
+    for (int b = 0; b < 2; b++)
+        if (at[b] < r) {
+            double ph = acos(at[b] / r); /* r cos(phi) = at[b] at phi = +-ph */
+            if (-ph > p1 && -ph < p2)
+                cut[nc++] = -ph;
+            if (ph > p1 && ph < p2)
+                cut[nc++] = ph;
+        }
+    cut[nc++] = p2;
+    /* sort the few breakpoints */
+    for (int i = 1; i < nc; i++)
+        for (int k = i; k > 0 && cut[k] < cut[k - 1]; k--) {
+            double t = cut[k];
+            cut[k] = cut[k - 1];
+            cut[k - 1] = t;
+        }
+    double v = 0.0;
+    for (int i = 0; i + 1 < nc; i++) {
+        double h = (cut[i + 1] - cut[i]) / 4.0;
+        for (int q = 0; q < 4; q++) {
+            double mid = cut[i] + (q + 0.5) * h;
+            for (int g = 0; g < 8; g++) {
+                double ph = mid + 0.5 * h * gl_x[g], cph = cos(ph);
+                v += 0.5 * h * gl_w[g] * disc_overlap(r * cph, rc, d) * r * cph;
+            }
+        }
+    }
+    return v;
+}
+
+double pack_cylinder_solid_volume(const pack_spheres *s, double cx, double cy, double rc,
+                                  double zlo, double zhi)
+{
+    double v = 0.0;
+    for (size_t i = 0; i < s->n; i++) {
+        double dx = s->x[i] - cx, dy = s->y[i] - cy;
+        v += sphere_in_cylinder(s->r[i], sqrt(dx * dx + dy * dy), s->z[i], rc, zlo, zhi);
+    }
+    return v;
+}

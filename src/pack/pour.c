@@ -440,6 +440,15 @@ int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o, pa
     int rc = pack_spheres_of_world(w, &res->final, err);
     if (rc)
         return rc;
+    /* the wall effect apart: the core r < R - D_max and the ring along the
+     * wall, both between the floor and the bed height */
+    const double rc_core = R - dmax, H = res->bed_height;
+    if (rc_core > 0 && H > 0) {
+        double vc = pack_cylinder_solid_volume(&res->final, 0.0, 0.0, rc_core, 0.0, H);
+        double va = pack_cylinder_solid_volume(&res->final, 0.0, 0.0, R, 0.0, H);
+        res->porosity_core = 1.0 - vc / (M_PI * rc_core * rc_core * H);
+        res->porosity_ring = 1.0 - (va - vc) / (M_PI * (R * R - rc_core * rc_core) * H);
+    }
     return neighbour_stats(&res->final, o->annp_gap, p->n, &res->annp, res->annp_fraction,
                            &res->coordination, res->coordination_fraction, err);
 }

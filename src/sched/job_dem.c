@@ -444,6 +444,10 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
     } while (0)
     M("porosity", r->porosity, "1");
     M("bed_height", r->bed_height, "m");
+    if (r->porosity_core > 0) {
+        M("porosity_core", r->porosity_core, "1");
+        M("porosity_ring", r->porosity_ring, "1");
+    }
     M("porosity_poured", r->porosity_poured, "1");
     M("bed_height_poured", r->bed_height_poured, "m");
     M("layer_porosity_cov", r->layer_porosity_cov, "%");
@@ -588,6 +592,73 @@ int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, doub
     return rc;
 }
 
+/* C_H at the sub-image sides of measure.sections.sides_dmax (in D_max, the
+ * same in every cylinder: issue 14, item 3) over the sections at layers[]:
+ * metrics [prefix]ch.side<k>.mean, .cov and .j (sub-images a side).  A side
+ * that fits fewer than 2 x 2 times, or whose C_H is undefined in fewer than
+ * two sections, gives no metric. */
+static int sections_at_sides(const io_node *sec, jd_sec *x, const int *layers, int nl, double dmax,
+                             const char *prefix, sched_sink *sink, core_error *err)
+{
+    const io_node *sides = io_map_get(sec, "sides_dmax");
+    if (!sides || !sides->count || nl < 2)
+        return CORE_OK;
+    double *ch = core_malloc(sizeof *ch * (size_t)nl * sides->count);
+    int *def = core_malloc(sizeof *def * (size_t)nl * sides->count);
+    int *jn = core_calloc(sides->count, sizeof *jn);
+    an_ch_workspace *ws = NULL;
+    int rc = CORE_OK;
+    if (!ch || !def || !jn) {
+        rc = core_error_set(err, CORE_ENOMEM, "no memory for C_H at fixed sides");
+        goto out;
+    }
+    if ((rc = an_ch_workspace_create(&ws, err)))
+        goto out;
+    for (int k = 0; k < nl; k++) {
+        if ((rc = an_slicer_render(x->sl, layers[k], &x->img, err)))
+            goto out;
+        for (size_t i = 0; i < sides->count; i++) {
+            int side = (int)lround(sides->items[i]->num * dmax / x->g.h);
+            an_ch_division d;
+            core_error e2;
+            core_error_clear(&e2);
+            int r2 = side >= 1 ? an_ch_at_side(ws, &x->img, &x->co, side, &d, &e2) : CORE_ERANGE;
+            if (r2 == CORE_ERANGE) {
+                def[i * (size_t)nl + (size_t)k] = 0;
+                continue;
+            }
+            if (r2) {
+                rc = core_error_set(err, r2, "%s", e2.msg);
+                goto out;
+            }
+            ch[i * (size_t)nl + (size_t)k] = d.ch;
+            def[i * (size_t)nl + (size_t)k] = d.defined;
+            jn[i] = d.j;
+        }
+    }
+    for (size_t i = 0; i < sides->count; i++) {
+        an_ch_stats st;
+        core_error e2;
+        core_error_clear(&e2);
+        if (!jn[i] ||
+            an_ch_stats_compute(ch + i * (size_t)nl, def + i * (size_t)nl, (size_t)nl, &st, &e2))
+            continue;
+        char name[96];
+        snprintf(name, sizeof name, "%sch.side%g.mean", prefix, sides->items[i]->num);
+        sched_sink_metric(sink, name, st.mean, "%");
+        snprintf(name, sizeof name, "%sch.side%g.cov", prefix, sides->items[i]->num);
+        sched_sink_metric(sink, name, st.cov, "%");
+        snprintf(name, sizeof name, "%sch.side%g.j", prefix, sides->items[i]->num);
+        sched_sink_metric(sink, name, jn[i], "1");
+    }
+out:
+    an_ch_workspace_destroy(ws);
+    core_free(ch);
+    core_free(def);
+    core_free(jn);
+    return rc;
+}
+
 int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
                 double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err)
 {
@@ -686,6 +757,7 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     }
     snprintf(name, sizeof name, "%sch_mode", prefix);
     sched_sink_metric(sink, name, co.mode, "mode");
+    rc = sections_at_sides(sec, &x, layers, nl, dmax, prefix, sink, err);
 out:
     sec_close(&x);
     return rc;

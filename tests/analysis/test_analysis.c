@@ -409,6 +409,59 @@ TEST(ch_rejects_bad_options)
     an_image_destroy(&img);
 }
 
+/* Issue 14, item 3: C_H at a fixed sub-image side. */
+TEST(ch_at_a_side_is_the_division_whose_side_that_is)
+{
+    /* a 100 px image: the corrected mode's division j = 4 has 25 px sides,
+     * so C_H at 25 px (and at 24, which also fits 4 a side) is that division's */
+    an_image img;
+    core_error err;
+    CHECK(an_image_create(&img, 100, 100, &err) == 0);
+    random_particles(&img, 11, 2, 6, 0.5, 1);
+    an_ch_result res;
+    CHECK(an_ch_compute(&img, NULL, &res, &err) == 0);
+    an_ch_division d;
+    CHECK(an_ch_at_side(NULL, &img, NULL, 25, &d, &err) == 0);
+    CHECK_EQ_INT(d.j, 4);
+    CHECK_EQ_INT(d.side_px, 25);
+    CHECK(d.defined && res.div[3].defined);
+    CHECK_NEAR(d.ch, res.div[3].ch, 0);
+    /* 24 px: 4 a side over the top-left 96 px, not the same crop, another value */
+    CHECK(an_ch_at_side(NULL, &img, NULL, 24, &d, &err) == 0);
+    CHECK_EQ_INT(d.j, 4);
+    CHECK_EQ_INT(d.crop_px, 96);
+    CHECK(d.ch != res.div[3].ch);
+    /* 51 px: one sub-image a side, no C_H */
+    CHECK(an_ch_at_side(NULL, &img, NULL, 51, &d, &err) == CORE_ERANGE);
+    CHECK_CONTAINS(err.msg, "fewer than 2 x 2");
+    CHECK(an_ch_at_side(NULL, &img, NULL, 0, &d, &err) == CORE_EINVAL);
+    an_image_destroy(&img);
+}
+
+TEST(ch_at_a_side_of_a_square_lattice_is_100_at_every_multiple_of_its_period)
+{
+    /* discs on a 10 px square lattice: every sub-image whose side is a
+     * multiple of the period holds the same discs, so C_H = 100 %, in images
+     * of any width; at a side that is not a multiple it is not */
+    core_error err;
+    for (int w = 60; w <= 120; w += 30) {
+        an_image img;
+        CHECK(an_image_create(&img, w, w, &err) == 0);
+        for (int y = 5; y < w; y += 10)
+            for (int x = 5; x < w; x += 10)
+                draw_ellipse(&img, x, y, 3, 3, 0);
+        an_ch_division d;
+        for (int side = 10; side <= w / 2; side += 10) {
+            CHECK(an_ch_at_side(NULL, &img, NULL, side, &d, &err) == 0);
+            CHECK_MSG(d.defined && fabs(d.ch - 100.0) < 1e-9, "w %d side %d: C_H %g", w, side,
+                      d.ch);
+        }
+        CHECK(an_ch_at_side(NULL, &img, NULL, 15, &d, &err) == 0);
+        CHECK_MSG(d.ch < 99.0, "side 15 in %d px: C_H %g", w, d.ch);
+        an_image_destroy(&img);
+    }
+}
+
 TEST(ch_stats_cov_and_phoon_classes)
 {
     const double ch[4] = {90, 92, 94, 0};

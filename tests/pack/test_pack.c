@@ -6,6 +6,7 @@
 #include "io.h"
 #include "pack.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 TEST(simple_cubic_lattice_has_porosity_one_minus_pi_over_six)
@@ -109,6 +110,46 @@ TEST(multilevel_pair_search_finds_every_overlap_of_a_wide_psd)
 
 /* Thesis Table 5.3 (SRT column) and Tables A.2-A.5 (SFT1..4 of PSD1): the
  * skeleton F1..F4 (D_s = F4) under the 2 % plateau rule. */
+/* Issue 14, item 3: the solid volume of a core cylinder, against closed forms
+ * and a point count. */
+TEST(solid_volume_in_a_cylinder_matches_closed_forms_and_a_point_count)
+{
+    pack_spheres s;
+    pack_spheres_init(&s);
+    CHECK(pack_spheres_push(&s, 0, 0, 0, 1.0, 0) == 0);
+    /* a sphere on the axis of a thinner cylinder: (4 pi / 3)(r^3 - (r^2 - c^2)^(3/2)) */
+    for (double c = 0.2; c < 1.0; c += 0.2) {
+        double want = 4.0 * M_PI / 3.0 * (1.0 - pow(1.0 - c * c, 1.5));
+        double got = pack_cylinder_solid_volume(&s, 0, 0, c, -5, 5);
+        CHECK_MSG(fabs(got - want) < 1e-9 * want, "c %g: %.12g, want %.12g", c, got, want);
+    }
+    /* wholly inside, cut at its equator: half of it, exactly */
+    CHECK_NEAR(pack_cylinder_solid_volume(&s, 0, 0, 3.0, -5, 0), 2.0 * M_PI / 3.0, 1e-12);
+    CHECK_NEAR(pack_cylinder_solid_volume(&s, 5, 0, 3.0, -5, 5), 0.0, 0);
+    /* off the axis, crossing the wall and cut by a plane: a 240^3 point count */
+    const double cases[][4] = {{0.9, 1.5, -5, 5}, {1.6, 1.5, -0.3, 0.6}, {0.3, 0.5, -5, 0.2}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        double d = cases[k][0], rc = cases[k][1], zlo = cases[k][2], zhi = cases[k][3];
+        s.x[0] = d;
+        double got = pack_cylinder_solid_volume(&s, 0, 0, rc, zlo, zhi);
+        const int n = 240;
+        const double h = 2.0 / n;
+        long in = 0;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                for (int l = 0; l < n; l++) {
+                    double x = -1 + (i + 0.5) * h, y = -1 + (j + 0.5) * h, z = -1 + (l + 0.5) * h;
+                    if (x * x + y * y + z * z < 1 && (x + d) * (x + d) + y * y < rc * rc &&
+                        z > zlo && z < zhi)
+                        in++;
+                }
+        double want = in * h * h * h;
+        CHECK_MSG(fabs(got - want) < 2e-3 * want, "d %g rc %g z %g..%g: %.6g, count %.6g", d, rc,
+                  zlo, zhi, got, want);
+    }
+    pack_spheres_free(&s);
+}
+
 TEST(plateau_rule_finds_the_thesis_separation_point)
 {
     static const double t53[] = {15.20, 19.70, 20.55, 21.70, 21.50, 21.90, 21.70};
