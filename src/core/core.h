@@ -131,6 +131,10 @@ void core_buf_reset(core_buf *b);
 int core_buf_append(core_buf *b, const char *s, size_t n);
 int core_buf_puts(core_buf *b, const char *s);
 int core_buf_printf(core_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* s as XML or HTML text or attribute value: < > & " escaped, and the control
+ * characters XML 1.0 forbids (below 0x20 but tab, newline and carriage
+ * return) left out.  The SVG charts and the HTML report both write with it. */
+int core_buf_puts_xml(core_buf *b, const char *s);
 /* Take ownership of the string (the buffer is left empty). */
 char *core_buf_take(core_buf *b);
 

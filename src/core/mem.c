@@ -158,3 +158,27 @@ char *core_buf_take(core_buf *b)
     memset(b, 0, sizeof *b);
     return s;
 }
+
+int core_buf_puts_xml(core_buf *b, const char *s)
+{
+    int rc = 0;
+    for (; s && *s && !rc; s++)
+        switch (*s) {
+        case '<':
+            rc = core_buf_puts(b, "&lt;");
+            break;
+        case '>':
+            rc = core_buf_puts(b, "&gt;");
+            break;
+        case '&':
+            rc = core_buf_puts(b, "&amp;");
+            break;
+        case '"':
+            rc = core_buf_puts(b, "&quot;");
+            break;
+        default:
+            if ((unsigned char)*s >= 0x20 || *s == '\t' || *s == '\n' || *s == '\r')
+                rc = core_buf_append(b, s, 1);
+        }
+    return rc;
+}

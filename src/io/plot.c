@@ -239,35 +239,12 @@ int io_plot_map(io_plot *p, size_t nx, const char *const *xlabels, size_t ny,
 
 /* ---- writing */
 
-static void esc(core_buf *b, const char *s)
-{
-    for (; *s; s++) {
-        switch (*s) {
-        case '<':
-            core_buf_puts(b, "&lt;");
-            break;
-        case '>':
-            core_buf_puts(b, "&gt;");
-            break;
-        case '&':
-            core_buf_puts(b, "&amp;");
-            break;
-        case '"':
-            core_buf_puts(b, "&quot;");
-            break;
-        default:
-            if ((unsigned char)*s >= 0x20 || *s == '\t')
-                core_buf_append(b, s, 1);
-        }
-    }
-}
-
 static void text(core_buf *b, double x, double y, const char *anchor, const char *extra,
                  const char *s)
 {
     core_buf_printf(b, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\"%s%s>", x, y, anchor,
                     extra ? " " : "", extra ? extra : "");
-    esc(b, s);
+    core_buf_puts_xml(b, s);
     core_buf_puts(b, "</text>\n");
 }
 
@@ -321,7 +298,7 @@ static void header(core_buf *b, const io_plot *p)
                     "viewBox=\"0 0 %d %d\" font-family=\"sans-serif\" font-size=\"12\" "
                     "role=\"img\">\n<title>",
                     W, H, W, H);
-    esc(b, p->title);
+    core_buf_puts_xml(b, p->title);
     core_buf_printf(b, "</title>\n<rect width=\"%d\" height=\"%d\" fill=\"white\"/>\n", W, H);
     text(b, W / 2.0, 22, "middle", "font-size=\"14\" font-weight=\"bold\"", p->title);
 }
@@ -331,7 +308,7 @@ static void axes_labels(core_buf *b, const io_plot *p)
     text(b, ML + (W - ML - MR) / 2.0, H - 14, "middle", NULL, p->xlabel);
     core_buf_printf(b, "<text transform=\"translate(18,%.1f) rotate(-90)\" text-anchor=\"middle\">",
                     MT + (H - MT - MB) / 2.0);
-    esc(b, p->ylabel);
+    core_buf_puts_xml(b, p->ylabel);
     core_buf_puts(b, "</text>\n");
 }
 
@@ -525,7 +502,7 @@ static void write_bars(core_buf *b, const io_plot *p)
                         "<title>",
                         x + 0.15 * w, fmin(y0, y1), 0.7 * w, fabs(y0 - y1),
                         v >= 0 ? kColour[0] : kColour[1]);
-        esc(b, p->xl[i]);
+        core_buf_puts_xml(b, p->xl[i]);
         fmt_num(buf, sizeof buf, v);
         core_buf_printf(b, ": %s</title></rect>\n", buf);
     }

@@ -29,27 +29,6 @@ int rp_write_atomic(const char *path, const char *data, size_t len, core_error *
     return CORE_OK;
 }
 
-void rp_esc(core_buf *b, const char *s)
-{
-    for (; s && *s; s++)
-        switch (*s) {
-        case '<':
-            core_buf_puts(b, "&lt;");
-            break;
-        case '>':
-            core_buf_puts(b, "&gt;");
-            break;
-        case '&':
-            core_buf_puts(b, "&amp;");
-            break;
-        case '"':
-            core_buf_puts(b, "&quot;");
-            break;
-        default:
-            core_buf_append(b, s, 1);
-        }
-}
-
 void rp_scalar_text(const io_node *n, char *buf, size_t size)
 {
     if (!n)
@@ -159,7 +138,7 @@ int rp_figure(report *R, io_plot *pl, const char *name, const char *caption)
     core_buf_printf(&R->html, "<figure id=\"fig%02d-%s\">\n", R->nfig, name);
     core_buf_append(&R->html, svg.data, svg.len);
     core_buf_printf(&R->html, "<figcaption>Figure %d. ", R->nfig);
-    rp_esc(&R->html, caption);
+    core_buf_puts_xml(&R->html, caption);
     core_buf_printf(&R->html, " <a href=\"fig%02d-%s.svg\">SVG</a></figcaption></figure>\n",
                     R->nfig, name);
 out:

@@ -101,13 +101,13 @@ int rp_section_tradeoff(report *R)
             tr_values(R, ref, vr);
         double ps = particle_steps(R, u);
         core_buf_puts(&R->html, "<tr><td>");
-        rp_esc(&R->html, kn);
+        core_buf_puts_xml(&R->html, kn);
         core_buf_puts(&R->html, "</td><td>");
-        rp_esc(&R->html, rn ? rn : "");
+        core_buf_puts_xml(&R->html, rn ? rn : "");
         core_buf_printf(&R->html, "</td><td class=\"%s\"", u->status);
         if (u->error[0]) {
             core_buf_puts(&R->html, " title=\"");
-            rp_esc(&R->html, u->error);
+            core_buf_puts_xml(&R->html, u->error);
             core_buf_puts(&R->html, "\"");
         }
         core_buf_printf(&R->html, ">%s</td>", u->status);

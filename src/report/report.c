@@ -42,7 +42,7 @@ static int on_text(void *ctx, int ncol, const char *const *names, const io_value
 {
     (void)names;
     if (ncol >= 1 && v[0].s)
-        rp_esc(ctx, v[0].s);
+        core_buf_puts_xml(ctx, v[0].s);
     return 0;
 }
 
@@ -115,11 +115,11 @@ int report_study(const report_options *opt, report_summary *sum, core_error *err
 
     core_buf_puts(&R.html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                            "<title>suffsim report: ");
-    rp_esc(&R.html, opt->study);
+    core_buf_puts_xml(&R.html, opt->study);
     core_buf_printf(&R.html, "</title><style>%s</style></head><body>\n<h1>Study ", kStyle);
-    rp_esc(&R.html, opt->study);
+    core_buf_puts_xml(&R.html, opt->study);
     core_buf_printf(&R.html, "</h1>\n<p>%zu run(s), from <code>", R.nrun);
-    rp_esc(&R.html, opt->db_path);
+    core_buf_puts_xml(&R.html, opt->db_path);
     core_buf_printf(&R.html, "</code>; made by suffsim %s.</p>\n", SUFFSIM_VERSION);
     core_buf_puts(&R.html, "<table><tr><th>status</th><th>runs</th><th>wall (s)</th>"
                            "<th>CPU (s)</th></tr>\n");
@@ -134,7 +134,7 @@ int report_study(const report_options *opt, report_summary *sum, core_error *err
         core_buf_puts(&R.html, "<p>Parameters varied:");
         for (int k = 0; k < R.nvary; k++) {
             core_buf_puts(&R.html, k ? ", <code>" : " <code>");
-            rp_esc(&R.html, R.vary[k]);
+            core_buf_puts_xml(&R.html, R.vary[k]);
             core_buf_puts(&R.html, "</code>");
         }
         core_buf_puts(&R.html, ".</p>\n");

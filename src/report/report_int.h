@@ -76,8 +76,6 @@ int rp_load_runs(report *R);
 /* Write a file under a temporary name and rename it (a killed report leaves
  * the previous file intact). */
 int rp_write_atomic(const char *path, const char *data, size_t len, core_error *err);
-/* HTML-escape s into b. */
-void rp_esc(core_buf *b, const char *s);
 /* A scalar node as text ("-" when NULL). */
 void rp_scalar_text(const io_node *n, char *buf, size_t size);
 /* A sample mass as a fraction of the experiment's, "1/5 M". */

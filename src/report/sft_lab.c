@@ -310,7 +310,7 @@ int rp_section_sft_lab(report *R)
     for (size_t c = 0; c < ncell && !rc; c++) {
         lab_cell *L = &cells[c];
         core_buf_printf(b, "<tr><td>%zu. ", c + 1);
-        rp_esc(b, L->label);
+        core_buf_puts_xml(b, L->label);
         core_buf_printf(b, "</td><td>%zu</td>", L->nseeds);
         core_buf_printf(&md, "| %zu. %s | %zu |", c + 1, L->label, L->nseeds);
         double sq = 0, sqc = 0, sqh = 0;

@@ -25,9 +25,9 @@ int rp_section_old_runs(report *R)
         const rrun *u = &R->old[r];
         core_buf_printf(&R->html, "<tr><td><code>%s</code></td><td class=\"%s\">%s</td><td>", u->id,
                         u->status, u->status);
-        rp_esc(&R->html, u->label);
+        core_buf_puts_xml(&R->html, u->label);
         core_buf_puts(&R->html, "</td><td style=\"text-align:left\">");
-        rp_esc(&R->html, u->error);
+        core_buf_puts_xml(&R->html, u->error);
         core_buf_puts(&R->html, "</td></tr>\n");
     }
     core_buf_puts(&R->html, "</table>\n");

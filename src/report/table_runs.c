@@ -50,7 +50,7 @@ int rp_section_runs(report *R)
             core_buf_puts(&R->html,
                           "<tr><td title=\"of an earlier version of the job file\">-</td>");
         core_buf_printf(&R->html, "<td><code>%s</code></td><td>", u->id);
-        rp_esc(&R->html, u->label);
+        core_buf_puts_xml(&R->html, u->label);
         core_buf_printf(&R->html, "</td><td class=\"%s\">%s</td><td>", u->status, u->status);
         if (isfinite(u->wall_s))
             core_buf_printf(&R->html, "%.1f", u->wall_s);

@@ -106,9 +106,10 @@ int rp_section_st(report *R)
         if ((rc = io_store_query(R->st, kFracSql, 1, p, on_st_frac, &f, R->err)))
             break;
         core_buf_puts(&R->html, "<tr><td>");
-        rp_esc(&R->html, cs);
+        core_buf_puts_xml(&R->html, cs);
         core_buf_puts(&R->html, "</td><td>");
-        rp_esc(&R->html, rp_knob(u, "st.preparation") ? rp_knob(u, "st.preparation") : "");
+        core_buf_puts_xml(&R->html,
+                          rp_knob(u, "st.preparation") ? rp_knob(u, "st.preparation") : "");
         core_buf_printf(&R->html, "</td><td class=\"%s\">%s</td>", u->status, u->status);
         if (isfinite(meas[r]))
             core_buf_printf(&R->html, "<td>%.2f</td><td>%d</td>", meas[r],
