@@ -106,36 +106,6 @@ static void victims_free(victims *c)
     core_free(c->v);
 }
 
-/* The lock `suffsim run` takes (src/sched/scheduler.c, sched_db_lock): the
- * same file, the same flock and the same "process PID on HOST" line. */
-static int take_lock(const char *db, int *fd, core_error *err)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s.lock", db);
-    *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (*fd < 0)
-        return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
-    if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
-        char who[160];
-        ssize_t n = pread(*fd, who, sizeof who - 1, 0);
-        who[n > 0 ? n : 0] = '\0';
-        who[strcspn(who, "\n")] = '\0';
-        close(*fd);
-        *fd = -1;
-        return core_error_set(err, CORE_EEXIST,
-                              "another `suffsim run` is using %s (lock %s held%s%s); wait for it "
-                              "to finish, then forget",
-                              db, path, who[0] ? " by " : "", who);
-    }
-    char who[160], host[64] = "";
-    gethostname(host, sizeof host - 1);
-    int len = snprintf(who, sizeof who, "process %ld on %s\n", (long)getpid(), host);
-    if (ftruncate(*fd, 0) != 0 || pwrite(*fd, who, (size_t)len, 0) != len) {
-        /* the lock is what matters; the text only helps messages */
-    }
-    return CORE_OK;
-}
-
 /* Is path a file of run id (its base name "<id>." something)?  The paths
  * come from the database, which may be old or foreign: nothing else is
  * ever removed. */
@@ -239,7 +209,7 @@ static int run(int argc, char **argv)
     victims vs = {NULL, 0, 0};
     files fs = {NULL, 0, 0};
     long nstudy = 0;
-    if (!dry && (rc = take_lock(db, &lock, &err)))
+    if (!dry && (rc = sched_db_lock(db, "wait for it to finish, then forget", &lock, &err)))
         goto out;
     if ((rc = io_store_open(db, dry, &st, &err)))
         goto out;

@@ -80,9 +80,6 @@ int sched_result_merge(io_store *st, const char *id, const sched_result *r, cons
                        core_error *err);
 /* Record the plan's study and runs (new runs pending), one transaction. */
 int sched_plan_record(io_store *st, const sched_plan *plan, core_error *err);
-/* Take the database's lock file PATH.lock (flock, non-blocking): CORE_EEXIST
- * when another process holds it.  *fd is closed to release it. */
-int sched_db_lock(const char *db_path, int *fd, core_error *err);
 
 /* Run argv (argv[0] looked up on PATH) with stdin from /dev/null, its
  * stdout and stderr captured (NUL-terminated, each cut at about 64 KiB);
