@@ -92,6 +92,10 @@ const jb_param *jd_param_table(const char *name, size_t *n)
         *n = NELEM(kPourParams);
         return kPourParams;
     }
+    if (strcmp(name, "mfba") == 0) {
+        *n = jd_mfba_nparams;
+        return jd_mfba_params;
+    }
     *n = 0;
     return NULL;
 }

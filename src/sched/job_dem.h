@@ -22,8 +22,11 @@ int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *e
  * the stress asked for and the one applied. */
 int jd_read_material(const io_node *root, const psd *p, int gravity, dem_material *m,
                      double *stress_factor, core_error *err);
-/* The parameter tables ("material", "stress", "pour"), for tests. */
+/* The parameter tables ("material", "stress", "pour", "mfba"), for tests. */
 const jb_param *jd_param_table(const char *name, size_t *n);
+/* job_mfba.c's table, pack_mfba_options from the mfba, dem and output blocks. */
+extern const jb_param jd_mfba_params[];
+extern const size_t jd_mfba_nparams;
 /* The sample of a poured job (pa, sft, st): its psd, its mass (which it
  * must have: "psd.total_mass (kg) is needed for <what>") and the pour
  * options (jd_pour_options). */

@@ -6,6 +6,27 @@
  */
 #include "job_dem.h"
 
+#include <stddef.h>
+
+/* The job file's paths into pack_mfba_options (defaults: the schema's).
+ * box_side gets mfba.box_dmax in D_max and target_pressure mfba.pressure in
+ * Pa at the reference E; run() turns both into what the options mean. */
+#define MF(f) offsetof(pack_mfba_options, f)
+const jb_param jd_mfba_params[] = {
+    {"mfba.box_dmax", JB_NUM, MF(box_side), 1, 0},
+    {"mfba.insertion_fraction", JB_NUM, MF(insertion_fraction), 1, 0},
+    {"mfba.target_fraction", JB_NUM, MF(target_fraction), 1, 0},
+    {"mfba.pressure", JB_NUM, MF(target_pressure), 1e3, 0}, /* kPa */
+    {"mfba.pressure_tolerance", JB_NUM, MF(pressure_tolerance), 1, 0},
+    {"mfba.grow_every", JB_U64, MF(grow_every), 1, 0},
+    {"mfba.relax_time", JB_NUM, MF(relax_time), 1, 0},
+    {"dem.dt_fraction", JB_NUM, MF(dt_fraction), 1, 0},
+    {"dem.settle_speed", JB_NUM, MF(settle_speed), 1, 0},
+    {"dem.threads", JB_INT, MF(threads), 1, 0},
+    {"output.frame_every", JB_NUM, MF(monitor.frame_every), 1, 0},
+};
+const size_t jd_mfba_nparams = sizeof jd_mfba_params / sizeof *jd_mfba_params;
+
 static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
     psd p;
@@ -18,22 +39,16 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     double sf;
     if ((rc = jd_read_material(root, &p, 0, &o.material, &sf, err)))
         return rc;
-    double box = io_num(io_path_get(root, "mfba.box_dmax"), 4.0) * 1e-3 * psd_dmax(&p);
+    if ((rc = jb_bind(root, jd_mfba_params, jd_mfba_nparams, &o, err)))
+        return rc;
+    /* the table binds the job file's units: box_dmax in D_max, pressure in kPa at the
+     * reference E */
+    const double box = o.box_side * 1e-3 * psd_dmax(&p), p_asked = o.target_pressure;
     o.box_side = box;
-    o.insertion_fraction = io_num(io_path_get(root, "mfba.insertion_fraction"), 0.35);
-    o.target_fraction = io_num(io_path_get(root, "mfba.target_fraction"), 0.65);
-    double p_kpa = io_num(io_path_get(root, "mfba.pressure"), 10000.0);
-    o.target_pressure = 1e3 * p_kpa * sf;
-    o.pressure_tolerance = io_num(io_path_get(root, "mfba.pressure_tolerance"), 0.05);
-    o.grow_every = (uint64_t)io_num(io_path_get(root, "mfba.grow_every"), 1000);
-    o.relax_time = io_num(io_path_get(root, "mfba.relax_time"), 5.0);
-    o.dt_fraction = io_num(io_path_get(root, "dem.dt_fraction"), 0.2);
-    o.settle_speed = io_num(io_path_get(root, "dem.settle_speed"), 1e-3);
-    o.threads = (int)io_num(io_path_get(root, "dem.threads"), 1);
-    o.monitor.frame_every = io_num(io_path_get(root, "output.frame_every"), 0.0);
+    o.target_pressure = p_asked * sf;
     o.seed = ctx->seed;
     o.stream = 2;
-    sched_sink_metric(sink, "mfba.pressure_asked", 1e3 * p_kpa, "Pa");
+    sched_sink_metric(sink, "mfba.pressure_asked", p_asked, "Pa");
     sched_sink_metric(sink, "mfba.pressure_target", o.target_pressure, "Pa");
     sched_sink_metric(sink, "mfba.box_side", box, "m");
     sched_sink_metric(sink, "material.youngs_modulus", o.material.youngs, "Pa");

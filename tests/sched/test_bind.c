@@ -25,7 +25,7 @@ static const io_schema *schema(void)
     return s;
 }
 
-static const char *const kTables[] = {"material", "stress", "pour"};
+static const char *const kTables[] = {"material", "stress", "pour", "mfba"};
 
 static int bound(const char *path)
 {
@@ -103,6 +103,37 @@ TEST(every_key_of_a_poured_job_is_read)
         walk(s, blocks[b], &missing);
     }
     CHECK_EQ_INT(missing, 0);
+}
+
+TEST(every_key_of_the_mfba_block_is_read_by_its_table)
+{
+    const io_schema *s = schema();
+    if (!s)
+        return;
+    int missing = 0;
+    walk(s, "mfba", &missing);
+    CHECK_EQ_INT(missing, 0);
+    /* an empty mfba job binds the schema's defaults, in the job file's units
+     * where run() converts them (box in D_max, pressure kPa -> Pa) */
+    core_errlist errs;
+    core_errlist_init(&errs);
+    io_doc *doc = NULL;
+    const char *text = "study: x\ntype: mfba\n";
+    CHECK(io_yaml_load_string("t", text, strlen(text), &doc, &errs) == CORE_OK);
+    size_t n;
+    const jb_param *t = jd_param_table("mfba", &n);
+    pack_mfba_options o = PACK_MFBA_OPTIONS_INIT;
+    core_error e;
+    CHECK(jb_bind(io_doc_root(doc), t, n, &o, &e) == CORE_OK);
+    CHECK_NEAR(o.box_side, 4.0, 0);
+    CHECK_NEAR(o.target_pressure, 1e7, 0); /* 10 MPa, the thesis's */
+    CHECK_NEAR(o.insertion_fraction, 0.35, 0);
+    CHECK_NEAR(o.target_fraction, 0.65, 0);
+    CHECK(o.grow_every == 1000);
+    CHECK_NEAR(o.relax_time, 5.0, 0);
+    CHECK_NEAR(o.settle_speed, 1e-3, 0);
+    io_doc_free(doc);
+    core_errlist_free(&errs);
 }
 
 TEST(an_empty_job_binds_to_the_schema_defaults_in_si_units)
