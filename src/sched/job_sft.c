@@ -11,7 +11,22 @@
 #include "sched_int.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
+
+/* The sft block's numbers (defaults: the schema's; steps has none: every
+ * fraction of the psd as simulated). */
+typedef struct sft_params {
+    int steps; /* 0: every fraction */
+    double plateau_tolerance;
+    int calibrate_steps;
+} sft_params;
+#define SP(f) offsetof(sft_params, f)
+static const jb_param kSftParams[] = {
+    {"sft.steps", JB_INT, SP(steps), 1, JB_OPTIONAL},
+    {"sft.plateau_tolerance", JB_NUM, SP(plateau_tolerance), 1, 0},
+    {"sft.calibrate_steps", JB_INT, SP(calibrate_steps), 1, 0},
+};
 
 typedef struct sft_ctx {
     const sched_run_ctx *ctx;
@@ -19,6 +34,7 @@ typedef struct sft_ctx {
     const psd *p;
     jd_series *ser;
     double cyl_r;
+    size_t steps; /* the last step: the one whose sections are taken */
     long ch_row;
     core_error *err;
 } sft_ctx;
@@ -34,7 +50,7 @@ static int on_step(void *c, const pack_sft_step *s, const pack_pour_result *pr)
         return rc;
     const io_node *sec = io_path_get(x->ctx->params, "measure.sections");
     int all = io_map_get(sec, "every_step") && io_map_get(sec, "every_step")->bval;
-    if (all || s->k == (size_t)io_num(io_path_get(x->ctx->params, "sft.steps"), (double)x->p->n)) {
+    if (all || s->k == x->steps) {
         if ((rc = jd_frame(x->sink, &pr->final, pr->sim_time, pr->steps)))
             return rc;
         if ((rc = jd_sections(x->ctx, &pr->final, x->p, x->cyl_r, pr->bed_height, all ? prefix : "",
@@ -52,8 +68,11 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     int rc = jd_read_sample(ctx, "an SFT", &p, &mass, &o, sink, err);
     if (rc)
         return rc;
-    size_t steps = (size_t)io_num(io_path_get(ctx->params, "sft.steps"), (double)p.n);
-    double tol = io_num(io_path_get(ctx->params, "sft.plateau_tolerance"), 0.02);
+    sft_params sp = {.steps = 0};
+    if ((rc = jb_bind(ctx->params, kSftParams, sizeof kSftParams / sizeof *kSftParams, &sp, err)))
+        return rc;
+    size_t steps = sp.steps > 0 ? (size_t)sp.steps : p.n;
+    double tol = sp.plateau_tolerance;
     jd_series *ser = jd_series_create(sink);
     if (!ser)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
@@ -62,7 +81,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         jd_series_destroy(ser);
         return rc;
     }
-    sft_ctx x = {ctx, sink, &p, ser, 0.5 * o.container_diameter, 0, err};
+    sft_ctx x = {ctx, sink, &p, ser, 0.5 * o.container_diameter, steps, 0, err};
     pack_sft_result r;
     rc = jx_unstable_hint(&o, pack_sft(&p, mass, steps, &o, tol, on_step, &x, &r, err), err);
     jd_series_destroy(ser);
@@ -73,7 +92,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
      * or the older sft.measured_height_cm (one curve). */
     const io_node *lab = io_path_get(ctx->params, "sft.lab");
     const io_node *mh = io_path_get(ctx->params, "sft.measured_height_cm");
-    size_t ncal = (size_t)io_num(io_path_get(ctx->params, "sft.calibrate_steps"), 0.0);
+    size_t ncal = (size_t)sp.calibrate_steps;
     double sq_all = 0, sq_cal = 0, sq_held = 0;
     size_t n_all = 0, n_cal = 0, n_held = 0;
     for (size_t k = 0; k < r.nsteps; k++) {

@@ -23,13 +23,24 @@
 #include "job_extra.h"
 #include "sched_int.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
-static double num(const io_node *root, const char *path, double def)
-{
-    return io_num(io_path_get(root, path), def);
-}
+/* The st block's keys (defaults: the schema's). */
+typedef struct st_params {
+    const char *preparation, *descending;
+    int layers, sublayers;
+    double section_depth_dmax;
+} st_params;
+#define SP(f) offsetof(st_params, f)
+static const jb_param kStParams[] = {
+    {"st.preparation", JB_STR, SP(preparation), 1, 0},
+    {"st.descending", JB_STR, SP(descending), 1, 0},
+    {"st.layers", JB_INT, SP(layers), 1, 0},
+    {"st.sublayers", JB_INT, SP(sublayers), 1, 0},
+    {"st.section_depth_dmax", JB_NUM, SP(section_depth_dmax), 1, 0},
+};
 
 /* Non-zero when the sequence of fraction names holds name. */
 static int listed(const io_node *seq, const char *name)
@@ -87,16 +98,18 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     int rc = jd_read_sample(ctx, "an ST sample", &p, &mass, &o.pour, sink, err);
     if (rc)
         return rc;
-    const char *prep = io_str(io_path_get(root, "st.preparation"), "layers");
+    st_params sp;
+    if ((rc = jb_bind(root, kStParams, sizeof kStParams / sizeof *kStParams, &sp, err)))
+        return rc;
+    const char *prep = sp.preparation;
     if (pack_prep_from_name(prep, &o.preparation))
         return core_error_set(err, CORE_EINVAL,
                               "st.preparation: unknown '%s' (at_once, layers, sublayers, "
                               "descending)",
                               prep);
-    o.layers = (int)num(root, "st.layers", 4);
-    o.sublayers = (int)num(root, "st.sublayers", 2);
-    o.descending_whole =
-        strcmp(io_str(io_path_get(root, "st.descending"), "per_layer"), "whole_sample") == 0;
+    o.layers = sp.layers;
+    o.sublayers = sp.sublayers;
+    o.descending_whole = strcmp(sp.descending, "whole_sample") == 0;
     jd_series *ser = jd_series_create(sink);
     if (!ser)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
@@ -119,7 +132,7 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
      * below its top, as the thesis's images of each layer's surface. */
     double z[PACK_MAX_LAYERS], ch[PACK_MAX_LAYERS];
     int def[PACK_MAX_LAYERS];
-    double depth = dmax * num(root, "st.section_depth_dmax", 0.5);
+    double depth = dmax * sp.section_depth_dmax;
     for (int k = 0; k < n; k++) {
         double zlo = k ? r.layer[k - 1].z_top : 0.0;
         z[k] = r.layer[k].z_top - depth;
