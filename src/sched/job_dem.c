@@ -76,6 +76,18 @@ static const jb_param kPourParams[] = {
     {"measure.layers", JB_INT, PO(layers), 1, 0},
     {"measure.annp_gap", JB_NUM, PO(annp_gap), 1e-3, 0},
 };
+/* The measure.sections block's scalars (defaults: the schema's; its arrays
+ * fractions and sides_dmax are read where they are used). */
+#define SE(f) offsetof(jd_sec_params, f)
+static const jb_param kSectionParams[] = {
+    {"measure.sections.enabled", JB_BOOL, SE(enabled), 1, 0},
+    {"measure.sections.every_step", JB_BOOL, SE(every_step), 1, 0},
+    {"measure.sections.images", JB_BOOL, SE(images), 1, 0},
+    {"measure.sections.spacing_dmax", JB_NUM, SE(spacing_dmax), 1, 0},
+    {"measure.sections.px_per_dmax", JB_NUM, SE(px_per_dmax), 1, 0},
+    {"measure.sections.max_div", JB_INT, SE(max_div), 1, 0},
+    {"measure.sections.compat", JB_STR, SE(compat), 1, 0},
+};
 #define NELEM(a) (sizeof(a) / sizeof *(a))
 
 const jb_param *jd_param_table(const char *name, size_t *n)
@@ -91,6 +103,10 @@ const jb_param *jd_param_table(const char *name, size_t *n)
     if (strcmp(name, "pour") == 0) {
         *n = NELEM(kPourParams);
         return kPourParams;
+    }
+    if (strcmp(name, "sections") == 0) {
+        *n = NELEM(kSectionParams);
+        return kSectionParams;
     }
     if (strcmp(name, "mfba") == 0) {
         *n = jd_mfba_nparams;
@@ -511,6 +527,11 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
 #undef M
 }
 
+int jd_section_params(const sched_run_ctx *ctx, jd_sec_params *sp, core_error *err)
+{
+    return jb_bind(ctx->params, kSectionParams, NELEM(kSectionParams), sp, err);
+}
+
 /* What rendering the sections of one packing needs (the measure.sections
  * block applied to it). */
 typedef struct jd_sec {
@@ -529,8 +550,8 @@ static void sec_close(jd_sec *x)
     an_packing_free(&x->ap);
 }
 
-static int sec_open(const io_node *sec, const pack_spheres *s, const psd *p, double cyl_r,
-                    double z_top, jd_sec *x, core_error *err)
+static int sec_open(const io_node *sec, const jd_sec_params *sp, const pack_spheres *s,
+                    const psd *p, double cyl_r, double z_top, jd_sec *x, core_error *err)
 {
     int rc = CORE_OK;
     memset(x, 0, sizeof *x);
@@ -555,8 +576,7 @@ static int sec_open(const io_node *sec, const pack_spheres *s, const psd *p, dou
             x->ap.periodic[a] = s->periodic[a];
         }
     }
-    double ppd = io_num(io_map_get(sec, "px_per_dmax"), 20);
-    if ((rc = an_grid_make(lo, hi, dmax, ppd, 0, &x->g, err)))
+    if ((rc = an_grid_make(lo, hi, dmax, sp->px_per_dmax, 0, &x->g, err)))
         return rc;
     an_slice_options so = AN_SLICE_OPTIONS_INIT;
     so.axis = 2;
@@ -567,10 +587,8 @@ static int sec_open(const io_node *sec, const pack_spheres *s, const psd *p, dou
     if ((rc = an_image_create(&x->img, x->w, x->h, err)))
         return rc;
     an_ch_options co = AN_CH_OPTIONS_INIT;
-    co.max_div = (int)io_num(io_map_get(sec, "max_div"), 5);
-    co.mode = strcmp(io_str(io_map_get(sec, "compat"), "corrected"), "matlab") == 0
-                  ? AN_CH_MATLAB
-                  : AN_CH_CORRECTED;
+    co.max_div = sp->max_div;
+    co.mode = strcmp(sp->compat, "matlab") == 0 ? AN_CH_MATLAB : AN_CH_CORRECTED;
     x->co = co;
     return CORE_OK;
 }
@@ -580,8 +598,12 @@ int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, doub
              core_error *err)
 {
     const io_node *sec = io_path_get(ctx->params, "measure.sections");
+    jd_sec_params sp;
     jd_sec x;
-    int rc = sec_open(sec, s, p, cyl_r, z_top, &x, err);
+    int rc = jd_section_params(ctx, &sp, err);
+    if (rc)
+        return rc;
+    rc = sec_open(sec, &sp, s, p, cyl_r, z_top, &x, err);
     for (int k = 0; k < nz && !rc; k++) {
         an_ch_result res;
         if ((rc = an_slicer_render_at(x.sl, z[k], &x.img, err)) ||
@@ -667,17 +689,18 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
                 double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err)
 {
     const io_node *sec = io_path_get(ctx->params, "measure.sections");
-    if (!sec || (io_map_get(sec, "enabled") && !io_map_get(sec, "enabled")->bval))
-        return CORE_OK;
+    jd_sec_params sp;
+    int rc = jd_section_params(ctx, &sp, err);
+    if (rc || !sec || !sp.enabled)
+        return rc;
     jd_sec x;
-    int rc = sec_open(sec, s, p, cyl_r, z_top, &x, err);
-    if (rc)
+    if ((rc = sec_open(sec, &sp, s, p, cyl_r, z_top, &x, err)))
         goto out;
     double dmax = 1e-3 * psd_dmax(p);
     an_grid g = x.g;
     int w = x.w;
     int layers[4096], nl = 0;
-    double spacing = dmax * io_num(io_map_get(sec, "spacing_dmax"), 0.5);
+    double spacing = dmax * sp.spacing_dmax;
     an_slicer_layers(x.sl, spacing, layers, 4096, &nl);
     an_ch_options co = x.co;
     static double chv[AN_CH_MAX_DIV][4096];
@@ -687,8 +710,7 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     /* The images go into the run's HDF5 file as /sections/[<step>/]NNNN
      * (rows x columns, 1 solid, 0 pore; row 0 at the region's low y) with
      * their heights in /sections/[<step>/]z (m). */
-    const io_node *imgs = io_map_get(sec, "images");
-    int keep_images = !imgs || imgs->bval;
+    int keep_images = sp.images;
     char group[96];
     size_t plen = strlen(prefix);
     snprintf(group, sizeof group, "/sections/%.*s%s", (int)(plen ? plen - 1 : 0), prefix,

@@ -22,7 +22,14 @@ int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *e
  * the stress asked for and the one applied. */
 int jd_read_material(const io_node *root, const psd *p, int gravity, dem_material *m,
                      double *stress_factor, core_error *err);
-/* The parameter tables ("material", "stress", "pour", "mfba"), for tests. */
+/* measure.sections' scalars, bound by table (jd_section_params). */
+typedef struct jd_sec_params {
+    int enabled, every_step, images, max_div;
+    double spacing_dmax, px_per_dmax;
+    const char *compat;
+} jd_sec_params;
+int jd_section_params(const sched_run_ctx *ctx, jd_sec_params *sp, core_error *err);
+/* The parameter tables ("material", "stress", "pour", "sections", "mfba"), for tests. */
 const jb_param *jd_param_table(const char *name, size_t *n);
 /* job_mfba.c's table, pack_mfba_options from the mfba, dem and output blocks. */
 extern const jb_param jd_mfba_params[];

@@ -5,23 +5,41 @@
  * (thesis section 5.5: the lattice packing's C_H = 92.58 % at 24 x 24 px).
  */
 #include "job_dem.h"
+#include "sched_int.h"
 
 #include <math.h>
+#include <stddef.h>
+
+/* The lattice block's scalars (defaults: the schema's; cells, an array, is
+ * read below, and the schema gives it too). */
+typedef struct lattice_params {
+    const char *kind;
+    double diameter; /* m */
+} lattice_params;
+static const jb_param kLatticeParams[] = {
+    {"lattice.kind", JB_STR, offsetof(lattice_params, kind), 1, 0},
+    {"lattice.diameter", JB_NUM, offsetof(lattice_params, diameter), 1e-3, 0}, /* mm */
+};
 
 static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
 {
     const io_node *lt = io_map_get(ctx->params, "lattice");
+    lattice_params lp;
+    int rc = jb_bind(ctx->params, kLatticeParams, sizeof kLatticeParams / sizeof *kLatticeParams,
+                     &lp, err);
+    if (rc)
+        return rc;
     pack_lattice_kind kind;
-    if (pack_lattice_from_name(io_str(io_map_get(lt, "kind"), "sc"), &kind))
+    if (pack_lattice_from_name(lp.kind, &kind))
         return core_error_set(err, CORE_EINVAL, "lattice.kind: expected sc, bcc or fcc");
-    double d = 1e-3 * io_num(io_map_get(lt, "diameter"), 10.0);
+    double d = lp.diameter;
     const io_node *cells = io_map_get(lt, "cells");
-    int nc[3] = {10, 10, 10};
+    int nc[3] = {0, 0, 0};
     for (size_t k = 0; cells && k < 3 && k < cells->count; k++)
         nc[k] = (int)cells->items[k]->num;
     pack_spheres s;
     pack_spheres_init(&s);
-    int rc = pack_lattice_generate(kind, 0.5 * d, nc[0], nc[1], nc[2], &s, err);
+    rc = pack_lattice_generate(kind, 0.5 * d, nc[0], nc[1], nc[2], &s, err);
     if (rc)
         return rc;
     pack_porosity por;

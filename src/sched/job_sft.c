@@ -48,8 +48,10 @@ static int on_step(void *c, const pack_sft_step *s, const pack_pour_result *pr)
     int rc = jd_series_flush(x->ser, prefix);
     if (rc)
         return rc;
-    const io_node *sec = io_path_get(x->ctx->params, "measure.sections");
-    int all = io_map_get(sec, "every_step") && io_map_get(sec, "every_step")->bval;
+    jd_sec_params sp;
+    if ((rc = jd_section_params(x->ctx, &sp, x->err)))
+        return rc;
+    int all = sp.every_step;
     if (all || s->k == x->steps) {
         if ((rc = jd_frame(x->sink, &pr->final, pr->sim_time, pr->steps)))
             return rc;

@@ -25,7 +25,7 @@ static const io_schema *schema(void)
     return s;
 }
 
-static const char *const kTables[] = {"material", "stress", "pour", "mfba"};
+static const char *const kTables[] = {"material", "stress", "pour", "sections", "mfba"};
 
 static int bound(const char *path)
 {
@@ -62,8 +62,9 @@ static const char *const kElsewhere[] = {
     "material.profile",   /* expanded into the material keys by the plan (profiles.c) */
     "container.diameter", /* jd_pour_options: one of the two */
     "container.diameter_dmax",
-    "output.dump",      /* the sink writes the dump */
-    "measure.sections", /* jd_sections */
+    "output.dump",                 /* the sink writes the dump */
+    "measure.sections.fractions",  /* an array: sec_open */
+    "measure.sections.sides_dmax", /* an array: sections_at_sides */
     NULL,
 };
 
