@@ -359,6 +359,16 @@ static int read_sweep(const io_doc *doc, const io_node *root, sweep *sw, core_er
                      "");
             return CORE_EINVAL;
         }
+        if (strncmp(path, "fidelit", 7) == 0) {
+            /* the profile is applied once, before the sweep: a swept name
+             * would label runs that are all the same profile's */
+            push_err(errs, doc, ps->pairs[i].key, "sweep.parameters", CORE_EINVAL,
+                     "'%s' cannot be swept: the fidelity profile is applied once, before the "
+                     "sweep; sweep the profiles' parameters themselves (combine: zip), or give "
+                     "each profile its own copy of the job (fidelity: NAME)%s",
+                     path, "");
+            return CORE_EINVAL;
+        }
         if (v->kind != IO_SEQ || v->count == 0) {
             push_err(errs, doc, v, "sweep.parameters", CORE_EINVAL,
                      "'%s': expected a non-empty list of values%s", path, "");

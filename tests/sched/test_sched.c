@@ -101,6 +101,29 @@ TEST(misspelt_sweep_path_is_refused_by_the_schema)
     core_errlist_free(&errs);
 }
 
+/* A swept fidelity name was taken and recorded, but the profile is applied
+ * once before the sweep: the runs all had the first profile's parameters
+ * under different names.  It is an error at the sweep's line. */
+TEST(a_swept_fidelity_is_refused_not_silently_the_same_profile)
+{
+    const char *path =
+        write_job("fid.yaml", "study: z\ntype: synthetic\nsynthetic: {}\nfidelity: one\n"
+                              "fidelities:\n  one: {synthetic.a: 1}\n  two: {synthetic.a: 2}\n"
+                              "sweep:\n  parameters:\n    fidelity: [one, two]\n");
+    core_errlist errs;
+    core_errlist_init(&errs);
+    sched_plan *p = NULL;
+    CHECK_EQ_INT(sched_plan_load(path, &p, &errs), CORE_EINVAL);
+    CHECK(errs.count > 0);
+    if (errs.count) {
+        CHECK_CONTAINS(errs.items[0].msg, "'fidelity' cannot be swept");
+        char buf[1400];
+        CHECK_CONTAINS(core_error_format(&errs.items[0], buf, sizeof buf),
+                       "fid.yaml:10:5: sweep.parameters");
+    }
+    core_errlist_free(&errs);
+}
+
 TEST(run_id_is_the_hash_of_resolved_parameters_defaults_included)
 {
     /* Writing a default explicitly gives the same run; changing it does not. */
