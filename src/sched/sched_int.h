@@ -187,6 +187,20 @@ int sched_fs_read(sched_fs *fs, sched_fs_event_fn fn, void *ctx);
 void sched_fs_stop(sched_fs *fs);
 /* The run index the worker's progress lines carry (worker.c). */
 extern long sched_worker_progress_run;
+/* Set by the worker's signal handler: the run stops at its next check and
+ * writes a checkpoint (worker.c). */
+extern volatile int sched_worker_stop;
+/* Where the worker writes its progress lines, -1 for none (worker.c). */
+extern int sched_worker_progress_fd;
+
+/* Exit statuses of a worker process; the scheduler reads them when a worker
+ * left no result file. */
+enum {
+    SCHED_WORKER_DONE = 0,    /* the run finished (its result says how) */
+    SCHED_WORKER_FAILED = 1,  /* an error the result file could not hold */
+    SCHED_WORKER_STOPPED = 4, /* stopped by a signal (CORE_EINTR): interrupted */
+    SCHED_WORKER_NO_FILES = 5 /* could not write its files (CORE_EIO): interrupted */
+};
 
 /* Create the directories of a path (mkdir -p of its dirname when file):
  * core_mkdirs. */

@@ -36,9 +36,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-extern volatile int sched_worker_stop;
-extern int sched_worker_progress_fd;
-
 static volatile sig_atomic_t g_stop_requests;
 
 static void on_stop_signal(int sig)
@@ -200,7 +197,7 @@ static int reap(sched_state *s, slot *sl, int wstatus, core_error *err)
         core_buf_printf(&msg, "%s: worker %s by signal %d (%s)",
                         outside ? "CORE_EINTR" : "CORE_EFAIL", outside ? "killed" : "crashed", sig,
                         strsignal(sig));
-    } else if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 5) {
+    } else if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == SCHED_WORKER_NO_FILES) {
         /* It could not write its result file (disk full, read-only): run
          * it again next time. */
         status = "interrupted";
@@ -369,7 +366,10 @@ static void worker_main(void *ctx, size_t i, int event_fd)
     core_error_clear(&e);
     int rc = sched_run_one(s->plan, i, s->opt->results_dir, &e);
     fflush(NULL);
-    _exit(rc == CORE_OK ? 0 : rc == CORE_EINTR ? 4 : rc == CORE_EIO ? 5 : 1);
+    _exit(rc == CORE_OK      ? SCHED_WORKER_DONE
+          : rc == CORE_EINTR ? SCHED_WORKER_STOPPED
+          : rc == CORE_EIO   ? SCHED_WORKER_NO_FILES
+                             : SCHED_WORKER_FAILED);
 }
 
 static int launch(sched_state *s, slot *sl, size_t i, core_error *err)
