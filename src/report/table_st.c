@@ -56,6 +56,84 @@ static int rank_of(const double *v, size_t n, size_t i)
     return r;
 }
 
+/* Over the seeds: per case (in the order the runs first give it) the number
+ * of runs with a simulated COV, their mean and its 95 % interval (Student t),
+ * and the ranks of the means and of the measured values among the cases.
+ * Written only when some case has two or more such runs (jobs/st-seeds.yaml):
+ * one seed is no ranking (issue 14). */
+#define ST_MAX_CASES 32
+static void seeds_table(report *R, const double *meas, const double *sim)
+{
+    const char *name[ST_MAX_CASES], *prep[ST_MAX_CASES];
+    double sum[ST_MAX_CASES] = {0}, sq[ST_MAX_CASES] = {0}, lab[ST_MAX_CASES];
+    double mean[ST_MAX_CASES], half[ST_MAX_CASES];
+    int n[ST_MAX_CASES] = {0}, nc = 0, many = 0;
+    for (size_t r = 0; r < R->nrun; r++) {
+        const char *cs = rp_knob(&R->run[r], "st.case");
+        if (!cs)
+            continue;
+        int c = 0;
+        while (c < nc && strcmp(name[c], cs) != 0)
+            c++;
+        if (c == nc) {
+            if (nc == ST_MAX_CASES)
+                continue;
+            name[nc] = cs;
+            prep[nc] = rp_knob(&R->run[r], "st.preparation");
+            lab[nc] = meas[r];
+            nc++;
+        }
+        if (isfinite(sim[r])) {
+            sum[c] += sim[r];
+            sq[c] += sim[r] * sim[r];
+            n[c]++;
+        }
+        many |= n[c] > 1;
+    }
+    if (!many)
+        return;
+    for (int c = 0; c < nc; c++) {
+        mean[c] = n[c] ? sum[c] / n[c] : NAN;
+        double var = n[c] > 1 ? (sq[c] - sum[c] * sum[c] / n[c]) / (n[c] - 1) : NAN;
+        half[c] = n[c] > 1 ? core_t_quantile(0.975, (double)(n[c] - 1)) * sqrt(var > 0 ? var : 0) /
+                                 sqrt((double)n[c])
+                           : NAN;
+    }
+    core_buf_puts(&R->html,
+                  "<p>Over the seeds, per case: the mean COV of C_H of the simulated samples "
+                  "with its 95 % interval (Student t) and the rank of the means, beside the "
+                  "laboratory's value and its rank. Two cases whose intervals overlap are not "
+                  "told apart by these seeds (scripts/st-seeds.py gives Welch's test per "
+                  "pair).</p>\n<table><tr><th>case</th><th>preparation</th><th>seeds</th>"
+                  "<th>COV C_H measured (%)</th><th>rank</th><th>COV C_H simulated, mean "
+                  "(%)</th><th>95 % interval</th><th>rank</th></tr>\n");
+    for (int c = 0; c < nc; c++) {
+        core_buf_puts(&R->html, "<tr><td>");
+        core_buf_puts_xml(&R->html, name[c]);
+        core_buf_puts(&R->html, "</td><td>");
+        core_buf_puts_xml(&R->html, prep[c] ? prep[c] : "");
+        core_buf_printf(&R->html, "</td><td>%d</td>", n[c]);
+        if (isfinite(lab[c]))
+            core_buf_printf(&R->html, "<td>%.2f</td><td>%d</td>", lab[c],
+                            rank_of(lab, (size_t)nc, (size_t)c));
+        else
+            core_buf_puts(&R->html, "<td></td><td></td>");
+        if (isfinite(mean[c]))
+            core_buf_printf(&R->html, "<td>%.2f</td>", mean[c]);
+        else
+            core_buf_puts(&R->html, "<td></td>");
+        if (isfinite(half[c]))
+            core_buf_printf(&R->html, "<td>%.2f - %.2f</td>", mean[c] - half[c], mean[c] + half[c]);
+        else
+            core_buf_puts(&R->html, "<td></td>");
+        if (isfinite(mean[c]))
+            core_buf_printf(&R->html, "<td>%d</td></tr>\n", rank_of(mean, (size_t)nc, (size_t)c));
+        else
+            core_buf_puts(&R->html, "<td></td></tr>\n");
+    }
+    core_buf_puts(&R->html, "</table>\n");
+}
+
 int rp_section_st(report *R)
 {
     static const char *const kFracSql =
@@ -139,6 +217,8 @@ int rp_section_st(report *R)
         core_buf_puts(&R->html, "</td></tr>\n");
     }
     core_buf_puts(&R->html, "</table>\n");
+    if (!rc)
+        seeds_table(R, meas, sim);
     free(meas);
     free(sim);
     return rc;
