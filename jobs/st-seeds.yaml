@@ -11,7 +11,12 @@
 #   ST-C1  layers of two sublayers (13.89 %)
 #   ST-D1  each layer coarsest fraction first (not in Table 6.3's C_H column)
 #   ST-D2  the whole sample coarsest first (1.89 %)
-# 50 runs, seed by seed (a study stopped early has every case at the same
+#   ST-D1-s10  ST-D1 with the settle check at v_eq < 10 mm/s instead of 1:
+#          in 4 of its first 7 seeds a layer's few F1 beads (7 of 27 mm per
+#          layer, placed first) were still rolling at 1-8 mm/s after 30 s, as
+#          a sphere without rolling resistance does on a flat bed, and the run
+#          stopped (CORE_EFAIL, "the bed did not settle")
+# 60 runs, the first 50 seed by seed (a study stopped early has every case at the same
 # seeds); scripts/st-seeds.py DB gives per case the mean COV of C_H with its
 # 95 % interval and, per pair of cases, Welch's t and its two-sided p.
 #   suffsim run jobs/st-seeds.yaml -j 2 && /usr/bin/python3 scripts/st-seeds.py suffsim.db
@@ -42,7 +47,9 @@ sweep:
       ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1,
       ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A,
       ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1,
-      ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2]
+      ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-A, ST-B1, ST-C1, ST-D1, ST-D2, ST-D1-s10,
+      ST-D1-s10, ST-D1-s10, ST-D1-s10, ST-D1-s10, ST-D1-s10, ST-D1-s10, ST-D1-s10, ST-D1-s10,
+      ST-D1-s10]
     st.preparation: [
       layers, at_once, sublayers, descending, descending, layers, at_once, sublayers,
       descending, descending, layers, at_once, sublayers, descending, descending, layers,
@@ -50,7 +57,8 @@ sweep:
       descending, layers, at_once, sublayers, descending, descending, layers, at_once,
       sublayers, descending, descending, layers, at_once, sublayers, descending, descending,
       layers, at_once, sublayers, descending, descending, layers, at_once, sublayers,
-      descending, descending]
+      descending, descending, descending, descending, descending, descending, descending,
+      descending, descending, descending, descending, descending]
     st.descending: [
       per_layer, per_layer, per_layer, per_layer, whole_sample, per_layer, per_layer,
       per_layer, per_layer, whole_sample, per_layer, per_layer, per_layer, per_layer,
@@ -59,10 +67,18 @@ sweep:
       per_layer, whole_sample, per_layer, per_layer, per_layer, per_layer, whole_sample,
       per_layer, per_layer, per_layer, per_layer, whole_sample, per_layer, per_layer,
       per_layer, per_layer, whole_sample, per_layer, per_layer, per_layer, per_layer,
-      whole_sample]
+      whole_sample, per_layer, per_layer, per_layer, per_layer, per_layer, per_layer,
+      per_layer, per_layer, per_layer, per_layer]
     seed: [
       1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 6, 6, 6, 6, 6,
-      7, 7, 7, 7, 7, 8, 8, 8, 8, 8, 9, 9, 9, 9, 9, 10, 10, 10, 10, 10]
+      7, 7, 7, 7, 7, 8, 8, 8, 8, 8, 9, 9, 9, 9, 9, 10, 10, 10, 10, 10, 1, 2, 3, 4, 5, 6, 7, 8,
+      9, 10]
+    dem.settle_speed: [
+      0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
+      0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
+      0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
+      0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
+      0.001, 0.001, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01]
     st.measured:
       - {<<: *found, ch_cov: 16.46}
       - {<<: *found, ch_cov: 24.89}
@@ -114,3 +130,13 @@ sweep:
       - {<<: *found, ch_cov: 13.89}
       - *found
       - {<<: *found, ch_cov: 1.89}
+      - *found
+      - *found
+      - *found
+      - *found
+      - *found
+      - *found
+      - *found
+      - *found
+      - *found
+      - *found
