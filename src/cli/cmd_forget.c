@@ -209,7 +209,7 @@ static int run(int argc, char **argv)
     victims vs = {NULL, 0, 0};
     files fs = {NULL, 0, 0};
     long nstudy = 0;
-    if (!dry && (rc = sched_db_lock(db, "wait for it to finish, then forget", &lock, &err)))
+    if (!dry && (rc = sched_db_lock(db, study, "wait for it to finish, then forget", &lock, &err)))
         goto out;
     if ((rc = io_store_open(db, dry, &st, &err)))
         goto out;

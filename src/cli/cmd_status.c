@@ -41,12 +41,14 @@ static void help(FILE *out)
         "queued and running (squeue), ended (sacct, where accounting is on), and the\n"
         "result files waiting for `suffsim collect`.\n\n"
         "Runs marked running whose `suffsim run` is gone (killed, crashed: the database's\n"
-        "lock PATH.lock is free, or was taken since by another run) are shown as orphaned,\n"
+        "lock PATH.lock is free, is held for another study, or was taken since by another\n"
+        "run) are shown as orphaned,\n"
         "not running; the next `suffsim run JOB` marks them interrupted and runs them.\n\n"
         "  --db PATH   results database (default results/suffsim.db)\n"
         "  --results DIR  run files and Slurm submissions (default results)\n"
         "  --json      one JSON object: {\"lock\": {\"path\", \"held\", \"holder\", \"pid\",\n"
-        "              \"host\", \"pid_alive\", \"since\"}, \"studies\": [{\"study\", \"counts\":\n"
+        "              \"host\", \"pid_alive\", \"since\", \"study\"}, \"studies\": [{\"study\", "
+        "\"counts\":\n"
         "              {status: n}, \"orphaned\", \"wall_s\", \"cpu_s\", \"stale\", \"failures\":\n"
         "              [{\"id\", \"error\", \"log\", \"status\"}],\n"
         "              \"slurm\" (submitted studies only): {\"array_id\", \"submitted\",\n"
@@ -73,6 +75,7 @@ typedef struct lock_info {
     char who[160]; /* what the last holder wrote, "" when nothing */
     long pid;      /* its pid, 0 when unknown */
     char host[64];
+    char study[256]; /* the study its holder runs ("study NAME", line 2), "" when not said */
     int same_host, pid_alive; /* pid_alive only meaningful on the same host */
     double since;             /* epoch seconds the last holder took it (the file's mtime) */
 } lock_info;
@@ -112,9 +115,15 @@ static void read_lock(const char *db, lock_info *li)
     struct stat sb;
     if (fstat(fd, &sb) == 0)
         li->since = (double)sb.st_mtime;
-    ssize_t n = pread(fd, li->who, sizeof li->who - 1, 0);
-    li->who[n > 0 ? n : 0] = '\0';
-    li->who[strcspn(li->who, "\n")] = '\0';
+    char text[512];
+    ssize_t n = pread(fd, text, sizeof text - 1, 0);
+    text[n > 0 ? n : 0] = '\0';
+    size_t eol = strcspn(text, "\n");
+    snprintf(li->who, sizeof li->who, "%.*s", (int)eol, text);
+    if (text[eol] == '\n' && strncmp(text + eol + 1, "study ", 6) == 0) {
+        const char *name = text + eol + 7;
+        snprintf(li->study, sizeof li->study, "%.*s", (int)strcspn(name, "\n"), name);
+    }
     char myhost[64] = "";
     gethostname(myhost, sizeof myhost - 1);
     if (sscanf(li->who, "process %ld on %63s", &li->pid, li->host) == 2) {
@@ -305,14 +314,16 @@ static int run(int argc, char **argv)
                             " FROM runs WHERE study = ?1 GROUP BY status",
                             3, p, on_count, &c.studies[k], &err);
         /* Runs marked running that no live scheduler runs: the lock is free,
-         * or its holder took it after they started (start_time has whole
-         * seconds, so a run started in the holder's first second is its). */
-        const char *po[3] = {c.studies[k].name, li.held ? "1" : "0", since};
+         * its holder runs another study (it says which in the lock file), or
+         * it took the lock after they started (start_time has whole seconds,
+         * so a run started in the holder's first second counts as its). */
+        const char *po[4] = {c.studies[k].name, li.held ? "1" : "0", since, li.study};
         if (!rc && c.studies[k].counts[1] > 0)
             rc = io_store_query(st,
                                 "SELECT count(*) FROM runs WHERE study = ?1 AND status = 'running'"
-                                " AND (?2 = '0' OR start_time IS NULL OR start_time < ?3)",
-                                3, po, on_orphans, &c.studies[k], &err);
+                                " AND (?2 = '0' OR (?4 <> '' AND ?4 <> ?1) OR start_time IS NULL"
+                                " OR start_time < ?3)",
+                                4, po, on_orphans, &c.studies[k], &err);
     }
     core_buf out;
     core_buf_init(&out);
@@ -349,6 +360,11 @@ static int run(int argc, char **argv)
         io_json_key(&j, "since");
         if (li.exists)
             io_json_string(&j, since);
+        else
+            io_json_null(&j);
+        io_json_key(&j, "study");
+        if (li.study[0])
+            io_json_string(&j, li.study);
         else
             io_json_null(&j);
         io_json_end_object(&j);
@@ -405,7 +421,11 @@ static int run(int argc, char **argv)
                        "started them is gone (killed or crashed; %s%s%s); `suffsim run JOB` "
                        "marks them interrupted and runs them again\n",
                        s->orphaned, li.held ? "the lock is held by " : "its lock is free",
-                       li.held ? li.who : "", li.held ? ", which took it after they started" : "");
+                       li.held ? li.who : "",
+                       !li.held ? ""
+                       : li.study[0] && strcmp(li.study, s->name) != 0
+                           ? ", which runs another study"
+                           : ", which took it after they started");
             else if (s->counts[1] - in_slurm > 0 && li.held && li.who[0])
                 printf("  running under %s (it holds %s)\n", li.who, li.path);
             if (s->stale)

@@ -427,7 +427,7 @@ int sched_collect(const char *db_path, const char *results_dir, const char *stud
         return core_error_set(err, CORE_EINVAL, "no database %s: %s", db_path, strerror(errno));
     int fd = -1, rc;
     double t0 = core_time_wall();
-    while ((rc = sched_db_lock(db_path, NULL, &fd, err)) == CORE_EEXIST &&
+    while ((rc = sched_db_lock(db_path, study, NULL, &fd, err)) == CORE_EEXIST &&
            core_time_wall() - t0 < wait_s)
         usleep(200000);
     if (rc)

@@ -363,11 +363,13 @@ int sched_slurm_status(io_store *st, const char *results_dir, const char *study,
                        sched_slurm_state *out, core_error *err);
 
 /* Take the database's lock file PATH.lock (flock, non-blocking) and write
- * "process PID on HOST" into it: CORE_EEXIST when another process holds it,
- * with its holder and `advice` (NULL: "wait for it or use another --db") in
- * the message.  `suffsim run`, collect and forget take the same lock; *fd is
- * closed to release it. */
-int sched_db_lock(const char *db_path, const char *advice, int *fd, core_error *err);
+ * "process PID on HOST" and, when study is not NULL, a second line "study
+ * NAME" into it (`suffsim status` tells from it whose runs are live): CORE_EEXIST
+ * when another process holds it, with its holder and `advice` (NULL: "wait for
+ * it or use another --db") in the message.  `suffsim run`, collect and forget
+ * take the same lock; *fd is closed to release it. */
+int sched_db_lock(const char *db_path, const char *study, const char *advice, int *fd,
+                  core_error *err);
 
 /* ---- study archives and replay (archive_study.c) ------------------------------------ */
 

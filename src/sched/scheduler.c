@@ -480,7 +480,8 @@ int sched_plan_record(io_store *st, const sched_plan *plan, core_error *err)
     return io_store_commit(st, err);
 }
 
-int sched_db_lock(const char *db_path, const char *advice, int *fd, core_error *err)
+int sched_db_lock(const char *db_path, const char *study, const char *advice, int *fd,
+                  core_error *err)
 {
     char path[1100];
     snprintf(path, sizeof path, "%s.lock", db_path);
@@ -499,9 +500,13 @@ int sched_db_lock(const char *db_path, const char *advice, int *fd, core_error *
             err, CORE_EEXIST, "another `suffsim run` is using %s (lock %s held%s%s); %s", db_path,
             path, who[0] ? " by " : "", who, advice ? advice : "wait for it or use another --db");
     }
-    char who[160], host[64] = "";
+    char who[400], host[64] = "";
     gethostname(host, sizeof host - 1);
     int len = snprintf(who, sizeof who, "process %ld on %s\n", (long)getpid(), host);
+    if (study && len < (int)sizeof who)
+        len += snprintf(who + len, sizeof who - (size_t)len, "study %s\n", study);
+    if (len >= (int)sizeof who)
+        len = (int)sizeof who - 1;
     if (ftruncate(*fd, 0) != 0 || pwrite(*fd, who, (size_t)len, 0) != len)
         core_log(CORE_LOG_WARN, "cannot write %s: %s", path, strerror(errno));
     return CORE_OK;
@@ -651,7 +656,7 @@ int sched_run(const sched_plan *plan, const sched_options *opt, sched_summary *s
     snprintf(study_dir, sizeof study_dir, "%s/%s", opt->results_dir, plan->study);
     if ((rc = sched_mkdirs(study_dir, 0, err)))
         return rc;
-    if ((rc = sched_db_lock(opt->db_path, NULL, &lock_fd, err)))
+    if ((rc = sched_db_lock(opt->db_path, plan->study, NULL, &lock_fd, err)))
         return rc;
     if ((rc = io_store_open(opt->db_path, 0, &s.st, err)))
         goto out_unlock;

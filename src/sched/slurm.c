@@ -443,7 +443,7 @@ int sched_slurm_submit(const sched_plan *plan, const sched_slurm_options *opt,
     if ((rc = sched_mkdirs(opt->db_path, 1, err)) || (rc = sched_mkdirs(study_dir, 0, err)) ||
         (rc = resolve_paths(plan, opt, p, err)))
         goto out_free;
-    if ((rc = sched_db_lock(opt->db_path, NULL, &lock_fd, err)))
+    if ((rc = sched_db_lock(opt->db_path, plan->study, NULL, &lock_fd, err)))
         goto out_free;
     if ((rc = io_store_open(opt->db_path, 0, &st, err)) ||
         (rc = sched_plan_record(st, plan, err)) ||

@@ -52,6 +52,12 @@ grep -q "lock is free" "$T/out" || fail "status does not say the lock is free: $
 [ "$(json_get dead.json "d['lock']['held'], d['lock']['pid'], d['lock']['pid_alive'], d['studies'][0]['orphaned'], d['studies'][0]['counts']['running']")" = "(False, $first, False, 1, 1)" ] ||
     fail "status --json after kill -9: $(cat dead.json)"
 # another study takes the lock: busy-a's run stays orphaned, busy-b's runs
+# (CI once ran all of this inside one second, and status said busy-a's run was
+# busy-b's: the lock file now says which study its holder runs)
+# That second, made certain: busy-a's run is dated an hour ahead, so the
+# start times alone cannot say it is older than busy-b's lock.
+sqlite3 results/suffsim.db "UPDATE runs SET start_time = strftime('%Y-%m-%dT%H:%M:%SZ', 'now', '+1 hour') WHERE study = 'busy-a' AND status = 'running'" ||
+    fail "cannot date busy-a's run"
 "$S" run b.yaml -j 1 --progress off > b.out 2> b.err &
 second=$!
 wait_running busy-b
@@ -61,6 +67,9 @@ import json, sys
 d = json.load(open('both.json'))
 s = {x['study']: x for x in d['studies']}
 assert d['lock']['held'] and d['lock']['pid'] == int(sys.argv[1]), d['lock']
+# the holder names its study: busy-a's run is orphaned even when busy-b took
+# the lock in the second busy-a's run started (start_time has whole seconds)
+assert d['lock']['study'] == 'busy-b', d['lock']
 assert s['busy-a']['orphaned'] == 1, s['busy-a']
 assert s['busy-b']['orphaned'] == 0 and s['busy-b']['counts']['running'] == 1, s['busy-b']
 EOF
