@@ -20,7 +20,9 @@
 # about 10^4 grains of 3 mm at M), which fits a workstation in hours; F5 and F6
 # (0.5-1.3 mm, up to 6*10^5 grains at M and a time step 3-6x shorter) are the
 # `full` profile, for a cluster (docs/CLUSTER.md).  With four steps the fill's
-# start at F5 cannot be seen, only whether F4 still lifts the bed.
+# start at F5 cannot be seen, only whether F4 still lifts the bed.  `steps3`
+# stops after F1..F3 (the factorial campaign's depth, about 10^3 grains at M):
+# the whole study in about an hour of CPU, the REV of the coarse skeleton only.
 #
 #   suffsim run jobs/rev-thesis.yaml -j 2 && suffsim report rev-thesis
 study: rev-thesis
@@ -43,6 +45,8 @@ fidelities:
     sft.steps: 4
   full:
     sft.steps: 6
+  steps3:
+    sft.steps: 3
 sweep:
   combine: zip
   parameters:
