@@ -164,16 +164,25 @@ int an_ch_compute(const an_image *img, const an_ch_options *opt, an_ch_result *r
 static int ch_prepare(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
                       const an_ch_param **par, size_t nsub, core_error *err)
 {
-    if (opt->conn != 4 && opt->conn != 8)
-        return core_error_set(err, CORE_EINVAL, "connectivity must be 4 or 8, not %d", opt->conn);
-    if (opt->nparams < 1 || opt->nparams > AN_CH_MAX_PARAMS)
-        return core_error_set(err, CORE_EINVAL, "C_H needs 1..%d parameters, not %d",
-                              AN_CH_MAX_PARAMS, opt->nparams);
+    /* These return the code itself, not core_error_set's result (the same
+     * value): the static analyzer cannot see into error.c, and would follow
+     * a failed check with par[] unset into ch_division. */
+    if (opt->conn != 4 && opt->conn != 8) {
+        core_error_set(err, CORE_EINVAL, "connectivity must be 4 or 8, not %d", opt->conn);
+        return CORE_EINVAL;
+    }
+    if (opt->nparams < 1 || opt->nparams > AN_CH_MAX_PARAMS) {
+        core_error_set(err, CORE_EINVAL, "C_H needs 1..%d parameters, not %d", AN_CH_MAX_PARAMS,
+                       opt->nparams);
+        return CORE_EINVAL;
+    }
     for (int p = 0; p < opt->nparams; p++) {
         par[p] = opt->params[p] ? an_ch_param_find(opt->params[p]) : NULL;
-        if (!par[p])
-            return core_error_set(err, CORE_EINVAL, "unknown C_H parameter \"%s\"",
-                                  opt->params[p] ? opt->params[p] : "(null)");
+        if (!par[p]) {
+            core_error_set(err, CORE_EINVAL, "unknown C_H parameter \"%s\"",
+                           opt->params[p] ? opt->params[p] : "(null)");
+            return CORE_EINVAL;
+        }
     }
     int rc = an_runs_build(img, &ws->runs, err);
     if (rc)

@@ -17,6 +17,7 @@
  */
 #include "an_internal.h"
 
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 #if defined(__SSE2__)
@@ -123,15 +124,27 @@ static int scan_row(const uint8_t *p, int x, int w, int want)
     return x;
 }
 
+/* The failures below return their code itself rather than core_error_set's
+ * result (the same value), here and in the labeller: the static analyzer does
+ * not see into error.c and would otherwise follow a failed allocation, as if
+ * it had succeeded, into the loops that use the arrays. */
 int an_runs_build(const an_image *img, an_runs *runs, core_error *err)
 {
+    /* an_image_create's sizes (w, h >= 0, w h <= INT32_MAX), and h + 1 must
+     * not overflow below. */
+    if (img->w < 0 || img->h < 0 || img->h == INT_MAX) {
+        core_error_set(err, CORE_ERANGE, "image size %d x %d is not supported", img->w, img->h);
+        return CORE_ERANGE;
+    }
     runs->w = img->w;
     runs->h = img->h;
     runs->n = 0;
     if (img->h + 1 > runs->row_cap) {
         int32_t *rs = core_realloc(runs->row_start, ((size_t)img->h + 1) * sizeof *rs);
-        if (!rs)
-            return core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+        if (!rs) {
+            core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+            return CORE_ENOMEM;
+        }
         runs->row_start = rs;
         runs->row_cap = img->h + 1;
     }
@@ -143,8 +156,10 @@ int an_runs_build(const an_image *img, an_runs *runs, core_error *err)
         int32_t *b = a ? core_realloc(runs->e, cap * sizeof *b) : NULL;
         if (b)
             runs->e = b;
-        if (!a || !b)
-            return core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+        if (!a || !b) {
+            core_error_set(err, CORE_ENOMEM, "no memory for the runs of an image");
+            return CORE_ENOMEM;
+        }
         runs->cap = cap;
     }
     for (int y = 0; y < img->h; y++) {
@@ -203,16 +218,20 @@ static int labeller_reserve(an_labeller *lb, size_t nruns, int h, core_error *er
         int32_t **arr[] = {&lb->s, &lb->e, &lb->parent, &lb->lab};
         for (size_t i = 0; i < sizeof arr / sizeof *arr; i++) {
             int32_t *p = core_realloc(*arr[i], cap * sizeof(int32_t));
-            if (!p)
-                return core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+            if (!p) {
+                core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+                return CORE_ENOMEM;
+            }
             *arr[i] = p;
         }
         lb->cap = cap;
     }
     if (h + 1 > lb->wrow_cap) {
         int32_t *p = core_realloc(lb->wrow, ((size_t)h + 1) * sizeof(int32_t));
-        if (!p)
-            return core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+        if (!p) {
+            core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+            return CORE_ENOMEM;
+        }
         lb->wrow = p;
         lb->wrow_cap = h + 1;
     }
@@ -260,12 +279,16 @@ static int labeller_prefix(an_labeller *lb, int w, core_error *err)
     if (w <= lb->pcap)
         return CORE_OK;
     int64_t *p1 = core_realloc(lb->p1, ((size_t)w + 1) * sizeof *p1);
-    if (!p1)
-        return core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+    if (!p1) {
+        core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+        return CORE_ENOMEM;
+    }
     lb->p1 = p1;
     int64_t *p2 = core_realloc(lb->p2, ((size_t)w + 1) * sizeof *p2);
-    if (!p2)
-        return core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+    if (!p2) {
+        core_error_set(err, CORE_ENOMEM, "no memory for labelling");
+        return CORE_ENOMEM;
+    }
     lb->p2 = p2;
     p1[0] = p2[0] = 0;
     for (int64_t x = 1; x <= w; x++) {
@@ -282,8 +305,10 @@ int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn,
     out->n = 0;
     if (w <= 0 || h <= 0)
         return CORE_OK;
-    if (conn != 4 && conn != 8)
-        return core_error_set(err, CORE_EINVAL, "connectivity must be 4 or 8, not %d", conn);
+    if (conn != 4 && conn != 8) {
+        core_error_set(err, CORE_EINVAL, "connectivity must be 4 or 8, not %d", conn);
+        return CORE_EINVAL;
+    }
     const int x1 = x0 + w, touch = conn == 8 ? 1 : 0;
     size_t need = (size_t)(runs->row_start[y0 + h] - runs->row_start[y0]);
     int rc = labeller_reserve(lb, need, h, err);
@@ -395,7 +420,9 @@ int an_label(const an_image *img, int conn, int32_t *labels, an_regions *out, co
         goto out;
     if ((rc = an_label_window(&runs, 0, 0, img->w, img->h, conn, &lb, out, err)))
         goto out;
-    if (labels) {
+    /* An empty image (w or h 0: an_label_window labels nothing and leaves
+     * lb.wrow unset) has no pixels to label. */
+    if (labels && img->w > 0 && img->h > 0) {
         memset(labels, 0, (size_t)img->w * (size_t)img->h * sizeof *labels);
         for (int y = 0; y < img->h; y++)
             for (int32_t i = lb.wrow[y]; i < lb.wrow[y + 1]; i++)

@@ -365,7 +365,10 @@ int an_laguerre_cells(const an_packing *p, an_cells *out, core_error *err)
                             nc++;
                         }
                     }
-            qsort(cd, nc, sizeof *cd, cand_cmp);
+            /* cd is still NULL when no sphere was near: qsort must not get NULL,
+             * even for 0 elements. */
+            if (nc > 0)
+                qsort(cd, nc, sizeof *cd, cand_cmp);
             double R = sqrt(poly_rmax2(P, ci));
             for (size_t t = 0; t < nc; t++) {
                 if (cd[t].d > R)

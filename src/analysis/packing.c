@@ -117,6 +117,23 @@ static const char *next_line(lines *l)
     return l->buf;
 }
 
+/* Up to max numbers from the start of s into v, read as sscanf's
+ * "%lf %lf ..." reads them (blanks before each skipped; reading stops at the
+ * first thing that is not a number); the count read. */
+static int read_doubles(const char *s, double *v, int max)
+{
+    int n = 0;
+    while (n < max) {
+        char *e;
+        double x = strtod(s, &e);
+        if (e == s)
+            break;
+        v[n++] = x;
+        s = e;
+    }
+    return n;
+}
+
 /* The next line starts an ITEM (the buffer need not be NUL-terminated). */
 static int at_item(const lines *l)
 {
@@ -152,16 +169,19 @@ int an_packing_parse_dump(const char *text, size_t len, double scale, an_packing
             snapshots++;
         } else if (strncmp(line, "ITEM: BOX BOUNDS", 16) == 0) {
             char f[3][8] = {"", "", ""};
-            sscanf(line + 16, "%7s %7s %7s", f[0], f[1], f[2]);
+            /* The boundary flags may be left out (old dumps): those missing
+             * stay "", not periodic, so the count is not needed. */
+            (void)sscanf(line + 16, "%7s %7s %7s", f[0], f[1], f[2]);
             for (int a = 0; a < 3; a++) {
                 const char *b = next_line(&l);
-                if (!b || sscanf(b, "%lf %lf", &p->lo[a], &p->hi[a]) != 2) {
+                double lohi[2];
+                if (!b || read_doubles(b, lohi, 2) != 2) {
                     rc = core_error_set(err, CORE_EINVAL,
                                         "dump line %d: expected 'lo hi' box bounds", l.lineno);
                     goto fail;
                 }
-                p->lo[a] *= scale;
-                p->hi[a] *= scale;
+                p->lo[a] = lohi[0] * scale;
+                p->hi[a] = lohi[1] * scale;
                 p->periodic[a] = strcmp(f[a], "pp") == 0;
             }
         } else if (strncmp(line, "ITEM: ATOMS", 11) == 0) {
@@ -243,15 +263,14 @@ int an_packing_parse_xyzr(const char *text, size_t len, double scale, an_packing
                           core_error *err)
 {
     lines l = {text, text + len, 0, ""};
-    const char *line;
     int rc;
     an_packing_init(p);
-    while ((line = next_line(&l))) {
+    while (next_line(&l)) {
         char *hash = strchr(l.buf, '#');
         if (hash)
             *hash = 0;
         double v[5];
-        int n = sscanf(l.buf, "%lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4]);
+        int n = read_doubles(l.buf, v, 5);
         if (n <= 0) {
             const char *s = l.buf;
             while (isspace((unsigned char)*s))

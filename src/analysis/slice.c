@@ -212,7 +212,7 @@ static void fill_disks(const an_slicer *s, const int32_t *ids, size_t n, int all
             if (i1 > W - 1)
                 i1 = W - 1;
             if (i1 >= i0)
-                memset(buf + (size_t)j * (size_t)W + (size_t)i0, 1, (size_t)(i1 - i0 + 1));
+                memset(buf + (size_t)j * (size_t)W + (size_t)i0, 1, (size_t)i1 - (size_t)i0 + 1);
         }
     }
 }

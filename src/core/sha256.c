@@ -23,7 +23,7 @@ static void block(core_sha256_ctx *c, const uint8_t *p)
 {
     uint32_t w[64];
     for (int i = 0; i < 16; i++)
-        w[i] = (uint32_t)p[4 * i] << 24 | (uint32_t)p[4 * i + 1] << 16 |
+        w[i] = (uint32_t)p[4 * (size_t)i] << 24 | (uint32_t)p[4 * i + 1] << 16 |
                (uint32_t)p[4 * i + 2] << 8 | p[4 * i + 3];
     for (int i = 16; i < 64; i++) {
         uint32_t s0 = ROR(w[i - 15], 7) ^ ROR(w[i - 15], 18) ^ (w[i - 15] >> 3);
@@ -99,7 +99,7 @@ void core_sha256_final(core_sha256_ctx *c, uint8_t out[32])
         lenb[i] = (uint8_t)(bits >> (56 - 8 * i));
     core_sha256_update(c, lenb, 8);
     for (int i = 0; i < 8; i++) {
-        out[4 * i] = (uint8_t)(c->h[i] >> 24);
+        out[4 * (size_t)i] = (uint8_t)(c->h[i] >> 24);
         out[4 * i + 1] = (uint8_t)(c->h[i] >> 16);
         out[4 * i + 2] = (uint8_t)(c->h[i] >> 8);
         out[4 * i + 3] = (uint8_t)c->h[i];
@@ -119,5 +119,5 @@ void core_sha256_hex(const void *data, size_t len, char hex[65])
     uint8_t d[32];
     core_sha256(data, len, d);
     for (int i = 0; i < 32; i++)
-        snprintf(hex + 2 * i, 3, "%02x", d[i]);
+        snprintf(hex + 2 * (size_t)i, 3, "%02x", d[i]);
 }

@@ -31,7 +31,11 @@ char *core_time_iso(double epoch, char *buf, size_t size)
 {
     time_t t = (time_t)epoch;
     struct tm tm;
-    gmtime_r(&t, &tm);
-    strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    if (size == 0)
+        return buf;
+    /* A year gmtime_r cannot represent, or a buffer under 21 bytes (strftime
+     * then leaves its contents undefined), gives "". */
+    if (!gmtime_r(&t, &tm) || strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0)
+        buf[0] = '\0';
     return buf;
 }

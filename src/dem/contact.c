@@ -20,7 +20,7 @@
 DEM_CONTACT_LAWS(DEM_LAW_DECLARE)
 #define DEM_LAW_ENTRY(name) &dem_law_##name,
 static const dem_contact_law *const kLaws[] = {DEM_CONTACT_LAWS(DEM_LAW_ENTRY)};
-#define NLAWS (sizeof kLaws / sizeof *kLaws)
+#define NLAWS (sizeof kLaws / sizeof kLaws[0])
 
 /* Names that saved states (dem_world_save) of earlier builds carry. */
 static const struct {

@@ -225,7 +225,7 @@ void dem_world_solid_fraction_profile(const dem_world *w, double z0, double dz, 
         if (b1 >= (long)nbins)
             b1 = (long)nbins - 1;
         for (long b = b0; b <= b1; b++) {
-            double lo = z0 + b * dz - z, hi = lo + dz;
+            double lo = z0 + (double)b * dz - z, hi = lo + dz;
             out[b] += below(r, hi) - below(r, lo);
         }
     }

@@ -84,7 +84,7 @@ int dem_world_step(dem_world *w, uint64_t nsteps, core_error *err)
         return rc;
     if (w->n == 0) {
         w->step += nsteps;
-        w->time += nsteps * w->dt;
+        w->time += (double)nsteps * w->dt;
         return CORE_OK;
     }
     if (w->skin == 0.0) {
@@ -105,7 +105,9 @@ int dem_world_step(dem_world *w, uint64_t nsteps, core_error *err)
                                       "of diameter %.4g m (needs > 2 (d_max + skin) = %.4g m)",
                                       w->box_len[k], "xyz"[k], 2 * rmax, 2 * (2 * rmax + w->skin));
         }
-    const int nt = DEM_NT(w);
+    /* nt is read only by the OpenMP num_threads clauses below, which the
+     * analyzer's dead-store check does not see. */
+    const int nt = DEM_NT(w); // NOLINT(clang-analyzer-deadcode.DeadStores): read by num_threads
     const int check_energy = w->opt.energy_check > 0 && !gravity_along_periodic(w);
     if (w->need_rebuild || !w->forces_valid) {
         if (w->need_rebuild && (rc = dem_neighbours_build(w, err)))

@@ -162,8 +162,13 @@ static int impact_run(dem_world *w, int wall, double r, impact_out *out, core_er
         if ((rc = dem_world_step(w, 1, err)))
             return rc;
     }
-    if (t_end < 0)
-        return core_error_set(err, CORE_EFAIL, "impact did not end");
+    if (t_end < 0) {
+        /* the code itself, not core_error_set's result (the same value):
+         * the static analyzer does not see into error.c, and would take *out
+         * as written */
+        core_error_set(err, CORE_EFAIL, "impact did not end");
+        return CORE_EFAIL;
+    }
     /* a few steps more: no force acts once apart */
     if ((rc = dem_world_step(w, 3, err)))
         return rc;
@@ -224,7 +229,9 @@ static int verify_impact(dem_verify_ctx *c, core_error *err)
             double meff = wall ? m : 0.5 * m, reff = wall ? r : 0.5 * r;
             double t_th, e_th;
             dem_verify_oscillator(pp->Y, reff, meff, es[k], vrel, &t_th, &e_th, NULL, NULL);
-            double e_meas = wall ? io.vn_after / v0 : io.vn_after / v0;
+            /* sphere 0 comes at -v0 in both set-ups (head_on); two spheres
+             * part at the same speed, so the ratio is e for both */
+            double e_meas = io.vn_after / v0;
             char name[64], note[160];
             const char *kind = wall ? "wall" : "sphere";
             snprintf(name, sizeof name, "impact.%s.duration.e%g", kind, es[k]);

@@ -252,7 +252,7 @@ static int pour_one(dem_verify_ctx *c, double mu, core_error *err)
      * weight add ~0.5 % of apparent solid (sphere volumes counted twice) */
     if (mu == 0.0)
         m.youngs = 5e7;
-    double vol = n * (4.0 / 3.0) * M_PI * r * r * r;
+    double vol = (double)n * (4.0 / 3.0) * M_PI * r * r * r;
     double top = 0.002 + vol / (0.2 * L * L);
     dem_insert_spec ins = {DEM_REGION_BOX, {0, 0, 0.001}, {L, L, top}, {0, 0}, 0, 5, 9, 0};
     double *radii = core_malloc(n * sizeof *radii);
@@ -285,13 +285,13 @@ static int pour_one(dem_verify_ctx *c, double mu, core_error *err)
     double sum = 0.0;
     size_t cnt = 0;
     for (size_t b = 0; b < nb; b++) {
-        double z = (b + 0.5) * dz;
+        double z = ((double)b + 0.5) * dz;
         if (z > 5 * d && z < zmax - 4 * d) {
             sum += prof[b];
             cnt++;
         }
     }
-    double phi = cnt ? sum / cnt : 0.0;
+    double phi = cnt ? sum / (double)cnt : 0.0;
     dem_contact_stats cs;
     dem_world_get_contact_stats(w, &cs);
     char name[64], note[160];

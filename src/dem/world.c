@@ -537,7 +537,7 @@ void dem_world_state_hash(const dem_world *w, char hex[65])
     core_sha256_init(&c);
     size_t *at = core_malloc((w->next_id + 1) * sizeof *at);
     if (!at) {
-        strcpy(hex, "out-of-memory");
+        snprintf(hex, 65, "%s", "out-of-memory");
         return;
     }
     for (size_t i = 0; i < w->n; i++)
@@ -560,5 +560,5 @@ void dem_world_state_hash(const dem_world *w, char hex[65])
     uint8_t out[32];
     core_sha256_final(&c, out);
     for (int i = 0; i < 32; i++)
-        snprintf(hex + 2 * i, 3, "%02x", out[i]);
+        snprintf(hex + 2 * (size_t)i, 3, "%02x", out[i]);
 }

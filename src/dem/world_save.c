@@ -169,27 +169,38 @@ static int get_record(rbuf *b, const char *name, uint32_t elem, int64_t count, c
     char have[128];
     uint32_t e;
     uint64_t c;
-    if (get(b, &nl, sizeof nl) || nl >= sizeof have || get(b, have, nl))
-        return core_error_set(err, CORE_EINVAL,
-                              "DEM state: truncated before record '%s' (at byte %zu of %zu)", name,
-                              b->at, b->len);
+    if (get(b, &nl, sizeof nl) || nl >= sizeof have || get(b, have, nl)) {
+        core_error_set(err, CORE_EINVAL,
+                       "DEM state: truncated before record '%s' (at byte %zu of %zu)", name, b->at,
+                       b->len);
+        return CORE_EINVAL;
+    }
     have[nl] = '\0';
-    if (strcmp(have, name) != 0)
-        return core_error_set(err, CORE_EINVAL, "DEM state: record '%s' where '%s' was expected",
-                              have, name);
-    if (get(b, &e, sizeof e) || get(b, &c, sizeof c))
-        return core_error_set(err, CORE_EINVAL, "DEM state: record '%s' is truncated", name);
-    if (e != elem)
-        return core_error_set(err, CORE_EINVAL,
-                              "DEM state: record '%s' has %u-byte elements, this build's have %u "
-                              "(written by another build of suffsim)",
-                              name, e, elem);
-    if (count >= 0 && c != (uint64_t)count)
-        return core_error_set(err, CORE_EINVAL,
-                              "DEM state: record '%s' has %llu elements, %lld expected", name,
-                              (unsigned long long)c, (long long)count);
-    if (e && c > (b->len - b->at) / e)
-        return core_error_set(err, CORE_EINVAL, "DEM state: record '%s' is truncated", name);
+    if (strcmp(have, name) != 0) {
+        core_error_set(err, CORE_EINVAL, "DEM state: record '%s' where '%s' was expected", have,
+                       name);
+        return CORE_EINVAL;
+    }
+    if (get(b, &e, sizeof e) || get(b, &c, sizeof c)) {
+        core_error_set(err, CORE_EINVAL, "DEM state: record '%s' is truncated", name);
+        return CORE_EINVAL;
+    }
+    if (e != elem) {
+        core_error_set(err, CORE_EINVAL,
+                       "DEM state: record '%s' has %u-byte elements, this build's have %u "
+                       "(written by another build of suffsim)",
+                       name, e, elem);
+        return CORE_EINVAL;
+    }
+    if (count >= 0 && c != (uint64_t)count) {
+        core_error_set(err, CORE_EINVAL, "DEM state: record '%s' has %llu elements, %lld expected",
+                       name, (unsigned long long)c, (long long)count);
+        return CORE_EINVAL;
+    }
+    if (e && c > (b->len - b->at) / e) {
+        core_error_set(err, CORE_EINVAL, "DEM state: record '%s' is truncated", name);
+        return CORE_EINVAL;
+    }
     *data = b->p + b->at;
     b->at += (size_t)(e * c);
     if (got)

@@ -22,7 +22,7 @@ static const pack_deposit_method *const kMethods[] = {
     &pack_deposit_cloud,      &pack_deposit_stream, &pack_deposit_tube,
     &pack_deposit_pluviation, &pack_deposit_layers,
 };
-#define NMETHODS (sizeof kMethods / sizeof *kMethods)
+#define NMETHODS (sizeof kMethods / sizeof kMethods[0])
 
 const pack_deposit_method *pack_deposit_find(const char *name)
 {
@@ -76,8 +76,12 @@ int pack_deposit_run(pack_deposit_ctx *c, core_error *err)
 int pack_deposit_shuffled(const pack_deposit_ctx *c, uint64_t sub, size_t **order, core_error *err)
 {
     size_t *o = core_malloc((c->n ? c->n : 1) * sizeof *o);
-    if (!o)
-        return core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
+    if (!o) {
+        /* the code itself, not core_error_set's result (the same value):
+         * the static analyzer does not see into error.c */
+        core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
+        return CORE_ENOMEM;
+    }
     for (size_t i = 0; i < c->n; i++)
         o[i] = i;
     core_rng rng;
@@ -156,8 +160,10 @@ int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *er
     int rc = pack_deposit_shuffled(c, rain->sub, &order, err);
     if (!rc)
         rc = pack_frame_bytes(f, (c->n ? c->n : 1) * sizeof(size_t), err);
-    if (!rc && !(placed = core_malloc(c->n ? c->n : 1)))
-        rc = core_error_set(err, CORE_ENOMEM, "out of memory for %zu grains", c->n);
+    if (!rc && !(placed = core_malloc(c->n ? c->n : 1))) {
+        rc = CORE_ENOMEM;
+        core_error_set(err, rc, "out of memory for %zu grains", c->n);
+    }
     if (rc)
         goto out;
     if (f->phase == 0) {

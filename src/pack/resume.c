@@ -85,8 +85,12 @@ int pack_frame_bytes(pack_frame *f, size_t n, core_error *err)
     if (f->nbytes >= n)
         return CORE_OK;
     unsigned char *b = core_realloc(f->bytes, n);
-    if (!b)
-        return core_error_set(err, CORE_ENOMEM, "out of memory for the protocol's state");
+    if (!b) {
+        /* the code itself, not core_error_set's result (the same value):
+         * the static analyzer does not see into error.c */
+        core_error_set(err, CORE_ENOMEM, "out of memory for the protocol's state");
+        return CORE_ENOMEM;
+    }
     memset(b + f->nbytes, 0, n - f->nbytes);
     f->bytes = b;
     f->nbytes = n;

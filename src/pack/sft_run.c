@@ -111,13 +111,16 @@ int pack_sft(const psd *p, double total_mass_kg, size_t nsteps, const pack_pour_
     *res = *done;
     double h[PSD_MAX_FRACTIONS], annp[PSD_MAX_FRACTIONS], annp1[PSD_MAX_FRACTIONS];
     double hmax = 0;
-    for (size_t k = 0; k < res->nsteps; k++) {
+    /* read once: both loops cover the same steps (the static analyzer lost
+     * that through the struct copy, and took h[] as unset) */
+    const size_t ns = res->nsteps;
+    for (size_t k = 0; k < ns; k++) {
         h[k] = res->step[k].height;
         annp[k] = res->step[k].annp;
         annp1[k] = res->step[k].annp_coarse;
         hmax = fmax(hmax, h[k]);
     }
-    for (size_t k = 0; k < res->nsteps; k++)
+    for (size_t k = 0; k < ns; k++)
         res->step[k].relative_height = hmax > 0 ? h[k] / hmax : 0.0;
     res->separation_plateau = pack_sft_separation_plateau(h, res->nsteps, plateau_tol);
     res->plateau_determined = pack_sft_plateau_determined(res->separation_plateau, res->nsteps);

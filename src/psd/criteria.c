@@ -173,7 +173,7 @@ int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
 static size_t sample_diameters(const psd *p, double *out, size_t max)
 {
     double d[2 * PSD_MAX_FRACTIONS], q[2 * PSD_MAX_FRACTIONS];
-    size_t k = psd_curve(p, d, q, 2 * PSD_MAX_FRACTIONS), n = 0;
+    size_t k = psd_curve(p, d, q, 2 * (size_t)PSD_MAX_FRACTIONS), n = 0;
     if (k == 0)
         return 0;
     double lo = d[0], hi = d[k - 1];

@@ -191,7 +191,7 @@ size_t psd_curve(const psd *p, double *d, double *pass, size_t max)
 double psd_passing(const psd *p, double dd)
 {
     double d[2 * PSD_MAX_FRACTIONS], q[2 * PSD_MAX_FRACTIONS];
-    size_t k = psd_curve(p, d, q, 2 * PSD_MAX_FRACTIONS);
+    size_t k = psd_curve(p, d, q, 2 * (size_t)PSD_MAX_FRACTIONS);
     if (k == 0 || dd < d[0])
         return 0.0;
     if (dd >= d[k - 1])
@@ -217,7 +217,7 @@ double psd_passing(const psd *p, double dd)
 double psd_dx(const psd *p, double x)
 {
     double d[2 * PSD_MAX_FRACTIONS], q[2 * PSD_MAX_FRACTIONS];
-    size_t k = psd_curve(p, d, q, 2 * PSD_MAX_FRACTIONS);
+    size_t k = psd_curve(p, d, q, 2 * (size_t)PSD_MAX_FRACTIONS);
     /* undefined without fractions or without mass (the curve never rises) */
     if (k == 0 || !(q[k - 1] > 0.0))
         return NAN;

@@ -38,13 +38,13 @@ static int sha256_file(const char *path, char hex[65], unsigned long long *size,
         *size += n;
     }
     int bad = ferror(f);
-    fclose(f);
+    (void)fclose(f); /* read only: the read errors are in ferror */
     if (bad)
         return core_error_set(err, CORE_EIO, "cannot read %s", path);
     uint8_t d[32];
     core_sha256_final(&c, d);
     for (int i = 0; i < 32; i++)
-        snprintf(hex + 2 * i, 3, "%02x", d[i]);
+        snprintf(hex + 2 * (size_t)i, 3, "%02x", d[i]);
     return CORE_OK;
 }
 
@@ -394,6 +394,9 @@ static sched_replay_verdict compare(const mrow *a, const mrow *b)
         return SCHED_REPLAY_MISSING;
     if (!a->has || !b->has) /* NULL (NaN) on both sides is equal */
         return a->has == b->has ? SCHED_REPLAY_EQUAL : SCHED_REPLAY_DIFFERENT;
+    /* EQUAL means bit-identical (the replay's determinism check): -0.0 and
+     * 0.0, or two NaNs of different payloads, are not. */
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c): see above
     if (memcmp(&a->value, &b->value, sizeof a->value) == 0)
         return SCHED_REPLAY_EQUAL;
     double d = a->value - b->value;
@@ -483,7 +486,7 @@ int sched_replay(const sched_replay_options *opt, sched_replay_fn fn, void *ctx,
     snprintf(path, sizeof path, "%s/%s/study.db", sum->dir, top);
     if ((rc = io_store_open(path, 1, &old_db, err)))
         goto out_free;
-    if ((rc = io_store_check(old_db, err))) {
+    if (io_store_check(old_db, err)) {
         char why[CORE_ERR_MSG];
         snprintf(why, sizeof why, "%s", err->msg);
         rc = core_error_set(err, CORE_EINVAL, "%s: corrupt database: %s", path, why);

@@ -65,8 +65,8 @@ int sched_sink_checkpoint_due(const sched_sink *s)
 static void put_blob(FILE *f, const char *name, const void *data, size_t len)
 {
     fprintf(f, "blob\t%s\t%zu\n", name, len);
-    if (len)
-        fwrite(data, 1, len, f);
+    if (len) /* a short write shows in the ferror after the last blob */
+        (void)fwrite(data, 1, len, f);
     fputc('\n', f);
 }
 
@@ -213,14 +213,15 @@ static int parse(const char *data, size_t len, ckpt *c)
         char *tab = strchr(line, '\t'), *val = tab ? tab + 1 : NULL;
         if (tab)
             *tab = '\0';
-        if (strcmp(line, CKPT_MAGIC) == 0) {
+        if (strcmp(line, CKPT_MAGIC) == 0)
             continue;
-        } else if (strcmp(line, "end") == 0) {
+        if (strcmp(line, "end") == 0) {
             have_end = 1;
             break;
-        } else if (!val) {
+        }
+        if (!val) /* every other line is a key, a tab and a value */
             return -1;
-        } else if (strcmp(line, "build") == 0) {
+        if (strcmp(line, "build") == 0) {
             snprintf(c->build, sizeof c->build, "%s", val);
         } else if (strcmp(line, "run") == 0) {
             snprintf(c->run, sizeof c->run, "%s", val);

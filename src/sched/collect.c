@@ -39,7 +39,7 @@ static void read_line_file(const char *path, char *buf, size_t size)
         return;
     if (!fgets(buf, (int)size, f))
         buf[0] = '\0';
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     size_t n = strlen(buf);
     while (n && isspace((unsigned char)buf[n - 1]))
         buf[--n] = '\0';
@@ -85,7 +85,7 @@ static int load_refs(sched_slurm_index *ix, size_t sub, size_t *cap, core_error 
         r->task = task++;
     }
     free(line);
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     return rc;
 }
 
@@ -113,7 +113,7 @@ int sched_slurm_index_load(const char *results_dir, const char *study, sched_slu
         }
         sched_slurm_sub *s = &ix->subs[ix->nsubs++];
         memset(s, 0, sizeof *s);
-        s->num = atoi(p);
+        s->num = (int)strtol(p, NULL, 10); /* 1 to 9 digits (checked above) */
         snprintf(s->dir, sizeof s->dir, "%s/%s", base, p);
     }
     closedir(d);

@@ -20,6 +20,7 @@
  */
 #include "sched_int.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -56,8 +57,9 @@ static void put_event(int fd, const char *line, size_t n)
 /* The fork server's main loop; never returns. */
 static void server(int cmd_fd, int ev_fd, pid_t parent, sched_fs_child_fn child, void *ctx)
 {
-    signal(SIGINT, SIG_IGN);
-    signal(SIGPIPE, SIG_IGN);
+    /* signal fails only for an invalid signal number */
+    (void)signal(SIGINT, SIG_IGN);
+    (void)signal(SIGPIPE, SIG_IGN);
 #ifdef __linux__
     prctl(PR_SET_PDEATHSIG, SIGKILL);
 #endif
@@ -117,7 +119,7 @@ static void server(int cmd_fd, int ev_fd, pid_t parent, sched_fs_child_fn child,
                 close(cmd_fd);
                 close(sp[0]);
                 close(sp[1]);
-                signal(SIGCHLD, SIG_DFL);
+                (void)signal(SIGCHLD, SIG_DFL); /* fails only for an invalid number */
 #ifdef __linux__
                 prctl(PR_SET_PDEATHSIG, SIGKILL);
 #endif
@@ -202,11 +204,17 @@ int sched_fs_read(sched_fs *fs, sched_fs_event_fn fn, void *ctx)
         while ((nl = strchr(line, '\n'))) {
             *nl = '\0';
             char kind = line[0];
-            unsigned long run = 0;
-            int at = 0;
-            /* the argument: the rest of the line (a progress line has several) */
-            if (sscanf(line, "%*c %lu %n", &run, &at) == 1 && at > 0 && line[at])
-                fn(ctx, kind, (size_t)run, line + at);
+            /* "K run argument": the kind, the run's number and the argument,
+             * the rest of the line (a progress line has several words) */
+            if (kind) {
+                const char *num = line + 1, *arg;
+                char *e;
+                unsigned long run = strtoul(num, &e, 10);
+                for (arg = e; isspace((unsigned char)*arg); arg++)
+                    ;
+                if (e != num && *arg)
+                    fn(ctx, kind, (size_t)run, arg);
+            }
             line = nl + 1;
         }
         fs->blen = strlen(line);

@@ -8,8 +8,10 @@
  */
 #include "job_extra.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 double jx_youngs_for_overlap(double youngs, double ratio, double target)
@@ -30,6 +32,38 @@ static double up2(double x)
         return x;
     double e = pow(10.0, floor(log10(x)) - 1.0);
     return ceil(x / e * (1.0 - 1e-12)) * e;
+}
+
+/* The numbers of s where pattern has %g (strtod's numbers), as sscanf reads
+ * them with %lg: a blank in pattern matches any blanks, other characters
+ * themselves; reading stops at the first mismatch.  The count read (at most
+ * max). */
+static int scan_numbers(const char *s, const char *pattern, double *v, int max)
+{
+    int n = 0;
+    for (const char *f = pattern; *f;) {
+        if (f[0] == '%' && f[1] == 'g') {
+            char *e;
+            if (n == max)
+                break;
+            double x = strtod(s, &e);
+            if (e == s)
+                break;
+            v[n++] = x;
+            s = e;
+            f += 2;
+        } else if (isspace((unsigned char)*f)) {
+            while (isspace((unsigned char)*s))
+                s++;
+            f++;
+        } else if (*f == *s) {
+            s++;
+            f++;
+        } else {
+            break;
+        }
+    }
+    return n;
 }
 
 static void append(core_error *err, const char *text)
@@ -62,15 +96,16 @@ int jx_unstable_hint(const pack_pour_options *o, int rc, core_error *err)
                  method);
     const char *p = strstr(err->msg, "overlap by ");
     const char *q = strstr(err->msg, "(r = ");
-    double delta, ratio, limit, ri, rj;
-    if (p &&
-        sscanf(p, "overlap by %lg m, %lg of the smaller radius (limit %lg)", &delta, &ratio,
-               &limit) == 3 &&
-        ratio > 0 && limit > 0) {
+    double ov[3], rr[2];
+    if (p && scan_numbers(p, "overlap by %g m, %g of the smaller radius (limit %g)", ov, 3) == 3 &&
+        ov[1] > 0 && ov[2] > 0) {
+        const double delta = ov[0], limit = ov[2];
+        double ratio = ov[1];
         /* The message prints the ratio to 3 digits, so 1.004 reads as the
          * limit 1 itself; the overlap and the radii give it to 4. */
-        if (q && sscanf(q, "(r = %lg, %lg m)", &ri, &rj) == 2 && fmin(ri, rj) > 0 && delta > 0)
-            ratio = delta / fmin(ri, rj);
+        if (q && scan_numbers(q, "(r = %g, %g m)", rr, 2) == 2 && fmin(rr[0], rr[1]) > 0 &&
+            delta > 0)
+            ratio = delta / fmin(rr[0], rr[1]);
         double pass = up2(jx_youngs_for_overlap(E, ratio, limit));
         if (!(pass > E)) /* a stiffer material, never the one that failed */
             pass = up2(E * 1.01);

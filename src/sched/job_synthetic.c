@@ -140,8 +140,10 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return rc;
     if (u_crash < io_num(io_map_get(p, "crash_rate"), 0)) {
         core_log(CORE_LOG_ERROR, "synthetic run %s crashes on purpose (crash_rate)", ctx->run_id);
-        signal(SIGSEGV, SIG_DFL); /* a real crash even under a sanitizer's handler */
-        raise(SIGSEGV);
+        /* a real crash even under a sanitizer's handler; neither call fails
+         * for a valid signal number */
+        (void)signal(SIGSEGV, SIG_DFL);
+        (void)raise(SIGSEGV);
     }
     if (u_invalid < io_num(io_map_get(p, "invalid_rate"), 0))
         return core_error_set(err, CORE_EINVAL,

@@ -19,7 +19,7 @@ void sched_plan_free(sched_plan *plan)
 {
     if (!plan)
         return;
-    for (size_t i = 0; i < plan->n; i++) {
+    for (size_t i = 0; plan->runs && i < plan->n; i++) {
         core_free(plan->runs[i].json);
         io_doc_free(plan->runs[i].own_doc);
     }
@@ -679,7 +679,7 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
         goto out_free_plan;
     }
     core_sha256_hex(plan->job_text, strlen(plan->job_text), plan->job_hash);
-    if ((rc = read_sweep(plan->doc, root, &sw, &pe))) {
+    if (read_sweep(plan->doc, root, &sw, &pe)) { /* out_emit sets rc */
         err_take(&es, &pe, 1, 0);
         sw.runs = 1;
         goto out_emit;
@@ -701,7 +701,7 @@ int sched_plan_load(const char *job_path, sched_plan **out, core_errlist *errs)
     copy_marks(base, root);
     map_remove(base, "sweep");
     map_remove(base, "description");
-    if ((rc = apply_fidelity(plan->doc, base, root, &pe))) {
+    if (apply_fidelity(plan->doc, base, root, &pe)) { /* out_emit sets rc */
         err_take(&es, &pe, 1, 0);
         sw.runs = 1;
         goto out_emit;

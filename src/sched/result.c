@@ -205,7 +205,7 @@ static int split(char *line, char **fields, int max)
                 *w++ = '\x01'; /* marks the NULL text */
                 continue;
             }
-            *w++ = *p == 't' ? '\t' : *p == 'n' ? '\n' : *p;
+            *w++ = (char)(*p == 't' ? '\t' : *p == 'n' ? '\n' : *p);
             continue;
         }
         *w++ = *p;
@@ -283,7 +283,7 @@ int sched_result_read(const char *path, sched_result *r, core_error *err)
     char *data = NULL;
     size_t len = 0;
     sched_result_init(r);
-    int rc = io_read_file(path, 256u * 1024u * 1024u, &data, &len, err);
+    int rc = io_read_file(path, (size_t)256 * 1024 * 1024, &data, &len, err);
     if (rc)
         return rc;
     return parse(data, path, r, err);

@@ -95,11 +95,14 @@ static void log_tail(const char *path, core_buf *out)
     if (!f)
         return;
     char buf[2048];
-    fseek(f, 0, SEEK_END);
-    long size = ftell(f);
-    fseek(f, size > (long)sizeof buf - 1 ? size - (long)sizeof buf + 1 : 0, SEEK_SET);
+    /* a file that cannot be measured is read from its start */
+    long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : 0;
+    if (fseek(f, size > (long)sizeof buf - 1 ? size - (long)sizeof buf + 1 : 0, SEEK_SET) != 0) {
+        (void)fclose(f); /* read only: nothing to lose */
+        return;
+    }
     size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     buf[n] = '\0';
     if (n)
         core_buf_printf(out, "\nlog tail (%s):\n%s", path, buf);
@@ -340,8 +343,9 @@ static void report(sched_state *s, slot *slots, int nslots, int final)
 static void worker_main(void *ctx, size_t i, int event_fd)
 {
     const sched_state *s = ctx;
-    signal(SIGINT, SIG_IGN);
-    signal(SIGPIPE, SIG_IGN);
+    /* signal fails only for an invalid signal number */
+    (void)signal(SIGINT, SIG_IGN);
+    (void)signal(SIGPIPE, SIG_IGN);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_worker_term;

@@ -22,9 +22,12 @@ int sched_sink_metric_tol(sched_sink *s, const char *name, double value, const c
     int rc = sched_result_add_metric(s->result, name, value, unit, rel_tol);
     if (rc == CORE_EEXIST && s->resumed) {
         /* a resumed run records again what it recorded before its
-         * checkpoint: the same value is no news */
+         * checkpoint: the same value is no news.  The same means
+         * bit-identical (a resumed run is deterministic), so the comparison
+         * of the bytes is meant. */
         for (size_t i = 0; i < s->result->nmetrics; i++)
             if (strcmp(s->result->metrics[i].name, name) == 0 &&
+                // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
                 memcmp(&s->result->metrics[i].value, &value, sizeof value) == 0)
                 return CORE_OK;
     }

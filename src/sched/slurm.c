@@ -68,7 +68,7 @@ int sched_plan_load_runs_file(const char *study, const char *path, long index, c
             break;
     }
     free(line);
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     if (rc)
         goto out_free;
     if (!found || !strchr(found, '\t')) {

@@ -16,7 +16,7 @@
 /* fork and exec rather than posix_spawn: <spawn.h> needs the system's
  * <sched.h>, which this directory's sched.h shadows on the include path. */
 
-#define CAPTURE_MAX (64u * 1024u)
+#define CAPTURE_MAX ((size_t)64 * 1024)
 
 /* Read what is available on fd into b (up to CAPTURE_MAX); 1 at EOF. */
 static int drain(int fd, core_buf *b)
