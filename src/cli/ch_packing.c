@@ -56,6 +56,29 @@ static int make_dirs(const char *dir, core_error *err)
     return CORE_OK;
 }
 
+/* The name and value of a line "metric\tNAME\tUNIT\tVALUE\tREL_TOL" of a
+ * result file (sched/result.c writes VALUE with %a); 0 when it is none. */
+static int metric_line(const char *line, char name[128], double *v)
+{
+    char unit[32];
+    int at = 0;
+    if (sscanf(line, "metric\t%127[^\t]\t%31[^\t]\t%n", name, unit, &at) != 2 || at == 0)
+        return 0;
+    char *end;
+    *v = strtod(line + at, &end);
+    return end != line + at && (*end == '\t' || *end == '\0');
+}
+
+/* K of a metric name "stepK.bed_height"; 0 when name is not one. */
+static int step_bed_height(const char *name, long *k)
+{
+    if (strncmp(name, "step", 4) != 0)
+        return 0;
+    char *end;
+    *k = strtol(name + 4, &end, 10);
+    return end != name + 4 && strcmp(end, ".bed_height") == 0;
+}
+
 /* The container of the run that wrote a dump (results/STUDY/ID.dump, of
  * `output.dump: liggghts`): the dump itself records only the box, so it is
  * read from the run's result file ID.result beside it: the metrics
@@ -82,18 +105,16 @@ static int run_container(const char *dump, double *diameter, double *height, cha
             char *nl = strchr(line, '\n');
             if (nl)
                 *nl = '\0';
-            char name[128], unit[32];
+            char name[128];
             double v;
-            if (sscanf(line, "metric\t%127[^\t]\t%31[^\t]\t%lf", name, unit, &v) == 3) {
+            if (metric_line(line, name, &v)) {
                 long k;
-                int used = 0;
                 if (strcmp(name, "container.diameter") == 0)
                     *diameter = v;
                 else if (strcmp(name, "bed_height") == 0) {
                     *height = v;
                     best = -1;
-                } else if (best != -1 && sscanf(name, "step%ld.bed_height%n", &k, &used) == 1 &&
-                           name[used] == '\0' && k > best) {
+                } else if (best != -1 && step_bed_height(name, &k) && k > best) {
                     *height = v;
                     best = k;
                 }

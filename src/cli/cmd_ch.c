@@ -94,6 +94,19 @@ static int parse_int(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
+/* n numbers separated by commas ("CX,CY,R"), nothing after the last. */
+static int parse_doubles(const char *s, double *out, int n)
+{
+    for (int k = 0; k < n; k++) {
+        char *end;
+        out[k] = strtod(s, &end);
+        if (end == s || *end != (k + 1 < n ? ',' : '\0'))
+            return -1;
+        s = end + 1;
+    }
+    return 0;
+}
+
 /* The options of the packing mode; 1 if o was one of them (ex = exit code). */
 static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, int *ex)
 {
@@ -105,7 +118,7 @@ static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, i
     } else if (strcmp(o, "--sections-dir") == 0) {
         a->sections_dir = v;
     } else if (strcmp(o, "--cylinder-mm") == 0) {
-        if (sscanf(v, "%lf,%lf,%lf", &a->cyl[0], &a->cyl[1], &a->cyl[2]) != 3 || !(a->cyl[2] > 0))
+        if (parse_doubles(v, a->cyl, 3) || !(a->cyl[2] > 0))
             *ex = cli_usage_error("ch", "--cylinder-mm: CX,CY,R in mm, not '%s'", v);
         a->cylinder = 1;
     } else if (strcmp(o, "--scale") == 0) {
@@ -178,13 +191,18 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->cube = 1;
         } else if (strcmp(o, "--box") == 0) {
             a->box = 1;
-        } else if (o[0] == '-' && o[1] && v && parse_packing_opt(a, o, v, &i, &ex)) {
+        } else if (o[0] != '-' || !o[1]) {
+            if (a->file)
+                return cli_usage_error("ch", "one IMAGE at a time (found '%s' and '%s')", a->file,
+                                       o);
+            a->file = o;
+        } else if (!v) {
+            return cli_usage_error("ch", "%s needs a value", o);
+        } else if (parse_packing_opt(a, o, v, &i, &ex)) {
             if (ex != CLI_EXIT_OK)
                 return ex;
-        } else if (o[0] == '-' && o[1] && !v) {
-            return cli_usage_error("ch", "%s needs a value", o);
         } else if (strcmp(o, "--particles") == 0) {
-            if (strcmp(v, "bright") && strcmp(v, "dark"))
+            if (strcmp(v, "bright") != 0 && strcmp(v, "dark") != 0)
                 return cli_usage_error("ch", "--particles: bright or dark, not '%s'", v);
             a->bin.particles_dark = strcmp(v, "dark") == 0;
             i++;
@@ -217,7 +235,7 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->bin.min_area = n;
             i++;
         } else if (strcmp(o, "--compat") == 0) {
-            if (strcmp(v, "matlab"))
+            if (strcmp(v, "matlab") != 0)
                 return cli_usage_error("ch", "--compat: only 'matlab' is known, not '%s'", v);
             a->ch.mode = AN_CH_MATLAB;
             a->given_compat = 1;
@@ -240,12 +258,8 @@ static int parse_args(int argc, char **argv, ch_args *a)
             if (a->ch.nparams == 0)
                 return cli_usage_error("ch", "--params: an empty list");
             i++;
-        } else if (o[0] == '-' && o[1]) {
-            return cli_usage_error("ch", "unknown option '%s'", o);
-        } else if (a->file) {
-            return cli_usage_error("ch", "one IMAGE at a time (found '%s' and '%s')", a->file, o);
         } else {
-            a->file = o;
+            return cli_usage_error("ch", "unknown option '%s'", o);
         }
     }
     if (!a->file && !a->packing)

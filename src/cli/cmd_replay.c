@@ -7,6 +7,7 @@
 #include "io.h"
 #include "sched.h"
 
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -72,7 +73,12 @@ static int run(int argc, char **argv)
         } else if (strcmp(a, "--seed") == 0 && i + 1 < argc) {
             opt.sample_seed = strtoull(argv[++i], NULL, 10);
         } else if (strcmp(a, "-j") == 0 && i + 1 < argc) {
-            opt.jobs = atoi(argv[++i]);
+            const char *v = argv[++i];
+            char *end;
+            long n = strtol(v, &end, 10);
+            if (end == v || *end || n < INT_MIN || n > INT_MAX)
+                return cli_usage_error("replay", "-j: a number of workers, not '%s'", v);
+            opt.jobs = (int)n; /* 0 (or less): every core */
         } else if (strcmp(a, "--differences") == 0) {
             c.only_differences = 1;
         } else if (a[0] == '-' && a[1]) {

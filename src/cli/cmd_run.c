@@ -288,7 +288,7 @@ static int run(int argc, char **argv)
         const char *a = argv[i];
         if (strcmp(a, "--backend") == 0 && i + 1 < argc) {
             backend = argv[++i];
-            if (strcmp(backend, "local") && strcmp(backend, "slurm"))
+            if (strcmp(backend, "local") != 0 && strcmp(backend, "slurm") != 0)
                 return cli_usage_error("run", "--backend: local or slurm, not '%s'", backend);
         } else if (strcmp(a, "--partition") == 0 && i + 1 < argc) {
             so.partition = argv[++i];
@@ -359,8 +359,8 @@ static int run(int argc, char **argv)
                                        v);
         } else if (strcmp(a, "--progress") == 0 && i + 1 < argc) {
             mode = argv[++i];
-            if (strcmp(mode, "auto") && strcmp(mode, "live") && strcmp(mode, "plain") &&
-                strcmp(mode, "off"))
+            if (strcmp(mode, "auto") != 0 && strcmp(mode, "live") != 0 &&
+                strcmp(mode, "plain") != 0 && strcmp(mode, "off") != 0)
                 return cli_usage_error("run", "--progress: auto, live, plain or off, not '%s'",
                                        mode);
         } else if (a[0] == '-' && a[1]) {

@@ -134,7 +134,7 @@ static int run(int argc, char **argv)
             return cli_usage_error("run-task",
                                    "no run '%s' in study %s (or the prefix is ambiguous)", id, job);
         }
-    } else if ((rc = sched_plan_load_runs_file(study, runs, index, id, &plan, &err))) {
+    } else if (sched_plan_load_runs_file(study, runs, index, id, &plan, &err)) {
         cli_print_error(&err);
         return CLI_EXIT_USAGE;
     }

@@ -80,6 +80,38 @@ typedef struct lock_info {
     double since;             /* epoch seconds the last holder took it (the file's mtime) */
 } lock_info;
 
+/* Is a line of /proc/locks, "1: FLOCK  ADVISORY  WRITE 1234 08:01:5678 0 EOF"
+ * (blocked waiters: "1: -> FLOCK ..."), an flock lock on (dev, ino)? */
+static int proc_locks_line_is(const char *line, dev_t dev, ino_t ino)
+{
+    char buf[256], *tok[6], *save = NULL, *end;
+    snprintf(buf, sizeof buf, "%s", line);
+    int n = 0;
+    for (char *t = strtok_r(buf, " \t\n", &save); t && n < 6; t = strtok_r(NULL, " \t\n", &save))
+        tok[n++] = t;
+    if (n < 6 || strcmp(tok[1], "FLOCK") != 0)
+        return 0;
+    (void)strtol(tok[0], &end, 10); /* the lock's number: only that it is one */
+    if (end == tok[0] || *end != ':')
+        return 0;
+    (void)strtol(tok[4], &end, 10); /* the holder's pid: likewise */
+    if (end == tok[4] || *end)
+        return 0;
+    /* MAJOR:MINOR:INODE, the first two in hex */
+    const char *p = tok[5];
+    unsigned long maj = strtoul(p, &end, 16);
+    if (end == p || *end != ':')
+        return 0;
+    p = end + 1;
+    unsigned long min = strtoul(p, &end, 16);
+    if (end == p || *end != ':')
+        return 0;
+    p = end + 1;
+    unsigned long long i = strtoull(p, &end, 10);
+    return end != p && !*end && i == (unsigned long long)ino && maj == major(dev) &&
+           min == minor(dev);
+}
+
 /* Is an flock lock on (dev, ino) in /proc/locks?  -1 when that cannot be
  * read (not Linux, no /proc). */
 static int proc_locks_has(dev_t dev, ino_t ino)
@@ -89,18 +121,9 @@ static int proc_locks_has(dev_t dev, ino_t ino)
         return -1;
     char line[256];
     int found = 0;
-    while (!found && fgets(line, sizeof line, f)) {
-        char kind[16];
-        unsigned maj, min;
-        unsigned long long i;
-        long pid;
-        /* "1: FLOCK  ADVISORY  WRITE 1234 08:01:5678 0 EOF" (blocked waiters: "-> ...") */
-        if (sscanf(line, "%*d: %15s %*s %*s %ld %x:%x:%llu", kind, &pid, &maj, &min, &i) == 5 &&
-            strcmp(kind, "FLOCK") == 0 && i == (unsigned long long)ino && maj == major(dev) &&
-            min == minor(dev))
-            found = 1;
-    }
-    fclose(f);
+    while (!found && fgets(line, sizeof line, f))
+        found = proc_locks_line_is(line, dev, ino);
+    (void)fclose(f); /* read only: nothing to lose */
     return found;
 }
 
@@ -126,7 +149,12 @@ static void read_lock(const char *db, lock_info *li)
     }
     char myhost[64] = "";
     gethostname(myhost, sizeof myhost - 1);
-    if (sscanf(li->who, "process %ld on %63s", &li->pid, li->host) == 2) {
+    /* "process PID on HOST" */
+    const char *num = li->who + 7;
+    char *end = NULL;
+    if (strncmp(li->who, "process", 7) == 0)
+        li->pid = strtol(num, &end, 10);
+    if (end && end != num && sscanf(end, " on %63s", li->host) == 1) {
         li->same_host = strcmp(li->host, myhost) == 0;
         li->pid_alive =
             li->same_host && li->pid > 0 && (kill((pid_t)li->pid, 0) == 0 || errno == EPERM);

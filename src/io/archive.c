@@ -58,6 +58,7 @@ static int header(io_tar *t, const char *name, unsigned long long size, core_err
     memset(h, 0, sizeof h);
     size_t len = strlen(name);
     if (len <= 100) {
+        /* NOLINTNEXTLINE(bugprone-not-null-terminated-result): a 100-byte field, NUL if shorter */
         memcpy(h, name, len);
     } else {
         /* ustar: prefix (155) "/" name (100), split at a slash */
@@ -77,6 +78,7 @@ static int header(io_tar *t, const char *name, unsigned long long size, core_err
     octal((char *)h + 136, 12, 0);
     h[156] = '0';
     memcpy(h + 257, "ustar", 6);
+    /* NOLINTNEXTLINE(bugprone-not-null-terminated-result): ustar's version: "00", no NUL */
     memcpy(h + 263, "00", 2);
     memset(h + 148, ' ', 8);
     unsigned sum = 0;
@@ -114,7 +116,7 @@ int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_erro
         return core_error_set(err, CORE_EIO, "cannot read %s: %s", src_path, strerror(errno));
     struct stat sb;
     if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-        fclose(f);
+        (void)fclose(f); /* read only: nothing to lose */
         return core_error_set(err, CORE_EINVAL, "%s is not a regular file", src_path);
     }
     int rc = header(t, name, (unsigned long long)sb.st_size, err);
@@ -130,7 +132,7 @@ int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_erro
             rc = core_error_set(err, CORE_EIO, "writing %s failed", t->path);
         left -= n;
     }
-    fclose(f);
+    (void)fclose(f); /* read only: a short read was caught above */
     return rc ? rc : pad(t, (unsigned long long)sb.st_size, err);
 }
 

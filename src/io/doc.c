@@ -15,6 +15,7 @@ io_node *io_doc_node_new(io_doc *doc, io_kind kind)
 {
     if (doc->nnodes >= IO_YAML_MAX_NODES)
         return NULL;
+    /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
     if (core_grow((void **)&doc->nodes, &doc->capnodes, doc->nnodes + 1, sizeof *doc->nodes))
         return NULL;
     io_node *n = core_calloc(1, sizeof *n);
@@ -118,6 +119,7 @@ int io_doc_seq_push(io_doc *doc, io_node *seq, io_node *item)
 {
     (void)doc;
     size_t cap = seq->count; /* grow by doubling from the exact size */
+    /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
     io_node **p = core_realloc(seq->items, (cap + 1) * sizeof *p);
     if (!p)
         return CORE_ENOMEM;
@@ -164,6 +166,7 @@ static io_node *copy_rec(io_doc *doc, const io_node *src, int depth)
     if (src->str && !(n->str = core_strdup(src->str)))
         return NULL;
     if (src->kind == IO_SEQ && src->count) {
+        /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
         n->items = core_calloc(src->count, sizeof *n->items);
         if (!n->items)
             return NULL;

@@ -97,7 +97,7 @@ void io_dump_abort(io_dump *d)
 {
     if (!d)
         return;
-    fclose(d->f);
+    (void)fclose(d->f); /* the file is removed next: nothing to lose */
     unlink(d->tmp);
     core_free(d);
 }

@@ -20,8 +20,11 @@
 #include "io.h"
 
 #include <hdf5.h>
+#include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -266,12 +269,11 @@ static void xdmf_item(FILE *f, const char *h5name, size_t k, const char *what, s
 
 static int write_xdmf(const io_h5run *h, core_error *err)
 {
-    char path[1100], tmp[1200];
-    snprintf(path, sizeof path, "%s", h->final_path);
-    size_t len = strlen(path);
-    if (len > 3 && strcmp(path + len - 3, ".h5") == 0)
-        path[len - 3] = '\0';
-    strcat(path, ".xdmf");
+    char path[1100], tmp[1200]; /* path: final_path (< 1024) without ".h5", then ".xdmf" */
+    size_t len = strlen(h->final_path);
+    if (len > 3 && strcmp(h->final_path + len - 3, ".h5") == 0)
+        len -= 3;
+    snprintf(path, sizeof path, "%.*s.xdmf", (int)len, h->final_path);
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
     const char *h5name = strrchr(h->final_path, '/');
     h5name = h5name ? h5name + 1 : h->final_path;
@@ -351,7 +353,7 @@ int io_copy_file(const char *src, const char *dst, core_error *err)
     FILE *out = fopen(tmp, "wb");
     if (!out) {
         int e = errno;
-        fclose(in);
+        (void)fclose(in); /* read only: nothing to lose */
         return core_error_set(err, CORE_EIO, "cannot write %s: %s", tmp, strerror(e));
     }
     char buf[65536];
@@ -363,7 +365,7 @@ int io_copy_file(const char *src, const char *dst, core_error *err)
             break;
         }
     bad |= ferror(in) != 0;
-    fclose(in);
+    (void)fclose(in); /* read only: a read error was caught by ferror */
     bad |= fflush(out) != 0 || fsync(fileno(out)) != 0;
     int e = errno;
     bad |= fclose(out) != 0;
@@ -386,6 +388,36 @@ int io_h5run_snapshot(io_h5run *h, const char *dst, core_buf *meta, core_error *
     return io_copy_file(h->tmp_path, dst, err);
 }
 
+/* A line of the frame list of a snapshot, "TIME N VELOCITY CONTACTS" as
+ * io_h5run_snapshot writes it: the characters it takes (and the white space
+ * after it), 0 when p does not start with one. */
+static size_t parse_frame(const char *p, h5frame *fr)
+{
+    const char *q = p;
+    char *end;
+    fr->time = strtod(q, &end);
+    if (end == q)
+        return 0;
+    q = end;
+    unsigned long long n = strtoull(q, &end, 10);
+    if (end == q)
+        return 0;
+    q = end;
+    long flag[2];
+    for (int k = 0; k < 2; k++) {
+        flag[k] = strtol(q, &end, 10);
+        if (end == q || flag[k] < INT_MIN || flag[k] > INT_MAX)
+            return 0;
+        q = end;
+    }
+    while (isspace((unsigned char)*q))
+        q++;
+    fr->n = (size_t)n;
+    fr->has_velocity = (int)flag[0];
+    fr->has_contacts = (int)flag[1];
+    return (size_t)(q - p);
+}
+
 int io_h5run_resume(const char *final_path, const char *snapshot, const char *meta, io_h5run **out,
                     core_error *err)
 {
@@ -403,11 +435,9 @@ int io_h5run_resume(const char *final_path, const char *snapshot, const char *me
     }
     for (const char *p = meta; p && *p;) {
         h5frame fr;
-        int v, c, used = 0;
-        if (sscanf(p, "%la %zu %d %d\n%n", &fr.time, &fr.n, &v, &c, &used) != 4 || used == 0)
+        size_t used = parse_frame(p, &fr);
+        if (used == 0)
             break;
-        fr.has_velocity = v;
-        fr.has_contacts = c;
         if (core_grow((void **)&h->frames, &h->capframes, h->nframes + 1, sizeof *h->frames)) {
             unlink(h->tmp_path);
             core_free(h->frames);

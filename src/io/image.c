@@ -148,7 +148,7 @@ out:
         jpeg_destroy_decompress(&ci);
     core_free(out);
     core_free(row);
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     return rc;
 }
 
@@ -247,7 +247,7 @@ static int tiff_page(TIFF *tif, const char *path, int page, tiff_msg *m, uint32_
             rc = core_error_set(err, line > 0 ? CORE_ENOMEM : CORE_EINVAL,
                                 "%s: page %d: cannot read the TIFF rows: %s", path, page + 1,
                                 m->msg[0] ? m->msg : "bad row size");
-        for (uint32_t y = 0; !rc && y < h; y++) {
+        for (uint32_t y = 0; buf && !rc && y < h; y++) {
             if (TIFFReadScanline(tif, buf, y, 0) < 0)
                 rc = core_error_set(err, CORE_EINVAL,
                                     "%s: page %d: corrupt or truncated TIFF (row %u): %s", path,
@@ -267,7 +267,7 @@ static int tiff_page(TIFF *tif, const char *path, int page, tiff_msg *m, uint32_
             rc = core_error_set(err, CORE_EINVAL, "%s: page %d: cannot read the TIFF tiles: %s",
                                 path, page + 1, m->msg[0] ? m->msg : "bad tile size");
         size_t rowbytes = tw && th ? (size_t)tsize / th : 0;
-        for (uint32_t y0 = 0; !rc && y0 < h; y0 += th)
+        for (uint32_t y0 = 0; buf && g && !rc && y0 < h; y0 += th)
             for (uint32_t x0 = 0; !rc && x0 < w; x0 += tw) {
                 if (TIFFReadTile(tif, buf, x0, y0, 0, 0) < 0) {
                     rc = core_error_set(
@@ -299,8 +299,9 @@ static int tiff_page(TIFF *tif, const char *path, int page, tiff_msg *m, uint32_
         else if (!TIFFReadRGBAImageOriented(tif, w, h, rgba, ORIENTATION_TOPLEFT, 0))
             rc = core_error_set(err, CORE_EINVAL, "%s: page %d: corrupt or truncated TIFF: %s",
                                 path, page + 1, m->msg[0] ? m->msg : "read error");
-        for (size_t k = 0; !rc && k < (size_t)w * h; k++)
-            out[k] = io_rgb2gray(TIFFGetR(rgba[k]), TIFFGetG(rgba[k]), TIFFGetB(rgba[k]));
+        else
+            for (size_t k = 0; k < (size_t)w * h; k++)
+                out[k] = io_rgb2gray(TIFFGetR(rgba[k]), TIFFGetG(rgba[k]), TIFFGetB(rgba[k]));
         core_free(rgba);
         bps = 8;
     }
@@ -322,7 +323,7 @@ int io_tiff_read_pages(const char *path, io_page_fn fn, void *ctx, int *npages, 
     FILE *probe = fopen(path, "rb");
     if (!probe)
         return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
-    fclose(probe);
+    (void)fclose(probe); /* only a probe: can it be opened */
     TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
     if (!opts)
         return core_error_set(err, CORE_ENOMEM, "no memory for libtiff");
@@ -411,7 +412,7 @@ int io_image_read_pages(const char *path, io_page_fn fn, void *ctx, io_image_for
     if (!f)
         return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
     size_t n = fread(head, 1, sizeof head, f);
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     io_image_format fmt = io_image_sniff(head, n);
     if (format)
         *format = fmt;

@@ -16,7 +16,7 @@
 /* ---- YAML documents ------------------------------------------------------ */
 
 /* Job and soil files larger than this are refused before parsing. */
-#define IO_YAML_MAX_BYTES (16u * 1024u * 1024u)
+#define IO_YAML_MAX_BYTES ((size_t)16 * 1024 * 1024)
 /* Nesting deeper than this is refused (no recursion can overflow). */
 #define IO_YAML_MAX_DEPTH 64
 /* At most this many nodes (after alias expansion is NOT done: aliases share

@@ -252,11 +252,13 @@ static int canon_rec(const io_node *n, core_buf *out, int depth)
         }
         return core_buf_puts(out, "]");
     case IO_MAP: {
+        /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
         const io_pair **sorted = core_malloc((n->count ? n->count : 1) * sizeof *sorted);
         if (!sorted)
             return CORE_ENOMEM;
         for (size_t i = 0; i < n->count; i++)
             sorted[i] = &n->pairs[i];
+        /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
         qsort(sorted, n->count, sizeof *sorted, cmp_pairs);
         core_buf_puts(out, "{");
         int rc = CORE_OK;

@@ -255,6 +255,15 @@ static double nice_step(double range, int n)
     return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
 }
 
+/* The number of ticks lo, lo + step, lo + 2 step, ... up to hi (and a hair
+ * beyond, for rounding): counted, not reached by adding up step, which
+ * drifts, and never ends where step underflows to 0 or is lost beside lo. */
+static int nticks(double lo, double hi, double step)
+{
+    double n = floor((hi - lo) / step + 1e-9) + 1;
+    return step > 0 && n >= 1 ? (int)fmin(n, 1000) : 0;
+}
+
 static void fmt_num(char *buf, size_t n, double v)
 {
     if (fabs(v) < 1e-12)
@@ -383,20 +392,26 @@ static void write_xy(core_buf *b, const io_plot *p)
     }
     /* grid and ticks */
     char buf[64];
-    for (double y = f.y0; y <= f.y1 + 1e-9 * ys; y += ys) {
+    double ty = f.y0; /* added up as before: the ticks' text is unchanged */
+    for (int k = 0, n = nticks(f.y0, f.y1, ys); k < n; k++) {
+        double y = ty;
         core_buf_printf(b,
                         "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
                         L, R, py(&f, y), py(&f, y));
         fmt_num(buf, sizeof buf, y);
         text(b, L - 6, py(&f, y) + 4, "end", NULL, buf);
+        ty += ys;
     }
-    for (double x = f.x0; x <= f.x1 + 1e-9 * xs; x += xs) {
+    double tx = f.x0; /* added up as before: the ticks' text is unchanged */
+    for (int k = 0, n = nticks(f.x0, f.x1, xs); k < n; k++) {
+        double x = tx;
         double X = ML + (x - f.x0) / (f.x1 - f.x0) * (W - ML - MR);
         core_buf_printf(b,
                         "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
                         X, X, T, B);
         fmt_num(buf, sizeof buf, p->logx ? pow(10, x) : x);
         text(b, X, B + 16, "middle", NULL, buf);
+        tx += xs;
     }
     core_buf_printf(b,
                     "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
@@ -482,12 +497,15 @@ static void write_bars(core_buf *b, const io_plot *p)
     f.y1 = ceil(f.y1 / ys - 1e-9) * ys;
     double L = ML, R = W - MR, T = MT, B = H - MB;
     char buf[64];
-    for (double y = f.y0; y <= f.y1 + 1e-9 * ys; y += ys) {
+    double ty = f.y0; /* added up as before: the ticks' text is unchanged */
+    for (int k = 0, n = nticks(f.y0, f.y1, ys); k < n; k++) {
+        double y = ty;
         core_buf_printf(b,
                         "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
                         L, R, py(&f, y), py(&f, y), fabs(y) < 1e-9 * ys ? "#333" : "#ddd");
         fmt_num(buf, sizeof buf, y);
         text(b, L - 6, py(&f, y) + 4, "end", NULL, buf);
+        ty += ys;
     }
     double w = (R - L) / (double)(p->nx ? p->nx : 1);
     for (size_t i = 0; i < p->nx; i++) {

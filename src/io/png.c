@@ -77,7 +77,7 @@ int io_png_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned *
         return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
     uint8_t sig[8];
     if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8)) {
-        fclose(f);
+        (void)fclose(f); /* read only: nothing to lose */
         return core_error_set(err, CORE_EINVAL, "%s is not a PNG file", path);
     }
     png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ctx, on_error, on_warning);
@@ -174,7 +174,7 @@ out:
     png_destroy_read_struct(png ? &png : NULL, info ? &info : NULL, NULL);
     core_free(out);
     core_free(row);
-    fclose(f);
+    (void)fclose(f); /* read only: nothing to lose */
     return rc;
 }
 

@@ -298,7 +298,8 @@ static const io_node *prop_schema(io_schema *s, int *file, const io_node *schema
             return NULL;
         int f2;
         schema = io_schema_resolve_ref(s, *file, ref->str, &f2);
-        *file = f2;
+        if (schema) /* f2 is set only when the $ref resolves */
+            *file = f2;
     }
     return NULL;
 }

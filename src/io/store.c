@@ -240,6 +240,7 @@ static int exec(io_store *st, const char *sql, core_error *err)
 static int user_version(io_store *st, int *v, core_error *err)
 {
     sqlite3_stmt *s;
+    *v = 0;
     int rc = sqlite3_prepare_v2(st->db, "PRAGMA user_version", -1, &s, NULL);
     if (rc)
         return sql_err(st, err, rc, "reading the schema version");
@@ -295,15 +296,18 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
 {
     *out = NULL;
     io_store *st = core_calloc(1, sizeof *st);
-    if (!st)
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    if (!st) {
+        core_error_set(err, CORE_ENOMEM, "out of memory");
+        return CORE_ENOMEM; /* the code itself: never 0 with *out NULL, to the analyzer too */
+    }
     st->readonly = readonly;
     if (readonly && access(path, R_OK) != 0) {
         core_free(st);
-        return core_error_set(err, CORE_EINVAL,
-                              "no database at %s (run `suffsim run` first, or "
-                              "give --db PATH)",
-                              path);
+        core_error_set(err, CORE_EINVAL,
+                       "no database at %s (run `suffsim run` first, or "
+                       "give --db PATH)",
+                       path);
+        return CORE_EINVAL;
     }
     int flags = readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     int rc = sqlite3_open_v2(path, &st->db, flags | SQLITE_OPEN_NOMUTEX, NULL);
@@ -318,30 +322,29 @@ int io_store_open(const char *path, int readonly, io_store **out, core_error *er
         /* WAL + NORMAL: a commit survives the death of any process (not
          * necessarily a power cut, which costs at most the last commits).
          * Foreign keys on after the migrations (a rebuilt table). */
-        if ((rc = exec(st, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL", err)) ||
-            (rc = exec(st, "PRAGMA foreign_keys = OFF", err)) || (rc = migrate(st, err)) ||
-            (rc = exec(st, "PRAGMA foreign_keys = ON", err)))
+        if (exec(st, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL", err) ||
+            exec(st, "PRAGMA foreign_keys = OFF", err) || migrate(st, err) ||
+            exec(st, "PRAGMA foreign_keys = ON", err))
             goto out_close;
     } else {
-        if ((rc = exec(st, "PRAGMA foreign_keys = ON", err)))
+        if (exec(st, "PRAGMA foreign_keys = ON", err))
             goto out_close;
         /* Read-only means no other file either: no ATTACH, and the schema
          * cannot be made writable (SQLITE_DBCONFIG_DEFENSIVE). */
         sqlite3_limit(st->db, SQLITE_LIMIT_ATTACHED, 0);
         sqlite3_db_config(st->db, SQLITE_DBCONFIG_DEFENSIVE, 1, (int *)NULL);
         int v;
-        if ((rc = user_version(st, &v, err)))
+        if (user_version(st, &v, err))
             goto out_close;
         if (v < 1 || v > IO_STORE_SCHEMA_VERSION) {
-            rc =
-                core_error_set(err, CORE_EINVAL, "%s: schema version %d, this suffsim reads %d%s",
-                               path, v, IO_STORE_SCHEMA_VERSION,
-                               v < IO_STORE_SCHEMA_VERSION ? " (a `suffsim run` migrates it)" : "");
+            core_error_set(err, CORE_EINVAL, "%s: schema version %d, this suffsim reads %d%s", path,
+                           v, IO_STORE_SCHEMA_VERSION,
+                           v < IO_STORE_SCHEMA_VERSION ? " (a `suffsim run` migrates it)" : "");
             goto out_close;
         }
         /* an older file: the views as this version defines them */
         for (; v < IO_STORE_SCHEMA_VERSION; v++)
-            if (kTempViews[v] && (rc = exec(st, kTempViews[v], err)))
+            if (kTempViews[v] && exec(st, kTempViews[v], err))
                 goto out_close;
     }
     *out = st;

@@ -319,6 +319,7 @@ static int build_mapping(builder *b, io_node *map)
             /* Merges are applied after the explicit keys, which take precedence. */
             if (value->kind == IO_SEQ) {
                 for (size_t i = 0; i < value->count; i++) {
+                    /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
                     if (core_grow((void **)&merges, &capmerges, nmerges + 1, sizeof *merges)) {
                         rc = CORE_ENOMEM;
                         goto out;
@@ -326,6 +327,7 @@ static int build_mapping(builder *b, io_node *map)
                     merges[nmerges++] = value->items[i];
                 }
             } else {
+                /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
                 if (core_grow((void **)&merges, &capmerges, nmerges + 1, sizeof *merges)) {
                     rc = CORE_ENOMEM;
                     goto out;
@@ -368,6 +370,7 @@ static int build_sequence(builder *b, io_node *seq)
         yaml_event_delete(&ev);
         if (rc)
             return rc;
+        /* NOLINTNEXTLINE(bugprone-sizeof-expression): the elements are pointers */
         if (core_grow((void **)&seq->items, &cap, seq->count + 1, sizeof *seq->items))
             return CORE_ENOMEM;
         seq->items[seq->count++] = item;
@@ -504,8 +507,8 @@ int io_yaml_load_string(const char *name, const char *text, size_t len, io_doc *
     b.errs = errs;
     if (len > IO_YAML_MAX_BYTES) {
         push_error(errs, name, 0, 0, CORE_EINVAL,
-                   "the file is %zu bytes; job and soil files are limited to %u MiB", len,
-                   IO_YAML_MAX_BYTES / (1024u * 1024u));
+                   "the file is %zu bytes; job and soil files are limited to %zu MiB", len,
+                   IO_YAML_MAX_BYTES / ((size_t)1024 * 1024));
         return CORE_EINVAL;
     }
     if ((rc = check_utf8(name, text, len, errs)))
@@ -607,7 +610,7 @@ int io_read_file(const char *path, size_t max, char **data, size_t *len, core_er
     for (;;) {
         if (n + 1 >= cap) {
             if (cap > max + 1) {
-                fclose(f);
+                (void)fclose(f); /* read only: nothing to lose */
                 core_free(buf);
                 core_error_locate(err, path, 0, 0, NULL);
                 return core_error_set(err, CORE_EINVAL, "the input is larger than %zu bytes", max);
@@ -624,12 +627,12 @@ int io_read_file(const char *path, size_t max, char **data, size_t *len, core_er
             break;
     }
     if (ferror(f)) {
-        fclose(f);
+        (void)fclose(f); /* read only: the read error is the one to report */
         core_free(buf);
         core_error_locate(err, path, 0, 0, NULL);
         return core_error_set(err, CORE_EIO, "read error: %s", strerror(errno));
     }
-    fclose(f);
+    (void)fclose(f); /* read only: a read error was caught by ferror */
     if (n > max) {
         core_free(buf);
         core_error_locate(err, path, 0, 0, NULL);
@@ -641,7 +644,7 @@ int io_read_file(const char *path, size_t max, char **data, size_t *len, core_er
     return CORE_OK;
 nomem:
     if (f)
-        fclose(f);
+        (void)fclose(f); /* read only: nothing to lose */
     core_free(buf);
     return core_error_set(err, CORE_ENOMEM, "out of memory reading %s", path);
 }
@@ -657,8 +660,8 @@ int io_yaml_load_file(const char *path, io_doc **out, core_errlist *errs)
     if (rc) {
         if (e.code == CORE_EINVAL && strstr(e.msg, "limit"))
             core_error_set(&e, CORE_EINVAL,
-                           "the file is larger than %u MiB, the limit for job and soil files",
-                           IO_YAML_MAX_BYTES / (1024u * 1024u));
+                           "the file is larger than %zu MiB, the limit for job and soil files",
+                           IO_YAML_MAX_BYTES / ((size_t)1024 * 1024));
         core_errlist_push(errs, &e);
         return rc;
     }

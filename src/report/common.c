@@ -23,7 +23,7 @@ int rp_write_atomic(const char *path, const char *data, size_t len, core_error *
     bad |= fclose(f) != 0;
     if (bad || rename(tmp, path) != 0) {
         int e = errno;
-        remove(tmp);
+        (void)remove(tmp); /* the write failed already: that error is the one to report */
         return core_error_set(err, CORE_EIO, "%s: cannot write: %s", path, strerror(e));
     }
     return CORE_OK;

@@ -64,9 +64,13 @@ static void remove_stale(const report *R)
         return;
     struct dirent *e;
     while ((e = readdir(d))) {
-        int nn = 0, len = (int)strlen(e->d_name);
-        if (strncmp(e->d_name, "fig", 3) != 0 || len < 9 || strcmp(e->d_name + len - 4, ".svg") ||
-            sscanf(e->d_name, "fig%2d-", &nn) != 1)
+        int len = (int)strlen(e->d_name);
+        if (strncmp(e->d_name, "fig", 3) != 0 || len < 9 ||
+            strcmp(e->d_name + len - 4, ".svg") != 0)
+            continue;
+        char *end;
+        (void)strtol(e->d_name + 3, &end, 10); /* figNN-: only whether a number follows */
+        if (end == e->d_name + 3)
             continue;
         int keep = 0;
         for (size_t k = 0; k < R->nwritten && !keep; k++)
@@ -74,7 +78,7 @@ static void remove_stale(const report *R)
         if (!keep) {
             char path[1400];
             snprintf(path, sizeof path, "%s/%s", R->opt->out_dir, e->d_name);
-            remove(path);
+            (void)remove(path); /* a stale chart left behind does not spoil the report */
         }
     }
     closedir(d);
