@@ -6,8 +6,8 @@
 # The tools are Debian 12's clang-format, clang-tidy and cppcheck
 # (scripts/install-deps.sh --test installs them).  cppcheck's suppressions are inline
 # (cppcheck-suppress comments, each with its reason beside it); clang-tidy's checks and
-# every check left out, each with its reason, are in .clang-tidy.  clang-tidy is not yet
-# part of CI: src/ still has findings to fix or justify (issue 15, acceptance 4).
+# every check left out, each with its reason, are in .clang-tidy; a finding that is a false
+# positive is suppressed where it is (NOLINT(check): reason).  CI (.ci/run) runs --tidy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tidy=0
