@@ -80,4 +80,34 @@ for rid, h5, params in runs:
         assert 0.70 < mid.mean() < 0.85, mid.mean()  # pi/4 = 0.785 at the centre plane (10 px per d: 0.80)
 PY
 fi
+# Every metric and every cell of these runs, bit for bit, against
+# tests/data/golden-metrics.txt (issue 15, acceptance 1): a refactor that is
+# meant to change nothing changes none of them.  The file was written at commit
+# fd22bb4, before the clang-tidy fixes, and is rewritten on purpose with
+# SUFFSIM_GOLDEN_WRITE=1 (say why in the commit).  The engine is bit-identical
+# for any thread count on one machine; libm picks its code by CPU (the FMA
+# variants of exp, pow, ...), so on a machine whose libm or FMA differs from
+# the file's the comparison is reported and skipped, not failed.
+golden="$SRC/tests/data/golden-metrics.txt"
+machine="glibc $(ldd --version 2>/dev/null | head -1 | awk '{print $NF}'), fma $(grep -qw fma /proc/cpuinfo 2>/dev/null && echo yes || echo no)"
+run "$S" query --db "$db" --csv "SELECT r.study, m.name, printf('%.17e', m.value) FROM metrics m JOIN runs r ON r.id = m.run_id ORDER BY r.study, r.id, m.name"
+expect_rc 0 "query the metrics"
+sed 's/^/metric,/' "$T/out" > "$T/golden"
+run "$S" query --db "$db" --csv "SELECT r.study, r.id, c.tbl, c.row, c.col, printf('%.17e', c.value) FROM cells c JOIN runs r ON r.id = c.run_id ORDER BY r.study, r.id, c.tbl, c.row, c.col"
+expect_rc 0 "query the cells"
+awk -F, 'NR > 1 { print $1 "," $3 }' "$T/out" | sort -u |
+    while IFS=, read -r st tbl; do
+        printf 'cells,%s,%s,%s\n' "$st" "$tbl" "$(awk -F, -v st="$st" -v t="$tbl" 'NR > 1 && $1 == st && $3 == t' "$T/out" | sha256sum | cut -c1-16)"
+    done >> "$T/golden"
+if [ "${SUFFSIM_GOLDEN_WRITE:-0}" = 1 ]; then
+    { echo "# $machine"; grep -v '^metric,study,' "$T/golden"; } > "$golden"
+    echo "wrote $golden"
+fi
+if [ ! -s "$golden" ]; then
+    fail "no $golden (SUFFSIM_GOLDEN_WRITE=1 writes it)"
+elif [ "$(head -1 "$golden")" != "# $machine" ]; then
+    echo "note: $golden was recorded on '$(head -1 "$golden" | cut -c3-)', this is '$machine': bitwise comparison skipped"
+elif ! diff <(tail -n +2 "$golden") <(grep -v '^metric,study,' "$T/golden") > "$T/golden.diff"; then
+    fail "metrics or cells differ from tests/data/golden-metrics.txt (< recorded, > now): $(head -20 "$T/golden.diff")"
+fi
 finish
