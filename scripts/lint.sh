@@ -64,7 +64,10 @@ echo "lint: cppcheck done ($((SECONDS - t1)) s)" >&2
 if [ "$tidy" = 1 ]; then
     t2=$SECONDS
     tidy_rc=0
-    run-clang-tidy -p "$build" -j "$jobs" -quiet "$PWD/src/" > "$tmp/tidy.log" 2> "$tmp/tidy.err" ||
+    # The compile commands are gcc's: clang does not know some of its -W options
+    # (-Wno-format-truncation), which -Werror (CI) would make errors.
+    run-clang-tidy -p "$build" -j "$jobs" -quiet -extra-arg=-Wno-unknown-warning-option \
+        "$PWD/src/" > "$tmp/tidy.log" 2> "$tmp/tidy.err" ||
         tidy_rc=1
     if sed 's/\x1b\[[0-9;]*m//g' "$tmp/tidy.log" |
         grep -E '^/[^ ]+:[0-9]+:[0-9]+: (warning|error): ' | sort -u |
