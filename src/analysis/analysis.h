@@ -205,6 +205,12 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
 int an_ch_at_side(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt, int side_px,
                   an_ch_division *div, core_error *err);
 
+/* The same at nsides sides at once, with one build of the image's runs:
+ * div[i] for side_px[i]; a side below 1 px or one that fits fewer than 2 x 2
+ * times leaves div[i].j = 0 (not an error). */
+int an_ch_at_sides(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
+                   const int *side_px, int nsides, an_ch_division *div, core_error *err);
+
 /* Statistics of C_H over sections (section 5.5, Table 5.1 after Phoon 2008). */
 typedef enum an_quality {
     AN_QUALITY_EXCELLENT = 0, /* COV < 10 % */

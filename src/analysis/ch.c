@@ -244,35 +244,53 @@ int an_ch_compute_ws(an_ch_workspace *ws, const an_image *img, const an_ch_optio
     return CORE_OK;
 }
 
-int an_ch_at_side(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt, int side_px,
-                  an_ch_division *div, core_error *err)
+int an_ch_at_sides(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt,
+                   const int *side_px, int nsides, an_ch_division *div, core_error *err)
 {
     static const an_ch_options defaults = AN_CH_OPTIONS_INIT;
     const an_ch_param *par[AN_CH_MAX_PARAMS];
     if (!opt)
         opt = &defaults;
-    memset(div, 0, sizeof *div);
-    div->undefined_param = -1;
-    int n = img->w < img->h ? img->w : img->h;
-    if (side_px < 1)
-        return core_error_set(err, CORE_EINVAL, "a sub-image side must be at least 1 px, not %d",
-                              side_px);
-    int j = n / side_px;
-    if (j < 2)
-        return core_error_set(err, CORE_ERANGE,
-                              "a %d x %d image holds fewer than 2 x 2 sub-images of %d px", img->w,
-                              img->h, side_px);
-    an_ch_workspace *own = NULL;
-    int rc = CORE_OK;
-    if (!ws) {
-        if ((rc = an_ch_workspace_create(&own, err)))
-            return rc;
-        ws = own;
+    int n = img->w < img->h ? img->w : img->h, jmax = 0;
+    for (int i = 0; i < nsides; i++) {
+        memset(&div[i], 0, sizeof div[i]);
+        div[i].undefined_param = -1;
+        int j = side_px[i] >= 1 ? n / side_px[i] : 0;
+        jmax = j > jmax ? j : jmax;
     }
-    if (!(rc = ch_prepare(ws, img, opt, par, (size_t)j * (size_t)j, err)))
-        rc = ch_division(img, &ws->runs, opt, par, j, j * side_px, j * side_px, j * side_px,
-                         &ws->lb, &ws->regs, ws->vals, div, err);
+    if (jmax < 2)
+        return CORE_OK; /* no side fits 2 x 2 times: every div[i].j is 0 */
+    an_ch_workspace *own = NULL;
+    int rc = ws ? CORE_OK : an_ch_workspace_create(&own, err);
+    if (!ws)
+        ws = own;
+    /* One runs build of the image for every side. */
+    if (!rc)
+        rc = ch_prepare(ws, img, opt, par, (size_t)jmax * (size_t)jmax, err);
+    for (int i = 0; i < nsides && !rc; i++) {
+        int j = side_px[i] >= 1 ? n / side_px[i] : 0, s = j * side_px[i];
+        if (j >= 2)
+            rc = ch_division(img, &ws->runs, opt, par, j, s, s, s, &ws->lb, &ws->regs, ws->vals,
+                             &div[i], err);
+    }
     an_ch_workspace_destroy(own);
+    return rc;
+}
+
+int an_ch_at_side(an_ch_workspace *ws, const an_image *img, const an_ch_options *opt, int side_px,
+                  an_ch_division *div, core_error *err)
+{
+    if (side_px < 1) {
+        core_error_set(err, CORE_EINVAL, "a sub-image side must be at least 1 px, not %d", side_px);
+        return CORE_EINVAL;
+    }
+    int rc = an_ch_at_sides(ws, img, opt, &side_px, 1, div, err);
+    if (!rc && div->j == 0) {
+        core_error_set(err, CORE_ERANGE,
+                       "a %d x %d image holds fewer than 2 x 2 sub-images of %d px", img->w, img->h,
+                       side_px);
+        return CORE_ERANGE;
+    }
     return rc;
 }
 

@@ -619,70 +619,68 @@ int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, doub
 }
 
 /* C_H at the sub-image sides of measure.sections.sides_dmax (in D_max, the
- * same in every cylinder: issue 14, item 3) over the sections at layers[]:
- * metrics [prefix]ch.side<k>.mean, .cov and .j (sub-images a side).  A side
- * that fits fewer than 2 x 2 times, or whose C_H is undefined in fewer than
- * two sections, gives no metric. */
-static int sections_at_sides(const io_node *sec, jd_sec *x, const int *layers, int nl, double dmax,
-                             const char *prefix, sched_sink *sink, core_error *err)
+ * same in every cylinder: issue 14, item 3), gathered section by section
+ * from the images jd_sections renders anyway: metrics [prefix]ch.side<k>.mean,
+ * .cov and .j (sub-images a side).  A side that fits fewer than 2 x 2 times,
+ * or whose C_H is undefined in fewer than two sections, gives no metric. */
+#define SIDES_MAX 8 /* the schema's maxItems */
+typedef struct sec_sides {
+    const io_node *sides; /* NULL: none asked, or fewer than two sections */
+    int n, px[SIDES_MAX], jn[SIDES_MAX];
+    an_ch_workspace *ws;
+} sec_sides;
+static double side_ch[SIDES_MAX][4096]; /* [side][section], as chv in jd_sections */
+static int side_def[SIDES_MAX][4096];
+
+static int sides_open(const io_node *sec, const jd_sec *x, int nl, double dmax, sec_sides *ss,
+                      core_error *err)
 {
     const io_node *sides = io_map_get(sec, "sides_dmax");
-    if (!sides || !sides->count || nl < 2)
+    if (!sides || !sides->count || sides->count > SIDES_MAX || nl < 2)
         return CORE_OK;
-    double *ch = core_malloc(sizeof *ch * (size_t)nl * sides->count);
-    int *def = core_malloc(sizeof *def * (size_t)nl * sides->count);
-    int *jn = core_calloc(sides->count, sizeof *jn);
-    an_ch_workspace *ws = NULL;
-    int rc = CORE_OK;
-    if (!ch || !def || !jn) {
-        rc = core_error_set(err, CORE_ENOMEM, "no memory for C_H at fixed sides");
-        goto out;
+    ss->sides = sides;
+    ss->n = (int)sides->count;
+    for (int i = 0; i < ss->n; i++) {
+        ss->px[i] = (int)lround(sides->items[i]->num * dmax / x->g.h);
+        memset(side_def[i], 0, sizeof side_def[i]);
     }
-    if ((rc = an_ch_workspace_create(&ws, err)))
-        goto out;
-    for (int k = 0; k < nl; k++) {
-        if ((rc = an_slicer_render(x->sl, layers[k], &x->img, err)))
-            goto out;
-        for (size_t i = 0; i < sides->count; i++) {
-            int side = (int)lround(sides->items[i]->num * dmax / x->g.h);
-            an_ch_division d;
-            core_error e2;
-            core_error_clear(&e2);
-            int r2 = side >= 1 ? an_ch_at_side(ws, &x->img, &x->co, side, &d, &e2) : CORE_ERANGE;
-            if (r2 == CORE_ERANGE) {
-                def[i * (size_t)nl + (size_t)k] = 0;
-                continue;
-            }
-            if (r2) {
-                rc = core_error_set(err, r2, "%s", e2.msg);
-                goto out;
-            }
-            ch[i * (size_t)nl + (size_t)k] = d.ch;
-            def[i * (size_t)nl + (size_t)k] = d.defined;
-            jn[i] = d.j;
+    return an_ch_workspace_create(&ss->ws, err);
+}
+
+/* Section k: C_H of its image at every side. */
+static int sides_add(sec_sides *ss, const jd_sec *x, int k, core_error *err)
+{
+    an_ch_division d[SIDES_MAX];
+    int rc = ss->sides ? an_ch_at_sides(ss->ws, &x->img, &x->co, ss->px, ss->n, d, err) : 0;
+    for (int i = 0; ss->sides && !rc && i < ss->n; i++)
+        if (d[i].j) { /* else fewer than 2 x 2 sub-images: undefined here */
+            side_ch[i][k] = d[i].ch;
+            side_def[i][k] = d[i].defined;
+            ss->jn[i] = d[i].j;
         }
-    }
-    for (size_t i = 0; i < sides->count; i++) {
+    return rc;
+}
+
+/* The metrics over nl sections (when sink is not NULL); the workspace freed. */
+static void sides_close(sec_sides *ss, int nl, const char *prefix, sched_sink *sink)
+{
+    for (int i = 0; sink && ss->sides && i < ss->n; i++) {
         an_ch_stats st;
         core_error e2;
         core_error_clear(&e2);
-        if (!jn[i] ||
-            an_ch_stats_compute(ch + i * (size_t)nl, def + i * (size_t)nl, (size_t)nl, &st, &e2))
+        if (!ss->jn[i] || an_ch_stats_compute(side_ch[i], side_def[i], (size_t)nl, &st, &e2))
             continue;
         char name[96];
-        snprintf(name, sizeof name, "%sch.side%g.mean", prefix, sides->items[i]->num);
+        double v = ss->sides->items[i]->num;
+        snprintf(name, sizeof name, "%sch.side%g.mean", prefix, v);
         sched_sink_metric(sink, name, st.mean, "%");
-        snprintf(name, sizeof name, "%sch.side%g.cov", prefix, sides->items[i]->num);
+        snprintf(name, sizeof name, "%sch.side%g.cov", prefix, v);
         sched_sink_metric(sink, name, st.cov, "%");
-        snprintf(name, sizeof name, "%sch.side%g.j", prefix, sides->items[i]->num);
-        sched_sink_metric(sink, name, jn[i], "1");
+        snprintf(name, sizeof name, "%sch.side%g.j", prefix, v);
+        sched_sink_metric(sink, name, ss->jn[i], "1");
     }
-out:
-    an_ch_workspace_destroy(ws);
-    core_free(ch);
-    core_free(def);
-    core_free(jn);
-    return rc;
+    an_ch_workspace_destroy(ss->ws);
+    memset(ss, 0, sizeof *ss);
 }
 
 int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
@@ -694,6 +692,8 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     if (rc || !sec || !sp.enabled)
         return rc;
     jd_sec x;
+    sec_sides ss;
+    memset(&ss, 0, sizeof ss);
     if ((rc = sec_open(sec, &sp, s, p, cyl_r, z_top, &x, err)))
         goto out;
     double dmax = 1e-3 * psd_dmax(p);
@@ -702,6 +702,8 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     int layers[4096], nl = 0;
     double spacing = dmax * sp.spacing_dmax;
     an_slicer_layers(x.sl, spacing, layers, 4096, &nl);
+    if ((rc = sides_open(sec, &x, nl, dmax, &ss, err)))
+        goto out;
     an_ch_options co = x.co;
     static double chv[AN_CH_MAX_DIV][4096];
     static int chd[AN_CH_MAX_DIV][4096];
@@ -727,7 +729,7 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
                 goto out; /* the sink keeps the HDF5 error's message */
         }
         an_ch_result res;
-        if ((rc = an_ch_compute(&x.img, &co, &res, err)))
+        if ((rc = an_ch_compute(&x.img, &co, &res, err)) || (rc = sides_add(&ss, &x, k, err)))
             goto out;
         ndiv = res.ndiv;
         double zc = zs[k];
@@ -783,8 +785,9 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
     }
     snprintf(name, sizeof name, "%sch_mode", prefix);
     sched_sink_metric(sink, name, co.mode, "mode");
-    rc = sections_at_sides(sec, &x, layers, nl, dmax, prefix, sink, err);
+    sides_close(&ss, nl, prefix, sink);
 out:
+    sides_close(&ss, 0, prefix, NULL);
     sec_close(&x);
     return rc;
 }
