@@ -71,7 +71,11 @@ static int run(int argc, char **argv)
         } else if (strcmp(a, "--into") == 0 && i + 1 < argc) {
             opt.into = argv[++i];
         } else if (strcmp(a, "--seed") == 0 && i + 1 < argc) {
-            opt.sample_seed = strtoull(argv[++i], NULL, 10);
+            const char *v = argv[++i];
+            char *end;
+            opt.sample_seed = strtoull(v, &end, 10);
+            if (end == v || *end || v[0] == '-')
+                return cli_usage_error("replay", "--seed: a non-negative integer, not '%s'", v);
         } else if (strcmp(a, "-j") == 0 && i + 1 < argc) {
             const char *v = argv[++i];
             char *end;

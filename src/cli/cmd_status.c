@@ -301,9 +301,13 @@ static int run(int argc, char **argv)
             db = argv[++i];
         else if (strcmp(argv[i], "--results") == 0 && i + 1 < argc)
             results = argv[++i];
-        else if (strcmp(argv[i], "--failures") == 0 && i + 1 < argc)
-            nfail = strtol(argv[++i], NULL, 10);
-        else if (argv[i][0] == '-' && argv[i][1])
+        else if (strcmp(argv[i], "--failures") == 0 && i + 1 < argc) {
+            const char *v = argv[++i];
+            char *end;
+            nfail = strtol(v, &end, 10);
+            if (end == v || *end || nfail < 0)
+                return cli_usage_error("status", "--failures: a count, not '%s'", v);
+        } else if (argv[i][0] == '-' && argv[i][1])
             return cli_usage_error("status", "unknown option '%s' (or its value is missing)",
                                    argv[i]);
         else if (study)

@@ -21,4 +21,14 @@ run "$S"
 expect_rc 2 "no command"
 run "$S" validate --bogus x
 expect_rc 2 "unknown option"
+# Numbers of options are read whole: junk after them is an error, not ignored
+# (strtol stopped at it and the rest was dropped).
+run "$S" status --failures 3x
+expect_rc 2 "status --failures 3x"
+grep -q "a count, not '3x'" "$T/err" || fail "status --failures 3x: $(cat "$T/err")"
+run "$S" replay none.tar.gz --seed 7y
+expect_rc 2 "replay --seed 7y"
+grep -q "not '7y'" "$T/err" || fail "replay --seed 7y: $(cat "$T/err")"
+run "$S" replay none.tar.gz -j 2z
+expect_rc 2 "replay -j 2z"
 finish
