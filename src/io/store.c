@@ -41,23 +41,47 @@ struct io_store {
     " WHEN 28 THEN 2.048407 WHEN 29 THEN 2.045230 WHEN 30 THEN 2.042272"                           \
     " ELSE 1.959964 + 2.372271 / (" df ") + 2.822499 / ((" df ") * (" df "))"                      \
     " + 2.555850 / ((" df ") * (" df ") * (" df ")) END)"
-/* version 2's cell_stats (kept for the 1 -> 2 migration as it was) */
-#define CELL_STATS_BASE                                                                            \
+/* cell_stats as versions 1 (cov a fraction: cov_scale "") and 2 (cov in %:
+ * "100.0 * ") define it, kept for the migrations as it was */
+#define CELL_STATS_OF(cov_scale)                                                                   \
     "SELECT r.study, r.cell, m.name, m.unit, count(*) AS n, avg(m.value) AS mean,"                 \
     "  CASE WHEN count(*) > 1 THEN sqrt(max(0.0, (sum(m.value * m.value)"                          \
     "       - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) END AS sd,"               \
-    "  CASE WHEN count(*) > 1 AND avg(m.value) <> 0 THEN 100.0 * sqrt(max(0.0,"                    \
+    "  CASE WHEN count(*) > 1 AND avg(m.value) <> 0 THEN " cov_scale "sqrt(max(0.0,"               \
     "       (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*))"                     \
     "       / (count(*) - 1))) / abs(avg(m.value)) END AS cov,"                                    \
     "  min(m.value) AS min, max(m.value) AS max"                                                   \
     " FROM runs r JOIN metrics m ON m.run_id = r.id"                                               \
     " WHERE r.status = 'done' GROUP BY r.study, r.cell, m.name"
+#define CELL_STATS_BASE CELL_STATS_OF("100.0 * ")
 #define CELL_STATS_SELECT                                                                          \
     "SELECT c.*, c.mean - c.ci95 AS ci95_lo, c.mean + c.ci95 AS ci95_hi FROM"                      \
     " (SELECT s.*, CASE WHEN s.n > 1 THEN " T975("s.n - 1") " * s.sd / sqrt(s.n) END AS ci95"      \
                                                             "  FROM (" CELL_STATS_BASE ") s) c"
 #define CH_SUMMARY_WHERE "name = 'ch' OR name LIKE 'ch.%' OR name LIKE 'ch_%'"
 
+/* The columns of `runs`, as versions 1 and 3 create them (3 only adds a
+ * status); the statement text is what it always was. */
+#define RUNS_COLUMNS(statuses)                                                                     \
+    "  id TEXT PRIMARY KEY,"                                                                       \
+    "  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,"                            \
+    "  job_type TEXT NOT NULL,"                                                                    \
+    "  idx INTEGER,"                                                                               \
+    "  cell TEXT NOT NULL,"                                                                        \
+    "  status TEXT NOT NULL DEFAULT 'pending'"                                                     \
+    "    CHECK (status IN (" statuses ")),"                                                        \
+    "  params TEXT NOT NULL,"                                                                      \
+    "  seed INTEGER,"                                                                              \
+    "  version TEXT, git_commit TEXT, host TEXT,"                                                  \
+    "  attempts INTEGER NOT NULL DEFAULT 0,"                                                       \
+    "  start_time TEXT, end_time TEXT,"                                                            \
+    "  wall_s REAL, cpu_s REAL,"                                                                   \
+    "  particles INTEGER, steps INTEGER,"                                                          \
+    "  error TEXT, log_path TEXT, h5_path TEXT, result_path TEXT);"
+
+/* One statement line a source line (clang-format would reflow the strings
+ * around the macros). */
+// clang-format off
 static const char *const kMigrations[] = {
     /* 0 -> 1 */
     "CREATE TABLE studies ("
@@ -68,21 +92,7 @@ static const char *const kMigrations[] = {
     "  created TEXT NOT NULL,"
     "  updated TEXT NOT NULL);"
     "CREATE TABLE runs ("
-    "  id TEXT PRIMARY KEY,"
-    "  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,"
-    "  job_type TEXT NOT NULL,"
-    "  idx INTEGER,"
-    "  cell TEXT NOT NULL,"
-    "  status TEXT NOT NULL DEFAULT 'pending'"
-    "    CHECK (status IN ('pending','running','done','failed','interrupted')),"
-    "  params TEXT NOT NULL,"
-    "  seed INTEGER,"
-    "  version TEXT, git_commit TEXT, host TEXT,"
-    "  attempts INTEGER NOT NULL DEFAULT 0,"
-    "  start_time TEXT, end_time TEXT,"
-    "  wall_s REAL, cpu_s REAL,"
-    "  particles INTEGER, steps INTEGER,"
-    "  error TEXT, log_path TEXT, h5_path TEXT, result_path TEXT);"
+    RUNS_COLUMNS("'pending','running','done','failed','interrupted'")
     "CREATE INDEX runs_study_status ON runs(study, status);"
     "CREATE INDEX runs_cell ON runs(study, cell);"
     "CREATE TABLE metrics ("
@@ -115,16 +125,7 @@ static const char *const kMigrations[] = {
     "  WHERE r.status = 'done' AND r.end_time = (SELECT max(r2.end_time) FROM runs r2"
     "        WHERE r2.study = r.study AND r2.cell = r.cell AND r2.seed IS r.seed"
     "          AND r2.status = 'done');"
-    "CREATE VIEW cell_stats AS"
-    "  SELECT r.study, r.cell, m.name, m.unit, count(*) AS n, avg(m.value) AS mean,"
-    "         CASE WHEN count(*) > 1 THEN sqrt(max(0.0, (sum(m.value * m.value)"
-    "              - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) END AS sd,"
-    "         CASE WHEN count(*) > 1 AND avg(m.value) <> 0 THEN sqrt(max(0.0,"
-    "              (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*))"
-    "              / (count(*) - 1))) / abs(avg(m.value)) END AS cov,"
-    "         min(m.value) AS min, max(m.value) AS max"
-    "  FROM runs r JOIN metrics m ON m.run_id = r.id"
-    "  WHERE r.status = 'done' GROUP BY r.study, r.cell, m.name;"
+    "CREATE VIEW cell_stats AS " CELL_STATS_OF("") ";"
     "CREATE VIEW ch_summary AS"
     "  SELECT * FROM cell_stats WHERE name = 'ch' OR name LIKE 'ch.%' OR name LIKE 'ch_%';"
     "CREATE VIEW sft_curve AS"
@@ -157,21 +158,7 @@ static const char *const kMigrations[] = {
      * leaves the views, which name `runs`, as they are). */
     "PRAGMA legacy_alter_table = ON;"
     "CREATE TABLE runs_v3 ("
-    "  id TEXT PRIMARY KEY,"
-    "  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,"
-    "  job_type TEXT NOT NULL,"
-    "  idx INTEGER,"
-    "  cell TEXT NOT NULL,"
-    "  status TEXT NOT NULL DEFAULT 'pending'"
-    "    CHECK (status IN ('pending','running','done','failed','interrupted','invalid')),"
-    "  params TEXT NOT NULL,"
-    "  seed INTEGER,"
-    "  version TEXT, git_commit TEXT, host TEXT,"
-    "  attempts INTEGER NOT NULL DEFAULT 0,"
-    "  start_time TEXT, end_time TEXT,"
-    "  wall_s REAL, cpu_s REAL,"
-    "  particles INTEGER, steps INTEGER,"
-    "  error TEXT, log_path TEXT, h5_path TEXT, result_path TEXT);"
+    RUNS_COLUMNS("'pending','running','done','failed','interrupted','invalid'")
     "INSERT INTO runs_v3 SELECT id, study, job_type, idx, cell, status, params, seed, version,"
     "  git_commit, host, attempts, start_time, end_time, wall_s, cpu_s, particles, steps, error,"
     "  log_path, h5_path, result_path FROM runs;"
@@ -186,6 +173,7 @@ static const char *const kMigrations[] = {
     "CREATE VIEW cell_stats AS " CELL_STATS_SELECT ";"
     "CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE " CH_SUMMARY_WHERE ";",
 };
+// clang-format on
 
 /* A read-only open of an older database (an archive's study.db, say) sees
  * the views as this version defines them: TEMP views of the same names,
