@@ -80,6 +80,10 @@ void core_errlist_init(core_errlist *list);
 void core_errlist_free(core_errlist *list);
 /* Append a copy of err; returns CORE_OK or CORE_ENOMEM. */
 int core_errlist_push(core_errlist *list, const core_error *err);
+/* Record an error made from code, fmt and ap, located at file:line:column
+ * and path (NULL or 0 where unknown); a NULL list records nothing. */
+void core_errlist_pushv(core_errlist *list, int code, const char *file, int line, int column,
+                        const char *path, const char *fmt, va_list ap);
 
 /* ---- logging ----------------------------------------------------------- */
 

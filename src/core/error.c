@@ -132,3 +132,15 @@ int core_errlist_push(core_errlist *list, const core_error *err)
     list->items[list->count++] = *err;
     return CORE_OK;
 }
+
+void core_errlist_pushv(core_errlist *list, int code, const char *file, int line, int column,
+                        const char *path, const char *fmt, va_list ap)
+{
+    core_error e;
+    if (!list)
+        return;
+    core_error_clear(&e);
+    core_error_setv(&e, code, fmt, ap);
+    core_error_locate(&e, file, line, column, path);
+    core_errlist_push(list, &e);
+}

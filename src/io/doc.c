@@ -303,3 +303,10 @@ void io_error_at(core_error *err, const io_doc *doc, const io_node *node, const 
 {
     core_error_locate(err, io_doc_file(doc), node ? node->line : 0, node ? node->column : 0, path);
 }
+
+void io_errlist_pushv(core_errlist *errs, const io_doc *doc, const io_node *node, const char *path,
+                      int code, const char *fmt, va_list ap)
+{
+    core_errlist_pushv(errs, code, io_doc_file(doc), node ? node->line : 0, node ? node->column : 0,
+                       path, fmt, ap);
+}

@@ -91,6 +91,9 @@ const char *io_str(const io_node *node, const char *def);
 
 /* Locate an error at node (file from doc) with key path. */
 void io_error_at(core_error *err, const io_doc *doc, const io_node *node, const char *path);
+/* Record an error at node (and path) of doc in errs (core_errlist_pushv). */
+void io_errlist_pushv(core_errlist *errs, const io_doc *doc, const io_node *node, const char *path,
+                      int code, const char *fmt, va_list ap);
 
 /* ---- JSON Schema ----------------------------------------------------------- */
 

@@ -51,14 +51,10 @@ static void report(vctx *c, const io_node *at, const char *path, const char *fmt
 
 static void report(vctx *c, const io_node *at, const char *path, const char *fmt, ...)
 {
-    core_error e;
     va_list ap;
-    core_error_clear(&e);
     va_start(ap, fmt);
-    core_error_setv(&e, CORE_EINVAL, fmt, ap);
+    io_errlist_pushv(c->errs, c->doc, at, path, CORE_EINVAL, fmt, ap);
     va_end(ap);
-    io_error_at(&e, c->doc, at, path);
-    core_errlist_push(c->errs, &e);
 }
 
 /* A short description for messages: the schema's description, if short. */

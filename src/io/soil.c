@@ -27,14 +27,10 @@ static void push(core_errlist *errs, const io_doc *doc, const io_node *at, const
 static void push(core_errlist *errs, const io_doc *doc, const io_node *at, const char *path,
                  int code, const char *fmt, ...)
 {
-    core_error e;
     va_list ap;
-    core_error_clear(&e);
     va_start(ap, fmt);
-    core_error_setv(&e, code, fmt, ap);
+    io_errlist_pushv(errs, doc, at, path, code, fmt, ap);
     va_end(ap);
-    io_error_at(&e, doc, at, path);
-    core_errlist_push(errs, &e);
 }
 
 static void join(char *out, size_t size, const char *prefix, const char *key)

@@ -47,15 +47,10 @@ static void push_error(core_errlist *errs, const char *file, int line, int col, 
 static void push_error(core_errlist *errs, const char *file, int line, int col, int code,
                        const char *fmt, ...)
 {
-    core_error e;
     va_list ap;
-    core_error_clear(&e);
     va_start(ap, fmt);
-    core_error_setv(&e, code, fmt, ap);
+    core_errlist_pushv(errs, code, file, line, col, NULL, fmt, ap);
     va_end(ap);
-    core_error_locate(&e, file, line, col, NULL);
-    if (errs)
-        core_errlist_push(errs, &e);
 }
 
 /* ---- scalar resolution (YAML 1.2 core schema) ---------------------------- */
