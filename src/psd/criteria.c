@@ -168,24 +168,83 @@ int psd_packing_model(const psd *p, const psd_pm_options *opt, psd_pm_result *r,
 
 /* ---- curve sampling shared by the geometric criteria --------------------------- */
 
-/* Sample diameters: every curve point and a log-spaced grid between the
- * smallest and largest diameter. */
-static size_t sample_diameters(const psd *p, double *out, size_t max)
+#define NSAMPLES (4001 + 2 * PSD_MAX_FRACTIONS)
+
+/* The curve where the geometric criteria look: every curve point and a
+ * log-spaced grid between the smallest and largest diameter, with the
+ * percentage passing at each. */
+typedef struct samples {
+    size_t n;
+    double d[NSAMPLES];
+    double pass[NSAMPLES];
+} samples;
+
+/* 0 for a PSD of no fractions. */
+static int sample_curve(const psd *p, samples *sp)
 {
     double d[2 * PSD_MAX_FRACTIONS], q[2 * PSD_MAX_FRACTIONS];
+    sp->n = 0;
+    if (p->n == 0)
+        return 0;
     size_t k = psd_curve(p, d, q, 2 * (size_t)PSD_MAX_FRACTIONS), n = 0;
     if (k == 0)
-        return 0;
+        return 1;
     double lo = d[0], hi = d[k - 1];
-    for (size_t i = 0; i < k && n < max; i++)
-        out[n++] = d[i];
+    for (size_t i = 0; i < k && n < NSAMPLES; i++)
+        sp->d[n++] = d[i];
     const size_t grid = 4000;
-    for (size_t i = 0; i <= grid && n < max; i++)
-        out[n++] = lo * pow(hi / lo, (double)i / (double)grid);
-    return n;
+    for (size_t i = 0; i <= grid && n < NSAMPLES; i++)
+        sp->d[n++] = lo * pow(hi / lo, (double)i / (double)grid);
+    for (size_t i = 0; i < n; i++)
+        sp->pass[i] = psd_passing(p, sp->d[i]);
+    sp->n = n;
+    return 1;
 }
 
-#define NSAMPLES (4001 + 2 * PSD_MAX_FRACTIONS)
+/* Terzaghi's retention ratio D15c/D85f of the coarse part (the filter) over
+ * the fine part (the base) when the gradation is split where pp % pass:
+ * Kezdi's at every split, Sherard's at one. */
+static double split_ratio(const psd *p, double pp)
+{
+    double d85f = psd_dx(p, 0.85 * pp);
+    double d15c = psd_dx(p, pp + 0.15 * (100.0 - pp));
+    return d15c / d85f;
+}
+
+/* The sample where value() is least (sense 1) or greatest (-1), NaN
+ * meaning "not here": 0 when there is none or the extreme is infinite. */
+static int extreme(const psd *p, const samples *sp,
+                   double (*value)(const psd *p, double d, double pass, double limit), double limit,
+                   int sense, double *best, size_t *at)
+{
+    *best = sense > 0 ? INFINITY : -INFINITY;
+    for (size_t i = 0; i < sp->n; i++) {
+        double v = value(p, sp->d[i], sp->pass[i], limit);
+        if (sense > 0 ? v < *best : v > *best) {
+            *best = v;
+            *at = i;
+        }
+    }
+    return isfinite(*best);
+}
+
+/* Kenney & Lau's H/F at a point F % passing D, for F up to f_max. */
+static double kl_hf(const psd *p, double d, double f, double f_max)
+{
+    if (!(f > 1e-9) || f > f_max + 1e-9)
+        return NAN;
+    return (psd_passing(p, 4.0 * d) - f) / f;
+}
+
+/* Kezdi's ratio at the split where pp % pass, with mass on both sides. */
+static double kezdi_ratio(const psd *p, double d, double pp, double unused)
+{
+    (void)d;
+    (void)unused;
+    if (!(pp > 1e-6) || !(pp < 100.0 - 1e-6))
+        return NAN;
+    return split_ratio(p, pp);
+}
 
 int psd_kenney_lau(const psd *p, psd_kl_result *r)
 {
@@ -194,31 +253,19 @@ int psd_kenney_lau(const psd *p, psd_kl_result *r)
      * of the curve with F % passing diameter D, H is the % between D and 4D.
      * Evaluated for F <= 20 % (widely graded, C_U > 3) or 30 % (narrowly
      * graded).  Boundary H/F = 1.3 (1985), revised to 1.0 (1986). */
-    static double ds[NSAMPLES];
+    samples sp;
     memset(r, 0, sizeof *r);
     r->verdict = PSD_UNDEFINED;
-    if (p->n == 0)
+    if (!sample_curve(p, &sp))
         return CORE_EINVAL;
-    double cu = psd_cu(p);
-    r->f_max = cu > 3.0 ? 20.0 : 30.0;
-    size_t n = sample_diameters(p, ds, NSAMPLES);
-    r->min_hf = INFINITY;
-    for (size_t i = 0; i < n; i++) {
-        double f = psd_passing(p, ds[i]);
-        if (!(f > 1e-9) || f > r->f_max + 1e-9)
-            continue;
-        double h = psd_passing(p, 4.0 * ds[i]) - f;
-        double hf = h / f;
-        if (hf < r->min_hf) {
-            r->min_hf = hf;
-            r->at_f = f;
-            r->at_d = ds[i];
-        }
-    }
-    if (!isfinite(r->min_hf)) {
+    r->f_max = psd_cu(p) > 3.0 ? 20.0 : 30.0;
+    size_t at = 0;
+    if (!extreme(p, &sp, kl_hf, r->f_max, 1, &r->min_hf, &at)) {
         r->min_hf = 0.0; /* no part of the curve below F_max: undefined, not Inf */
         return CORE_OK;
     }
+    r->at_f = sp.pass[at];
+    r->at_d = sp.d[at];
     r->verdict = r->min_hf >= 1.3 ? PSD_STABLE : r->min_hf >= 1.0 ? PSD_MARGINAL : PSD_UNSTABLE;
     return CORE_OK;
 }
@@ -229,30 +276,18 @@ int psd_kezdi(const psd *p, psd_kezdi_result *r)
      * diameter into a coarse part (the filter) and a fine part (the base) and
      * apply Terzaghi's retention rule D15c/D85f <= 4 to the two parts; the
      * soil is internally stable when it holds at every split. */
-    static double ds[NSAMPLES];
+    samples sp;
     memset(r, 0, sizeof *r);
     r->verdict = PSD_UNDEFINED;
-    if (p->n == 0)
+    if (!sample_curve(p, &sp))
         return CORE_EINVAL;
-    size_t n = sample_diameters(p, ds, NSAMPLES);
-    r->max_ratio = -INFINITY;
-    for (size_t i = 0; i < n; i++) {
-        double pp = psd_passing(p, ds[i]);
-        if (!(pp > 1e-6) || !(pp < 100.0 - 1e-6))
-            continue;
-        double d85f = psd_dx(p, 0.85 * pp);
-        double d15c = psd_dx(p, pp + 0.15 * (100.0 - pp));
-        double ratio = d15c / d85f;
-        if (ratio > r->max_ratio) {
-            r->max_ratio = ratio;
-            r->at_d = ds[i];
-            r->at_p = pp;
-        }
-    }
-    if (!isfinite(r->max_ratio)) {
+    size_t at = 0;
+    if (!extreme(p, &sp, kezdi_ratio, 0.0, -1, &r->max_ratio, &at)) {
         r->max_ratio = 0.0; /* no split with mass on both sides: undefined, not -Inf */
         return CORE_OK;
     }
+    r->at_d = sp.d[at];
+    r->at_p = sp.pass[at];
     r->verdict = r->max_ratio <= 4.0 ? PSD_STABLE : PSD_UNSTABLE;
     return CORE_OK;
 }
@@ -271,11 +306,22 @@ int psd_sherard(const psd *p, double split_mm, psd_sherard_result *r)
         r->verdict = PSD_UNDEFINED; /* nothing on one side of the split */
         return CORE_OK;
     }
-    double d85f = psd_dx(p, 0.85 * r->passing);
-    double d15c = psd_dx(p, r->passing + 0.15 * (100.0 - r->passing));
-    r->ratio = d15c / d85f;
+    r->ratio = split_ratio(p, r->passing);
     r->verdict = r->ratio <= 4.0 ? PSD_STABLE : r->ratio <= 5.0 ? PSD_MARGINAL : PSD_UNSTABLE;
     return CORE_OK;
+}
+
+/* h' = D90/D60 and h'' = D90/D15 of Burenkova and Wan & Fell; 0 (both left
+ * 0, no NaN in a result) where either is not finite. */
+static int gradient_ratios(const psd *p, double *h1, double *h2)
+{
+    double d90 = psd_dx(p, 90.0), d60 = psd_dx(p, 60.0), d15 = psd_dx(p, 15.0);
+    *h1 = d90 / d60;
+    *h2 = d90 / d15;
+    if (isfinite(*h1) && isfinite(*h2))
+        return 1;
+    *h1 = *h2 = 0;
+    return 0;
 }
 
 int psd_burenkova(const psd *p, psd_burenkova_result *r)
@@ -289,16 +335,12 @@ int psd_burenkova(const psd *p, psd_burenkova_result *r)
      * reading cannot be met by any soil (h' < h'' always), so the published
      * form is used. */
     memset(r, 0, sizeof *r);
-    double d90 = psd_dx(p, 90.0), d60 = psd_dx(p, 60.0), d15 = psd_dx(p, 15.0);
-    r->h1 = d90 / d60;
-    r->h2 = d90 / d15;
-    r->lower = 0.76 * log10(r->h2) + 1.0;
-    r->upper = 1.86 * log10(r->h2) + 1.0;
-    if (!isfinite(r->h1) || !isfinite(r->h2)) {
-        memset(r, 0, sizeof *r); /* no NaN in a result */
+    if (!gradient_ratios(p, &r->h1, &r->h2)) {
         r->verdict = PSD_UNDEFINED;
         return CORE_OK;
     }
+    r->lower = 0.76 * log10(r->h2) + 1.0;
+    r->upper = 1.86 * log10(r->h2) + 1.0;
     if (!(r->lower < r->upper)) {
         /* h'' = 1 (D90 = D15, one diameter): the stable band is empty, the
          * criterion says nothing (it would call a uniform soil unstable) */
@@ -319,11 +361,7 @@ int psd_wan_fell(const psd *p, psd_wanfell_result *r)
      * instability.  The paper draws contours of P; suffsim's verdict reads
      * P <= 0.25 as stable, P >= 0.75 as unstable and between as marginal. */
     memset(r, 0, sizeof *r);
-    double d90 = psd_dx(p, 90.0), d60 = psd_dx(p, 60.0), d15 = psd_dx(p, 15.0);
-    r->h1 = d90 / d60;
-    r->h2 = d90 / d15;
-    if (!isfinite(r->h1) || !isfinite(r->h2)) {
-        memset(r, 0, sizeof *r);
+    if (!gradient_ratios(p, &r->h1, &r->h2)) {
         r->verdict = PSD_UNDEFINED;
         return CORE_OK;
     }
