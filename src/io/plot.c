@@ -300,6 +300,23 @@ static void widen(double *lo, double *hi)
     }
 }
 
+/* The horizontal grid lines and their labels, every ys from f's y0 (added up
+ * as before: the ticks' text is unchanged); dark_zero draws y = 0 darker. */
+static void y_grid(core_buf *b, const frame *f, double L, double R, double ys, int dark_zero)
+{
+    char buf[64];
+    double ty = f->y0;
+    for (int k = 0, n = nticks(f->y0, f->y1, ys); k < n; k++) {
+        double y = ty;
+        core_buf_printf(
+            b, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n", L, R,
+            py(f, y), py(f, y), dark_zero && fabs(y) < 1e-9 * ys ? "#333" : "#ddd");
+        fmt_num(buf, sizeof buf, y);
+        text(b, L - 6, py(f, y) + 4, "end", NULL, buf);
+        ty += ys;
+    }
+}
+
 static void header(core_buf *b, const io_plot *p)
 {
     core_buf_printf(b,
@@ -391,17 +408,8 @@ static void write_xy(core_buf *b, const io_plot *p)
         text(b, R - 4, py(&f, y1) + 13, "end", "fill=\"#555\" font-size=\"11\"", p->band[i].label);
     }
     /* grid and ticks */
+    y_grid(b, &f, L, R, ys, 0);
     char buf[64];
-    double ty = f.y0; /* added up as before: the ticks' text is unchanged */
-    for (int k = 0, n = nticks(f.y0, f.y1, ys); k < n; k++) {
-        double y = ty;
-        core_buf_printf(b,
-                        "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
-                        L, R, py(&f, y), py(&f, y));
-        fmt_num(buf, sizeof buf, y);
-        text(b, L - 6, py(&f, y) + 4, "end", NULL, buf);
-        ty += ys;
-    }
     double tx = f.x0; /* added up as before: the ticks' text is unchanged */
     for (int k = 0, n = nticks(f.x0, f.x1, xs); k < n; k++) {
         double x = tx;
@@ -496,17 +504,8 @@ static void write_bars(core_buf *b, const io_plot *p)
     f.y0 = floor(f.y0 / ys + 1e-9) * ys;
     f.y1 = ceil(f.y1 / ys - 1e-9) * ys;
     double L = ML, R = W - MR, T = MT, B = H - MB;
+    y_grid(b, &f, L, R, ys, 1);
     char buf[64];
-    double ty = f.y0; /* added up as before: the ticks' text is unchanged */
-    for (int k = 0, n = nticks(f.y0, f.y1, ys); k < n; k++) {
-        double y = ty;
-        core_buf_printf(b,
-                        "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
-                        L, R, py(&f, y), py(&f, y), fabs(y) < 1e-9 * ys ? "#333" : "#ddd");
-        fmt_num(buf, sizeof buf, y);
-        text(b, L - 6, py(&f, y) + 4, "end", NULL, buf);
-        ty += ys;
-    }
     double w = (R - L) / (double)(p->nx ? p->nx : 1);
     for (size_t i = 0; i < p->nx; i++) {
         double x = L + w * (double)i;
