@@ -215,14 +215,15 @@ static double split_ratio(const psd *p, double pp)
  * meaning "not here": 0 when there is none or the extreme is infinite. */
 static int extreme(const psd *p, const samples *sp,
                    double (*value)(const psd *p, double d, double pass, double limit), double limit,
-                   int sense, double *best, size_t *at)
+                   int sense, double *best, double *at_d, double *at_pass)
 {
     *best = sense > 0 ? INFINITY : -INFINITY;
     for (size_t i = 0; i < sp->n; i++) {
         double v = value(p, sp->d[i], sp->pass[i], limit);
         if (sense > 0 ? v < *best : v > *best) {
             *best = v;
-            *at = i;
+            *at_d = sp->d[i];
+            *at_pass = sp->pass[i];
         }
     }
     return isfinite(*best);
@@ -259,13 +260,10 @@ int psd_kenney_lau(const psd *p, psd_kl_result *r)
     if (!sample_curve(p, &sp))
         return CORE_EINVAL;
     r->f_max = psd_cu(p) > 3.0 ? 20.0 : 30.0;
-    size_t at = 0;
-    if (!extreme(p, &sp, kl_hf, r->f_max, 1, &r->min_hf, &at)) {
+    if (!extreme(p, &sp, kl_hf, r->f_max, 1, &r->min_hf, &r->at_d, &r->at_f)) {
         r->min_hf = 0.0; /* no part of the curve below F_max: undefined, not Inf */
         return CORE_OK;
     }
-    r->at_f = sp.pass[at];
-    r->at_d = sp.d[at];
     r->verdict = r->min_hf >= 1.3 ? PSD_STABLE : r->min_hf >= 1.0 ? PSD_MARGINAL : PSD_UNSTABLE;
     return CORE_OK;
 }
@@ -281,13 +279,10 @@ int psd_kezdi(const psd *p, psd_kezdi_result *r)
     r->verdict = PSD_UNDEFINED;
     if (!sample_curve(p, &sp))
         return CORE_EINVAL;
-    size_t at = 0;
-    if (!extreme(p, &sp, kezdi_ratio, 0.0, -1, &r->max_ratio, &at)) {
+    if (!extreme(p, &sp, kezdi_ratio, 0.0, -1, &r->max_ratio, &r->at_d, &r->at_p)) {
         r->max_ratio = 0.0; /* no split with mass on both sides: undefined, not -Inf */
         return CORE_OK;
     }
-    r->at_d = sp.d[at];
-    r->at_p = sp.pass[at];
     r->verdict = r->max_ratio <= 4.0 ? PSD_STABLE : PSD_UNSTABLE;
     return CORE_OK;
 }
