@@ -19,6 +19,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <nettle/sha2.h>
+
 /* ---- return codes ------------------------------------------------------ */
 
 enum {
@@ -181,11 +183,9 @@ uint64_t core_rng_substream(uint64_t stream, uint64_t label);
 void core_sha256(const void *data, size_t len, uint8_t out[32]);
 void core_sha256_hex(const void *data, size_t len, char hex[65]);
 
+/* Streaming: Nettle's context (sha256.c is the only file that calls Nettle). */
 typedef struct core_sha256_ctx {
-    uint32_t h[8];
-    uint64_t len;
-    uint8_t buf[64];
-    size_t fill;
+    struct sha256_ctx ctx;
 } core_sha256_ctx;
 void core_sha256_init(core_sha256_ctx *c);
 void core_sha256_update(core_sha256_ctx *c, const void *data, size_t len);

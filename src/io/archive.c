@@ -1,17 +1,22 @@
 /*
- * archive.c - gzip-compressed POSIX ustar archives, written and read here
- * (zlib's gz* stream functions do the compression; the tar format is ours).
+ * archive.c - study archives: gzip-compressed POSIX ustar files, written and
+ * read with libarchive (fuzzed by its maintainers; suffsim keeps only the
+ * policy of what it accepts).
  *
- * The writer emits regular files only, with mode 0644, owner 0 and mtime 0,
- * so equal inputs give equal archives.  The reader is the security boundary
- * of `suffsim replay`: it accepts regular files and directories only
- * (links, devices, FIFOs, pax and GNU extension headers are refused), and
+ * The writer emits regular files only, with mode 0644, owner 0 and mtime 0
+ * and no time in the gzip header, so equal inputs give equal archives.  The
+ * reader is the security boundary of `suffsim replay`: it accepts regular
+ * files and directories of plain tar headers only (hard and symbolic links,
+ * devices, FIFOs, sparse files and pax extended headers are refused), and
  * refuses any name that is absolute, contains a `..` component, or would
  * pass through an existing symbolic link; files are opened with O_EXCL and
- * O_NOFOLLOW, so nothing is ever written outside the target directory.
+ * O_NOFOLLOW, so nothing is ever written outside the target directory
+ * (libarchive reads; suffsim writes the files, so the policy is in one place).
  */
 #include "io.h"
 
+#include <archive.h>
+#include <archive_entry.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -19,16 +24,20 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 
-#define TAR_BLOCK 512
-#define TAR_MAX_MEMBER (64ull << 30)
+#define TAR_MAX_MEMBER (64ll << 30)
 
 struct io_tar {
-    gzFile gz;
+    struct archive *a;
     char path[1024];
     char tmp[1100];
 };
+
+static int write_failed(io_tar *t, core_error *err)
+{
+    return core_error_set(err, CORE_EIO, "writing %s failed: %s", t->path,
+                          archive_error_string(t->a) ? archive_error_string(t->a) : "unknown");
+}
 
 int io_tar_create(const char *path, io_tar **out, core_error *err)
 {
@@ -38,75 +47,60 @@ int io_tar_create(const char *path, io_tar **out, core_error *err)
         return core_error_set(err, CORE_ENOMEM, "out of memory");
     snprintf(t->path, sizeof t->path, "%s", path);
     snprintf(t->tmp, sizeof t->tmp, "%s.tmp.%ld", path, (long)getpid());
-    if (!(t->gz = gzopen(t->tmp, "wb6"))) {
+    t->a = archive_write_new();
+    if (!t->a || archive_write_add_filter_gzip(t->a) != ARCHIVE_OK ||
+        archive_write_set_filter_option(t->a, "gzip", "compression-level", "6") != ARCHIVE_OK ||
+        archive_write_set_filter_option(t->a, "gzip", "timestamp", NULL) != ARCHIVE_OK ||
+        archive_write_set_format_ustar(t->a) != ARCHIVE_OK) {
+        if (t->a)
+            archive_write_free(t->a);
         core_free(t);
-        return core_error_set(err, CORE_EIO, "cannot create %s: %s", path, strerror(errno));
+        return core_error_set(err, CORE_EIO, "cannot set up the archive writer for %s", path);
+    }
+    if (archive_write_open_filename(t->a, t->tmp) != ARCHIVE_OK) {
+        core_error_set(err, CORE_EIO, "cannot create %s: %s", path, archive_error_string(t->a));
+        archive_write_free(t->a);
+        unlink(t->tmp);
+        core_free(t);
+        return err ? err->code : CORE_EIO;
     }
     *out = t;
     return CORE_OK;
 }
 
-static void octal(char *field, size_t width, unsigned long long v)
+/* The header of a regular file: mode 0644, owner 0, mtime 0. */
+static int header(io_tar *t, const char *name, long long size, core_error *err)
 {
-    /* width - 1 digits and a NUL */
-    snprintf(field, width, "%0*llo", (int)(width - 1), v);
+    struct archive_entry *e = archive_entry_new();
+    if (!e)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    archive_entry_set_pathname(e, name);
+    archive_entry_set_filetype(e, AE_IFREG);
+    archive_entry_set_perm(e, 0644);
+    archive_entry_set_size(e, size);
+    archive_entry_set_mtime(e, 0, 0);
+    archive_entry_set_uid(e, 0);
+    archive_entry_set_gid(e, 0);
+    int r = archive_write_header(t->a, e);
+    archive_entry_free(e);
+    if (r == ARCHIVE_OK)
+        return CORE_OK;
+    if (strlen(name) > 100)
+        return core_error_set(err, CORE_EINVAL, "archive member name too long: %s", name);
+    return write_failed(t, err);
 }
 
-static int header(io_tar *t, const char *name, unsigned long long size, core_error *err)
+static int put(io_tar *t, const void *data, size_t len, core_error *err)
 {
-    unsigned char h[TAR_BLOCK];
-    memset(h, 0, sizeof h);
-    size_t len = strlen(name);
-    if (len <= 100) {
-        /* NOLINTNEXTLINE(bugprone-not-null-terminated-result): a 100-byte field, NUL if shorter */
-        memcpy(h, name, len);
-    } else {
-        /* ustar: prefix (155) "/" name (100), split at a slash */
-        const char *split = NULL;
-        for (const char *p = name; *p; p++)
-            if (*p == '/' && (size_t)(p - name) <= 155 && len - (size_t)(p - name) - 1 <= 100)
-                split = p;
-        if (!split || split == name)
-            return core_error_set(err, CORE_EINVAL, "archive member name too long: %s", name);
-        memcpy(h, split + 1, len - (size_t)(split - name) - 1);
-        memcpy(h + 345, name, (size_t)(split - name));
-    }
-    octal((char *)h + 100, 8, 0644);
-    octal((char *)h + 108, 8, 0);
-    octal((char *)h + 116, 8, 0);
-    octal((char *)h + 124, 12, size);
-    octal((char *)h + 136, 12, 0);
-    h[156] = '0';
-    memcpy(h + 257, "ustar", 6);
-    /* NOLINTNEXTLINE(bugprone-not-null-terminated-result): ustar's version: "00", no NUL */
-    memcpy(h + 263, "00", 2);
-    memset(h + 148, ' ', 8);
-    unsigned sum = 0;
-    for (size_t i = 0; i < TAR_BLOCK; i++)
-        sum += h[i];
-    snprintf((char *)h + 148, 8, "%06o", sum);
-    if (gzwrite(t->gz, h, TAR_BLOCK) != TAR_BLOCK)
-        return core_error_set(err, CORE_EIO, "writing %s failed", t->path);
-    return CORE_OK;
-}
-
-static int pad(io_tar *t, unsigned long long size, core_error *err)
-{
-    static const unsigned char zero[TAR_BLOCK];
-    unsigned rest = (unsigned)(size % TAR_BLOCK);
-    if (rest && gzwrite(t->gz, zero, TAR_BLOCK - rest) != (int)(TAR_BLOCK - rest))
-        return core_error_set(err, CORE_EIO, "writing %s failed", t->path);
+    if (len && archive_write_data(t->a, data, len) != (la_ssize_t)len)
+        return write_failed(t, err);
     return CORE_OK;
 }
 
 int io_tar_add_data(io_tar *t, const char *name, const void *data, size_t len, core_error *err)
 {
-    int rc = header(t, name, len, err);
-    if (rc)
-        return rc;
-    if (len && gzwrite(t->gz, data, (unsigned)len) != (int)len)
-        return core_error_set(err, CORE_EIO, "writing %s failed", t->path);
-    return pad(t, len, err);
+    int rc = header(t, name, (long long)len, err);
+    return rc ? rc : put(t, data, len, err);
 }
 
 int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_error *err)
@@ -119,7 +113,7 @@ int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_erro
         (void)fclose(f); /* read only: nothing to lose */
         return core_error_set(err, CORE_EINVAL, "%s is not a regular file", src_path);
     }
-    int rc = header(t, name, (unsigned long long)sb.st_size, err);
+    int rc = header(t, name, (long long)sb.st_size, err);
     unsigned long long left = (unsigned long long)sb.st_size;
     char buf[65536];
     while (!rc && left > 0) {
@@ -128,22 +122,19 @@ int io_tar_add_file(io_tar *t, const char *name, const char *src_path, core_erro
             rc = core_error_set(err, CORE_EIO, "%s changed while it was archived", src_path);
             break;
         }
-        if (gzwrite(t->gz, buf, (unsigned)n) != (int)n)
-            rc = core_error_set(err, CORE_EIO, "writing %s failed", t->path);
+        rc = put(t, buf, n, err);
         left -= n;
     }
     (void)fclose(f); /* read only: a short read was caught above */
-    return rc ? rc : pad(t, (unsigned long long)sb.st_size, err);
+    return rc;
 }
 
 int io_tar_close(io_tar *t, core_error *err)
 {
-    static const unsigned char zero[2 * TAR_BLOCK];
     int rc = CORE_OK;
-    if (gzwrite(t->gz, zero, sizeof zero) != (int)sizeof zero)
-        rc = core_error_set(err, CORE_EIO, "writing %s failed", t->path);
-    if (gzclose(t->gz) != Z_OK && !rc)
-        rc = core_error_set(err, CORE_EIO, "writing %s failed", t->path);
+    if (archive_write_close(t->a) != ARCHIVE_OK)
+        rc = write_failed(t, err);
+    archive_write_free(t->a);
     if (!rc && rename(t->tmp, t->path) != 0)
         rc = core_error_set(err, CORE_EIO, "cannot rename to %s: %s", t->path, strerror(errno));
     if (rc)
@@ -153,20 +144,6 @@ int io_tar_close(io_tar *t, core_error *err)
 }
 
 /* ---- reading ---------------------------------------------------------------- */
-
-static unsigned long long parse_octal(const unsigned char *p, size_t n, int *bad)
-{
-    unsigned long long v = 0;
-    size_t i = 0;
-    while (i < n && p[i] == ' ')
-        i++;
-    for (; i < n && p[i] >= '0' && p[i] <= '7'; i++)
-        v = v * 8 + (unsigned)(p[i] - '0');
-    for (; i < n; i++)
-        if (p[i] != ' ' && p[i] != '\0')
-            *bad = 1;
-    return v;
-}
 
 /* A member name is acceptable when relative, without `..`, and not empty. */
 static int name_ok(const char *name)
@@ -220,55 +197,106 @@ static int make_parents(const char *dir, const char *rel, int is_dir, core_error
     return CORE_OK;
 }
 
+/* Why the member just read may not be extracted, or NULL: only regular files
+ * and directories of plain tar headers. */
+static const char *refusal(struct archive *a, struct archive_entry *e)
+{
+    int fmt = archive_format(a);
+    if (fmt == ARCHIVE_FORMAT_TAR_PAX_INTERCHANGE || fmt == ARCHIVE_FORMAT_TAR_PAX_RESTRICTED)
+        return "a pax extended header (only plain ustar headers are extracted)";
+    if ((fmt & ARCHIVE_FORMAT_BASE_MASK) != ARCHIVE_FORMAT_TAR)
+        return "not a tar member";
+    if (archive_entry_hardlink(e))
+        return "a hard link (links are not extracted)";
+    if (archive_entry_sparse_count(e) > 0)
+        return "a sparse file";
+    switch (archive_entry_filetype(e)) {
+    case AE_IFREG:
+    case AE_IFDIR:
+        return NULL;
+    case AE_IFLNK:
+        return "a symbolic link (links are not extracted)";
+    default:
+        return "not a regular file or directory (only those are extracted)";
+    }
+}
+
+/* Copy the member's data into a new file at out (never an existing one,
+ * never through a link). */
+static int extract_file(struct archive *a, const char *path, const char *name, const char *out,
+                        long long size, core_error *err)
+{
+    int fd = open(out, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0)
+        return core_error_set(err, errno == EEXIST ? CORE_EEXIST : CORE_EIO, "cannot create %s: %s",
+                              out, strerror(errno));
+    int rc = CORE_OK;
+    char buf[65536];
+    long long got = 0;
+    for (;;) {
+        la_ssize_t n = archive_read_data(a, buf, sizeof buf);
+        if (n == 0)
+            break;
+        if (n < 0) {
+            rc = core_error_set(err, CORE_EINVAL, "%s: truncated or damaged in member %s: %s", path,
+                                name, archive_error_string(a));
+            break;
+        }
+        if (write(fd, buf, (size_t)n) != (ssize_t)n) {
+            rc = core_error_set(err, CORE_EIO, "writing %s: %s", out, strerror(errno));
+            break;
+        }
+        got += n;
+    }
+    if (!rc && got != size)
+        rc = core_error_set(err, CORE_EINVAL, "%s: truncated in member %s", path, name);
+    if (close(fd) != 0 && !rc)
+        rc = core_error_set(err, CORE_EIO, "writing %s: %s", out, strerror(errno));
+    return rc;
+}
+
 int io_tar_extract(const char *path, const char *dir, int (*fn)(void *ctx, const char *name),
                    void *ctx, core_error *err)
 {
     int rc = CORE_OK;
     if (mkdir(dir, 0755) != 0 && errno != EEXIST)
         return core_error_set(err, CORE_EIO, "cannot create %s: %s", dir, strerror(errno));
-    gzFile gz = gzopen(path, "rb");
-    if (!gz)
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
         return core_error_set(err, CORE_EIO, "cannot open %s: %s", path, strerror(errno));
-    unsigned char h[TAR_BLOCK];
-    char buf[65536];
-    int ended = 0;
+    struct archive *a = archive_read_new();
+    if (!a) {
+        close(fd);
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    }
+    archive_read_support_filter_gzip(a);
+    archive_read_support_format_tar(a);
+    if (archive_read_open_fd(a, fd, 65536) != ARCHIVE_OK) {
+        rc = core_error_set(err, CORE_EINVAL,
+                            "%s: truncated, damaged or not a gzip-compressed tar file: %s", path,
+                            archive_error_string(a));
+        close(fd);
+        archive_read_free(a);
+        return rc;
+    }
     for (;;) {
-        int got = gzread(gz, h, TAR_BLOCK);
-        if (got == 0)
+        struct archive_entry *e;
+        int r = archive_read_next_header(a, &e);
+        if (r == ARCHIVE_EOF)
             break;
-        if (got != TAR_BLOCK) {
-            rc = core_error_set(err, CORE_EINVAL, "%s: truncated or not a gzip-compressed tar file",
-                                path);
-            break;
-        }
-        int zero = 1;
-        for (int i = 0; i < TAR_BLOCK && zero; i++)
-            zero = h[i] == 0;
-        if (zero) {
-            ended = 1;
+        if (r != ARCHIVE_OK) {
+            rc = core_error_set(err, CORE_EINVAL,
+                                "%s: truncated, damaged or not a gzip-compressed tar file: %s",
+                                path, archive_error_string(a));
             break;
         }
-        int bad = 0;
-        unsigned long long sum = parse_octal(h + 148, 8, &bad);
-        unsigned long long mine = 0;
-        for (int i = 0; i < TAR_BLOCK; i++)
-            mine += (i >= 148 && i < 156) ? ' ' : h[i];
-        unsigned long long size = parse_octal(h + 124, 12, &bad);
-        if (bad || sum != mine || size > TAR_MAX_MEMBER) {
-            rc = core_error_set(err, CORE_EINVAL, "%s: a damaged tar header", path);
+        const char *pn = archive_entry_pathname(e);
+        char name[4096];
+        int nn = snprintf(name, sizeof name, "%s", pn ? pn : "");
+        if (nn < 0 || (size_t)nn >= sizeof name) {
+            rc = core_error_set(err, CORE_EINVAL, "%s: a member name too long", path);
             break;
         }
-        char name[260];
-        char nm[101], pfx[156];
-        memcpy(nm, h, 100);
-        nm[100] = '\0';
-        memcpy(pfx, h + 345, 155);
-        pfx[155] = '\0';
-        if (memcmp(h + 257, "ustar", 5) == 0 && pfx[0])
-            snprintf(name, sizeof name, "%s/%s", pfx, nm);
-        else
-            snprintf(name, sizeof name, "%s", nm);
-        char type = (char)h[156];
         size_t nl = strlen(name);
         while (nl > 1 && name[nl - 1] == '/')
             name[--nl] = '\0';
@@ -279,7 +307,18 @@ int io_tar_extract(const char *path, const char *dir, int (*fn)(void *ctx, const
                                 path, name);
             break;
         }
-        if (type == '5') {
+        const char *why = refusal(a, e);
+        if (why) {
+            rc = core_error_set(err, CORE_EINVAL, "%s: member '%s' refused: %s", path, name, why);
+            break;
+        }
+        long long size = archive_entry_size(e);
+        if (size < 0 || size > TAR_MAX_MEMBER) {
+            rc = core_error_set(err, CORE_EINVAL, "%s: member '%s' refused: size %lld", path, name,
+                                size);
+            break;
+        }
+        if (archive_entry_filetype(e) == AE_IFDIR) {
             if ((rc = make_parents(dir, name, 1, err)))
                 break;
             if (size) {
@@ -288,47 +327,16 @@ int io_tar_extract(const char *path, const char *dir, int (*fn)(void *ctx, const
             }
             continue;
         }
-        if (type != '0' && type != '\0') {
-            rc = core_error_set(err, CORE_EINVAL,
-                                "%s: member '%s' refused: type '%c' (only regular files and "
-                                "directories are extracted; links are not)",
-                                path, name, type >= 32 && type < 127 ? type : '?');
-            break;
-        }
         if ((rc = make_parents(dir, name, 0, err)))
             break;
-        char out[4096];
+        char out[8200];
         snprintf(out, sizeof out, "%s/%s", dir, name);
-        int fd = open(out, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-        if (fd < 0) {
-            rc = core_error_set(err, errno == EEXIST ? CORE_EEXIST : CORE_EIO,
-                                "cannot create %s: %s", out, strerror(errno));
-            break;
-        }
-        unsigned long long left = size + (TAR_BLOCK - size % TAR_BLOCK) % TAR_BLOCK;
-        unsigned long long data = size;
-        while (!rc && left > 0) {
-            unsigned want = left < sizeof buf ? (unsigned)left : (unsigned)sizeof buf;
-            int n = gzread(gz, buf, want);
-            if (n <= 0) {
-                rc = core_error_set(err, CORE_EINVAL, "%s: truncated in member %s", path, name);
-                break;
-            }
-            size_t w = data < (unsigned long long)n ? (size_t)data : (size_t)n;
-            if (w && write(fd, buf, w) != (ssize_t)w)
-                rc = core_error_set(err, CORE_EIO, "writing %s: %s", out, strerror(errno));
-            data -= w;
-            left -= (unsigned long long)n;
-        }
-        if (close(fd) != 0 && !rc)
-            rc = core_error_set(err, CORE_EIO, "writing %s: %s", out, strerror(errno));
-        if (rc)
+        if ((rc = extract_file(a, path, name, out, size, err)))
             break;
         if (fn && (rc = fn(ctx, name)))
             break;
     }
-    if (!rc && !ended)
-        rc = core_error_set(err, CORE_EINVAL, "%s: the archive ends without its end marker", path);
-    gzclose(gz);
+    archive_read_free(a);
+    close(fd);
     return rc;
 }
