@@ -13,7 +13,7 @@
  * O_NOFOLLOW, so nothing is ever written outside the target directory
  * (libarchive reads; suffsim writes the files, so the policy is in one place).
  */
-#include "io.h"
+#include "io_archive.h"
 
 #include <archive.h>
 #include <archive_entry.h>

@@ -4,7 +4,7 @@
  * and error positions the schema validator prints.  The parser that builds
  * documents from text is yaml.c; the document's layout is yaml_int.h.
  */
-#include "io.h"
+#include "io_doc.h"
 #include "yaml_int.h"
 
 #include <math.h>

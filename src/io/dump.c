@@ -19,7 +19,7 @@
  * io_dump_commit, like the HDF5 run file: a file with the final name is
  * complete.
  */
-#include "io.h"
+#include "io_store.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -19,7 +19,7 @@
  * does there, the caller gets an error naming the file, never a crash or a
  * corrupted heap.  io_h5run_check_image (the fuzz target) reads in-process.
  */
-#include "io.h"
+#include "io_store.h"
 
 #include <errno.h>
 #include <hdf5.h>

@@ -17,7 +17,7 @@
  * polyvertex grids, so ParaView opens the particles with radius, fraction,
  * velocity and contacts as point attributes.
  */
-#include "io.h"
+#include "io_store.h"
 
 #include <hdf5.h>
 #include <ctype.h>

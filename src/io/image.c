@@ -16,9 +16,10 @@
  * libtiff reports through per-file handlers (TIFFOpenExt), so nothing
  * global is touched.
  */
-#include "io.h"
+#include "io_image.h"
 
 #include <errno.h>
+#include <stdio.h> /* before jpeglib.h, which uses FILE */
 #include <jpeglib.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -2,7 +2,7 @@
  * json.c - a streaming JSON writer (RFC 8259) and the canonical JSON form of
  * a YAML node, on which run ids are computed.
  */
-#include "io.h"
+#include "io_doc.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -8,9 +8,10 @@
  * Non-finite values are never drawn (a NaN y breaks a line, as gnuplot and
  * matplotlib do); an empty plot still renders its frame and a note.
  */
-#include "io.h"
+#include "io_image.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 

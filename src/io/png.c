@@ -5,7 +5,7 @@
  * jump is made between setjmp and the cleanup label, and everything the
  * cleanup frees is volatile-qualified or set before the setjmp.
  */
-#include "io.h"
+#include "io_image.h"
 
 #include <errno.h>
 #include <png.h>

@@ -23,7 +23,7 @@
  * This file: the validator; the schema files (loading, $ref, defaults,
  * lookups) are schema_load.c, what both share schema_int.h.
  */
-#include "io.h"
+#include "io_doc.h"
 #include "schema_int.h"
 
 #include <math.h>

@@ -5,7 +5,7 @@
  * lookups of a property's schema and default by key path.  The validator is
  * schema.c; what both share is schema_int.h.
  */
-#include "io.h"
+#include "io_doc.h"
 #include "schema_int.h"
 
 #include <regex.h>

@@ -3,7 +3,7 @@
  * defaults, and reading a PSD (inline, from a gradation curve, or included
  * from a soil file) into the psd model with located semantic errors.
  */
-#include "io.h"
+#include "io_doc.h"
 
 #include <libgen.h>
 #include <math.h>

@@ -9,7 +9,7 @@
  * version k to k + 1 and is only ever appended to.  docs/database.md
  * documents tables and views.
  */
-#include "io.h"
+#include "io_store.h"
 
 #include <sqlite3.h>
 #include <stdio.h>

@@ -17,7 +17,7 @@
  * loading files and strings); the document API is doc.c, the document's
  * layout yaml_int.h.
  */
-#include "io.h"
+#include "io_doc.h"
 #include "yaml_int.h"
 
 #include <errno.h>

@@ -6,7 +6,7 @@
 #ifndef SUFFSIM_IO_YAML_INT_H
 #define SUFFSIM_IO_YAML_INT_H
 
-#include "io.h"
+#include "io_doc.h"
 
 #include <stddef.h>
 

@@ -9,7 +9,9 @@
 #define SUFFSIM_REPORT_INT_H
 
 #include "report.h"
-#include "io.h"
+#include "io_doc.h"
+#include "io_image.h"
+#include "io_store.h"
 
 #define MAX_VARY 16
 #define REPORT_ID_LEN 16 /* hex characters of a run id (SCHED_ID_LEN) */
