@@ -15,19 +15,18 @@ import math
 import sqlite3
 import sys
 
-# two-sided 95 % (one-sided 97.5 %) and one-sided 95 % Student t quantiles, by degrees of freedom
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262,
-        10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042}
-T95 = {1: 6.314, 2: 2.920, 3: 2.353, 4: 2.132, 5: 2.015, 6: 1.943, 7: 1.895, 8: 1.860, 9: 1.833,
-       10: 1.812, 12: 1.782, 15: 1.753, 20: 1.725, 30: 1.697}
+# two-sided 95 % (one-sided 97.5 %) and one-sided 95 % Student t quantiles for df 1..30; a
+# fractional df (Welch) is rounded down and df > 30 takes df 30's, both conservative
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042]
+T95 = [6.314, 2.920, 2.353, 2.132, 2.015, 1.943, 1.895, 1.860, 1.833, 1.812, 1.796, 1.782, 1.771,
+       1.761, 1.753, 1.746, 1.740, 1.734, 1.729, 1.725, 1.721, 1.717, 1.714, 1.711, 1.708, 1.706,
+       1.703, 1.701, 1.699, 1.697]
 
 
 def tq(table, df):
-    keys = sorted(table)
-    for k in keys:
-        if df <= k:
-            return table[k]
-    return 1.96 if table is T975 else 1.645
+    return table[min(max(int(df), 1), len(table)) - 1]
 
 
 def stats(v):
@@ -51,8 +50,8 @@ def fmt(s, scale=1.0, dec=1):
 
 
 def welch(a, b):
-    """Welch's t statistic and its degrees of freedom; p two-sided from a normal-free
-    approximation is not needed: the caller compares |t| with the t quantile."""
+    """Welch's t statistic and its (Welch-Satterthwaite) degrees of freedom; the caller
+    compares |t| with the two-sided 95 % t quantile at that df."""
     sa, sb = stats(a), stats(b)
     va, vb = sa[2] ** 2 / sa[0], sb[2] ** 2 / sb[0]
     t = (sa[1] - sb[1]) / math.sqrt(va + vb)
