@@ -272,6 +272,27 @@ static inline void dem_min_image(const dem_world *w, double d[3])
         }
 }
 
+/* d = x_i - x_j, the minimum image on the periodic axes. */
+static inline void dem_separation(const dem_world *w, size_t i, size_t j, double d[3])
+{
+    d[0] = w->x[i][0] - w->x[j][0];
+    d[1] = w->x[i][1] - w->x[j][1];
+    d[2] = w->x[i][2] - w->x[j][2];
+    dem_min_image(w, d);
+}
+
+/* Pair p's spheres i, j and their separation d = x_i - x_j (minimum
+ * image); 0, leaving them unset, when the pair is not in contact. */
+static inline int dem_contact_pair(const dem_world *w, size_t p, size_t *i, size_t *j, double d[3])
+{
+    if (!w->pcontact[p])
+        return 0;
+    *i = (size_t)w->pi[p];
+    *j = (size_t)w->pj[p];
+    dem_separation(w, *i, *j, d);
+    return 1;
+}
+
 /* Overlap of a sphere with a wall, for the hot loop: the built-in types
  * (wall.c's table: 0 plane, 1 cylinder) inline with an early exit when far
  * from the wall; any other type through the registry.  Returns 1 and fills

@@ -32,11 +32,10 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
     /* elastic: the contact law's springs (Hertz: (8/15) Y* sqrt(R*) d^(5/2)
      * and 1/2 k_t xi^2, k_t = 8 G* sqrt(R* d)), from the current geometry */
     for (size_t p = 0; p < w->npairs; p++) {
-        if (!w->pcontact[p])
+        size_t i, j;
+        double d[3];
+        if (!dem_contact_pair(w, p, &i, &j, d))
             continue;
-        size_t i = (size_t)w->pi[p], j = (size_t)w->pj[p];
-        double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
-        dem_min_image(w, d);
         double cut = w->r[i] + w->r[j], delta = cut - sqrt(dem_dot(d, d));
         if (delta <= 0.0)
             continue;
@@ -113,9 +112,8 @@ int dem_world_count_neighbours(const dem_world *w, double gap, int *contacts, in
             contacts[j]++;
         }
         if (neighbours) {
-            double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1],
-                           w->x[i][2] - w->x[j][2]};
-            dem_min_image(w, d);
+            double d[3];
+            dem_separation(w, i, j, d);
             if (sqrt(dem_dot(d, d)) - w->r[i] - w->r[j] < gap) {
                 neighbours[i]++;
                 neighbours[j]++;
@@ -135,11 +133,10 @@ void dem_world_get_stress(const dem_world *w, double volume, double sigma[9])
     if (!(volume > 0.0))
         return;
     for (size_t p = 0; p < w->npairs; p++) {
-        if (!w->pcontact[p])
+        size_t i, j;
+        double l[3];
+        if (!dem_contact_pair(w, p, &i, &j, l))
             continue;
-        size_t i = (size_t)w->pi[p], j = (size_t)w->pj[p];
-        double l[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
-        dem_min_image(w, l);
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++)
                 sigma[3 * a + b] += w->pf[p][a] * l[b];

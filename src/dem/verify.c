@@ -89,8 +89,9 @@ void dem_verify_oscillator(double Y, double reff, double meff, double e, double 
 
 /* ---- helpers -------------------------------------------------------------- */
 
-int dem_verify_emit(dem_verify_ctx *c, const char *name, const char *quantity, double measured,
-                    double theory, double tol, const char *note)
+int dem_verify_emit_values(dem_verify_ctx *c, const char *name, const char *quantity,
+                           double measured, double theory, double rel_err, double tol, int pass,
+                           const char *note)
 {
     dem_verify_result r;
     memset(&r, 0, sizeof r);
@@ -98,11 +99,19 @@ int dem_verify_emit(dem_verify_ctx *c, const char *name, const char *quantity, d
     snprintf(r.quantity, sizeof r.quantity, "%s", quantity);
     r.measured = measured;
     r.theory = theory;
-    r.rel_err = theory != 0.0 ? fabs(measured - theory) / fabs(theory) : fabs(measured);
+    r.rel_err = rel_err;
     r.tolerance = tol;
-    r.pass = isfinite(measured) && r.rel_err <= tol;
+    r.pass = pass;
     snprintf(r.note, sizeof r.note, "%s", note ? note : "");
     return dem_verify_emit_result(c, &r);
+}
+
+int dem_verify_emit(dem_verify_ctx *c, const char *name, const char *quantity, double measured,
+                    double theory, double tol, const char *note)
+{
+    double rel_err = theory != 0.0 ? fabs(measured - theory) / fabs(theory) : fabs(measured);
+    return dem_verify_emit_values(c, name, quantity, measured, theory, rel_err, tol,
+                                  isfinite(measured) && rel_err <= tol, note);
 }
 
 int dem_verify_emit_result(dem_verify_ctx *c, dem_verify_result *r)
@@ -134,6 +143,7 @@ static int impact_world(dem_world **w, const char *law, double E, double e, doub
 
 typedef struct impact_out {
     double duration, e, vt, omega, vn_after;
+    double m, meff, reff; /* sphere 0's mass, the pair's effective mass and radius */
 } impact_out;
 
 /* Run until the contact has ended; overlap found from the positions. */
@@ -179,27 +189,52 @@ static int impact_run(dem_world *w, int wall, double r, impact_out *out, core_er
     out->vt = p.v[i0][0];
     out->omega = p.omega[i0][1];
     out->vn_after = p.v[i0][2];
+    out->m = w->m[0];
+    out->meff = wall ? out->m : 0.5 * out->m;
+    out->reff = wall ? r : 0.5 * r;
+    return CORE_OK;
+}
+
+/* One impact case: builds its world in *w (destroyed by impact_cases). */
+typedef int (*impact_case_fn)(dem_verify_ctx *c, dem_world **w, int wall, size_t k,
+                              core_error *err);
+
+/* Every case k < ncases for a sphere on the floor (wall = 1) and two
+ * spheres, the floor first when wall_first. */
+static int impact_cases(dem_verify_ctx *c, int wall_first, size_t ncases, impact_case_fn run,
+                        core_error *err)
+{
+    for (int pass = 0; pass <= 1; pass++)
+        for (size_t k = 0; k < ncases; k++) {
+            dem_world *w = NULL;
+            int rc = run(c, &w, wall_first ? 1 - pass : pass, k, err);
+            dem_world_destroy(w);
+            if (rc)
+                return rc;
+        }
     return CORE_OK;
 }
 
 /* ---- normal impact -------------------------------------------------------- */
 
-/* A head-on impact at speed v0, 0.1 mm before contact: one sphere of
- * radius r falling on the floor (wall) or two approaching each other. */
-static int head_on(dem_world *w, int wall, double r, double v0, core_error *err)
+/* One sphere of radius r at x with velocity v, over the floor. */
+static int sphere_on_floor(dem_world *w, double r, const double x[3], const double v[3],
+                           core_error *err)
+{
+    dem_wall_spec ws = DEM_WALL_SPEC_INIT;
+    int rc;
+    if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
+        (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
+        (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
+        return rc;
+    return CORE_OK;
+}
+
+/* Two spheres of radius r, 0 at x0 with velocity va, 1 at x1 with vb. */
+static int two_spheres(dem_world *w, double r, const double x0[3], const double va[3],
+                       const double x1[3], const double vb[3], core_error *err)
 {
     int rc;
-    if (wall) {
-        dem_wall_spec ws = DEM_WALL_SPEC_INIT;
-        double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
-        if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
-            (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
-            (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
-            return rc;
-        return CORE_OK;
-    }
-    double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
-    double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
     if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
         (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
         (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
@@ -208,133 +243,133 @@ static int head_on(dem_world *w, int wall, double r, double v0, core_error *err)
     return CORE_OK;
 }
 
+/* A head-on impact at speed v0, 0.1 mm before contact: one sphere of
+ * radius r falling on the floor (wall) or two approaching each other. */
+static int head_on(dem_world *w, int wall, double r, double v0, core_error *err)
+{
+    if (wall) {
+        double x[3] = {0, 0, r + 1e-4}, v[3] = {0, 0, -v0};
+        return sphere_on_floor(w, r, x, v, err);
+    }
+    double x0[3] = {0, 0, r + 1e-4}, x1[3] = {0, 0, -r - 1e-4};
+    double va[3] = {0, 0, -v0}, vb[3] = {0, 0, v0};
+    return two_spheres(w, r, x0, va, x1, vb, err);
+}
+
+static const double kImpactE[] = {1.0, 0.1, 0.3, 0.5, 0.9};
+
+static int impact_case(dem_verify_ctx *c, dem_world **wp, int wall, size_t k, core_error *err)
+{
+    const double *es = kImpactE;
+    const double r = 0.002, v0 = 0.5;
+    int rc;
+    if ((rc = impact_world(wp, NULL, 5e6, es[k], 0.0, 0.002, err)))
+        return rc;
+    dem_world *w = *wp;
+    if ((rc = head_on(w, wall, r, v0, err)))
+        return rc;
+    double vrel = wall ? v0 : 2 * v0;
+    impact_out io;
+    if ((rc = impact_run(w, wall, r, &io, err)))
+        return rc;
+    const dem_pair_props *pp = &w->pp[0][0];
+    double meff = io.meff, reff = io.reff;
+    double t_th, e_th;
+    dem_verify_oscillator(pp->Y, reff, meff, es[k], vrel, &t_th, &e_th, NULL, NULL);
+    /* sphere 0 comes at -v0 in both set-ups (head_on); two spheres
+     * part at the same speed, so the ratio is e for both */
+    double e_meas = io.vn_after / v0;
+    char name[64], note[160];
+    const char *kind = wall ? "wall" : "sphere";
+    snprintf(name, sizeof name, "impact.%s.duration.e%g", kind, es[k]);
+    if (es[k] == 1.0) {
+        double tc = 2.868 * pow(meff * meff / (reff * pp->Y * pp->Y * vrel), 0.2);
+        snprintf(note, sizeof note, "Hertz: t_c = 2.868 (m*^2/(R* Y*^2 v))^(1/5); dt = %.3g s",
+                 dem_world_get_dt(w));
+        rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note);
+    } else {
+        snprintf(note, sizeof note,
+                 "theory: LIGGGHTS damped Hertz oscillator integrated numerically (RK4); "
+                 "dt = %.3g s",
+                 dem_world_get_dt(w));
+        rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, t_th, 0.01, note);
+    }
+    if (rc)
+        return rc;
+    snprintf(name, sizeof name, "impact.%s.restitution.e%g", kind, es[k]);
+    snprintf(note, sizeof note,
+             "theory: the damped oscillator's restitution (nominal e = %g; law's e = %.4f)", es[k],
+             e_th);
+    return dem_verify_emit(c, name, "restitution", e_meas, e_th, 0.01, note);
+}
+
 static int verify_impact(dem_verify_ctx *c, core_error *err)
 {
-    static const double es[] = {1.0, 0.1, 0.3, 0.5, 0.9};
-    const double r = 0.002, v0 = 0.5;
-    int rc = CORE_OK;
-    for (int wall = 0; wall <= 1; wall++)
-        for (size_t k = 0; k < sizeof es / sizeof *es; k++) {
-            dem_world *w = NULL;
-            if ((rc = impact_world(&w, NULL, 5e6, es[k], 0.0, 0.002, err)))
-                goto out_one;
-            if ((rc = head_on(w, wall, r, v0, err)))
-                goto out_one;
-            double vrel = wall ? v0 : 2 * v0;
-            impact_out io;
-            if ((rc = impact_run(w, wall, r, &io, err)))
-                goto out_one;
-            const dem_pair_props *pp = &w->pp[0][0];
-            double m = w->m[0];
-            double meff = wall ? m : 0.5 * m, reff = wall ? r : 0.5 * r;
-            double t_th, e_th;
-            dem_verify_oscillator(pp->Y, reff, meff, es[k], vrel, &t_th, &e_th, NULL, NULL);
-            /* sphere 0 comes at -v0 in both set-ups (head_on); two spheres
-             * part at the same speed, so the ratio is e for both */
-            double e_meas = io.vn_after / v0;
-            char name[64], note[160];
-            const char *kind = wall ? "wall" : "sphere";
-            snprintf(name, sizeof name, "impact.%s.duration.e%g", kind, es[k]);
-            if (es[k] == 1.0) {
-                double tc = 2.868 * pow(meff * meff / (reff * pp->Y * pp->Y * vrel), 0.2);
-                snprintf(note, sizeof note,
-                         "Hertz: t_c = 2.868 (m*^2/(R* Y*^2 v))^(1/5); dt = %.3g s",
-                         dem_world_get_dt(w));
-                rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note);
-            } else {
-                snprintf(note, sizeof note,
-                         "theory: LIGGGHTS damped Hertz oscillator integrated numerically (RK4); "
-                         "dt = %.3g s",
-                         dem_world_get_dt(w));
-                rc =
-                    dem_verify_emit(c, name, "contact duration (s)", io.duration, t_th, 0.01, note);
-            }
-            if (rc)
-                goto out_one;
-            snprintf(name, sizeof name, "impact.%s.restitution.e%g", kind, es[k]);
-            snprintf(note, sizeof note,
-                     "theory: the damped oscillator's restitution (nominal e = %g; law's e = %.4f)",
-                     es[k], e_th);
-            rc = dem_verify_emit(c, name, "restitution", e_meas, e_th, 0.01, note);
-        out_one:
-            dem_world_destroy(w);
-            if (rc)
-                return rc;
-        }
-    return CORE_OK;
+    return impact_cases(c, 0, sizeof kImpactE / sizeof *kImpactE, impact_case, err);
 }
 
 /* ---- oblique impact (gross sliding) --------------------------------------- */
 
+static const double kObliqueAngles[] = {45.0, 60.0, 75.0};
+
+static int oblique_case(dem_verify_ctx *c, dem_world **wp, int wall, size_t k, core_error *err)
+{
+    const double *angles = kObliqueAngles;
+    const double r = 0.002, vn = 0.5, mu = 0.1, e = 1.0;
+    int rc;
+    double vt = vn * tan(angles[k] * M_PI / 180.0);
+    if ((rc = impact_world(wp, NULL, 7e10, e, mu, 0.01, err)))
+        return rc;
+    dem_world *w = *wp;
+    if (wall) {
+        double x[3] = {0, 0, r + 1e-5}, v[3] = {vt, 0, -vn};
+        if ((rc = sphere_on_floor(w, r, x, v, err)))
+            return rc;
+    } else {
+        /* centres aligned at mid-contact, so that the rotation of the
+         * normal while the spheres slide past each other cancels */
+        double tc0, e0;
+        dem_verify_oscillator(w->pp[0][0].Y, 0.5 * r,
+                              0.5 * (4.0 / 3.0) * M_PI * r * r * r * w->mat[0].density, e, 2 * vn,
+                              &tc0, &e0, NULL, NULL);
+        double sx = vt * (1e-5 / vn + 0.5 * tc0);
+        double x0[3] = {-sx, 0, r + 1e-5}, x1[3] = {sx, 0, -r - 1e-5};
+        double va[3] = {vt, 0, -vn}, vb[3] = {-vt, 0, vn};
+        if ((rc = two_spheres(w, r, x0, va, x1, vb, err)))
+            return rc;
+    }
+    impact_out io;
+    if ((rc = impact_run(w, wall, r, &io, err)))
+        return rc;
+    const dem_pair_props *pp = &w->pp[0][0];
+    double m = io.m, meff = io.meff, reff = io.reff;
+    double vrel = wall ? vn : 2 * vn;
+    double t_th, e_th, Jabs;
+    dem_verify_oscillator(pp->Y, reff, meff, e, vrel, &t_th, &e_th, &Jabs, NULL);
+    double Jt = mu * Jabs;
+    double vt_th = vt - Jt / m;
+    double vn_th = e_th * vn;
+    double w_th = 2.5 * Jt / (m * r);
+    double ang_th = atan2(vt_th, vn_th) * 180.0 / M_PI;
+    double ang = atan2(io.vt, io.vn_after) * 180.0 / M_PI;
+    /* sliding throughout: the contact point never sticks */
+    int sliding = vt - 3.5 * Jt / m > 0.0;
+    char name[64], note[160];
+    const char *kind = wall ? "wall" : "sphere";
+    snprintf(name, sizeof name, "oblique.%s.rebound_angle.%g", kind, angles[k]);
+    snprintf(note, sizeof note,
+             "Chung & Ooi 2011 test %d, gross sliding%s (mu = %g, e = %g): rigid-body "
+             "impulse theory",
+             wall ? 4 : 5, sliding ? "" : " NOT reached", mu, e);
+    if ((rc = dem_verify_emit(c, name, "rebound angle (deg)", ang, ang_th, 0.02, note)))
+        return rc;
+    snprintf(name, sizeof name, "oblique.%s.omega.%g", kind, angles[k]);
+    return dem_verify_emit(c, name, "angular velocity (rad/s)", fabs(io.omega), w_th, 0.02, note);
+}
+
 static int verify_oblique(dem_verify_ctx *c, core_error *err)
 {
-    static const double angles[] = {45.0, 60.0, 75.0};
-    const double r = 0.002, vn = 0.5, mu = 0.1, e = 1.0;
-    int rc = CORE_OK;
-    for (int wall = 1; wall >= 0; wall--)
-        for (size_t k = 0; k < sizeof angles / sizeof *angles; k++) {
-            dem_world *w = NULL;
-            double vt = vn * tan(angles[k] * M_PI / 180.0);
-            if ((rc = impact_world(&w, NULL, 7e10, e, mu, 0.01, err)))
-                goto out_one;
-            if (wall) {
-                dem_wall_spec ws = DEM_WALL_SPEC_INIT;
-                double x[3] = {0, 0, r + 1e-5}, v[3] = {vt, 0, -vn};
-                if ((rc = dem_world_add_wall(w, &ws, NULL, err)) ||
-                    (rc = dem_world_add_particle(w, x, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 0, v, NULL, err)))
-                    goto out_one;
-            } else {
-                /* centres aligned at mid-contact, so that the rotation of the
-                 * normal while the spheres slide past each other cancels */
-                double tc0, e0;
-                dem_verify_oscillator(w->pp[0][0].Y, 0.5 * r,
-                                      0.5 * (4.0 / 3.0) * M_PI * r * r * r * w->mat[0].density, e,
-                                      2 * vn, &tc0, &e0, NULL, NULL);
-                double sx = vt * (1e-5 / vn + 0.5 * tc0);
-                double x0[3] = {-sx, 0, r + 1e-5}, x1[3] = {sx, 0, -r - 1e-5};
-                double va[3] = {vt, 0, -vn}, vb[3] = {-vt, 0, vn};
-                if ((rc = dem_world_add_particle(w, x0, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_add_particle(w, x1, r, 0, 0, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 0, va, NULL, err)) ||
-                    (rc = dem_world_set_velocity(w, 1, vb, NULL, err)))
-                    goto out_one;
-            }
-            impact_out io;
-            if ((rc = impact_run(w, wall, r, &io, err)))
-                goto out_one;
-            const dem_pair_props *pp = &w->pp[0][0];
-            double m = w->m[0];
-            double meff = wall ? m : 0.5 * m, reff = wall ? r : 0.5 * r;
-            double vrel = wall ? vn : 2 * vn;
-            double t_th, e_th, Jabs;
-            dem_verify_oscillator(pp->Y, reff, meff, e, vrel, &t_th, &e_th, &Jabs, NULL);
-            double Jt = mu * Jabs;
-            double vt_th = vt - Jt / m;
-            double vn_th = e_th * vn;
-            double w_th = 2.5 * Jt / (m * r);
-            double ang_th = atan2(vt_th, vn_th) * 180.0 / M_PI;
-            double ang = atan2(io.vt, io.vn_after) * 180.0 / M_PI;
-            /* sliding throughout: the contact point never sticks */
-            int sliding = vt - 3.5 * Jt / m > 0.0;
-            char name[64], note[160];
-            const char *kind = wall ? "wall" : "sphere";
-            snprintf(name, sizeof name, "oblique.%s.rebound_angle.%g", kind, angles[k]);
-            snprintf(note, sizeof note,
-                     "Chung & Ooi 2011 test %d, gross sliding%s (mu = %g, e = %g): rigid-body "
-                     "impulse theory",
-                     wall ? 4 : 5, sliding ? "" : " NOT reached", mu, e);
-            if ((rc = dem_verify_emit(c, name, "rebound angle (deg)", ang, ang_th, 0.02, note)))
-                goto out_one;
-            snprintf(name, sizeof name, "oblique.%s.omega.%g", kind, angles[k]);
-            rc = dem_verify_emit(c, name, "angular velocity (rad/s)", fabs(io.omega), w_th, 0.02,
-                                 note);
-        out_one:
-            dem_world_destroy(w);
-            if (rc)
-                return rc;
-        }
-    return CORE_OK;
+    return impact_cases(c, 1, sizeof kObliqueAngles / sizeof *kObliqueAngles, oblique_case, err);
 }
 
 /* ---- normal impact, linear spring-dashpot ("hooke") ------------------------- */
@@ -346,54 +381,50 @@ static int verify_oblique(dem_verify_ctx *c, core_error *err)
  * normal_model_hooke.h makes them from the material and the characteristic
  * velocity v_c: k = 16/15 sqrt(R*) Y* (15 m* v_c^2 / (16 sqrt(R*) Y*))^(1/5),
  * c = sqrt(4 m* k ln^2 e / (ln^2 e + pi^2)). */
+static const struct {
+    double e, v0;
+} kHookeCases[] = {{1.0, 0.5}, {0.1, 0.5}, {0.3, 0.5}, {0.5, 0.5}, {0.9, 0.5}, {0.5, 2.0}};
+
+static int hooke_case(dem_verify_ctx *c, dem_world **wp, int wall, size_t k, core_error *err)
+{
+    const double r = 0.002;
+    const double e = kHookeCases[k].e, v0 = kHookeCases[k].v0;
+    int rc;
+    if ((rc = impact_world(wp, "hooke", 5e6, e, 0.0, 0.002, err)))
+        return rc;
+    dem_world *w = *wp;
+    if ((rc = head_on(w, wall, r, v0, err)))
+        return rc;
+    impact_out io;
+    if ((rc = impact_run(w, wall, r, &io, err)))
+        return rc;
+    const double Y = w->pp[0][0].Y, vc = w->opt.v_impact;
+    const double meff = io.meff, reff = io.reff;
+    const double kn =
+        (16.0 / 15.0) * sqrt(reff) * Y * pow(15.0 * meff * vc * vc / (16.0 * sqrt(reff) * Y), 0.2);
+    const double le2 = log(e) * log(e);
+    const double cn = sqrt(4.0 * meff * kn * le2 / (le2 + M_PI * M_PI));
+    const double half = cn / (2.0 * meff);
+    const double tc = M_PI / sqrt(kn / meff - half * half);
+    const double e_th = exp(-half * tc);
+    char name[64], note[160];
+    const char *kind = wall ? "wall" : "sphere";
+    const char *speed = v0 != 0.5 ? ".v2" : "";
+    snprintf(name, sizeof name, "hooke.%s.duration.e%g%s", kind, e, speed);
+    snprintf(note, sizeof note,
+             "linear spring-dashpot: t_c = pi/sqrt(k/m* - (c/2m*)^2), k = %.4g N/m, "
+             "v = %g m/s; dt = %.3g s",
+             kn, wall ? v0 : 2 * v0, dem_world_get_dt(w));
+    if ((rc = dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note)))
+        return rc;
+    snprintf(name, sizeof name, "hooke.%s.restitution.e%g%s", kind, e, speed);
+    snprintf(note, sizeof note, "linear spring-dashpot: e = exp(-(c/2m*) t_c) (nominal e = %g)", e);
+    return dem_verify_emit(c, name, "restitution", io.vn_after / v0, e_th, 0.01, note);
+}
+
 static int verify_hooke(dem_verify_ctx *c, core_error *err)
 {
-    static const struct {
-        double e, v0;
-    } cases[] = {{1.0, 0.5}, {0.1, 0.5}, {0.3, 0.5}, {0.5, 0.5}, {0.9, 0.5}, {0.5, 2.0}};
-    const double r = 0.002;
-    int rc = CORE_OK;
-    for (int wall = 0; wall <= 1; wall++)
-        for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
-            const double e = cases[k].e, v0 = cases[k].v0;
-            dem_world *w = NULL;
-            if ((rc = impact_world(&w, "hooke", 5e6, e, 0.0, 0.002, err)))
-                goto out_one;
-            if ((rc = head_on(w, wall, r, v0, err)))
-                goto out_one;
-            impact_out io;
-            if ((rc = impact_run(w, wall, r, &io, err)))
-                goto out_one;
-            const double Y = w->pp[0][0].Y, vc = w->opt.v_impact;
-            const double meff = wall ? w->m[0] : 0.5 * w->m[0], reff = wall ? r : 0.5 * r;
-            const double kn = (16.0 / 15.0) * sqrt(reff) * Y *
-                              pow(15.0 * meff * vc * vc / (16.0 * sqrt(reff) * Y), 0.2);
-            const double le2 = log(e) * log(e);
-            const double cn = sqrt(4.0 * meff * kn * le2 / (le2 + M_PI * M_PI));
-            const double half = cn / (2.0 * meff);
-            const double tc = M_PI / sqrt(kn / meff - half * half);
-            const double e_th = exp(-half * tc);
-            char name[64], note[160];
-            const char *kind = wall ? "wall" : "sphere";
-            const char *speed = v0 != 0.5 ? ".v2" : "";
-            snprintf(name, sizeof name, "hooke.%s.duration.e%g%s", kind, e, speed);
-            snprintf(note, sizeof note,
-                     "linear spring-dashpot: t_c = pi/sqrt(k/m* - (c/2m*)^2), k = %.4g N/m, "
-                     "v = %g m/s; dt = %.3g s",
-                     kn, wall ? v0 : 2 * v0, dem_world_get_dt(w));
-            if ((rc =
-                     dem_verify_emit(c, name, "contact duration (s)", io.duration, tc, 0.01, note)))
-                goto out_one;
-            snprintf(name, sizeof name, "hooke.%s.restitution.e%g%s", kind, e, speed);
-            snprintf(note, sizeof note,
-                     "linear spring-dashpot: e = exp(-(c/2m*) t_c) (nominal e = %g)", e);
-            rc = dem_verify_emit(c, name, "restitution", io.vn_after / v0, e_th, 0.01, note);
-        out_one:
-            dem_world_destroy(w);
-            if (rc)
-                return rc;
-        }
-    return CORE_OK;
+    return impact_cases(c, 0, sizeof kHookeCases / sizeof *kHookeCases, hooke_case, err);
 }
 
 /* ---- registry ------------------------------------------------------------- */

@@ -14,11 +14,10 @@ static double max_overlap_ratio(const dem_world *w)
 {
     double m = 0.0;
     for (size_t p = 0; p < w->npairs; p++) {
-        if (!w->pcontact[p])
+        size_t i, j;
+        double d[3];
+        if (!dem_contact_pair(w, p, &i, &j, d))
             continue;
-        size_t i = (size_t)w->pi[p], j = (size_t)w->pj[p];
-        double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1], w->x[i][2] - w->x[j][2]};
-        dem_min_image(w, d);
         double delta = w->r[i] + w->r[j] - sqrt(dem_dot(d, d));
         m = fmax(m, delta / fmin(w->r[i], w->r[j]));
     }
@@ -62,33 +61,27 @@ static int add_box_walls(dem_world *w, const double lo[3], const double hi[3], i
 static int bound_result(dem_verify_ctx *c, const char *name, const char *quantity, double measured,
                         double bound, const char *note)
 {
-    dem_verify_result r;
-    memset(&r, 0, sizeof r);
-    snprintf(r.name, sizeof r.name, "%s", name);
-    snprintf(r.quantity, sizeof r.quantity, "%s", quantity);
-    r.measured = measured;
-    r.theory = bound;
-    r.rel_err = bound != 0.0 ? measured / bound : measured;
-    r.tolerance = 1.0;
-    r.pass = isfinite(measured) && measured <= bound;
-    snprintf(r.note, sizeof r.note, "%s", note);
-    return dem_verify_emit_result(c, &r);
+    return dem_verify_emit_values(c, name, quantity, measured, bound,
+                                  bound != 0.0 ? measured / bound : measured, 1.0,
+                                  isfinite(measured) && measured <= bound, note);
 }
 
 static int range_result(dem_verify_ctx *c, const char *name, const char *quantity, double measured,
                         double lo, double hi, const char *note)
 {
-    dem_verify_result r;
-    memset(&r, 0, sizeof r);
-    snprintf(r.name, sizeof r.name, "%s", name);
-    snprintf(r.quantity, sizeof r.quantity, "%s", quantity);
-    r.measured = measured;
-    r.theory = 0.5 * (lo + hi);
-    r.rel_err = fabs(measured - r.theory) / r.theory;
-    r.tolerance = 0.5 * (hi - lo) / r.theory;
-    r.pass = isfinite(measured) && measured >= lo && measured <= hi;
-    snprintf(r.note, sizeof r.note, "%s", note);
-    return dem_verify_emit_result(c, &r);
+    double theory = 0.5 * (lo + hi);
+    return dem_verify_emit_values(c, name, quantity, measured, theory,
+                                  fabs(measured - theory) / theory, 0.5 * (hi - lo) / theory,
+                                  isfinite(measured) && measured >= lo && measured <= hi, note);
+}
+
+/* The outcome of a dt beyond the limit: refused, or stopped as unstable. */
+static int dt_result(dem_verify_ctx *c, const char *name, double dt_factor, int pass,
+                     const char *note, core_error *err)
+{
+    core_error_clear(err);
+    return dem_verify_emit_values(c, name, "dt / limit", dt_factor, 1.0, dt_factor - 1.0, 0.0, pass,
+                                  note);
 }
 
 /* ---- 3. energy conservation ------------------------------------------------ */
@@ -383,18 +376,7 @@ static int drop(dem_verify_ctx *c, const char *name, double E, double big, doubl
             int refused = rc == CORE_ERANGE && strstr(err->msg, "safe limit") != NULL;
             snprintf(note, sizeof note, "dt = %.3g x limit %s: %.100s", dt_factor,
                      refused ? "refused" : "NOT refused", refused ? err->msg : "");
-            dem_verify_result res;
-            memset(&res, 0, sizeof res);
-            snprintf(res.name, sizeof res.name, "%s", name);
-            snprintf(res.quantity, sizeof res.quantity, "dt / limit");
-            res.measured = dt_factor;
-            res.theory = 1.0;
-            res.rel_err = dt_factor - 1.0;
-            res.tolerance = 0.0;
-            res.pass = refused;
-            snprintf(res.note, sizeof res.note, "%s", note);
-            core_error_clear(err);
-            rc = dem_verify_emit_result(c, &res);
+            rc = dt_result(c, name, dt_factor, refused, note, err);
             goto out;
         }
         if (rc)
@@ -417,17 +399,7 @@ static int drop(dem_verify_ctx *c, const char *name, double E, double big, doubl
         int clear = rc == CORE_EFAIL && strstr(err->msg, "unstable") != NULL;
         snprintf(note, sizeof note, "dt = %.3g x limit forced: %s %.110s", dt_factor,
                  clear ? "stopped:" : "NOT stopped", clear ? err->msg : "");
-        dem_verify_result res;
-        memset(&res, 0, sizeof res);
-        snprintf(res.name, sizeof res.name, "%s", name);
-        snprintf(res.quantity, sizeof res.quantity, "dt / limit");
-        res.measured = dt_factor;
-        res.theory = 1.0;
-        res.rel_err = dt_factor - 1.0;
-        res.pass = clear;
-        snprintf(res.note, sizeof res.note, "%s", note);
-        core_error_clear(err);
-        rc = dem_verify_emit_result(c, &res);
+        rc = dt_result(c, name, dt_factor, clear, note, err);
         goto out;
     }
     if (rc)

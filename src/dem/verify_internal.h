@@ -18,6 +18,10 @@ typedef struct dem_verify_ctx {
 /* Emit one result: rel_err = |measured - theory| / |theory|, pass when <= tol. */
 int dem_verify_emit(dem_verify_ctx *c, const char *name, const char *quantity, double measured,
                     double theory, double tol, const char *note);
+/* Emit a result whose rel_err and pass the caller worked out. */
+int dem_verify_emit_values(dem_verify_ctx *c, const char *name, const char *quantity,
+                           double measured, double theory, double rel_err, double tol, int pass,
+                           const char *note);
 /* Emit a prepared result (pass already decided). */
 int dem_verify_emit_result(dem_verify_ctx *c, dem_verify_result *r);
 /* The LIGGGHTS damped Hertz oscillator from d = 0, d' = v0: duration,
