@@ -130,6 +130,8 @@ void core_buf_free(core_buf *b);
 void core_buf_reset(core_buf *b);
 int core_buf_append(core_buf *b, const char *s, size_t n);
 int core_buf_puts(core_buf *b, const char *s);
+/* n bytes of binary data (nothing, and src may be NULL, when n is 0). */
+int core_buf_write(core_buf *b, const void *src, size_t n);
 int core_buf_printf(core_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* s as XML or HTML text or attribute value: < > & " escaped, and the control
  * characters XML 1.0 forbids (below 0x20 but tab, newline and carriage

@@ -126,6 +126,11 @@ int core_buf_puts(core_buf *b, const char *s)
     return core_buf_append(b, s, strlen(s));
 }
 
+int core_buf_write(core_buf *b, const void *src, size_t n)
+{
+    return n ? core_buf_append(b, src, n) : CORE_OK;
+}
+
 int core_buf_printf(core_buf *b, const char *fmt, ...)
 {
     char small[256];

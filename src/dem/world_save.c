@@ -27,40 +27,15 @@
 #define DEM_SAVE_VERSION 2u
 #define DEM_SAVE_BOM 0x01020304u
 
-typedef struct wbuf {
-    unsigned char *p;
-    size_t len, cap;
-    int failed;
-} wbuf;
-
-static void put(wbuf *b, const void *src, size_t n)
-{
-    if (b->failed || n == 0)
-        return;
-    if (b->len + n > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap < b->len + n)
-            cap *= 2;
-        void *q = core_realloc(b->p, cap);
-        if (!q) {
-            b->failed = 1;
-            return;
-        }
-        b->p = q;
-        b->cap = cap;
-    }
-    memcpy(b->p + b->len, src, n);
-    b->len += n;
-}
-
-static void put_record(wbuf *b, const char *name, const void *data, uint32_t elem, uint64_t count)
+static void put_record(core_buf *b, const char *name, const void *data, uint32_t elem,
+                       uint64_t count)
 {
     uint16_t nl = (uint16_t)strlen(name);
-    put(b, &nl, sizeof nl);
-    put(b, name, nl);
-    put(b, &elem, sizeof elem);
-    put(b, &count, sizeof count);
-    put(b, data, (size_t)(elem * count));
+    core_buf_write(b, &nl, sizeof nl);
+    core_buf_write(b, name, nl);
+    core_buf_write(b, &elem, sizeof elem);
+    core_buf_write(b, &count, sizeof count);
+    core_buf_write(b, data, (size_t)(elem * count));
 }
 
 /* The scalars of a world, apart from the structs and arrays. */
@@ -74,11 +49,12 @@ typedef struct world_scalars {
 
 int dem_world_save(const dem_world *w, void **buf, size_t *len, core_error *err)
 {
-    wbuf b = {0};
+    core_buf b;
+    core_buf_init(&b);
     uint32_t version = DEM_SAVE_VERSION, bom = DEM_SAVE_BOM;
-    put(&b, DEM_SAVE_MAGIC, 8);
-    put(&b, &version, sizeof version);
-    put(&b, &bom, sizeof bom);
+    core_buf_write(&b, DEM_SAVE_MAGIC, 8);
+    core_buf_write(&b, &version, sizeof version);
+    core_buf_write(&b, &bom, sizeof bom);
     world_scalars sc;
     memset(&sc, 0, sizeof sc);
     sc.n = w->n;
@@ -137,11 +113,11 @@ int dem_world_save(const dem_world *w, void **buf, size_t *len, core_error *err)
 #undef SAVEP
 #undef SAVEQ
     if (b.failed) {
-        core_free(b.p);
+        core_buf_free(&b);
         return core_error_set(err, CORE_ENOMEM, "out of memory saving the DEM state");
     }
-    *buf = b.p;
     *len = b.len;
+    *buf = core_buf_take(&b);
     return CORE_OK;
 }
 

@@ -109,32 +109,6 @@ dem_world *pack_cursor_take_world(pack_cursor *c)
     return w;
 }
 
-typedef struct wb {
-    unsigned char *p;
-    size_t len, cap;
-    int failed;
-} wb;
-
-static void put(wb *b, const void *src, size_t n)
-{
-    if (b->failed || !n)
-        return;
-    if (b->len + n > b->cap) {
-        size_t cap = b->cap ? 2 * b->cap : 4096;
-        while (cap < b->len + n)
-            cap *= 2;
-        unsigned char *q = core_realloc(b->p, cap);
-        if (!q) {
-            b->failed = 1;
-            return;
-        }
-        b->p = q;
-        b->cap = cap;
-    }
-    memcpy(b->p + b->len, src, n);
-    b->len += n;
-}
-
 static const char *const kFrameNames[] = {
     "",       "SFT",        "pour",       "settling",     "cloud",     "rain",     "tube",
     "layers", "compaction", "plate held", "plate driven", "unloading", "stepping", "deposition"};
@@ -282,28 +256,29 @@ int pack_safe_point(pack_cursor *c, const pack_monitor *m, const dem_world *w, i
     int rc = dem_world_save(w, &ws, &wl, err);
     if (rc)
         return rc;
-    wb b = {0};
+    core_buf b;
+    core_buf_init(&b);
     uint64_t fsz = sizeof(pack_frame), nf = (uint64_t)c->depth, wlen = wl;
-    put(&b, PACK_RESUME_MAGIC, 8);
-    put(&b, &fsz, sizeof fsz);
-    put(&b, &nf, sizeof nf);
+    core_buf_write(&b, PACK_RESUME_MAGIC, 8);
+    core_buf_write(&b, &fsz, sizeof fsz);
+    core_buf_write(&b, &nf, sizeof nf);
     for (int k = 0; k < c->depth; k++) {
         pack_frame f = c->fr[k];
         uint64_t nb = f.nbytes;
         f.bytes = NULL;
-        put(&b, &f, sizeof f);
-        put(&b, &nb, sizeof nb);
-        put(&b, c->fr[k].bytes, c->fr[k].nbytes);
+        core_buf_write(&b, &f, sizeof f);
+        core_buf_write(&b, &nb, sizeof nb);
+        core_buf_write(&b, c->fr[k].bytes, c->fr[k].nbytes);
     }
-    put(&b, &wlen, sizeof wlen);
-    put(&b, ws, wl);
+    core_buf_write(&b, &wlen, sizeof wlen);
+    core_buf_write(&b, ws, wl);
     core_free(ws);
     if (b.failed) {
-        core_free(b.p);
+        core_buf_free(&b);
         return core_error_set(err, CORE_ENOMEM, "out of memory writing a checkpoint");
     }
-    rc = m->checkpoint(m->ctx, b.p, b.len, where);
-    core_free(b.p);
+    rc = m->checkpoint(m->ctx, b.data, b.len, where);
+    core_buf_free(&b);
     if (rc)
         return core_error_set(err, rc, "the checkpoint could not be written");
     return CORE_OK;
