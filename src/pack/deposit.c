@@ -367,39 +367,5 @@ int pack_hint(core_error *err, int rc, const char *fmt, ...)
 
 int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
 {
-    /* pack_settle, keeping the fastest grain at every check */
-    const pack_pour_options *o = c->o;
-    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_SETTLE, err);
-    if (!f)
-        return err->code;
-    if (f->phase == 0) {
-        f->t0 = dem_world_get_time(c->w);
-        f->phase = 1;
-        pack_note_settle(o->cursor, 1, 0.0, 0.0);
-    }
-    int rc;
-    for (;;) {
-        if ((rc = pack_step_block(c->w, o, c->steps, err)))
-            break;
-        double v = pack_speed_max(c->w);
-        if (v > c->stats->impact_speed_max)
-            c->stats->impact_speed_max = v;
-        double t = dem_world_get_time(c->w), ve = pack_veq(c->w, o->settle_exclude);
-        pack_note_settle(o->cursor, 0, ve, o->settle_speed);
-        if (o->monitor.series)
-            o->monitor.series(o->monitor.ctx, "v_eq", t, ve);
-        if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed)
-            break;
-        if (t - f->t0 > o->max_time) {
-            char why[400];
-            rc = core_error_set(err, CORE_EFAIL,
-                                "the bed did not settle within %g s of simulated time (v_eq = "
-                                "%.3g m/s, threshold %.3g m/s): %s",
-                                o->max_time, ve, o->settle_speed,
-                                pack_unsettled_why(c->w, o->settle_speed, why, sizeof why));
-            break;
-        }
-    }
-    pack_frame_done(o->cursor, f);
-    return rc;
+    return pack_settle_tracking(c->w, c->o, c->steps, &c->stats->impact_speed_max, err);
 }

@@ -42,6 +42,10 @@ int pack_step_block(dem_world *w, const pack_pour_options *o, uint64_t *steps, c
 /* Step until settled (v_eq < settle_speed after settle_tmin more seconds);
  * fails after max_time simulated seconds.  *steps is increased. */
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err);
+/* pack_settle, raising *speed_max to the fastest grain's speed (m/s) at
+ * every check; NULL: pack_settle. */
+int pack_settle_tracking(dem_world *w, const pack_pour_options *o, uint64_t *steps,
+                         double *speed_max, core_error *err);
 /* ---- resumable protocols (resume.c) -------------------------------------- */
 
 #define PACK_MAX_FRAMES 16

@@ -309,6 +309,12 @@ void pack_frame_done(pack_cursor *c, pack_frame *f)
 
 int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_error *err)
 {
+    return pack_settle_tracking(w, o, steps, NULL, err);
+}
+
+int pack_settle_tracking(dem_world *w, const pack_pour_options *o, uint64_t *steps,
+                         double *speed_max, core_error *err)
+{
     pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_SETTLE, err);
     if (!f)
         return err->code;
@@ -321,6 +327,11 @@ int pack_settle(dem_world *w, const pack_pour_options *o, uint64_t *steps, core_
     for (;;) {
         if ((rc = pack_step_block(w, o, steps, err)))
             break;
+        if (speed_max) {
+            double vmax = pack_speed_max(w);
+            if (vmax > *speed_max)
+                *speed_max = vmax;
+        }
         double t = dem_world_get_time(w);
         double v = pack_veq(w, o->settle_exclude);
         pack_note_settle(o->cursor, 0, v, o->settle_speed);
