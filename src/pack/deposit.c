@@ -251,41 +251,28 @@ out:
     return rc;
 }
 
+/* The grains slower than v_rest, for dem_bed_height_of. */
+typedef struct resting_grains {
+    dem_particles p;
+    double v2; /* v_rest^2 */
+} resting_grains;
+
+static int resting_sphere_top(const void *ctx, size_t i, double *x, double *y, double *top)
+{
+    const resting_grains *g = ctx;
+    const dem_particles *p = &g->p;
+    *x = p->x[i][0];
+    *y = p->x[i][1];
+    *top = p->x[i][2] + p->radius[i];
+    return !(p->v[i][0] * p->v[i][0] + p->v[i][1] * p->v[i][1] + p->v[i][2] * p->v[i][2] >= g->v2);
+}
+
 double pack_bed_surface(const dem_world *w, double R, double cell, double v_rest)
 {
-    dem_particles p;
-    dem_world_get_particles(w, &p);
-    int nc = (int)ceil(2.0 * R / cell);
-    if (nc < 1)
-        nc = 1;
-    double *top = core_malloc((size_t)nc * (size_t)nc * sizeof *top);
-    if (!top)
-        return 0.0;
-    for (int k = 0; k < nc * nc; k++)
-        top[k] = -INFINITY;
-    const double x0 = -0.5 * nc * cell, v2 = v_rest * v_rest;
-    for (size_t i = 0; i < p.n; i++) {
-        if (p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1] + p.v[i][2] * p.v[i][2] >= v2)
-            continue;
-        int a = (int)floor((p.x[i][0] - x0) / cell), b = (int)floor((p.x[i][1] - x0) / cell);
-        if (a < 0 || b < 0 || a >= nc || b >= nc)
-            continue;
-        double z = p.x[i][2] + p.radius[i];
-        if (z > top[a * nc + b])
-            top[a * nc + b] = z;
-    }
-    double sum = 0.0;
-    size_t cnt = 0;
-    for (int a = 0; a < nc; a++)
-        for (int b = 0; b < nc; b++) {
-            double xc = x0 + (a + 0.5) * cell, yc = x0 + (b + 0.5) * cell;
-            if (xc * xc + yc * yc > R * R || !isfinite(top[a * nc + b]))
-                continue;
-            sum += top[a * nc + b];
-            cnt++;
-        }
-    core_free(top);
-    return cnt ? sum / (double)cnt : 0.0;
+    resting_grains g;
+    dem_world_get_particles(w, &g.p);
+    g.v2 = v_rest * v_rest;
+    return dem_bed_height_of(g.p.n, resting_sphere_top, &g, 0.0, 0.0, R, cell);
 }
 
 double pack_speed_max(const dem_world *w)

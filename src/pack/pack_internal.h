@@ -200,8 +200,9 @@ typedef struct pack_rain {
 } pack_rain;
 int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *err);
 /* The surface of the bed: mean over D_max cells inside the container of the
- * highest z + r among grains slower than v_rest m/s (0 without any), so that
- * grains still falling do not count. */
+ * highest z + r among grains slower than v_rest m/s (0 without any, or
+ * unless R, cell > 0), so that grains still falling do not count: the
+ * dem_bed_height_of of those grains. */
 double pack_bed_surface(const dem_world *w, double R, double cell, double v_rest);
 /* The fastest grain's speed, m/s. */
 double pack_speed_max(const dem_world *w);
