@@ -251,6 +251,64 @@ out:
     return rc;
 }
 
+int pack_deposit_rain_settle(pack_deposit_ctx *c, const pack_rain *rain, double fall,
+                             core_error *err)
+{
+    const pack_pour_options *o = c->o;
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) {
+        rc = pack_deposit_rain(c, rain, err);
+        f->phase = 1;
+    }
+    /* the last grains land before the settling check starts */
+    if (!rc && f->phase == 1 && fall >= 0.0) {
+        rc = pack_deposit_step(c, pack_steps_for(c->w, fall), 20, err);
+        f->phase = 2;
+    }
+    if (!rc)
+        rc = pack_deposit_settle(c, err);
+    pack_frame_done(o->cursor, f);
+    return rc;
+}
+
+int pack_rain_fits(const pack_deposit_ctx *c, const char *method, double rate, double dtb,
+                   double volume, double fill, const char *into, const char *helps, core_error *err)
+{
+    const double batch_fraction = rate * dtb / c->density / volume;
+    if (batch_fraction > fill)
+        return core_error_set(err, CORE_EINVAL,
+                              "deposition.%s: %g kg/s puts %.3g kg (solid fraction %.3g) into %s "
+                              "every %.3g s, more than its fill %g: %s helps",
+                              method, rate, rate * dtb, batch_fraction, into, dtb, fill, helps);
+    return CORE_OK;
+}
+
+double pack_deposit_volume(const pack_deposit_ctx *c, double *rmax)
+{
+    double vs = 0.0;
+    *rmax = 0.0;
+    for (size_t i = 0; i < c->n; i++) {
+        vs += 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
+        *rmax = fmax(*rmax, c->r[i]);
+    }
+    return vs;
+}
+
+void pack_deposit_cylinder(const pack_deposit_ctx *c, double R, double lo, double hi,
+                           dem_insert_spec *ins)
+{
+    memset(ins, 0, sizeof *ins);
+    ins->region = DEM_REGION_CYLINDER;
+    ins->radius = R;
+    ins->lo[2] = lo;
+    ins->hi[2] = hi;
+    ins->seed = c->o->seed;
+    ins->stream = c->stream;
+}
+
 /* The grains slower than v_rest, for dem_bed_height_of. */
 typedef struct resting_grains {
     dem_particles p;

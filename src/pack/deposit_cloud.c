@@ -15,11 +15,8 @@ static int cloud_run(pack_deposit_ctx *c, core_error *err)
 {
     const pack_pour_options *o = c->o;
     const double R = 0.5 * o->container_diameter;
-    double vs = 0.0, rmax = 0.0;
-    for (size_t i = 0; i < c->n; i++) {
-        vs += 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
-        rmax = fmax(rmax, c->r[i]);
-    }
+    double rmax;
+    const double vs = pack_deposit_volume(c, &rmax);
     /* The cloud: the whole cylinder up to the height that holds the grains
      * at the insertion solid fraction.  Equal spheres in a narrow cylinder
      * (PSD3's 17.9 mm F1 in 3..5 x D_max) cannot be placed at that fraction
@@ -42,13 +39,7 @@ static int cloud_run(pack_deposit_ctx *c, core_error *err)
     double h_full = vs / (o->insertion_fraction * M_PI * R * R) + 4.0 * rmax;
     double h_acc = vs / (o->insertion_fraction * M_PI * r_acc * r_acc) + 4.0 * rmax;
     dem_insert_spec ins;
-    memset(&ins, 0, sizeof ins);
-    ins.region = DEM_REGION_CYLINDER;
-    ins.radius = R;
-    ins.lo[2] = z0;
-    ins.hi[2] = z0 + h_full;
-    ins.seed = o->seed;
-    ins.stream = c->stream;
+    pack_deposit_cylinder(c, R, z0, z0 + h_full, &ins);
     double mass = 0.0;
     rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err);
     if (rc == CORE_EFAIL && h_acc > h_full) {

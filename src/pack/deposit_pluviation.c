@@ -29,46 +29,24 @@ static int pluviation_run(pack_deposit_ctx *c, core_error *err)
     const double slab = 2.0 * c->dmax;
     const double dtb = pack_fall_time(slab, d->pluviation.velocity, g);
     const double vslab = M_PI * R * R * slab;
-    const double batch_fraction = d->pluviation.rate * dtb / c->density / vslab;
-    if (batch_fraction > d->pluviation.fill)
-        return core_error_set(err, CORE_EINVAL,
-                              "deposition.pluviation: %g kg/s puts %.3g kg (solid fraction %.3g) "
-                              "into the release slab every %.3g s, more than its fill %g: a lower "
-                              "rate helps",
-                              d->pluviation.rate, d->pluviation.rate * dtb, batch_fraction, dtb,
-                              d->pluviation.fill);
+    int rc = pack_rain_fits(c, "pluviation", d->pluviation.rate, dtb, vslab, d->pluviation.fill,
+                            "the release slab", "a lower rate", err);
+    if (rc)
+        return rc;
     c->stats->speed_bound = sqrt(d->pluviation.velocity * d->pluviation.velocity +
                                  2.0 * g * (d->pluviation.drop_height + slab + c->dmax));
     pack_rain rain;
     memset(&rain, 0, sizeof rain);
-    rain.region.region = DEM_REGION_CYLINDER;
-    rain.region.radius = R;
-    rain.region.hi[2] = slab;
-    rain.region.seed = o->seed;
+    pack_deposit_cylinder(c, R, 0.0, slab, &rain.region);
     rain.rate = d->pluviation.rate;
     rain.interval = dtb;
     rain.velocity = d->pluviation.velocity;
     rain.above_surface = 1;
     rain.above_surface_by = d->pluviation.drop_height;
     rain.sub = 2;
-    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
-    if (!f)
-        return err->code;
-    int rc = CORE_OK;
-    if (f->phase == 0) { /* 0 raining, 1 the last grains falling, 2 settling */
-        rc = pack_deposit_rain(c, &rain, err);
-        f->phase = 1;
-    }
-    /* the last grains land before the settling check starts */
-    if (!rc && f->phase == 1) {
-        double tf = pack_fall_time(d->pluviation.drop_height + slab, d->pluviation.velocity, g);
-        rc = pack_deposit_step(c, pack_steps_for(c->w, tf), 20, err);
-        f->phase = 2;
-    }
-    if (!rc)
-        rc = pack_deposit_settle(c, err);
-    pack_frame_done(o->cursor, f);
-    return rc;
+    /* the last grains fall from the top of the slab to the bed */
+    const double tf = pack_fall_time(d->pluviation.drop_height + slab, d->pluviation.velocity, g);
+    return pack_deposit_rain_settle(c, &rain, tf, err);
 }
 
 const pack_deposit_method pack_deposit_pluviation = {

@@ -25,11 +25,8 @@ static int stream_run(pack_deposit_ctx *c, core_error *err)
                               "and fill > 0 (found %g kg/s, %g m, %g m/s, %g)",
                               d->stream.rate, d->stream.region_height, d->stream.velocity,
                               d->stream.fill);
-    double vs = 0.0, rmax = 0.0;
-    for (size_t i = 0; i < c->n; i++) {
-        vs += 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
-        rmax = fmax(rmax, c->r[i]);
-    }
+    double rmax;
+    const double vs = pack_deposit_volume(c, &rmax);
     if (!(d->stream.region_height > 2.0 * rmax))
         return core_error_set(err, CORE_EINVAL,
                               "deposition.stream.region_height (%g mm) must exceed the largest "
@@ -38,14 +35,10 @@ static int stream_run(pack_deposit_ctx *c, core_error *err)
     /* one batch per fall through the region */
     const double dtb = pack_fall_time(d->stream.region_height, d->stream.velocity, g);
     const double vregion = M_PI * R * R * d->stream.region_height;
-    const double batch_fraction = d->stream.rate * dtb / c->density / vregion;
-    if (batch_fraction > d->stream.fill)
-        return core_error_set(err, CORE_EINVAL,
-                              "deposition.stream: %g kg/s puts %.3g kg (solid fraction %.3g) into "
-                              "the region every %.3g s, more than its fill %g: a lower rate or a "
-                              "taller region_height helps",
-                              d->stream.rate, d->stream.rate * dtb, batch_fraction, dtb,
-                              d->stream.fill);
+    int rc = pack_rain_fits(c, "stream", d->stream.rate, dtb, vregion, d->stream.fill, "the region",
+                            "a lower rate or a taller region_height", err);
+    if (rc)
+        return rc;
     dem_particles p;
     dem_world_get_particles(c->w, &p);
     double bed = p.n ? dem_world_bed_height(c->w, 0.0, 0.0, R, c->dmax) : 0.0;
@@ -53,27 +46,12 @@ static int stream_run(pack_deposit_ctx *c, core_error *err)
                                               : bed + vs / (0.55 * M_PI * R * R) + c->dmax;
     pack_rain rain;
     memset(&rain, 0, sizeof rain);
-    rain.region.region = DEM_REGION_CYLINDER;
-    rain.region.radius = R;
-    rain.region.lo[2] = z0;
-    rain.region.hi[2] = z0 + d->stream.region_height;
-    rain.region.seed = o->seed;
+    pack_deposit_cylinder(c, R, z0, z0 + d->stream.region_height, &rain.region);
     rain.rate = d->stream.rate;
     rain.interval = dtb;
     rain.velocity = d->stream.velocity;
     rain.sub = 1;
-    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
-    if (!f)
-        return err->code;
-    int rc = CORE_OK;
-    if (f->phase == 0) { /* 0 raining, 1 settling */
-        rc = pack_deposit_rain(c, &rain, err);
-        f->phase = 1;
-    }
-    if (!rc)
-        rc = pack_deposit_settle(c, err);
-    pack_frame_done(o->cursor, f);
-    return rc;
+    return pack_deposit_rain_settle(c, &rain, -1.0, err);
 }
 
 const pack_deposit_method pack_deposit_stream = {

@@ -19,11 +19,8 @@ static int tube_run(pack_deposit_ctx *c, core_error *err)
     const pack_pour_options *o = c->o;
     const pack_deposition *d = c->d;
     const double R = 0.5 * o->container_diameter, Rt = d->tube.radius;
-    double vs = 0.0, rmax = 0.0;
-    for (size_t i = 0; i < c->n; i++) {
-        vs += 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
-        rmax = fmax(rmax, c->r[i]);
-    }
+    double rmax;
+    const double vs = pack_deposit_volume(c, &rmax);
     if (!(Rt > rmax) || !(Rt < R))
         return core_error_set(err, CORE_EINVAL,
                               "deposition.tube.radius (%g mm) must lie between the largest grain's "
@@ -65,13 +62,7 @@ static int tube_run(pack_deposit_ctx *c, core_error *err)
         if ((rc = dem_world_add_wall(c->w, &tube, &tid, err)))
             goto out;
         dem_insert_spec ins;
-        memset(&ins, 0, sizeof ins);
-        ins.region = DEM_REGION_CYLINDER;
-        ins.radius = Rt;
-        ins.lo[2] = zb;
-        ins.hi[2] = zb + h;
-        ins.seed = o->seed;
-        ins.stream = c->stream;
+        pack_deposit_cylinder(c, Rt, zb, zb + h, &ins);
         double mass = 0.0;
         if ((rc = pack_deposit_batch(c, &ins, NULL, c->n, 0.0, NULL, &mass, err))) {
             if (rc == CORE_EFAIL)

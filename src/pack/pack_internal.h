@@ -199,6 +199,24 @@ typedef struct pack_rain {
     uint64_t sub;            /* sub-stream of the grain order */
 } pack_rain;
 int pack_deposit_rain(pack_deposit_ctx *c, const pack_rain *rain, core_error *err);
+/* A method's frame for a rain: phase 0 the rain; 1, with fall >= 0 only,
+ * fall s more (in blocks of 20 steps) for the last grains to land; then the
+ * bed settles (pack_deposit_settle). */
+int pack_deposit_rain_settle(pack_deposit_ctx *c, const pack_rain *rain, double fall,
+                             core_error *err);
+/* A rain's batches must fit its region: rate kg/s every dtb s into volume
+ * m^3 at the grains' density must stay within the solid fraction fill, else
+ * CORE_EINVAL: "deposition.<method>: ... into <into> ...: <helps> helps". */
+int pack_rain_fits(const pack_deposit_ctx *c, const char *method, double rate, double dtb,
+                   double volume, double fill, const char *into, const char *helps,
+                   core_error *err);
+/* The total volume (m^3) of the context's grains and, in *rmax, the largest
+ * radius among them. */
+double pack_deposit_volume(const pack_deposit_ctx *c, double *rmax);
+/* An insertion region for the context's grains: the coaxial cylinder of
+ * radius R from z = lo to hi, the job's seed and c's stream. */
+void pack_deposit_cylinder(const pack_deposit_ctx *c, double R, double lo, double hi,
+                           dem_insert_spec *ins);
 /* The surface of the bed: mean over D_max cells inside the container of the
  * highest z + r among grains slower than v_rest m/s (0 without any, or
  * unless R, cell > 0), so that grains still falling do not count: the
