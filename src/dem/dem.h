@@ -340,6 +340,11 @@ double dem_world_solid_volume(const dem_world *w);
 double dem_world_overlap_max(const dem_world *w);
 void dem_world_reset_overlap_max(dem_world *w);
 
+/* The level of a multilevel grid for a size ratio (>= 1 to the level-0
+ * size, < 1 counts as 1): floor(log2(ratio)), at most nlevels - 1.  The
+ * engine's contact grid and pack's overlap search sort spheres with it. */
+int dem_grid_level(double ratio, int nlevels);
+
 /* ---- verification suite ------------------------------------------------- */
 
 typedef struct dem_verify_result {

@@ -283,6 +283,16 @@ static void skins_assign(dem_world *w)
     }
 }
 
+int dem_grid_level(double ratio, int nlevels)
+{
+    int l = (int)floor(log2(ratio));
+    if (l < 0)
+        l = 0;
+    if (l >= nlevels)
+        l = nlevels - 1;
+    return l;
+}
+
 static void levels_assign(dem_world *w)
 {
     dem_grid *g = &w->grid;
@@ -296,11 +306,7 @@ static void levels_assign(dem_world *w)
         g->rmax[l] = 0.0;
     for (size_t i = 0; i < n; i++) {
         double re = w->r[i] + 0.5 * w->sk[i];
-        int l = (int)floor(log2(re / remin));
-        if (l < 0)
-            l = 0;
-        if (l >= DEM_MAX_LEVELS)
-            l = DEM_MAX_LEVELS - 1;
+        int l = dem_grid_level(re / remin, DEM_MAX_LEVELS);
         g->level[i] = l;
         if (l + 1 > g->nlevels)
             g->nlevels = l + 1;

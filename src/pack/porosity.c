@@ -100,11 +100,7 @@ static int grid_build(grid *g, const pack_spheres *s, double gap)
     if (!g->lev_of)
         return CORE_ENOMEM;
     for (size_t i = 0; i < s->n; i++) {
-        int l = (int)floor(log2(rmax / s->r[i]));
-        if (l < 0)
-            l = 0;
-        if (l >= MAX_LEVELS)
-            l = MAX_LEVELS - 1;
+        int l = dem_grid_level(rmax / s->r[i], MAX_LEVELS);
         g->lev_of[i] = l;
         if (l + 1 > g->nlev)
             g->nlev = l + 1;
