@@ -251,41 +251,86 @@ out:
     return rc;
 }
 
+int pack_deposit_rain_settle(pack_deposit_ctx *c, const pack_rain *rain, double fall,
+                             core_error *err)
+{
+    const pack_pour_options *o = c->o;
+    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_METHOD, err);
+    if (!f)
+        return err->code;
+    int rc = CORE_OK;
+    if (f->phase == 0) {
+        rc = pack_deposit_rain(c, rain, err);
+        f->phase = 1;
+    }
+    /* the last grains land before the settling check starts */
+    if (!rc && f->phase == 1 && fall >= 0.0) {
+        rc = pack_deposit_step(c, pack_steps_for(c->w, fall), 20, err);
+        f->phase = 2;
+    }
+    if (!rc)
+        rc = pack_deposit_settle(c, err);
+    pack_frame_done(o->cursor, f);
+    return rc;
+}
+
+int pack_rain_fits(const pack_deposit_ctx *c, const char *method, double rate, double dtb,
+                   double volume, double fill, const char *into, const char *helps, core_error *err)
+{
+    const double batch_fraction = rate * dtb / c->density / volume;
+    if (batch_fraction > fill)
+        return core_error_set(err, CORE_EINVAL,
+                              "deposition.%s: %g kg/s puts %.3g kg (solid fraction %.3g) into %s "
+                              "every %.3g s, more than its fill %g: %s helps",
+                              method, rate, rate * dtb, batch_fraction, into, dtb, fill, helps);
+    return CORE_OK;
+}
+
+double pack_deposit_volume(const pack_deposit_ctx *c, double *rmax)
+{
+    double vs = 0.0;
+    *rmax = 0.0;
+    for (size_t i = 0; i < c->n; i++) {
+        vs += 4.0 / 3.0 * M_PI * c->r[i] * c->r[i] * c->r[i];
+        *rmax = fmax(*rmax, c->r[i]);
+    }
+    return vs;
+}
+
+void pack_deposit_cylinder(const pack_deposit_ctx *c, double R, double lo, double hi,
+                           dem_insert_spec *ins)
+{
+    memset(ins, 0, sizeof *ins);
+    ins->region = DEM_REGION_CYLINDER;
+    ins->radius = R;
+    ins->lo[2] = lo;
+    ins->hi[2] = hi;
+    ins->seed = c->o->seed;
+    ins->stream = c->stream;
+}
+
+/* The grains slower than v_rest, for dem_bed_height_of. */
+typedef struct resting_grains {
+    dem_particles p;
+    double v2; /* v_rest^2 */
+} resting_grains;
+
+static int resting_sphere_top(const void *ctx, size_t i, double *x, double *y, double *top)
+{
+    const resting_grains *g = ctx;
+    const dem_particles *p = &g->p;
+    *x = p->x[i][0];
+    *y = p->x[i][1];
+    *top = p->x[i][2] + p->radius[i];
+    return !(p->v[i][0] * p->v[i][0] + p->v[i][1] * p->v[i][1] + p->v[i][2] * p->v[i][2] >= g->v2);
+}
+
 double pack_bed_surface(const dem_world *w, double R, double cell, double v_rest)
 {
-    dem_particles p;
-    dem_world_get_particles(w, &p);
-    int nc = (int)ceil(2.0 * R / cell);
-    if (nc < 1)
-        nc = 1;
-    double *top = core_malloc((size_t)nc * (size_t)nc * sizeof *top);
-    if (!top)
-        return 0.0;
-    for (int k = 0; k < nc * nc; k++)
-        top[k] = -INFINITY;
-    const double x0 = -0.5 * nc * cell, v2 = v_rest * v_rest;
-    for (size_t i = 0; i < p.n; i++) {
-        if (p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1] + p.v[i][2] * p.v[i][2] >= v2)
-            continue;
-        int a = (int)floor((p.x[i][0] - x0) / cell), b = (int)floor((p.x[i][1] - x0) / cell);
-        if (a < 0 || b < 0 || a >= nc || b >= nc)
-            continue;
-        double z = p.x[i][2] + p.radius[i];
-        if (z > top[a * nc + b])
-            top[a * nc + b] = z;
-    }
-    double sum = 0.0;
-    size_t cnt = 0;
-    for (int a = 0; a < nc; a++)
-        for (int b = 0; b < nc; b++) {
-            double xc = x0 + (a + 0.5) * cell, yc = x0 + (b + 0.5) * cell;
-            if (xc * xc + yc * yc > R * R || !isfinite(top[a * nc + b]))
-                continue;
-            sum += top[a * nc + b];
-            cnt++;
-        }
-    core_free(top);
-    return cnt ? sum / (double)cnt : 0.0;
+    resting_grains g;
+    dem_world_get_particles(w, &g.p);
+    g.v2 = v_rest * v_rest;
+    return dem_bed_height_of(g.p.n, resting_sphere_top, &g, 0.0, 0.0, R, cell);
 }
 
 double pack_speed_max(const dem_world *w)
@@ -367,39 +412,5 @@ int pack_hint(core_error *err, int rc, const char *fmt, ...)
 
 int pack_deposit_settle(pack_deposit_ctx *c, core_error *err)
 {
-    /* pack_settle, keeping the fastest grain at every check */
-    const pack_pour_options *o = c->o;
-    pack_frame local, *f = pack_frame_of(o->cursor, &local, PACK_FRAME_SETTLE, err);
-    if (!f)
-        return err->code;
-    if (f->phase == 0) {
-        f->t0 = dem_world_get_time(c->w);
-        f->phase = 1;
-        pack_note_settle(o->cursor, 1, 0.0, 0.0);
-    }
-    int rc;
-    for (;;) {
-        if ((rc = pack_step_block(c->w, o, c->steps, err)))
-            break;
-        double v = pack_speed_max(c->w);
-        if (v > c->stats->impact_speed_max)
-            c->stats->impact_speed_max = v;
-        double t = dem_world_get_time(c->w), ve = pack_veq(c->w, o->settle_exclude);
-        pack_note_settle(o->cursor, 0, ve, o->settle_speed);
-        if (o->monitor.series)
-            o->monitor.series(o->monitor.ctx, "v_eq", t, ve);
-        if (t - f->t0 >= o->settle_tmin && ve < o->settle_speed)
-            break;
-        if (t - f->t0 > o->max_time) {
-            char why[400];
-            rc = core_error_set(err, CORE_EFAIL,
-                                "the bed did not settle within %g s of simulated time (v_eq = "
-                                "%.3g m/s, threshold %.3g m/s): %s",
-                                o->max_time, ve, o->settle_speed,
-                                pack_unsettled_why(c->w, o->settle_speed, why, sizeof why));
-            break;
-        }
-    }
-    pack_frame_done(o->cursor, f);
-    return rc;
+    return pack_settle_tracking(c->w, c->o, c->steps, &c->stats->impact_speed_max, err);
 }
