@@ -69,26 +69,14 @@ static void json_divisions(io_json *j, const ch_args *a, const an_ch_result *res
     for (int k = 0; k < res->ndiv; k++) {
         const an_ch_division *d = &res->div[k];
         io_json_begin_object(j);
-        io_json_key(j, "j");
-        io_json_int(j, d->j);
-        io_json_key(j, "subimages");
-        io_json_int(j, (long long)d->j * d->j);
-        io_json_key(j, "side_px");
-        io_json_int(j, d->side_px);
-        io_json_key(j, "crop_px");
-        io_json_int(j, d->crop_px);
-        io_json_key(j, "defined");
-        io_json_bool(j, d->defined);
-        io_json_key(j, "ch_percent");
-        if (d->defined)
-            io_json_number(j, d->ch);
-        else
-            io_json_null(j);
-        io_json_key(j, "undefined_because");
-        if (d->defined)
-            io_json_null(j);
-        else
-            io_json_string(j, a->ch.params[d->undefined_param]);
+        cli_json_int(j, "j", d->j);
+        cli_json_int(j, "subimages", (long long)d->j * d->j);
+        cli_json_int(j, "side_px", d->side_px);
+        cli_json_int(j, "crop_px", d->crop_px);
+        cli_json_bool(j, "defined", d->defined);
+        cli_json_number_or_null(j, "ch_percent", d->defined, d->ch);
+        cli_json_string(j, "undefined_because",
+                        !d->defined ? a->ch.params[d->undefined_param] : NULL);
         io_json_end_object(j);
     }
     io_json_end_array(j);
@@ -98,36 +86,25 @@ static void json_divisions(io_json *j, const ch_args *a, const an_ch_result *res
  * binarisation. */
 static void json_head(io_json *j, const ch_args *a, const char *format, io_image_format fmt)
 {
-    io_json_key(j, "format");
-    io_json_string(j, format);
-    io_json_key(j, "suffsim_version");
-    io_json_string(j, SUFFSIM_VERSION);
-    io_json_key(j, "image");
-    io_json_string(j, a->file);
-    io_json_key(j, "image_format");
-    io_json_string(j, io_image_format_name(fmt));
+    cli_json_string(j, "format", format);
+    cli_json_string(j, "suffsim_version", SUFFSIM_VERSION);
+    cli_json_string(j, "image", a->file);
+    cli_json_string(j, "image_format", io_image_format_name(fmt));
 }
 
 static void json_binarize(io_json *j, const ch_args *a, double level)
 {
-    io_json_key(j, "particles");
-    io_json_string(j, a->bin.particles_dark ? "dark" : "bright");
-    io_json_key(j, "threshold");
-    io_json_number(j, level);
-    io_json_key(j, "threshold_method");
-    io_json_string(j, a->otsu ? "otsu" : "global");
-    io_json_key(j, "min_area_px");
-    io_json_int(j, a->bin.min_area);
-    io_json_key(j, "fill_holes");
-    io_json_bool(j, a->bin.fill_holes);
+    cli_json_string(j, "particles", a->bin.particles_dark ? "dark" : "bright");
+    cli_json_number(j, "threshold", level);
+    cli_json_string(j, "threshold_method", a->otsu ? "otsu" : "global");
+    cli_json_int(j, "min_area_px", a->bin.min_area);
+    cli_json_bool(j, "fill_holes", a->bin.fill_holes);
 }
 
 static void json_method(io_json *j, const ch_args *a, const an_ch_result *res)
 {
-    io_json_key(j, "mode");
-    io_json_string(j, an_ch_mode_name(res->mode));
-    io_json_key(j, "connectivity");
-    io_json_int(j, res->conn);
+    cli_json_string(j, "mode", an_ch_mode_name(res->mode));
+    cli_json_int(j, "connectivity", res->conn);
     io_json_key(j, "params");
     io_json_begin_array(j);
     for (int p = 0; p < a->ch.nparams; p++)
@@ -150,15 +127,11 @@ static void print_json(const ch_args *a, io_image_format fmt, const page_result 
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
     json_head(&j, a, "suffsim.ch/1", fmt);
-    io_json_key(&j, "width_px");
-    io_json_int(&j, r->w);
-    io_json_key(&j, "height_px");
-    io_json_int(&j, r->h);
-    io_json_key(&j, "bit_depth");
-    io_json_int(&j, r->maxval == 65535 ? 16 : 8);
+    cli_json_int(&j, "width_px", r->w);
+    cli_json_int(&j, "height_px", r->h);
+    cli_json_int(&j, "bit_depth", r->maxval == 65535 ? 16 : 8);
     json_binarize(&j, a, r->level);
-    io_json_key(&j, "solid_fraction");
-    io_json_number(&j, r->solid);
+    cli_json_number(&j, "solid_fraction", r->solid);
     json_method(&j, a, &r->res);
     json_divisions(&j, a, &r->res);
     io_json_end_object(&j);
@@ -255,34 +228,22 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
     json_head(&j, a, "suffsim.ch-stack/1", fmt);
-    io_json_key(&j, "pages");
-    io_json_int(&j, (long long)pg->n);
+    cli_json_int(&j, "pages", (long long)pg->n);
     json_binarize(&j, a, a->bin.level);
     json_method(&j, a, &p0->res);
     io_json_key(&j, "divisions");
     io_json_begin_array(&j);
     for (int k = 0; k < ndiv; k++) {
         io_json_begin_object(&j);
-        io_json_key(&j, "j");
-        io_json_int(&j, k + 1);
-        io_json_key(&j, "pages_defined");
-        io_json_int(&j, (long long)st[k].n);
-        io_json_key(&j, "pages_undefined");
-        io_json_int(&j, (long long)st[k].undefined);
+        cli_json_int(&j, "j", k + 1);
+        cli_json_int(&j, "pages_defined", (long long)st[k].n);
+        cli_json_int(&j, "pages_undefined", (long long)st[k].undefined);
         const char *keys[3] = {"mean_ch_percent", "sd_ch_percent", "cov_ch_percent"};
         double vals[3] = {st[k].mean, st[k].sd, st[k].cov};
         for (int q = 0; q < 3; q++) {
-            io_json_key(&j, keys[q]);
-            if (strc[k] == CORE_OK)
-                io_json_number(&j, vals[q]);
-            else
-                io_json_null(&j);
+            cli_json_number_or_null(&j, keys[q], strc[k] == CORE_OK, vals[q]);
         }
-        io_json_key(&j, "quality");
-        if (strc[k] == CORE_OK)
-            io_json_string(&j, an_quality_name(st[k].quality));
-        else
-            io_json_null(&j);
+        cli_json_string(&j, "quality", strc[k] == CORE_OK ? an_quality_name(st[k].quality) : NULL);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -291,18 +252,12 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
     for (size_t i = 0; i < pg->n; i++) {
         const page_result *r = &pg->p[i];
         io_json_begin_object(&j);
-        io_json_key(&j, "page");
-        io_json_int(&j, (long long)i + 1);
-        io_json_key(&j, "width_px");
-        io_json_int(&j, r->w);
-        io_json_key(&j, "height_px");
-        io_json_int(&j, r->h);
-        io_json_key(&j, "bit_depth");
-        io_json_int(&j, r->maxval == 65535 ? 16 : 8);
-        io_json_key(&j, "threshold");
-        io_json_number(&j, r->level);
-        io_json_key(&j, "solid_fraction");
-        io_json_number(&j, r->solid);
+        cli_json_int(&j, "page", (long long)i + 1);
+        cli_json_int(&j, "width_px", r->w);
+        cli_json_int(&j, "height_px", r->h);
+        cli_json_int(&j, "bit_depth", r->maxval == 65535 ? 16 : 8);
+        cli_json_number(&j, "threshold", r->level);
+        cli_json_number(&j, "solid_fraction", r->solid);
         json_divisions(&j, a, &r->res);
         io_json_end_object(&j);
     }

@@ -226,31 +226,13 @@ static int run_parameters(ch_args *a)
 static void json_stats(io_json *j, const an_sections *ss, int k)
 {
     const an_ch_stats *st = &ss->stats[k];
-    io_json_key(j, "sections_defined");
-    io_json_int(j, (long long)st->n);
-    io_json_key(j, "sections_undefined");
-    io_json_int(j, (long long)st->undefined);
+    cli_json_int(j, "sections_defined", (long long)st->n);
+    cli_json_int(j, "sections_undefined", (long long)st->undefined);
     int ok = ss->stats_rc[k] == CORE_OK;
-    io_json_key(j, "mean_ch_percent");
-    if (st->n > 0)
-        io_json_number(j, st->mean);
-    else
-        io_json_null(j);
-    io_json_key(j, "sd_ch_percent");
-    if (ok)
-        io_json_number(j, st->sd);
-    else
-        io_json_null(j);
-    io_json_key(j, "cov_ch_percent");
-    if (ok)
-        io_json_number(j, st->cov);
-    else
-        io_json_null(j);
-    io_json_key(j, "quality");
-    if (ok)
-        io_json_string(j, an_quality_name(st->quality));
-    else
-        io_json_null(j);
+    cli_json_number_or_null(j, "mean_ch_percent", st->n > 0, st->mean);
+    cli_json_number_or_null(j, "sd_ch_percent", ok, st->sd);
+    cli_json_number_or_null(j, "cov_ch_percent", ok, st->cov);
+    cli_json_string(j, "quality", ok ? an_quality_name(st->quality) : NULL);
 }
 
 static void print_packing(const ch_args *a, const an_packing *p, const an_sections *ss,
@@ -304,23 +286,13 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
-    io_json_key(&j, "format");
-    io_json_string(&j, "suffsim.ch-packing/1");
-    io_json_key(&j, "suffsim_version");
-    io_json_string(&j, SUFFSIM_VERSION);
-    io_json_key(&j, "packing");
-    io_json_string(&j, a->packing);
-    io_json_key(&j, "spheres");
-    io_json_int(&j, (long long)p->n);
-    io_json_key(&j, "d_max_mm");
-    io_json_number(&j, ss->dmax * mm);
-    io_json_key(&j, "d_max_source");
-    io_json_string(&j, a->run_params ? "run" : "packing");
-    io_json_key(&j, "run_parameters");
-    if (a->run_params)
-        io_json_string(&j, a->run_params_source);
-    else
-        io_json_null(&j);
+    cli_json_string(&j, "format", "suffsim.ch-packing/1");
+    cli_json_string(&j, "suffsim_version", SUFFSIM_VERSION);
+    cli_json_string(&j, "packing", a->packing);
+    cli_json_int(&j, "spheres", (long long)p->n);
+    cli_json_number(&j, "d_max_mm", ss->dmax * mm);
+    cli_json_string(&j, "d_max_source", a->run_params ? "run" : "packing");
+    cli_json_string(&j, "run_parameters", a->run_params ? a->run_params_source : NULL);
     io_json_key(&j, "box_mm");
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++) {
@@ -339,22 +311,14 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     io_json_string(&j, !a->cylinder ? "box"
                        : a->cube    ? "cube in cylinder"
                                     : "square prism in cylinder");
-    io_json_key(&j, "region_source");
-    io_json_string(&j, a->from_run ? "run" : a->cylinder ? "cylinder-mm" : "box");
+    cli_json_string(&j, "region_source", a->from_run ? "run" : a->cylinder ? "cylinder-mm" : "box");
     if (a->from_run) {
         io_json_key(&j, "container");
         io_json_begin_object(&j);
-        io_json_key(&j, "shape");
-        io_json_string(&j, "cylinder");
-        io_json_key(&j, "diameter_mm");
-        io_json_number(&j, a->container_d * mm);
-        io_json_key(&j, "bed_height_mm");
-        if (a->container_h > 0)
-            io_json_number(&j, a->container_h * mm);
-        else
-            io_json_null(&j);
-        io_json_key(&j, "file");
-        io_json_string(&j, a->region_source);
+        cli_json_string(&j, "shape", "cylinder");
+        cli_json_number(&j, "diameter_mm", a->container_d * mm);
+        cli_json_number_or_null(&j, "bed_height_mm", a->container_h > 0, a->container_h * mm);
+        cli_json_string(&j, "file", a->region_source);
         io_json_end_object(&j);
     }
     io_json_key(&j, "region_lo_mm");
@@ -365,10 +329,8 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     io_json_key(&j, "axis");
     char ax[2] = {(char)('x' + ss->axis), 0};
     io_json_string(&j, ax);
-    io_json_key(&j, "voxel_mm");
-    io_json_number(&j, ss->grid.h * mm);
-    io_json_key(&j, "px_per_dmax");
-    io_json_number(&j, ss->dmax / ss->grid.h);
+    cli_json_number(&j, "voxel_mm", ss->grid.h * mm);
+    cli_json_number(&j, "px_per_dmax", ss->dmax / ss->grid.h);
     io_json_key(&j, "grid");
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++)
@@ -384,28 +346,22 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
                 io_json_int(&j, f + 1);
         io_json_end_array(&j);
     }
-    io_json_key(&j, "mode");
-    io_json_string(&j, an_ch_mode_name(a->ch.mode));
-    io_json_key(&j, "connectivity");
-    io_json_int(&j, a->ch.conn);
+    cli_json_string(&j, "mode", an_ch_mode_name(a->ch.mode));
+    cli_json_int(&j, "connectivity", a->ch.conn);
     io_json_key(&j, "params");
     io_json_begin_array(&j);
     for (int k = 0; k < a->ch.nparams; k++)
         io_json_string(&j, a->ch.params[k]);
     io_json_end_array(&j);
-    io_json_key(&j, "mean_section_porosity");
-    io_json_number(&j, ss->mean_porosity);
+    cli_json_number(&j, "mean_section_porosity", ss->mean_porosity);
     io_json_key(&j, "divisions");
     io_json_begin_array(&j);
     for (int k = 0; k < ss->ndiv; k++) {
         int side = ss->s[0].ch.div[k].side_px;
         io_json_begin_object(&j);
-        io_json_key(&j, "j");
-        io_json_int(&j, k + 1);
-        io_json_key(&j, "side_px");
-        io_json_int(&j, side);
-        io_json_key(&j, "side_mm");
-        io_json_number(&j, side * ss->grid.h * mm);
+        cli_json_int(&j, "j", k + 1);
+        cli_json_int(&j, "side_px", side);
+        cli_json_number(&j, "side_mm", side * ss->grid.h * mm);
         json_stats(&j, ss, k);
         io_json_end_object(&j);
     }
@@ -415,12 +371,9 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     for (size_t i = 0; i < ss->n; i++) {
         const an_section *s = &ss->s[i];
         io_json_begin_object(&j);
-        io_json_key(&j, "layer");
-        io_json_int(&j, s->layer);
-        io_json_key(&j, "coord_mm");
-        io_json_number(&j, s->coord * mm);
-        io_json_key(&j, "porosity");
-        io_json_number(&j, 1 - s->solid_fraction);
+        cli_json_int(&j, "layer", s->layer);
+        cli_json_number(&j, "coord_mm", s->coord * mm);
+        cli_json_number(&j, "porosity", 1 - s->solid_fraction);
         io_json_key(&j, "ch_percent");
         io_json_begin_array(&j);
         for (int k = 0; k < s->ch.ndiv; k++)
@@ -435,12 +388,9 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     if (cells) {
         io_json_key(&j, "laguerre_cells");
         io_json_begin_object(&j);
-        io_json_key(&j, "mean_porosity");
-        io_json_number(&j, cells->mean_porosity);
-        io_json_key(&j, "cov_porosity_percent");
-        io_json_number(&j, cells->cov_porosity);
-        io_json_key(&j, "total_volume_mm3");
-        io_json_number(&j, cells->total_volume * 1e9);
+        cli_json_number(&j, "mean_porosity", cells->mean_porosity);
+        cli_json_number(&j, "cov_porosity_percent", cells->cov_porosity);
+        cli_json_number(&j, "total_volume_mm3", cells->total_volume * 1e9);
         io_json_end_object(&j);
     }
     io_json_end_object(&j);

@@ -215,8 +215,7 @@ static void json_names(io_json *j, const psd *p, const int *flags)
 
 static void json_verdict(io_json *j, psd_verdict v)
 {
-    io_json_key(j, "verdict");
-    io_json_string(j, psd_verdict_name(v));
+    cli_json_string(j, "verdict", psd_verdict_name(v));
 }
 
 static void print_json(FILE *out, const char *file, const assessment *a)
@@ -228,64 +227,40 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
-    io_json_key(&j, "format");
-    io_json_string(&j, "suffsim.criteria/1");
-    io_json_key(&j, "suffsim_version");
-    io_json_string(&j, SUFFSIM_VERSION);
-    io_json_key(&j, "file");
-    io_json_string(&j, file);
-    io_json_key(&j, "soil_file");
-    io_json_string(&j, a->extra.source_file[0] ? a->extra.source_file : file);
+    cli_json_string(&j, "format", "suffsim.criteria/1");
+    cli_json_string(&j, "suffsim_version", SUFFSIM_VERSION);
+    cli_json_string(&j, "file", file);
+    cli_json_string(&j, "soil_file", a->extra.source_file[0] ? a->extra.source_file : file);
 
     io_json_key(&j, "psd");
     io_json_begin_object(&j);
-    io_json_key(&j, "name");
-    io_json_string(&j, p->name);
-    io_json_key(&j, "density_kg_m3");
-    io_json_number(&j, p->density);
-    io_json_key(&j, "d_max_mm");
-    io_json_number(&j, psd_dmax(p));
-    io_json_key(&j, "d_min_mm");
-    io_json_number(&j, psd_dmin(p));
+    cli_json_string(&j, "name", p->name);
+    cli_json_number(&j, "density_kg_m3", p->density);
+    cli_json_number(&j, "d_max_mm", psd_dmax(p));
+    cli_json_number(&j, "d_min_mm", psd_dmin(p));
     io_json_key(&j, "truncation");
     if (p->cut_rule == PSD_CUT_NONE) {
         io_json_null(&j);
     } else {
         io_json_begin_object(&j);
-        io_json_key(&j, "below_mm");
-        io_json_number(&j, p->cut_mm);
-        io_json_key(&j, "rule");
-        io_json_string(&j, psd_cut_rule_name(p->cut_rule));
-        io_json_key(&j, "fractions_removed");
-        io_json_int(&j, (long long)p->cut_count);
-        io_json_key(&j, "mass_percent");
-        io_json_number(&j, p->cut_mass);
+        cli_json_number(&j, "below_mm", p->cut_mm);
+        cli_json_string(&j, "rule", psd_cut_rule_name(p->cut_rule));
+        cli_json_int(&j, "fractions_removed", (long long)p->cut_count);
+        cli_json_number(&j, "mass_percent", p->cut_mass);
         io_json_end_object(&j);
     }
-    io_json_key(&j, "total_mass_kg");
-    if (a->extra.total_mass_kg > 0)
-        io_json_number(&j, a->extra.total_mass_kg);
-    else
-        io_json_null(&j);
+    cli_json_number_or_null(&j, "total_mass_kg", a->extra.total_mass_kg > 0,
+                            a->extra.total_mass_kg);
     io_json_key(&j, "fractions");
     io_json_begin_array(&j);
     for (size_t i = 0; i < p->n; i++) {
         io_json_begin_object(&j);
-        io_json_key(&j, "name");
-        io_json_string(&j, p->f[i].name);
-        io_json_key(&j, "d_min_mm");
-        io_json_number(&j, p->f[i].d_min);
-        io_json_key(&j, "d_max_mm");
-        io_json_number(&j, p->f[i].d_max);
-        io_json_key(&j, "d_rep_mm");
-        io_json_number(&j, p->f[i].d_rep);
-        io_json_key(&j, "mass_percent");
-        io_json_number(&j, p->f[i].mass);
-        io_json_key(&j, "expected_count");
-        if (a->extra.total_mass_kg > 0)
-            io_json_number(&j, a->counts[i]);
-        else
-            io_json_null(&j);
+        cli_json_string(&j, "name", p->f[i].name);
+        cli_json_number(&j, "d_min_mm", p->f[i].d_min);
+        cli_json_number(&j, "d_max_mm", p->f[i].d_max);
+        cli_json_number(&j, "d_rep_mm", p->f[i].d_rep);
+        cli_json_number(&j, "mass_percent", p->f[i].mass);
+        cli_json_number_or_null(&j, "expected_count", a->extra.total_mass_kg > 0, a->counts[i]);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -294,48 +269,32 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     for (size_t i = 0; i < sizeof kPercents / sizeof *kPercents; i++) {
         char k[8];
         snprintf(k, sizeof k, "D%g", kPercents[i]);
-        io_json_key(&j, k);
-        io_json_number(&j, psd_dx(p, kPercents[i]));
+        cli_json_number(&j, k, psd_dx(p, kPercents[i]));
     }
     io_json_end_object(&j);
-    io_json_key(&j, "cu");
-    io_json_number(&j, psd_cu(p));
-    io_json_key(&j, "cc");
-    io_json_number(&j, psd_cc(p));
+    cli_json_number(&j, "cu", psd_cu(p));
+    cli_json_number(&j, "cc", psd_cc(p));
     io_json_end_object(&j);
 
     io_json_key(&j, "packing_model");
     io_json_begin_object(&j);
-    io_json_key(&j, "rev_width_mm");
-    io_json_number(&j, r->width);
-    io_json_key(&j, "rows");
-    io_json_number(&j, a->r.pm_opt.rows);
-    io_json_key(&j, "filter_ratio");
-    io_json_number(&j, r->filter_ratio);
-    io_json_key(&j, "sum_ra_mm2");
-    io_json_number(&j, r->sum_ra);
+    cli_json_number(&j, "rev_width_mm", r->width);
+    cli_json_number(&j, "rows", a->r.pm_opt.rows);
+    cli_json_number(&j, "filter_ratio", r->filter_ratio);
+    cli_json_number(&j, "sum_ra_mm2", r->sum_ra);
     io_json_key(&j, "fractions");
     io_json_begin_array(&j);
     for (size_t i = 0; i < p->n; i++) {
         io_json_begin_object(&j);
-        io_json_key(&j, "name");
-        io_json_string(&j, p->f[i].name);
-        io_json_key(&j, "d_rep_mm");
-        io_json_number(&j, p->f[i].d_rep);
-        io_json_key(&j, "three_d_mm");
-        io_json_number(&j, r->three_d[i]);
-        io_json_key(&j, "ra_mm2");
-        io_json_number(&j, r->ra[i]);
-        io_json_key(&j, "f_ra_percent");
-        io_json_number(&j, r->f_ra[i]);
-        io_json_key(&j, "pdf_percent");
-        io_json_number(&j, r->pdf[i]);
-        io_json_key(&j, "delta_ra_percent");
-        io_json_number(&j, r->dra[i]);
-        io_json_key(&j, "suffusive");
-        io_json_bool(&j, r->suffusive[i]);
-        io_json_key(&j, "mobile");
-        io_json_bool(&j, r->mobile[i]);
+        cli_json_string(&j, "name", p->f[i].name);
+        cli_json_number(&j, "d_rep_mm", p->f[i].d_rep);
+        cli_json_number(&j, "three_d_mm", r->three_d[i]);
+        cli_json_number(&j, "ra_mm2", r->ra[i]);
+        cli_json_number(&j, "f_ra_percent", r->f_ra[i]);
+        cli_json_number(&j, "pdf_percent", r->pdf[i]);
+        cli_json_number(&j, "delta_ra_percent", r->dra[i]);
+        cli_json_bool(&j, "suffusive", r->suffusive[i]);
+        cli_json_bool(&j, "mobile", r->mobile[i]);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -343,10 +302,8 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_begin_array(&j);
     for (size_t k = 0; k < r->nareas; k++) {
         io_json_begin_object(&j);
-        io_json_key(&j, "first");
-        io_json_string(&j, p->f[r->area_first[k]].name);
-        io_json_key(&j, "last");
-        io_json_string(&j, p->f[r->area_last[k]].name);
+        cli_json_string(&j, "first", p->f[r->area_first[k]].name);
+        cli_json_string(&j, "last", p->f[r->area_last[k]].name);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -354,31 +311,21 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_begin_array(&j);
     for (size_t k = 0; k + 1 < r->nareas; k++) {
         io_json_begin_object(&j);
-        io_json_key(&j, "coarse");
-        io_json_string(&j, p->f[r->area_last[r->filter_area[k]]].name);
-        io_json_key(&j, "fine");
-        io_json_string(&j, p->f[r->area_first[k + 1]].name);
-        io_json_key(&j, "ratio");
-        io_json_number(&j, r->ratio[k]);
-        io_json_key(&j, "filter_stable");
-        io_json_bool(&j, r->ratio_ok[k]);
+        cli_json_string(&j, "coarse", p->f[r->area_last[r->filter_area[k]]].name);
+        cli_json_string(&j, "fine", p->f[r->area_first[k + 1]].name);
+        cli_json_number(&j, "ratio", r->ratio[k]);
+        cli_json_bool(&j, "filter_stable", r->ratio_ok[k]);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
     json_verdict(&j, r->verdict);
     io_json_key(&j, "suffusive");
     json_names(&j, p, r->suffusive);
-    io_json_key(&j, "suffusive_mass_percent");
-    io_json_number(&j, r->suffusive_mass);
-    io_json_key(&j, "washout_limit_percent");
-    io_json_number(&j, r->washout_limit);
+    cli_json_number(&j, "suffusive_mass_percent", r->suffusive_mass);
+    cli_json_number(&j, "washout_limit_percent", r->washout_limit);
     io_json_key(&j, "mobile");
     json_names(&j, p, r->mobile);
-    io_json_key(&j, "separation_mm");
-    if (r->separation_mm > 0)
-        io_json_number(&j, r->separation_mm);
-    else
-        io_json_null(&j);
+    cli_json_number_or_null(&j, "separation_mm", r->separation_mm > 0, r->separation_mm);
     io_json_end_object(&j);
 
     io_json_key(&j, "criteria");
@@ -386,79 +333,55 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_key(&j, "kenney_lau");
     io_json_begin_object(&j);
     json_verdict(&j, a->r.kl.verdict);
-    io_json_key(&j, "min_h_over_f");
-    io_json_number(&j, a->r.kl.min_hf);
-    io_json_key(&j, "at_passing_percent");
-    io_json_number(&j, a->r.kl.at_f);
-    io_json_key(&j, "at_d_mm");
-    io_json_number(&j, a->r.kl.at_d);
-    io_json_key(&j, "f_max_percent");
-    io_json_number(&j, a->r.kl.f_max);
+    cli_json_number(&j, "min_h_over_f", a->r.kl.min_hf);
+    cli_json_number(&j, "at_passing_percent", a->r.kl.at_f);
+    cli_json_number(&j, "at_d_mm", a->r.kl.at_d);
+    cli_json_number(&j, "f_max_percent", a->r.kl.f_max);
     io_json_end_object(&j);
     io_json_key(&j, "kezdi");
     io_json_begin_object(&j);
     json_verdict(&j, a->r.kz.verdict);
-    io_json_key(&j, "max_d15c_over_d85f");
-    io_json_number(&j, a->r.kz.max_ratio);
-    io_json_key(&j, "at_d_mm");
-    io_json_number(&j, a->r.kz.at_d);
-    io_json_key(&j, "at_passing_percent");
-    io_json_number(&j, a->r.kz.at_p);
+    cli_json_number(&j, "max_d15c_over_d85f", a->r.kz.max_ratio);
+    cli_json_number(&j, "at_d_mm", a->r.kz.at_d);
+    cli_json_number(&j, "at_passing_percent", a->r.kz.at_p);
     io_json_end_object(&j);
     io_json_key(&j, "sherard");
     io_json_begin_object(&j);
     json_verdict(&j, a->r.sh.verdict);
-    io_json_key(&j, "split_mm");
-    io_json_number(&j, a->r.sh.split_mm);
-    io_json_key(&j, "passing_percent");
-    io_json_number(&j, a->r.sh.passing);
-    io_json_key(&j, "d15c_over_d85f");
-    io_json_number(&j, a->r.sh.ratio);
+    cli_json_number(&j, "split_mm", a->r.sh.split_mm);
+    cli_json_number(&j, "passing_percent", a->r.sh.passing);
+    cli_json_number(&j, "d15c_over_d85f", a->r.sh.ratio);
     io_json_end_object(&j);
     io_json_key(&j, "burenkova");
     io_json_begin_object(&j);
     json_verdict(&j, a->r.bu.verdict);
-    io_json_key(&j, "d90_over_d60");
-    io_json_number(&j, a->r.bu.h1);
-    io_json_key(&j, "d90_over_d15");
-    io_json_number(&j, a->r.bu.h2);
-    io_json_key(&j, "lower");
-    io_json_number(&j, a->r.bu.lower);
-    io_json_key(&j, "upper");
-    io_json_number(&j, a->r.bu.upper);
+    cli_json_number(&j, "d90_over_d60", a->r.bu.h1);
+    cli_json_number(&j, "d90_over_d15", a->r.bu.h2);
+    cli_json_number(&j, "lower", a->r.bu.lower);
+    cli_json_number(&j, "upper", a->r.bu.upper);
     io_json_end_object(&j);
     io_json_key(&j, "wan_fell");
     io_json_begin_object(&j);
     json_verdict(&j, a->r.wf.verdict);
-    io_json_key(&j, "probability");
-    io_json_number(&j, a->r.wf.probability);
-    io_json_key(&j, "z");
-    io_json_number(&j, a->r.wf.z);
+    cli_json_number(&j, "probability", a->r.wf.probability);
+    cli_json_number(&j, "z", a->r.wf.z);
     io_json_end_object(&j);
     io_json_key(&j, "istomina");
     io_json_begin_object(&j);
     json_verdict(&j, a->r.is.verdict);
-    io_json_key(&j, "cu");
-    io_json_number(&j, a->r.is.cu);
+    cli_json_number(&j, "cu", a->r.is.cu);
     io_json_end_object(&j);
     io_json_end_object(&j);
 
     io_json_key(&j, "table_1_1");
     io_json_begin_object(&j);
-    io_json_key(&j, "sherard");
-    io_json_string(&j, psd_verdict_letter(a->r.sh.verdict));
-    io_json_key(&j, "kenney_lau");
-    io_json_string(&j, psd_verdict_letter(a->r.kl.verdict));
-    io_json_key(&j, "kezdi");
-    io_json_string(&j, psd_verdict_letter(a->r.kz.verdict));
-    io_json_key(&j, "burenkova");
-    io_json_string(&j, psd_verdict_letter(a->r.bu.verdict));
-    io_json_key(&j, "wan_fell");
-    io_json_string(&j, psd_verdict_letter(a->r.wf.verdict));
-    io_json_key(&j, "istomina");
-    io_json_string(&j, psd_verdict_letter(a->r.is.verdict));
-    io_json_key(&j, "packing_model");
-    io_json_string(&j, psd_verdict_letter(r->verdict));
+    cli_json_string(&j, "sherard", psd_verdict_letter(a->r.sh.verdict));
+    cli_json_string(&j, "kenney_lau", psd_verdict_letter(a->r.kl.verdict));
+    cli_json_string(&j, "kezdi", psd_verdict_letter(a->r.kz.verdict));
+    cli_json_string(&j, "burenkova", psd_verdict_letter(a->r.bu.verdict));
+    cli_json_string(&j, "wan_fell", psd_verdict_letter(a->r.wf.verdict));
+    cli_json_string(&j, "istomina", psd_verdict_letter(a->r.is.verdict));
+    cli_json_string(&j, "packing_model", psd_verdict_letter(r->verdict));
     io_json_end_object(&j);
 
     io_json_key(&j, "experimental_homogeneity");
@@ -466,19 +389,11 @@ static void print_json(FILE *out, const char *file, const assessment *a)
         io_json_null(&j);
     } else {
         io_json_begin_object(&j);
-        io_json_key(&j, "h_max_asl");
-        io_json_number(&j, a->r.h_max_asl);
-        io_json_key(&j, "h_max_srt");
-        io_json_number(&j, a->r.h_max_srt);
-        io_json_key(&j, "h_field");
-        io_json_number(&j, a->r.h_field);
-        io_json_key(&j, "ch_exp_percent");
-        if (a->r.ch_rc)
-            io_json_null(&j);
-        else
-            io_json_number(&j, 100.0 * a->r.ch_exp);
-        io_json_key(&j, "undefined_reason");
-        io_json_string(&j, a->r.ch_rc ? a->r.ch_msg : NULL);
+        cli_json_number(&j, "h_max_asl", a->r.h_max_asl);
+        cli_json_number(&j, "h_max_srt", a->r.h_max_srt);
+        cli_json_number(&j, "h_field", a->r.h_field);
+        cli_json_number_or_null(&j, "ch_exp_percent", !a->r.ch_rc, 100.0 * a->r.ch_exp);
+        cli_json_string(&j, "undefined_reason", a->r.ch_rc ? a->r.ch_msg : NULL);
         io_json_end_object(&j);
     }
     io_json_end_object(&j);

@@ -232,24 +232,18 @@ static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int jso
         io_json j;
         io_json_init(&j, &b, 0);
         io_json_begin_object(&j);
-        io_json_key(&j, "study");
-        io_json_string(&j, sched_plan_study(plan));
-        io_json_key(&j, "backend");
-        io_json_string(&j, "slurm");
+        cli_json_string(&j, "study", sched_plan_study(plan));
+        cli_json_string(&j, "backend", "slurm");
         const char *keys[7] = {"runs",      "done",  "skipped",  "active",
                                "submitted", "stale", "collected"};
         size_t vals[7] = {sum.total,     sum.done,  sum.skipped, sum.active,
                           sum.submitted, sum.stale, c->merged};
         for (int k = 0; k < 7; k++) {
-            io_json_key(&j, keys[k]);
-            io_json_int(&j, (long long)vals[k]);
+            cli_json_int(&j, keys[k], (long long)vals[k]);
         }
-        io_json_key(&j, "array_id");
-        io_json_string(&j, sum.array_id);
-        io_json_key(&j, "collect_id");
-        io_json_string(&j, sum.collect_id);
-        io_json_key(&j, "dir");
-        io_json_string(&j, sum.dir);
+        cli_json_string(&j, "array_id", sum.array_id);
+        cli_json_string(&j, "collect_id", sum.collect_id);
+        cli_json_string(&j, "dir", sum.dir);
         io_json_end_object(&j);
         printf("%s\n", b.data ? b.data : "{}");
         core_buf_free(&b);

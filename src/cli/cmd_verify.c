@@ -50,22 +50,14 @@ static int sink(void *ctx, const dem_verify_result *r)
     }
     io_json *j = o->j;
     io_json_begin_object(j);
-    io_json_key(j, "name");
-    io_json_string(j, r->name);
-    io_json_key(j, "quantity");
-    io_json_string(j, r->quantity);
-    io_json_key(j, "measured");
-    io_json_number(j, r->measured);
-    io_json_key(j, "theory");
-    io_json_number(j, r->theory);
-    io_json_key(j, "rel_err");
-    io_json_number(j, r->rel_err);
-    io_json_key(j, "tolerance");
-    io_json_number(j, r->tolerance);
-    io_json_key(j, "pass");
-    io_json_bool(j, r->pass);
-    io_json_key(j, "note");
-    io_json_string(j, r->note);
+    cli_json_string(j, "name", r->name);
+    cli_json_string(j, "quantity", r->quantity);
+    cli_json_number(j, "measured", r->measured);
+    cli_json_number(j, "theory", r->theory);
+    cli_json_number(j, "rel_err", r->rel_err);
+    cli_json_number(j, "tolerance", r->tolerance);
+    cli_json_bool(j, "pass", r->pass);
+    cli_json_string(j, "note", r->note);
     io_json_end_object(j);
     return 0;
 }
@@ -107,12 +99,9 @@ static int run(int argc, char **argv)
     if (json) {
         io_json_init(&j, &b, 1);
         io_json_begin_object(&j);
-        io_json_key(&j, "format");
-        io_json_string(&j, "suffsim.verify/1");
-        io_json_key(&j, "suffsim_version");
-        io_json_string(&j, SUFFSIM_VERSION);
-        io_json_key(&j, "full");
-        io_json_bool(&j, full);
+        cli_json_string(&j, "format", "suffsim.verify/1");
+        cli_json_string(&j, "suffsim_version", SUFFSIM_VERSION);
+        cli_json_bool(&j, "full", full);
         io_json_key(&j, "results");
         io_json_begin_array(&j);
     }
@@ -127,12 +116,9 @@ static int run(int argc, char **argv)
     }
     if (json) {
         io_json_end_array(&j);
-        io_json_key(&j, "failed");
-        io_json_int(&j, failed_total);
-        io_json_key(&j, "error");
-        io_json_string(&j, rc ? err.msg : NULL);
-        io_json_key(&j, "wall_seconds");
-        io_json_number(&j, core_time_wall() - t0);
+        cli_json_int(&j, "failed", failed_total);
+        cli_json_string(&j, "error", rc ? err.msg : NULL);
+        cli_json_number(&j, "wall_seconds", core_time_wall() - t0);
         io_json_end_object(&j);
         core_buf_puts(&b, "\n");
         fputs(b.data, stdout);
