@@ -218,6 +218,26 @@ static void json_verdict(io_json *j, psd_verdict v)
     cli_json_string(j, "verdict", psd_verdict_name(v));
 }
 
+/* One criterion of the "criteria" object: "name": {"verdict": ..., then its
+ * numbers in order}. */
+typedef struct json_num {
+    const char *key;
+    double v;
+} json_num;
+
+static void json_criterion(io_json *j, const char *name, psd_verdict v, const json_num *nums,
+                           size_t n)
+{
+    io_json_key(j, name);
+    io_json_begin_object(j);
+    json_verdict(j, v);
+    for (size_t i = 0; i < n; i++)
+        cli_json_number(j, nums[i].key, nums[i].v);
+    io_json_end_object(j);
+}
+#define JSON_CRITERION(j, name, v, nums)                                                           \
+    json_criterion(j, name, v, nums, sizeof(nums) / sizeof *(nums))
+
 static void print_json(FILE *out, const char *file, const assessment *a)
 {
     core_buf b;
@@ -330,58 +350,40 @@ static void print_json(FILE *out, const char *file, const assessment *a)
 
     io_json_key(&j, "criteria");
     io_json_begin_object(&j);
-    io_json_key(&j, "kenney_lau");
-    io_json_begin_object(&j);
-    json_verdict(&j, a->r.kl.verdict);
-    cli_json_number(&j, "min_h_over_f", a->r.kl.min_hf);
-    cli_json_number(&j, "at_passing_percent", a->r.kl.at_f);
-    cli_json_number(&j, "at_d_mm", a->r.kl.at_d);
-    cli_json_number(&j, "f_max_percent", a->r.kl.f_max);
-    io_json_end_object(&j);
-    io_json_key(&j, "kezdi");
-    io_json_begin_object(&j);
-    json_verdict(&j, a->r.kz.verdict);
-    cli_json_number(&j, "max_d15c_over_d85f", a->r.kz.max_ratio);
-    cli_json_number(&j, "at_d_mm", a->r.kz.at_d);
-    cli_json_number(&j, "at_passing_percent", a->r.kz.at_p);
-    io_json_end_object(&j);
-    io_json_key(&j, "sherard");
-    io_json_begin_object(&j);
-    json_verdict(&j, a->r.sh.verdict);
-    cli_json_number(&j, "split_mm", a->r.sh.split_mm);
-    cli_json_number(&j, "passing_percent", a->r.sh.passing);
-    cli_json_number(&j, "d15c_over_d85f", a->r.sh.ratio);
-    io_json_end_object(&j);
-    io_json_key(&j, "burenkova");
-    io_json_begin_object(&j);
-    json_verdict(&j, a->r.bu.verdict);
-    cli_json_number(&j, "d90_over_d60", a->r.bu.h1);
-    cli_json_number(&j, "d90_over_d15", a->r.bu.h2);
-    cli_json_number(&j, "lower", a->r.bu.lower);
-    cli_json_number(&j, "upper", a->r.bu.upper);
-    io_json_end_object(&j);
-    io_json_key(&j, "wan_fell");
-    io_json_begin_object(&j);
-    json_verdict(&j, a->r.wf.verdict);
-    cli_json_number(&j, "probability", a->r.wf.probability);
-    cli_json_number(&j, "z", a->r.wf.z);
-    io_json_end_object(&j);
-    io_json_key(&j, "istomina");
-    io_json_begin_object(&j);
-    json_verdict(&j, a->r.is.verdict);
-    cli_json_number(&j, "cu", a->r.is.cu);
-    io_json_end_object(&j);
+    const json_num kl[] = {{"min_h_over_f", a->r.kl.min_hf},
+                           {"at_passing_percent", a->r.kl.at_f},
+                           {"at_d_mm", a->r.kl.at_d},
+                           {"f_max_percent", a->r.kl.f_max}};
+    JSON_CRITERION(&j, "kenney_lau", a->r.kl.verdict, kl);
+    const json_num kz[] = {{"max_d15c_over_d85f", a->r.kz.max_ratio},
+                           {"at_d_mm", a->r.kz.at_d},
+                           {"at_passing_percent", a->r.kz.at_p}};
+    JSON_CRITERION(&j, "kezdi", a->r.kz.verdict, kz);
+    const json_num sh[] = {{"split_mm", a->r.sh.split_mm},
+                           {"passing_percent", a->r.sh.passing},
+                           {"d15c_over_d85f", a->r.sh.ratio}};
+    JSON_CRITERION(&j, "sherard", a->r.sh.verdict, sh);
+    const json_num bu[] = {{"d90_over_d60", a->r.bu.h1},
+                           {"d90_over_d15", a->r.bu.h2},
+                           {"lower", a->r.bu.lower},
+                           {"upper", a->r.bu.upper}};
+    JSON_CRITERION(&j, "burenkova", a->r.bu.verdict, bu);
+    const json_num wf[] = {{"probability", a->r.wf.probability}, {"z", a->r.wf.z}};
+    JSON_CRITERION(&j, "wan_fell", a->r.wf.verdict, wf);
+    const json_num is[] = {{"cu", a->r.is.cu}};
+    JSON_CRITERION(&j, "istomina", a->r.is.verdict, is);
     io_json_end_object(&j);
 
+    /* Table 1.1's letters, in its column order */
     io_json_key(&j, "table_1_1");
     io_json_begin_object(&j);
-    cli_json_string(&j, "sherard", psd_verdict_letter(a->r.sh.verdict));
-    cli_json_string(&j, "kenney_lau", psd_verdict_letter(a->r.kl.verdict));
-    cli_json_string(&j, "kezdi", psd_verdict_letter(a->r.kz.verdict));
-    cli_json_string(&j, "burenkova", psd_verdict_letter(a->r.bu.verdict));
-    cli_json_string(&j, "wan_fell", psd_verdict_letter(a->r.wf.verdict));
-    cli_json_string(&j, "istomina", psd_verdict_letter(a->r.is.verdict));
-    cli_json_string(&j, "packing_model", psd_verdict_letter(r->verdict));
+    const char *columns[7] = {"sherard",  "kenney_lau", "kezdi",        "burenkova",
+                              "wan_fell", "istomina",   "packing_model"};
+    const psd_verdict letters[7] = {a->r.sh.verdict, a->r.kl.verdict, a->r.kz.verdict,
+                                    a->r.bu.verdict, a->r.wf.verdict, a->r.is.verdict,
+                                    r->verdict};
+    for (int k = 0; k < 7; k++)
+        cli_json_string(&j, columns[k], psd_verdict_letter(letters[k]));
     io_json_end_object(&j);
 
     io_json_key(&j, "experimental_homogeneity");
