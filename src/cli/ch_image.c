@@ -82,10 +82,27 @@ static void json_divisions(io_json *j, const ch_args *a, const an_ch_result *res
     io_json_end_array(j);
 }
 
-/* The keys every image object starts with: format, version, input,
- * binarisation. */
-static void json_head(io_json *j, const ch_args *a, const char *format, io_image_format fmt)
+/* Bit depth of a page as the image stored it. */
+static int bit_depth(const page_result *r)
 {
+    return r->maxval == 65535 ? 16 : 8;
+}
+
+static void json_size(io_json *j, const page_result *r)
+{
+    cli_json_int(j, "width_px", r->w);
+    cli_json_int(j, "height_px", r->h);
+    cli_json_int(j, "bit_depth", bit_depth(r));
+}
+
+/* Starts the one object the command prints, in b, with the keys every image
+ * object starts with: format, version, input.  json_close prints it. */
+static void json_open(core_buf *b, io_json *j, const ch_args *a, const char *format,
+                      io_image_format fmt)
+{
+    core_buf_init(b);
+    io_json_init(j, b, 1);
+    io_json_begin_object(j);
     cli_json_string(j, "format", format);
     cli_json_string(j, "suffsim_version", SUFFSIM_VERSION);
     cli_json_string(j, "image", a->file);
@@ -112,8 +129,9 @@ static void json_method(io_json *j, const ch_args *a, const an_ch_result *res)
     io_json_end_array(j);
 }
 
-static void json_flush(core_buf *b)
+static void json_close(core_buf *b, io_json *j)
 {
+    io_json_end_object(j);
     fputs(b->data ? b->data : "{}", stdout);
     fputc('\n', stdout);
     core_buf_free(b);
@@ -123,25 +141,19 @@ static void print_json(const ch_args *a, io_image_format fmt, const page_result 
 {
     core_buf b;
     io_json j;
-    core_buf_init(&b);
-    io_json_init(&j, &b, 1);
-    io_json_begin_object(&j);
-    json_head(&j, a, "suffsim.ch/1", fmt);
-    cli_json_int(&j, "width_px", r->w);
-    cli_json_int(&j, "height_px", r->h);
-    cli_json_int(&j, "bit_depth", r->maxval == 65535 ? 16 : 8);
+    json_open(&b, &j, a, "suffsim.ch/1", fmt);
+    json_size(&j, r);
     json_binarize(&j, a, r->level);
     cli_json_number(&j, "solid_fraction", r->solid);
     json_method(&j, a, &r->res);
     json_divisions(&j, a, &r->res);
-    io_json_end_object(&j);
-    json_flush(&b);
+    json_close(&b, &j);
 }
 
 static void print_text(const ch_args *a, io_image_format fmt, const page_result *r)
 {
     printf("image: %s (%s), %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
-           a->file, io_image_format_name(fmt), r->w, r->h, r->maxval == 65535 ? 16 : 8,
+           a->file, io_image_format_name(fmt), r->w, r->h, bit_depth(r),
            a->bin.particles_dark ? "dark" : "bright", r->level, a->otsu ? "otsu" : "global",
            r->solid);
     const an_ch_result *res = &r->res;
@@ -193,9 +205,8 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
     if (!a->json) {
         printf("image: %s (%s stack of %zu pages), %d x %d px, %d-bit; particles %s, threshold "
                "%s\n",
-               a->file, io_image_format_name(fmt), pg->n, p0->w, p0->h,
-               p0->maxval == 65535 ? 16 : 8, a->bin.particles_dark ? "dark" : "bright",
-               a->otsu ? "otsu per page" : "global");
+               a->file, io_image_format_name(fmt), pg->n, p0->w, p0->h, bit_depth(p0),
+               a->bin.particles_dark ? "dark" : "bright", a->otsu ? "otsu per page" : "global");
         printf("C_H per page (%s mode, %d-connectivity):\n  %5s %8s", an_ch_mode_name(p0->res.mode),
                p0->res.conn, "page", "solid");
         for (int k = 0; k < ndiv; k++)
@@ -224,10 +235,7 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
     }
     core_buf b;
     io_json j;
-    core_buf_init(&b);
-    io_json_init(&j, &b, 1);
-    io_json_begin_object(&j);
-    json_head(&j, a, "suffsim.ch-stack/1", fmt);
+    json_open(&b, &j, a, "suffsim.ch-stack/1", fmt);
     cli_json_int(&j, "pages", (long long)pg->n);
     json_binarize(&j, a, a->bin.level);
     json_method(&j, a, &p0->res);
@@ -253,17 +261,14 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
         const page_result *r = &pg->p[i];
         io_json_begin_object(&j);
         cli_json_int(&j, "page", (long long)i + 1);
-        cli_json_int(&j, "width_px", r->w);
-        cli_json_int(&j, "height_px", r->h);
-        cli_json_int(&j, "bit_depth", r->maxval == 65535 ? 16 : 8);
+        json_size(&j, r);
         cli_json_number(&j, "threshold", r->level);
         cli_json_number(&j, "solid_fraction", r->solid);
         json_divisions(&j, a, &r->res);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
-    io_json_end_object(&j);
-    json_flush(&b);
+    json_close(&b, &j);
     return CORE_OK;
 }
 
