@@ -47,4 +47,9 @@ void cli_json_bool(struct io_json *j, const char *key, int v);
 /* v where defined, null where not (a NULL string writes null likewise). */
 void cli_json_number_or_null(struct io_json *j, const char *key, int defined, double v);
 
+/* The results database db opened read-only, or NULL when it cannot be (the
+ * error printed to stderr; the command then exits CLI_EXIT_USAGE). */
+struct io_store;
+struct io_store *cli_store_open_ro(const char *db);
+
 #endif

@@ -139,18 +139,15 @@ static int run(int argc, char **argv)
     }
     if (!sql)
         return cli_usage_error("query", "no SQL given");
-    io_store *st = NULL;
+    io_store *st = cli_store_open_ro(db);
+    if (!st)
+        return CLI_EXIT_USAGE;
     core_error err;
     core_error_clear(&err);
-    int rc = io_store_open(db, 1, &st, &err);
-    if (rc) {
-        cli_print_error(&err);
-        return CLI_EXIT_USAGE;
-    }
     core_buf_init(&q.out);
     if (q.fmt == FMT_JSON)
         core_buf_puts(&q.out, "[");
-    rc = io_store_query(st, sql, 0, NULL, on_row, &q, &err);
+    int rc = io_store_query(st, sql, 0, NULL, on_row, &q, &err);
     io_store_close(st);
     if (rc) {
         core_buf_free(&q.out);

@@ -308,20 +308,17 @@ static int run(int argc, char **argv)
         else
             study = argv[i];
     }
-    io_store *st = NULL;
+    io_store *st = cli_store_open_ro(db);
+    if (!st)
+        return CLI_EXIT_USAGE;
     core_error err;
     core_error_clear(&err);
-    int rc = io_store_open(db, 1, &st, &err);
-    if (rc) {
-        cli_print_error(&err);
-        return CLI_EXIT_USAGE;
-    }
     sctx c = {NULL, 0, 0};
     const char *p1[1] = {study};
-    rc = study ? io_store_query(st, "SELECT name FROM studies WHERE name = ?1", 1, p1, on_study, &c,
-                                &err)
-               : io_store_query(st, "SELECT name FROM studies ORDER BY name", 0, NULL, on_study, &c,
-                                &err);
+    int rc = study ? io_store_query(st, "SELECT name FROM studies WHERE name = ?1", 1, p1, on_study,
+                                    &c, &err)
+                   : io_store_query(st, "SELECT name FROM studies ORDER BY name", 0, NULL, on_study,
+                                    &c, &err);
     if (!rc && study && c.n == 0)
         rc = core_error_set(&err, CORE_EINVAL, "no study '%s' in %s", study, db);
     char lim[32];

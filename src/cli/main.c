@@ -102,6 +102,18 @@ void cli_json_number_or_null(io_json *j, const char *key, int defined, double v)
         io_json_null(j);
 }
 
+io_store *cli_store_open_ro(const char *db)
+{
+    io_store *st = NULL;
+    core_error err;
+    core_error_clear(&err);
+    if (io_store_open(db, 1, &st, &err)) {
+        cli_print_error(&err);
+        return NULL;
+    }
+    return st;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
