@@ -240,14 +240,6 @@ struct jd_series {
     int failed;
 };
 
-jd_series *jd_series_create(sched_sink *sink)
-{
-    jd_series *s = core_calloc(1, sizeof *s);
-    if (s)
-        s->sink = sink;
-    return s;
-}
-
 static int mon_stop(void *ctx)
 {
     jd_series *s = ctx;
@@ -381,8 +373,14 @@ static int mon_checkpoint(void *ctx, const void *state, size_t len, const char *
     return rc;
 }
 
-void jd_series_monitor(jd_series *s, pack_monitor *m)
+int jd_series_open(const sched_run_ctx *ctx, sched_sink *sink, pack_monitor *m, int resume,
+                   jd_series **out, core_error *err)
 {
+    *out = NULL;
+    jd_series *s = core_calloc(1, sizeof *s);
+    if (!s)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    s->sink = sink;
     m->ctx = s;
     m->should_stop = mon_stop;
     m->progress = mon_progress;
@@ -391,17 +389,16 @@ void jd_series_monitor(jd_series *s, pack_monitor *m)
     m->frame = mon_frame; /* used when m->frame_every > 0 */
     m->checkpoint_due = mon_checkpoint_due;
     m->checkpoint = mon_checkpoint;
-}
-
-int jd_resume(const sched_run_ctx *ctx, jd_series *s, pack_monitor *m, core_error *err)
-{
-    if (!ctx->resume_pack)
-        return CORE_OK;
-    int rc = jd_series_restore(s, ctx->resume_job, ctx->resume_job_len, err);
-    if (rc)
-        return rc;
-    m->resume_from = ctx->resume_pack;
-    m->resume_len = ctx->resume_pack_len;
+    if (resume && ctx->resume_pack) {
+        int rc = jd_series_restore(s, ctx->resume_job, ctx->resume_job_len, err);
+        if (rc) {
+            jd_series_destroy(s);
+            return rc;
+        }
+        m->resume_from = ctx->resume_pack;
+        m->resume_len = ctx->resume_pack_len;
+    }
+    *out = s;
     return CORE_OK;
 }
 

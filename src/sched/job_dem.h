@@ -42,15 +42,15 @@ int jd_read_sample(const sched_run_ctx *ctx, const char *what, psd *p, double *m
 /* Pour options from material, dem, container, compaction and measure. */
 int jd_pour_options(const sched_run_ctx *ctx, const psd *p, pack_pour_options *o, sched_sink *sink,
                     core_error *err);
-/* The monitor: stop requests and progress go to the sink; series samples
- * are collected and written as /series/<name> (n x 2: t, value) by
- * jd_series_flush. */
+/* The monitor m of a run: stop requests and progress go to the sink; series
+ * samples are collected in *out and written as /series/<name> (n x 2: t,
+ * value) by jd_series_flush.  With resume, a run going on from its
+ * checkpoint gets its series as they were and the protocol's state for the
+ * monitor (nothing without a checkpoint).  On failure *out is NULL and
+ * there is nothing to destroy. */
 typedef struct jd_series jd_series;
-jd_series *jd_series_create(sched_sink *sink);
-void jd_series_monitor(jd_series *s, pack_monitor *m);
-/* A run going on from its checkpoint: its series as they were, and the
- * protocol's state for the monitor (nothing without a checkpoint). */
-int jd_resume(const sched_run_ctx *ctx, jd_series *s, pack_monitor *m, core_error *err);
+int jd_series_open(const sched_run_ctx *ctx, sched_sink *sink, pack_monitor *m, int resume,
+                   jd_series **out, core_error *err);
 int jd_series_restore(jd_series *s, const void *buf, size_t len, core_error *err);
 int jd_series_flush(jd_series *s, const char *prefix);
 void jd_series_destroy(jd_series *s);

@@ -52,10 +52,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     sched_sink_metric(sink, "mfba.pressure_target", o.target_pressure, "Pa");
     sched_sink_metric(sink, "mfba.box_side", box, "m");
     sched_sink_metric(sink, "material.youngs_modulus", o.material.youngs, "Pa");
-    jd_series *ser = jd_series_create(sink);
-    if (!ser)
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
-    jd_series_monitor(ser, &o.monitor);
+    jd_series *ser;
+    if ((rc = jd_series_open(ctx, sink, &o.monitor, 0, &ser, err)))
+        return rc;
     pack_mfba_result r;
     if ((rc = pack_mfba(&p, &o, &r, err)))
         goto out;

@@ -15,14 +15,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     int rc = jd_read_sample(ctx, "a pour", &p, &mass, &o, sink, err);
     if (rc)
         return rc;
-    jd_series *ser = jd_series_create(sink);
-    if (!ser)
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
-    jd_series_monitor(ser, &o.monitor);
-    if ((rc = jd_resume(ctx, ser, &o.monitor, err))) {
-        jd_series_destroy(ser);
+    jd_series *ser;
+    if ((rc = jd_series_open(ctx, sink, &o.monitor, 1, &ser, err)))
         return rc;
-    }
     pack_pour_result r;
     if ((rc = pack_pour(&p, mass, &o, &r, err))) {
         jx_unstable_hint(&o, rc, err);

@@ -75,14 +75,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         return rc;
     size_t steps = sp.steps > 0 ? (size_t)sp.steps : p.n;
     double tol = sp.plateau_tolerance;
-    jd_series *ser = jd_series_create(sink);
-    if (!ser)
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
-    jd_series_monitor(ser, &o.monitor);
-    if ((rc = jd_resume(ctx, ser, &o.monitor, err))) {
-        jd_series_destroy(ser);
+    jd_series *ser;
+    if ((rc = jd_series_open(ctx, sink, &o.monitor, 1, &ser, err)))
         return rc;
-    }
     sft_ctx x = {ctx, sink, &p, ser, 0.5 * o.container_diameter, steps, 0, err};
     pack_sft_result r;
     rc = jx_unstable_hint(&o, pack_sft(&p, mass, steps, &o, tol, on_step, &x, &r, err), err);

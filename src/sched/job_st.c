@@ -110,10 +110,9 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     o.layers = sp.layers;
     o.sublayers = sp.sublayers;
     o.descending_whole = strcmp(sp.descending, "whole_sample") == 0;
-    jd_series *ser = jd_series_create(sink);
-    if (!ser)
-        return core_error_set(err, CORE_ENOMEM, "out of memory");
-    jd_series_monitor(ser, &o.pour.monitor);
+    jd_series *ser;
+    if ((rc = jd_series_open(ctx, sink, &o.pour.monitor, 0, &ser, err)))
+        return rc;
     pack_layered_result r;
     rc = jx_unstable_hint(&o.pour, pack_layered(&p, mass, &o, &r, err), err);
     if (!rc)
