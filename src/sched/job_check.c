@@ -8,7 +8,6 @@
 #include "job_extra.h"
 
 #include <stdio.h>
-#include <string.h>
 
 static void push(core_errlist *errs, const io_doc *doc, const io_node *at, const char *path,
                  const char *fmt, ...) __attribute__((format(printf, 5, 6)));
@@ -47,11 +46,8 @@ int jx_check_poured(const sched_run_ctx *ctx, const char *what, psd *p, core_err
         return CORE_EINVAL;
     /* the options the run binds before its first step */
     sched_result res;
-    sched_result_init(&res);
     sched_sink sink;
-    memset(&sink, 0, sizeof sink);
-    sink.result = &res;
-    sink.progress_fd = -1;
+    sched_sink_init(&sink, &res);
     pack_pour_options o;
     core_error e;
     core_error_clear(&e);

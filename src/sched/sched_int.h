@@ -153,6 +153,10 @@ struct sched_sink {
     int resumed;           /* the run went on from a checkpoint */
 };
 
+/* An empty sink collecting into r (initialised here): no files, no progress
+ * messages (progress_fd -1), no stop flag, no checkpoints. */
+void sched_sink_init(sched_sink *s, sched_result *r);
+
 /* Is a checkpoint due (ckpt_every elapsed)? */
 int sched_sink_checkpoint_due(const sched_sink *s);
 /* Write the run's checkpoint: the sink's records and snapshots, the job

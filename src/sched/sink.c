@@ -11,6 +11,14 @@
 #include <string.h>
 #include <unistd.h>
 
+void sched_sink_init(sched_sink *s, sched_result *r)
+{
+    sched_result_init(r);
+    memset(s, 0, sizeof *s);
+    s->result = r;
+    s->progress_fd = -1;
+}
+
 int sched_sink_metric(sched_sink *s, const char *name, double value, const char *unit)
 {
     return sched_sink_metric_tol(s, name, value, unit, 0.0);

@@ -38,10 +38,8 @@ int sched_run_one(const sched_plan *plan, size_t i, const char *results_dir, cor
         return rc;
 
     sched_result r;
-    sched_result_init(&r);
     sched_sink sink;
-    memset(&sink, 0, sizeof sink);
-    sink.result = &r;
+    sched_sink_init(&sink, &r);
     sink.h5_path = h5;
     /* output.dump: liggghts (the only format) also writes the frames as a
      * LIGGGHTS-style text dump <id>.dump */
