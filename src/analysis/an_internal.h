@@ -45,4 +45,9 @@ void an_labeller_free(an_labeller *lb);
 int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn, an_labeller *lb,
                     an_regions *out, core_error *err);
 
+/* C_H (eq. 5.5) of one division from its parameters' values over nsub
+ * sub-images or sub-volumes, vals[p * nsub + i] (normalised in place): the
+ * one implementation behind the 2D (ch.c) and 3D (ch3d.c) statistics. */
+void an_ch_from_values(double *vals, int np, int nsub, an_ch_division *d);
+
 #endif

@@ -27,6 +27,63 @@ const char *an_ch_mode_name(an_ch_mode mode)
     return mode == AN_CH_MATLAB ? "matlab" : "corrected";
 }
 
+/* Eq. 5.5 on the values of np parameters over nsub sub-images (or
+ * sub-volumes, ch3d.c): vals[p * nsub + i], normalised here in place by each
+ * parameter's maximum.  A zero maximum makes d undefined; d->defined == 0 on
+ * entry is kept (a parameter was undefined in a sub-image). */
+void an_ch_from_values(double *vals, int np, int nsub, an_ch_division *d)
+{
+    /* Normalise each vector by its maximum. */
+    for (int p = 0; p < np && d->defined; p++) {
+        double *v = vals + (size_t)p * (size_t)nsub, mx = v[0];
+        for (int i = 1; i < nsub; i++)
+            if (v[i] > mx)
+                mx = v[i];
+        if (mx == 0.0) {
+            d->defined = 0;
+            d->undefined_param = p;
+            break;
+        }
+        for (int i = 0; i < nsub; i++)
+            v[i] /= mx;
+    }
+    if (!d->defined)
+        return;
+    double sum = 0.0;
+    if (nsub == 1) {
+        /* MATLAB's cov of a 1 x P row vector is the variance of its P
+         * entries (N - 1 = P - 1); each entry is x / x = 1, so it is 0. */
+        if (np > 1) {
+            double mean = 0.0;
+            for (int p = 0; p < np; p++)
+                mean += vals[p];
+            mean /= np;
+            for (int p = 0; p < np; p++)
+                sum += (vals[p] - mean) * (vals[p] - mean);
+            sum = fabs(sum / (np - 1));
+        }
+    } else {
+        double mean[AN_CH_MAX_PARAMS];
+        for (int p = 0; p < np; p++) {
+            const double *v = vals + (size_t)p * (size_t)nsub;
+            double m = 0.0;
+            for (int i = 0; i < nsub; i++)
+                m += v[i];
+            mean[p] = m / nsub;
+        }
+        for (int p = 0; p < np; p++)
+            for (int q = 0; q < np; q++) {
+                const double *a = vals + (size_t)p * (size_t)nsub,
+                             *b = vals + (size_t)q * (size_t)nsub;
+                double c = 0.0;
+                for (int i = 0; i < nsub; i++)
+                    c += (a[i] - mean[p]) * (b[i] - mean[q]);
+                sum += fabs(c / (nsub - 1));
+            }
+    }
+    d->ch = (1.0 - sum) * 100.0;
+}
+
 static int ch_division(const an_image *img, const an_runs *runs, const an_ch_options *opt,
                        const an_ch_param *const *par, int j, int n, int crop_w, int crop_h,
                        an_labeller *lb, an_regions *regs, double *vals, an_ch_division *d,
@@ -69,55 +126,7 @@ static int ch_division(const an_image *img, const an_runs *runs, const an_ch_opt
                 vals[(size_t)p * (size_t)nsub + (size_t)(bi * j + bj)] = v;
             }
         }
-    /* Normalise each vector by its maximum. */
-    for (int p = 0; p < np && d->defined; p++) {
-        double *v = vals + (size_t)p * (size_t)nsub, mx = v[0];
-        for (int i = 1; i < nsub; i++)
-            if (v[i] > mx)
-                mx = v[i];
-        if (mx == 0.0) {
-            d->defined = 0;
-            d->undefined_param = p;
-            break;
-        }
-        for (int i = 0; i < nsub; i++)
-            v[i] /= mx;
-    }
-    if (!d->defined)
-        return CORE_OK;
-    double sum = 0.0;
-    if (nsub == 1) {
-        /* MATLAB's cov of a 1 x P row vector is the variance of its P
-         * entries (N - 1 = P - 1); each entry is x / x = 1, so it is 0. */
-        if (np > 1) {
-            double mean = 0.0;
-            for (int p = 0; p < np; p++)
-                mean += vals[p];
-            mean /= np;
-            for (int p = 0; p < np; p++)
-                sum += (vals[p] - mean) * (vals[p] - mean);
-            sum = fabs(sum / (np - 1));
-        }
-    } else {
-        double mean[AN_CH_MAX_PARAMS];
-        for (int p = 0; p < np; p++) {
-            const double *v = vals + (size_t)p * (size_t)nsub;
-            double m = 0.0;
-            for (int i = 0; i < nsub; i++)
-                m += v[i];
-            mean[p] = m / nsub;
-        }
-        for (int p = 0; p < np; p++)
-            for (int q = 0; q < np; q++) {
-                const double *a = vals + (size_t)p * (size_t)nsub,
-                             *b = vals + (size_t)q * (size_t)nsub;
-                double c = 0.0;
-                for (int i = 0; i < nsub; i++)
-                    c += (a[i] - mean[p]) * (b[i] - mean[q]);
-                sum += fabs(c / (nsub - 1));
-            }
-    }
-    d->ch = (1.0 - sum) * 100.0;
+    an_ch_from_values(vals, np, nsub, d);
     return CORE_OK;
 }
 
