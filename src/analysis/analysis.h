@@ -373,6 +373,64 @@ int an_sections_ch(const an_packing *p, const double *lo, const double *hi,
                    const an_section_options *opt, an_sections *out, core_error *err);
 void an_sections_free(an_sections *s);
 
+/* ---- 3D C_H of a voxel volume (issue 17, item 1; thesis section 7.2) ------- */
+
+/* A binary voxel volume: nx * ny * nz bytes, voxel (x, y, z) at
+ * x + nx (y + ny z), nonzero = solid.  A stack of section images, z the
+ * page: page z, row y, column x. */
+typedef struct an_volume {
+    int nx, ny, nz;
+    uint8_t *vx;
+} an_volume;
+
+int an_volume_create(an_volume *v, int nx, int ny, int nz, core_error *err);
+void an_volume_destroy(an_volume *v);
+double an_volume_solid_fraction(const an_volume *v);
+
+/* Label the solid voxels with 6- or 26-connectivity (conn = 6 or 26):
+ * labels receives nx ny nz labels, 0 for pores, 1..*n for components in
+ * raster order (x fastest) of their first voxel. */
+int an_label3d(const an_volume *v, int conn, int32_t *labels, size_t *n, core_error *err);
+
+/* The voxel volume of a packing: every z layer of the slicer s (axis z, no
+ * supersampling) rendered as an_slicer_render does, into v (created with
+ * the slicer's size and an_slicer_count layers).  labels (may be NULL; nx ny
+ * nz entries) receives per solid voxel 1 + the index of the sphere image it
+ * lies in (the first listed where spheres overlap; a periodic sphere's
+ * images are distinct particles, as a scan of the box would see them),
+ * below 1 + an_slicer_images(s). */
+int an_slicer_voxelize(an_slicer *s, an_volume *v, int32_t *labels, core_error *err);
+size_t an_slicer_images(const an_slicer *s);
+
+typedef struct an_ch3d_options {
+    int max_div; /* u: j x j x j sub-volumes, j = 1..u */
+    int conn;    /* 26 or 6: labelling of an unlabelled volume */
+    int nparams;
+    const char *params[3]; /* a subset of number, porosity, diameter */
+} an_ch3d_options;
+#define AN_CH3D_OPTIONS_INIT                                                                       \
+    {                                                                                              \
+        5, 26, 3,                                                                                  \
+        {                                                                                          \
+            "number", "porosity", "diameter"                                                       \
+        }                                                                                          \
+    }
+
+/* 3D C_H (docs/analysis.md, "3D C_H"): for j = 1..u the cube of side
+ * n - n mod j at voxel (0, 0, 0) (n = min(nx, ny, nz)) divided into j^3
+ * sub-volumes; per sub-volume the number of particles whose centroid (of
+ * their voxels in the whole volume) lies in it, its porosity (pore voxels /
+ * side^3) and the mean volume-equivalent diameter (6 V / pi)^(1/3) of those
+ * particles (0 without one); then eq. 5.5 as in 2D (an_ch_compute).
+ * labels: per voxel 0 or the particle 1..nlabels (an_slicer_voxelize), or
+ * NULL: labelled here with opt->conn.  res->div[j-1].side_px is the
+ * sub-volume side in voxels, crop_px the cube's; res->conn the labelling's
+ * connectivity (0 when labels were given); res->mode AN_CH_CORRECTED.
+ * *nparticles (may be NULL): the particles with at least one voxel. */
+int an_ch3d_compute(const an_volume *v, const int32_t *labels, size_t nlabels,
+                    const an_ch3d_options *opt, an_ch_result *res, size_t *nparticles,
+                    core_error *err);
+
 /* ---- Laguerre (radical) cells ----------------------------------------------- */
 
 typedef struct an_cells {

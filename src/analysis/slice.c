@@ -185,11 +185,12 @@ void an_slicer_size(const an_slicer *s, int *w, int *h)
  * W x H buffer whose pixel (i, j) has its centre at (u0 + (i + 0.5) hs,
  * v0 + (j + 0.5) hs). */
 static void fill_disks(const an_slicer *s, const int32_t *ids, size_t n, int all, double c,
-                       uint8_t *buf, int W, int H, double hs)
+                       uint8_t *buf, int32_t *lab, int W, int H, double hs)
 {
     const double u0 = s->g.lo[s->au], v0 = s->g.lo[s->av];
     for (size_t t = 0; t < n; t++) {
-        const an_inst *in = &s->inst[all ? t : (size_t)ids[t]];
+        const size_t id = all ? t : (size_t)ids[t];
+        const an_inst *in = &s->inst[id];
         double da = c - in->a, rc2 = in->r * in->r - da * da;
         if (rc2 < 0)
             continue;
@@ -211,8 +212,13 @@ static void fill_disks(const an_slicer *s, const int32_t *ids, size_t n, int all
                 i0 = 0;
             if (i1 > W - 1)
                 i1 = W - 1;
-            if (i1 >= i0)
-                memset(buf + (size_t)j * (size_t)W + (size_t)i0, 1, (size_t)i1 - (size_t)i0 + 1);
+            if (i1 < i0)
+                continue;
+            memset(buf + (size_t)j * (size_t)W + (size_t)i0, 1, (size_t)i1 - (size_t)i0 + 1);
+            /* labels: the sphere image listed first keeps a shared pixel */
+            for (int i = i0; lab && i <= i1; i++)
+                if (!lab[(size_t)j * (size_t)W + (size_t)i])
+                    lab[(size_t)j * (size_t)W + (size_t)i] = (int32_t)id + 1;
         }
     }
 }
@@ -231,7 +237,7 @@ static int render(an_slicer *s, const int32_t *ids, size_t n, int all, double c,
     if (ss == 1) {
         uint8_t *out = cov ? cov : img->px;
         memset(out, 0, (size_t)s->w * (size_t)s->h);
-        fill_disks(s, ids, n, all, c, out, s->w, s->h, s->g.h);
+        fill_disks(s, ids, n, all, c, out, NULL, s->w, s->h, s->g.h);
         if (cov)
             for (size_t i = 0; i < (size_t)s->w * (size_t)s->h; i++)
                 cov[i] = cov[i] ? 255 : 0;
@@ -239,7 +245,7 @@ static int render(an_slicer *s, const int32_t *ids, size_t n, int all, double c,
     }
     const int W = s->w * ss, H = s->h * ss, half = (ss * ss + 1) / 2;
     memset(s->fine, 0, (size_t)W * (size_t)H);
-    fill_disks(s, ids, n, all, c, s->fine, W, H, s->g.h / ss);
+    fill_disks(s, ids, n, all, c, s->fine, NULL, W, H, s->g.h / ss);
     for (int j = 0; j < s->h; j++)
         for (int i = 0; i < s->w; i++) {
             int cnt = 0;
@@ -295,4 +301,36 @@ int an_slicer_layers(const an_slicer *s, double spacing, int *k, int cap, int *c
     }
     *count = n;
     return n <= cap ? CORE_OK : CORE_ERANGE;
+}
+
+size_t an_slicer_images(const an_slicer *s)
+{
+    return s->ninst;
+}
+
+int an_slicer_voxelize(an_slicer *s, an_volume *v, int32_t *labels, core_error *err)
+{
+    if (s->ax != 2 || s->opt.supersample != 1)
+        return core_error_set(err, CORE_EINVAL,
+                              "a voxel volume is rendered from sections perpendicular to z "
+                              "without supersampling");
+    if (v->nx != s->w || v->ny != s->h || v->nz != s->nk)
+        return core_error_set(err, CORE_EINVAL,
+                              "the voxel volume must be %d x %d x %d, not %d x "
+                              "%d x %d",
+                              s->w, s->h, s->nk, v->nx, v->ny, v->nz);
+    if (s->ninst >= INT32_MAX)
+        return core_error_set(err, CORE_ERANGE, "too many sphere images (%zu) to label", s->ninst);
+    const size_t layer = (size_t)s->w * (size_t)s->h;
+    for (int k = 0; k < s->nk; k++) {
+        uint8_t *out = v->vx + (size_t)k * layer;
+        int32_t *lab = labels ? labels + (size_t)k * layer : NULL;
+        double c = s->g.lo[2] + (k + 0.5) * s->g.h;
+        memset(out, 0, layer);
+        if (lab)
+            memset(lab, 0, layer * sizeof *lab);
+        fill_disks(s, s->list + s->start[k], (size_t)(s->start[k + 1] - s->start[k]), 0, c, out,
+                   lab, s->w, s->h, s->g.h);
+    }
+    return CORE_OK;
 }

@@ -4,6 +4,7 @@ suffsim_add_test_file(test_analysis_png test_analysis_png.c LIBS suffsim_analysi
 suffsim_add_test_file(test_analysis_formats test_analysis_formats.c LIBS suffsim_analysis suffsim_io suffsim_core TIMEOUT 120)
 suffsim_add_test_file(test_analysis_sections test_analysis_sections.c LIBS suffsim_analysis suffsim_core TIMEOUT 120)
 suffsim_add_test_file(test_analysis_cells test_analysis_cells.c LIBS suffsim_analysis suffsim_core TIMEOUT 120)
+suffsim_add_test_file(test_analysis_ch3d test_analysis_ch3d.c LIBS suffsim_analysis suffsim_core TIMEOUT 120)
 
 # The analysis benchmark (bench/analysis): built with the tests; its --smoke
 # run is a ctest case labelled bench-smoke (a code-path check, not a timing).
