@@ -365,6 +365,51 @@ int io_tiff_read_pages(const char *path, io_page_fn fn, void *ctx, int *npages, 
     return rc;
 }
 
+int io_tiff_write_pages(const char *path, int w, int h, int npages, const uint8_t *px,
+                        core_error *err)
+{
+    if (w < 1 || h < 1 || npages < 1 || npages > IO_TIFF_MAX_PAGES ||
+        (uint64_t)w * (uint64_t)h > IO_PNG_MAX_PIXELS)
+        return core_error_set(err, CORE_EINVAL, "%s: cannot write %d pages of %d x %d pixels", path,
+                              npages, w, h);
+    tiff_msg m = {""};
+    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
+    if (!opts)
+        return core_error_set(err, CORE_ENOMEM, "no memory for libtiff");
+    TIFFOpenOptionsSetErrorHandlerExtR(opts, tiff_on_error, &m);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts, tiff_on_warning, NULL);
+    /* "w8" would be BigTIFF; a stack over 4 GiB is refused by libtiff */
+    TIFF *tif = TIFFOpenExt(path, "w", opts);
+    TIFFOpenOptionsFree(opts);
+    if (!tif)
+        return core_error_set(err, CORE_EIO, "cannot write %s: %s", path,
+                              m.msg[0] ? m.msg : strerror(errno));
+    int rc = CORE_OK;
+    const size_t page = (size_t)w * (size_t)h;
+    for (int k = 0; k < npages && !rc; k++) {
+        TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, (uint32_t)w);
+        TIFFSetField(tif, TIFFTAG_IMAGELENGTH, (uint32_t)h);
+        TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, 8);
+        TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, 1);
+        TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+        TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+        TIFFSetField(tif, TIFFTAG_COMPRESSION, COMPRESSION_NONE);
+        TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, (uint32_t)h);
+        TIFFSetField(tif, TIFFTAG_SUBFILETYPE, FILETYPE_PAGE);
+        TIFFSetField(tif, TIFFTAG_PAGENUMBER, (uint16_t)(k < 65535 ? k : 65535),
+                     (uint16_t)(npages < 65535 ? npages : 65535));
+        /* libtiff takes a non-const buffer but does not write to it
+         * without compression */
+        if (TIFFWriteEncodedStrip(tif, 0, (void *)(uintptr_t)(px + (size_t)k * page),
+                                  (tmsize_t)page) < 0 ||
+            !TIFFWriteDirectory(tif))
+            rc = core_error_set(err, CORE_EIO, "cannot write %s (page %d): %s", path, k + 1,
+                                m.msg[0] ? m.msg : "write error");
+    }
+    TIFFClose(tif);
+    return rc;
+}
+
 /* ---- any image --------------------------------------------------------------- */
 
 io_image_format io_image_sniff(const uint8_t *head, size_t n)

@@ -253,6 +253,12 @@ int io_jpeg_read_gray(const char *path, int *w, int *h, uint16_t **px, unsigned 
  * reads (palette, YCbCr, 2/4-bit ...) at 8 bits; float samples refused.
  * *npages: the pages read. */
 int io_tiff_read_pages(const char *path, io_page_fn fn, void *ctx, int *npages, core_error *err);
+/* Write npages pages of w x h bytes (page k at px + k w h) as an
+ * uncompressed 8-bit grey multi-page TIFF (min-is-black, one strip per
+ * page): a stack of sections, e.g. a voxelised packing (`suffsim ch --3d
+ * --write-tiff`).  I/O failures are CORE_EIO with libtiff's message. */
+int io_tiff_write_pages(const char *path, int w, int h, int npages, const uint8_t *px,
+                        core_error *err);
 /* Any image suffsim reads, told by its first bytes (not its name): PNG and
  * JPEG give one page, TIFF one per directory.  Another format is CORE_EINVAL
  * with a message naming the file, what it seems to be and IO_IMAGE_FORMATS.
