@@ -30,6 +30,10 @@ typedef struct ch_args {
     an_binarize_options bin;
     an_ch_options ch;
     char params_store[256];
+    /* --3d: C_H of j x j x j sub-volumes (ch_3d.c) */
+    int three_d, given_conn;
+    double voxel_mm, dmax_mm; /* a stack's voxel side and D_max (0: not given) */
+    const char *write_tiff;
 } ch_args;
 
 /* `suffsim ch IMAGE`: C_H of an image, or of every page of a TIFF stack
@@ -38,5 +42,14 @@ int ch_run_image(ch_args *a);
 /* `suffsim ch --packing FILE`: C_H of the sections of a packing
  * (ch_packing.c); an exit code. */
 int ch_run_packing(ch_args *a);
+
+/* The packing of --packing FILE read, the region analysed and the section
+ * options it brings (a run's dump: the run's container and parameters), as
+ * ch_run_packing uses them; also for --3d. */
+int ch_packing_open(ch_args *a, an_packing *p, double lo[3], double hi[3], an_section_options *so,
+                    core_error *err);
+/* `suffsim ch --3d`: 3D C_H of a packing's voxels or of an image stack (a
+ * multi-page TIFF or a directory of PNG slices) (ch_3d.c); an exit code. */
+int ch_run_3d(ch_args *a);
 
 #endif

@@ -449,34 +449,27 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     core_buf_free(&b);
 }
 
-int ch_run_packing(ch_args *a)
+int ch_packing_open(ch_args *a, an_packing *p, double lo[3], double hi[3], an_section_options *so,
+                    core_error *err)
 {
-    core_error err;
-    core_error_clear(&err);
     char *text = NULL;
     size_t len;
-    an_packing p;
-    an_sections ss;
-    an_cells cells;
-    int have_cells = 0;
-    an_packing_init(&p);
-    memset(&ss, 0, sizeof ss);
-    int rc = io_read_file(a->packing, (size_t)1 << 30, &text, &len, &err);
+    int rc = io_read_file(a->packing, (size_t)1 << 30, &text, &len, err);
     if (rc)
-        goto out;
-    rc = strstr(text, "ITEM:") ? an_packing_parse_dump(text, len, a->scale, &p, &err)
-                               : an_packing_parse_xyzr(text, len, a->scale, &p, &err);
+        return rc;
+    rc = strstr(text, "ITEM:") ? an_packing_parse_dump(text, len, a->scale, p, err)
+                               : an_packing_parse_xyzr(text, len, a->scale, p, err);
+    core_free(text);
     if (rc) {
-        core_error_locate(&err, a->packing, err.line, 0, "");
-        goto out;
+        core_error_locate(err, a->packing, err->line, 0, "");
+        return rc;
     }
-    double lo[3], hi[3];
-    an_region_box(&p, lo, hi);
+    an_region_box(p, lo, hi);
     snprintf(a->region_source, sizeof a->region_source, "the box of %s", a->packing);
     if (a->cylinder) {
         snprintf(a->region_source, sizeof a->region_source, "--cylinder-mm");
-        rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p.lo[2],
-                                p.hi[2], a->cube, lo, hi, &err);
+        rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p->lo[2],
+                                p->hi[2], a->cube, lo, hi, err);
     } else if (!a->box && run_container(a->packing, &a->container_d, &a->container_h,
                                         a->region_source, sizeof a->region_source)) {
         /* as the run's own sections: axis through x = y = 0, from the floor */
@@ -484,10 +477,10 @@ int ch_run_packing(ch_args *a)
         a->cyl[2] = 0.5e3 * a->container_d;
         a->run_params = a->axis == 2 && run_parameters(a);
         rc = an_region_cylinder(0.0, 0.0, 0.5 * a->container_d, 0.0,
-                                a->container_h > 0 ? a->container_h : p.hi[2], a->cube, lo, hi,
-                                &err);
+                                a->container_h > 0 ? a->container_h : p->hi[2], a->cube, lo, hi,
+                                err);
     } else if (a->cube) {
-        rc = core_error_set(&err, CORE_EINVAL,
+        rc = core_error_set(err, CORE_EINVAL,
                             "--cube takes the largest cube inside a cylinder, and %s names none: "
                             "give --cylinder-mm CX,CY,R (or a run's dump whose .result names its "
                             "cylinder container)",
@@ -495,24 +488,43 @@ int ch_run_packing(ch_args *a)
     }
     /* a periodic dump's box is its container (an MFBA cube): the run's sections too */
     if (!rc && !a->box && !a->cylinder && a->axis == 2 &&
-        (p.periodic[0] || p.periodic[1] || p.periodic[2]))
+        (p->periodic[0] || p->periodic[1] || p->periodic[2]))
         a->run_params = run_parameters(a);
     if (rc)
-        goto out;
+        return rc;
     /* after the region: a run's dump brings the run's section parameters */
-    an_section_options so = AN_SECTION_OPTIONS_INIT;
-    so.slice.axis = a->axis;
-    so.slice.fractions = a->fractions;
-    so.slice.supersample = a->supersample;
-    so.spacing = a->spacing_mm * 1e-3;
-    so.px_per_dmax = a->px_per_dmax;
-    so.px_across = a->px;
-    so.ch = a->ch;
+    static const an_section_options so0 = AN_SECTION_OPTIONS_INIT;
+    *so = so0;
+    so->slice.axis = a->axis;
+    so->slice.fractions = a->fractions;
+    so->slice.supersample = a->supersample;
+    so->spacing = a->spacing_mm * 1e-3;
+    so->px_per_dmax = a->px_per_dmax;
+    so->px_across = a->px;
+    so->ch = a->ch;
     if (a->run_params) {
-        so.dmax = a->run_dmax;
+        so->dmax = a->run_dmax;
         if (!a->given_spacing)
-            so.spacing = a->run_spacing_dmax * a->run_dmax;
+            so->spacing = a->run_spacing_dmax * a->run_dmax;
     }
+    return CORE_OK;
+}
+
+int ch_run_packing(ch_args *a)
+{
+    core_error err;
+    core_error_clear(&err);
+    an_packing p;
+    an_sections ss;
+    an_cells cells;
+    int have_cells = 0;
+    an_packing_init(&p);
+    memset(&ss, 0, sizeof ss);
+    double lo[3], hi[3];
+    an_section_options so;
+    int rc = ch_packing_open(a, &p, lo, hi, &so, &err);
+    if (rc)
+        goto out;
     if (a->sections_dir) {
         if ((rc = make_dirs(a->sections_dir, &err)))
             goto out;
@@ -537,6 +549,5 @@ out:
         an_cells_free(&cells);
     an_sections_free(&ss);
     an_packing_free(&p);
-    core_free(text);
     return rc;
 }

@@ -81,7 +81,24 @@ static void help(FILE *out)
         "                   (centre and radius in mm, z over the packing's height)\n"
         "  --cube           the largest cube (side min(R sqrt 2, height), centred) instead\n"
         "                   of the square prism; needs a cylinder: --cylinder-mm or a run's\n"
-        "                   cylinder container (an error otherwise)\n");
+        "                   cylinder container (an error otherwise)\n\n"
+        "usage: suffsim ch --3d --packing FILE [packing options] [--write-tiff FILE]\n"
+        "       suffsim ch --3d STACK --voxel-mm MM [--dmax-mm MM] [--particles P]\n"
+        "                  [--threshold T|otsu]   (both: [--max-div N] [--params LIST]\n"
+        "                  [--conn 6|26] [--json])\n\n"
+        "3D C_H (issue 17): the cube at the volume's corner divided into j x j x j\n"
+        "sub-volumes; per sub-volume the particles whose centroid lies in it, its\n"
+        "porosity and their mean volume-equivalent diameter (docs/analysis.md).\n"
+        "  --packing FILE   the packing's voxels (z layers at the 2D sections' grid; the\n"
+        "                   region, --px-per-dmax, --px, --fractions as above); the\n"
+        "                   particles are its spheres\n"
+        "  STACK            a multi-page TIFF or a directory of PNG slices (by name),\n"
+        "                   page = z, binarised as an IMAGE; the particles are the\n"
+        "                   connected components of the solid voxels\n"
+        "  --voxel-mm MM    a stack's voxel side (required)\n"
+        "  --dmax-mm MM     a stack's D_max: sides also in D_max\n"
+        "  --conn 6|26      voxel connectivity of a stack's labelling (default 26)\n"
+        "  --write-tiff F   also write the packing's voxels as a multi-page 8-bit TIFF\n");
 }
 
 static int parse_int(const char *s, long lo, long hi, long *out)
@@ -166,6 +183,49 @@ static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, i
     return 1;
 }
 
+/* What --3d takes and what only it takes. */
+static int check_3d(ch_args *a)
+{
+    const char *only3d = a->voxel_mm > 0  ? "--voxel-mm"
+                         : a->dmax_mm > 0 ? "--dmax-mm"
+                         : a->write_tiff  ? "--write-tiff"
+                                          : NULL;
+    if (!a->three_d) {
+        if (only3d)
+            return cli_usage_error("ch", "%s is an option of --3d", only3d);
+        if (a->ch.conn != 4 && a->ch.conn != 8)
+            return cli_usage_error(
+                "ch", "--conn %d is a 3D connectivity (--3d); images take 4 or 8", a->ch.conn);
+        return CLI_EXIT_OK;
+    }
+    if (!a->given_conn)
+        a->ch.conn = 26;
+    if (a->ch.conn != 6 && a->ch.conn != 26)
+        return cli_usage_error("ch", "--3d labels voxels with --conn 6 or 26, not %d", a->ch.conn);
+    const char *not3d = a->ch.mode == AN_CH_MATLAB ? "--compat matlab"
+                        : a->sections_dir          ? "--sections-dir"
+                        : a->cells                 ? "--cells"
+                        : a->spacing_mm > 0        ? "--spacing-mm"
+                        : a->supersample > 1       ? "--supersample"
+                        : a->axis != 2             ? "--axis"
+                        : a->bin.min_area > 0      ? "--min-area"
+                        : a->bin.fill_holes        ? "--fill-holes"
+                                                   : NULL;
+    if (not3d)
+        return cli_usage_error("ch", "%s is not an option of --3d (docs/analysis.md, \"3D C_H\")",
+                               not3d);
+    if (a->file && !(a->voxel_mm > 0))
+        return cli_usage_error("ch", "--3d of an image stack needs its voxel size: --voxel-mm MM");
+    if (a->file && a->write_tiff)
+        return cli_usage_error("ch", "--write-tiff writes a packing's voxels: not with a stack");
+    if (a->packing && a->voxel_mm > 0)
+        return cli_usage_error("ch", "--3d --packing takes its voxel size from --px-per-dmax or "
+                                     "--px, not --voxel-mm");
+    if (a->packing && a->dmax_mm > 0)
+        return cli_usage_error("ch", "--dmax-mm is a stack's D_max; a packing has its own");
+    return CLI_EXIT_OK;
+}
+
 static int parse_args(int argc, char **argv, ch_args *a)
 {
     static const an_binarize_options bin0 = AN_BINARIZE_OPTIONS_INIT;
@@ -191,6 +251,8 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->cube = 1;
         } else if (strcmp(o, "--box") == 0) {
             a->box = 1;
+        } else if (strcmp(o, "--3d") == 0) {
+            a->three_d = 1;
         } else if (o[0] != '-' || !o[1]) {
             if (a->file)
                 return cli_usage_error("ch", "one IMAGE at a time (found '%s' and '%s')", a->file,
@@ -225,9 +287,20 @@ static int parse_args(int argc, char **argv, ch_args *a)
             a->given_div = 1;
             i++;
         } else if (strcmp(o, "--conn") == 0) {
-            if (parse_int(v, 4, 8, &n) || (n != 4 && n != 8))
-                return cli_usage_error("ch", "--conn: 4 or 8, not '%s'", v);
+            if (parse_int(v, 4, 26, &n) || (n != 4 && n != 8 && n != 6 && n != 26))
+                return cli_usage_error("ch", "--conn: 4 or 8 (--3d: 6 or 26), not '%s'", v);
             a->ch.conn = (int)n;
+            a->given_conn = 1;
+            i++;
+        } else if (strcmp(o, "--voxel-mm") == 0 || strcmp(o, "--dmax-mm") == 0) {
+            char *end;
+            double x = strtod(v, &end);
+            if (*end || !(x > 0))
+                return cli_usage_error("ch", "%s: a positive length in mm, not '%s'", o, v);
+            *(o[2] == 'v' ? &a->voxel_mm : &a->dmax_mm) = x;
+            i++;
+        } else if (strcmp(o, "--write-tiff") == 0) {
+            a->write_tiff = v;
             i++;
         } else if (strcmp(o, "--min-area") == 0) {
             if (parse_int(v, 0, 1L << 30, &n))
@@ -281,7 +354,7 @@ static int parse_args(int argc, char **argv, ch_args *a)
     if (a->box && (a->cylinder || a->cube))
         return cli_usage_error("ch", "--box analyses the file's box: not with %s",
                                a->cylinder ? "--cylinder-mm" : "--cube");
-    return CLI_EXIT_OK;
+    return check_3d(a);
 }
 
 static int run(int argc, char **argv)
@@ -290,6 +363,8 @@ static int run(int argc, char **argv)
     int ex = parse_args(argc, argv, &a);
     if (ex != CLI_EXIT_OK)
         return ex;
+    if (a.three_d)
+        return ch_run_3d(&a);
     if (a.packing)
         return ch_run_packing(&a);
     return ch_run_image(&a);

@@ -38,3 +38,7 @@ endif()
 # images are made at test time by /usr/bin/python3 (numpy, PIL, tifffile).
 suffsim_add_script_test(analysis.ch_formats ${CMAKE_CURRENT_SOURCE_DIR}/ch_formats.sh TIMEOUT 600)
 set_tests_properties(analysis.ch_formats PROPERTIES SKIP_RETURN_CODE 77)
+
+# `suffsim ch --3d` (issue 17): the lattice, the TIFF and PNG-slice round
+# trips of a voxelised packing, the usage errors.
+suffsim_add_script_test(analysis.ch3d ${CMAKE_CURRENT_SOURCE_DIR}/ch3d.sh TIMEOUT 300)
