@@ -87,6 +87,7 @@ static const jb_param kSectionParams[] = {
     {"measure.sections.px_per_dmax", JB_NUM, SE(px_per_dmax), 1, 0},
     {"measure.sections.max_div", JB_INT, SE(max_div), 1, 0},
     {"measure.sections.compat", JB_STR, SE(compat), 1, 0},
+    {"measure.sections.ch3d", JB_BOOL, SE(ch3d), 1, JB_OPTIONAL},
 };
 #define NELEM(a) (sizeof(a) / sizeof *(a))
 
@@ -529,6 +530,7 @@ void jd_pour_metrics(sched_sink *sink, const char *prefix, const psd *p, const p
 
 int jd_section_params(const sched_run_ctx *ctx, jd_sec_params *sp, core_error *err)
 {
+    memset(sp, 0, sizeof *sp); /* what an optional key absent leaves */
     return jb_bind(ctx->params, kSectionParams, NELEM(kSectionParams), sp, err);
 }
 
@@ -683,6 +685,67 @@ static void sides_close(sec_sides *ss, int nl, const char *prefix, sched_sink *s
     memset(ss, 0, sizeof *ss);
 }
 
+/* 3D C_H (issue 17) of the voxels of the sections' grid, when
+ * measure.sections.ch3d is true: the cube at the region's low corner (the
+ * floor), the spheres as the particles (an_ch3d_compute).  Table ch3d (row
+ * per division: division, side_px, side_dmax, ch or the text undefined,
+ * step) and metrics [prefix]ch.3d.jJ (%), [prefix]ch.3d.jJ.side_dmax,
+ * [prefix]ch.3d (j = u), [prefix]ch.3d.particles. */
+static int sec_ch3d(const jd_sec *x, double dmax, int max_div, const char *prefix, sched_sink *sink,
+                    core_error *err)
+{
+    an_volume v;
+    const an_grid *g = &x->g;
+    int rc = an_volume_create(&v, g->n[0], g->n[1], g->n[2], err);
+    if (rc)
+        return rc;
+    int32_t *lab =
+        core_malloc((size_t)g->n[0] * (size_t)g->n[1] * (size_t)g->n[2] * sizeof *lab + 1);
+    an_ch3d_options o = AN_CH3D_OPTIONS_INIT;
+    int n0 = g->n[0] < g->n[1] ? g->n[0] : g->n[1];
+    n0 = g->n[2] < n0 ? g->n[2] : n0;
+    o.max_div = max_div < n0 ? max_div : n0;
+    an_ch_result res;
+    size_t np = 0;
+    if (!lab)
+        rc = core_error_set(err, CORE_ENOMEM, "no memory for the labels of the 3D C_H");
+    if (!rc && o.max_div >= 1 && !(rc = an_slicer_voxelize(x->sl, &v, lab, err)))
+        rc = an_ch3d_compute(&v, lab, an_slicer_images(x->sl), &o, &res, &np, err);
+    core_free(lab);
+    an_volume_destroy(&v);
+    if (rc || o.max_div < 1)
+        return rc;
+    int step = 0;
+    if (sscanf(prefix, "step%d.", &step) != 1)
+        step = 0;
+    char name[96];
+    for (int j = 0; j < res.ndiv; j++) {
+        const an_ch_division *d = &res.div[j];
+        long row = (long)step * AN_CH_MAX_DIV + j;
+        double side = d->side_px * g->h / dmax;
+        sched_sink_cell(sink, "ch3d", row, "division", d->j, NULL);
+        sched_sink_cell(sink, "ch3d", row, "side_px", d->side_px, NULL);
+        sched_sink_cell(sink, "ch3d", row, "side_dmax", side, NULL);
+        sched_sink_cell(sink, "ch3d", row, "ch", d->defined ? d->ch : 0,
+                        d->defined ? NULL : "undefined");
+        if (prefix[0])
+            sched_sink_cell(sink, "ch3d", row, "step", 0, prefix);
+        if (!d->defined)
+            continue; /* absent, never NaN */
+        snprintf(name, sizeof name, "%sch.3d.j%d", prefix, d->j);
+        sched_sink_metric(sink, name, d->ch, "%");
+        snprintf(name, sizeof name, "%sch.3d.j%d.side_dmax", prefix, d->j);
+        sched_sink_metric(sink, name, side, "1");
+        if (j + 1 == res.ndiv) {
+            snprintf(name, sizeof name, "%sch.3d", prefix);
+            sched_sink_metric(sink, name, d->ch, "%");
+        }
+    }
+    snprintf(name, sizeof name, "%sch.3d.particles", prefix);
+    sched_sink_metric(sink, name, (double)np, "1");
+    return CORE_OK;
+}
+
 int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
                 double z_top, const char *prefix, long *row0, sched_sink *sink, core_error *err)
 {
@@ -759,6 +822,8 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
         if ((rc = sched_sink_dataset(sink, path, 1, dims, zs)))
             goto out; /* the sink keeps the HDF5 error's message */
     }
+    if (sp.ch3d && (rc = sec_ch3d(&x, dmax, sp.max_div, prefix, sink, err)))
+        goto out;
     char name[96];
     snprintf(name, sizeof name, "%ssections", prefix);
     sched_sink_metric(sink, name, nl, "1");

@@ -27,6 +27,7 @@ typedef struct jd_sec_params {
     int enabled, every_step, images, max_div;
     double spacing_dmax, px_per_dmax;
     const char *compat;
+    int ch3d; /* optional, no default (run ids): 0 when absent */
 } jd_sec_params;
 int jd_section_params(const sched_run_ctx *ctx, jd_sec_params *sp, core_error *err);
 /* The parameter tables ("material", "stress", "pour", "sections", "mfba"), for tests. */

@@ -4,8 +4,9 @@
 # directory of PNG slices (--sections-dir at the voxel spacing), gives the
 # same per-j 3D C_H and particle count as the packing itself (spheres apart
 # by more than a voxel diagonal, so that the labelled components are the
-# spheres); touching spheres merge in a stack (documented); the --3d usage
-# errors.  Only /usr/bin/python3's standard library is used.
+# spheres); touching spheres merge in a stack (documented); a lattice job
+# with measure.sections.ch3d puts the same per-j C_H into the database (and
+# one without the key none); the --3d usage errors.  Only /usr/bin/python3's standard library is used.
 . "$(dirname "$0")/../cli/lib.sh"
 cd "$T"
 PY=/usr/bin/python3
@@ -111,6 +112,43 @@ run "$S" ch --3d empty-dir --voxel-mm 1
 expect_rc 1 "ch --3d of a missing directory"
 mkdir empty && run "$S" ch --3d empty --voxel-mm 1
 expect_rc 2 "ch --3d of a directory without PNG"
+# the database: measure.sections.ch3d of a lattice job (off when absent)
+for on in true absent; do
+    extra=""
+    [ "$on" = true ] && extra=", ch3d: true"
+    cat >lat-$on.yaml <<EOF
+study: lat3d-$on
+type: lattice
+lattice: {kind: sc, diameter: 10, cells: [6, 6, 6]}
+measure:
+  sections: {px_per_dmax: 10, max_div: 6$extra}
+EOF
+    run "$S" run lat-$on.yaml -j 1 --progress off --db db.sqlite --results res
+    expect_rc 0 "suffsim run lat-$on.yaml"
+done
+run "$S" query --db db.sqlite --json "SELECT r.study, m.name, m.value FROM metrics m JOIN runs r ON r.id = m.run_id WHERE m.name LIKE 'ch.3d%'"
+expect_rc 0 "query ch.3d metrics"
+cp "$T/out" m.json
+run "$S" query --db db.sqlite --json "SELECT row, col, value, text FROM cells WHERE tbl = 'ch3d'"
+expect_rc 0 "query ch3d cells"
+cp "$T/out" c.json
+$PY - <<'EOF' || fail "measure.sections.ch3d: the database does not hold the packing's 3D C_H"
+import json
+def rows(f):
+    t = open(f).read().strip()
+    return json.loads(t) if t.startswith('[') else [json.loads(l) for l in t.splitlines() if l.strip()]
+m = rows('m.json')
+assert all(r['study'] == 'lat3d-true' for r in m), 'ch.3d metrics in a job without ch3d'
+got = {r['name']: r['value'] for r in m}
+cli = {'ch.3d.j%d' % v['j']: v['ch_percent'] for v in json.load(open('sc6.json'))['divisions']}
+for k, v in cli.items():
+    assert abs(got[k] - v) <= 1e-9, (k, got.get(k), v)
+assert got['ch.3d'] == got['ch.3d.j6'] and got['ch.3d.particles'] == 216
+assert abs(got['ch.3d.j4.side_dmax'] - 1.5) < 1e-12
+c = rows('c.json')
+assert len([r for r in c if r['col'] == 'division']) == 6, c
+print('database: ch.3d.jJ of the lattice job equal ch --3d --packing')
+EOF
 run "$S" ch --help
 grep -q -- "--write-tiff" "$T/out" && grep -q -- "--voxel-mm" "$T/out" || fail "--help lacks the --3d options"
 finish
