@@ -98,17 +98,19 @@ static int read_png_dir(const char *dir, stack *c, core_error *err)
         size_t len = strlen(e->d_name);
         if (len < 5 || strcasecmp(e->d_name + len - 4, ".png") != 0)
             continue;
-        if (n == cap && core_grow((void **)&names, &cap, n + 1, sizeof *names))
+        char *copy = NULL;
+        if ((n == cap && core_grow((void **)&names, &cap, n + 1, sizeof *names)) ||
+            !(copy = strdup(e->d_name)))
             rc = core_error_set(err, CORE_ENOMEM, "no memory for the file list");
-        else if (!(names[n++] = strdup(e->d_name)))
-            rc = core_error_set(err, CORE_ENOMEM, "no memory for the file list");
+        else
+            names[n++] = copy;
     }
     (void)closedir(d); /* read only */
     if (!rc && n == 0)
         rc = core_error_set(err, CORE_EINVAL, "%s holds no PNG slice (*.png)", dir);
-    if (!rc)
+    if (!rc && names)
         qsort(names, n, sizeof *names, by_name);
-    for (size_t i = 0; !rc && i < n; i++) {
+    for (size_t i = 0; !rc && names && i < n; i++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", dir, names[i]);
         c->name = path;
@@ -116,7 +118,7 @@ static int read_png_dir(const char *dir, stack *c, core_error *err)
         rc = io_image_read_pages(path, on_slice, c, NULL, &pages, err);
     }
     c->name = dir;
-    for (size_t i = 0; i < n; i++)
+    for (size_t i = 0; names && i < n; i++)
         free(names[i]);
     core_free(names);
     return rc;

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- parameter tables: the job file's paths into the pack options ------------ */
@@ -715,13 +716,13 @@ static int sec_ch3d(const jd_sec *x, double dmax, int max_div, const char *prefi
     an_volume_destroy(&v);
     if (rc || o.max_div < 1)
         return rc;
-    int step = 0;
-    if (sscanf(prefix, "step%d.", &step) != 1)
-        step = 0;
+    long step = 0; /* "stepK." of an SFT's every_step, else 0 */
+    if (strncmp(prefix, "step", 4) == 0)
+        step = strtol(prefix + 4, NULL, 10);
     char name[96];
     for (int j = 0; j < res.ndiv; j++) {
         const an_ch_division *d = &res.div[j];
-        long row = (long)step * AN_CH_MAX_DIV + j;
+        long row = step * AN_CH_MAX_DIV + j;
         double side = d->side_px * g->h / dmax;
         sched_sink_cell(sink, "ch3d", row, "division", d->j, NULL);
         sched_sink_cell(sink, "ch3d", row, "side_px", d->side_px, NULL);
