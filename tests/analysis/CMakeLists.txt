@@ -4,6 +4,7 @@ suffsim_add_test_file(test_analysis_png test_analysis_png.c LIBS suffsim_analysi
 suffsim_add_test_file(test_analysis_formats test_analysis_formats.c LIBS suffsim_analysis suffsim_io suffsim_core TIMEOUT 120)
 suffsim_add_test_file(test_analysis_sections test_analysis_sections.c LIBS suffsim_analysis suffsim_core TIMEOUT 120)
 suffsim_add_test_file(test_analysis_cells test_analysis_cells.c LIBS suffsim_analysis suffsim_core TIMEOUT 120)
+suffsim_add_test_file(test_analysis_ch3d test_analysis_ch3d.c LIBS suffsim_analysis suffsim_core TIMEOUT 120)
 
 # The analysis benchmark (bench/analysis): built with the tests; its --smoke
 # run is a ctest case labelled bench-smoke (a code-path check, not a timing).
@@ -37,3 +38,7 @@ endif()
 # images are made at test time by /usr/bin/python3 (numpy, PIL, tifffile).
 suffsim_add_script_test(analysis.ch_formats ${CMAKE_CURRENT_SOURCE_DIR}/ch_formats.sh TIMEOUT 600)
 set_tests_properties(analysis.ch_formats PROPERTIES SKIP_RETURN_CODE 77)
+
+# `suffsim ch --3d` (issue 17): the lattice, the TIFF and PNG-slice round
+# trips of a voxelised packing, the usage errors.
+suffsim_add_script_test(analysis.ch3d ${CMAKE_CURRENT_SOURCE_DIR}/ch3d.sh TIMEOUT 300)
