@@ -51,5 +51,8 @@ int ch_packing_open(ch_args *a, an_packing *p, double lo[3], double hi[3], an_se
 /* `suffsim ch --3d`: 3D C_H of a packing's voxels or of an image stack (a
  * multi-page TIFF or a directory of PNG slices) (ch_3d.c); an exit code. */
 int ch_run_3d(ch_args *a);
+/* The --json member "fractions" of --packing and --3d: "all" or the list. */
+struct io_json;
+void ch_json_fractions(struct io_json *j, uint64_t fractions);
 
 #endif

@@ -232,16 +232,7 @@ static void print_json(const ch_args *a, const ch3d_out *o)
         for (int k = 0; k < 3; k++)
             io_json_number(&j, o->lo_mm[k]);
         io_json_end_array(&j);
-        io_json_key(&j, "fractions");
-        if (!a->fractions) {
-            io_json_string(&j, "all");
-        } else {
-            io_json_begin_array(&j);
-            for (int f = 0; f < 64; f++)
-                if (a->fractions >> f & 1)
-                    io_json_int(&j, f + 1);
-            io_json_end_array(&j);
-        }
+        ch_json_fractions(&j, a->fractions);
         io_json_key(&j, "tiff_written");
         if (a->write_tiff)
             io_json_string(&j, a->write_tiff);

@@ -223,6 +223,21 @@ static int run_parameters(ch_args *a)
     return ok;
 }
 
+/* "fractions": "all", or the fractions chosen (1-based), from a bit mask. */
+void ch_json_fractions(io_json *j, uint64_t fractions)
+{
+    io_json_key(j, "fractions");
+    if (!fractions) {
+        io_json_string(j, "all");
+        return;
+    }
+    io_json_begin_array(j);
+    for (int f = 0; f < 64; f++)
+        if (fractions >> f & 1)
+            io_json_int(j, f + 1);
+    io_json_end_array(j);
+}
+
 static void json_stats(io_json *j, const an_sections *ss, int k)
 {
     const an_ch_stats *st = &ss->stats[k];
@@ -336,16 +351,7 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     for (int k = 0; k < 3; k++)
         io_json_int(&j, ss->grid.n[k]);
     io_json_end_array(&j);
-    io_json_key(&j, "fractions");
-    if (!a->fractions) {
-        io_json_string(&j, "all");
-    } else {
-        io_json_begin_array(&j);
-        for (int f = 0; f < 64; f++)
-            if (a->fractions >> f & 1)
-                io_json_int(&j, f + 1);
-        io_json_end_array(&j);
-    }
+    ch_json_fractions(&j, a->fractions);
     cli_json_string(&j, "mode", an_ch_mode_name(a->ch.mode));
     cli_json_int(&j, "connectivity", a->ch.conn);
     io_json_key(&j, "params");
