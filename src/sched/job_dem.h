@@ -2,8 +2,8 @@
  * job_dem.h - what the DEM-based job types (pa, sft, mfba, lattice) share:
  * reading the material, engine, container and compaction blocks of a job
  * into pack options (with the stiffness scaling of stresses), sections and
- * C_H of a final packing into the sink, frames and time series.
- * Private to src/sched.
+ * C_H of a final packing into the sink (job_sections.c), frames and time
+ * series (job_dem.c).  Private to src/sched.
  */
 #ifndef SUFFSIM_SCHED_JOB_DEM_H
 #define SUFFSIM_SCHED_JOB_DEM_H
@@ -34,6 +34,8 @@ int jd_section_params(const sched_run_ctx *ctx, jd_sec_params *sp, core_error *e
 const jb_param *jd_param_table(const char *name, size_t *n);
 /* job_mfba.c's table, pack_mfba_options from the mfba, dem and output blocks. */
 extern const jb_param jd_mfba_params[];
+extern const jb_param jd_section_param_table[]; /* job_sections.c */
+extern const size_t jd_section_nparams;
 extern const size_t jd_mfba_nparams;
 /* The sample of a poured job (pa, sft, st): its psd, its mass (which it
  * must have: "psd.total_mass (kg) is needed for <what>") and the pour
