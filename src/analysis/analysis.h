@@ -44,6 +44,11 @@ int an_image_create(an_image *img, int w, int h, core_error *err);
 void an_image_destroy(an_image *img);
 /* Solid area fraction (1 - porosity); 0 for an empty image. */
 double an_image_solid_fraction(const an_image *img);
+/* img turned by deg degrees (counterclockwise as shown; rotate.c): the
+ * largest square inside the centred min(w, h) square at that turn, side
+ * floor(min(w, h) / (|cos| + |sin|)), nearest-pixel values; a quarter turn
+ * is exact.  out is created here. */
+int an_image_rotate(const an_image *in, double deg, an_image *out, core_error *err);
 
 /* ---- grey images and the photograph pipeline of appendix C.2 ---------------- */
 

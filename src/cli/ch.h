@@ -10,6 +10,8 @@
 
 #include <stdint.h>
 
+#define CH_MAX_ANGLES 361 /* --rotate A:B:STEP at most this many angles */
+
 typedef struct ch_args {
     const char *file;
     const char *packing, *sections_dir;
@@ -34,6 +36,9 @@ typedef struct ch_args {
     int three_d, given_conn;
     double voxel_mm, dmax_mm; /* a stack's voxel side and D_max (0: not given) */
     const char *write_tiff;
+    /* --rotate: C_H of the image turned by each angle (degrees) */
+    int nrot;
+    double rot[CH_MAX_ANGLES];
 } ch_args;
 
 /* `suffsim ch IMAGE`: C_H of an image, or of every page of a TIFF stack

@@ -10,6 +10,7 @@
 #include "io.h"
 #include "suffsim_version.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -20,6 +21,7 @@ typedef struct page_result {
     unsigned maxval;
     double level, solid;
     an_ch_result res;
+    an_ch_result *rot; /* --rotate: per angle, the turned image's C_H */
 } page_result;
 
 typedef struct pages {
@@ -27,6 +29,27 @@ typedef struct pages {
     page_result *p;
     size_t n, cap;
 } pages;
+
+/* --rotate: C_H of img turned by each angle of a (an_image_rotate). */
+static int rotations(const ch_args *a, const an_image *img, an_ch_result **out, core_error *err)
+{
+    an_ch_result *rot = core_calloc((size_t)a->nrot, sizeof *rot);
+    if (!rot)
+        return core_error_set(err, CORE_ENOMEM, "out of memory");
+    int rc = CORE_OK;
+    for (int k = 0; !rc && k < a->nrot; k++) {
+        an_image t;
+        rc = an_image_rotate(img, a->rot[k], &t, err);
+        if (!rc)
+            rc = an_ch_compute(&t, &a->ch, &rot[k], err);
+        an_image_destroy(&t);
+    }
+    if (rc)
+        core_free(rot);
+    else
+        *out = rot;
+    return rc;
+}
 
 static int on_page(void *vctx, int page, int w, int h, const uint16_t *px, unsigned maxval,
                    core_error *err)
@@ -43,6 +66,9 @@ static int on_page(void *vctx, int page, int w, int h, const uint16_t *px, unsig
         rc = an_binarize(&g, &bo, &img, err);
     if (!rc)
         rc = an_ch_compute(&img, &c->a->ch, &r->res, err);
+    r->rot = NULL;
+    if (!rc && c->a->nrot)
+        rc = rotations(c->a, &img, &r->rot, err);
     if (!rc) {
         r->w = w;
         r->h = h;
@@ -171,6 +197,101 @@ static void print_text(const ch_args *a, io_image_format fmt, const page_result 
     }
 }
 
+/* --rotate: per j, the least, greatest and mean C_H over the angles where
+ * it is defined (n of them). */
+typedef struct over_angles {
+    int n;
+    double min, max, mean;
+} over_angles;
+
+static void rotation_stats(const ch_args *a, const page_result *r, int k, over_angles *o)
+{
+    o->n = 0;
+    o->min = o->max = o->mean = 0;
+    for (int t = 0; t < a->nrot; t++) {
+        const an_ch_division *d = &r->rot[t].div[k];
+        if (!d->defined)
+            continue;
+        o->min = o->n ? fmin(o->min, d->ch) : d->ch;
+        o->max = o->n ? fmax(o->max, d->ch) : d->ch;
+        o->mean += d->ch;
+        o->n++;
+    }
+    if (o->n)
+        o->mean /= o->n;
+}
+
+static void print_rotations(const ch_args *a, io_image_format fmt, const page_result *r)
+{
+    int ndiv = r->res.ndiv;
+    if (a->json) {
+        core_buf b;
+        io_json j;
+        json_open(&b, &j, a, "suffsim.ch-rotate/1", fmt);
+        json_size(&j, r);
+        json_binarize(&j, a, r->level);
+        cli_json_number(&j, "solid_fraction", r->solid);
+        json_method(&j, a, &r->res);
+        io_json_key(&j, "angles");
+        io_json_begin_array(&j);
+        for (int t = 0; t < a->nrot; t++) {
+            io_json_begin_object(&j);
+            cli_json_number(&j, "degrees", a->rot[t]);
+            cli_json_int(&j, "side_px", r->rot[t].div[0].crop_px);
+            json_divisions(&j, a, &r->rot[t]);
+            io_json_end_object(&j);
+        }
+        io_json_end_array(&j);
+        io_json_key(&j, "over_angles");
+        io_json_begin_array(&j);
+        for (int k = 0; k < ndiv; k++) {
+            over_angles o;
+            rotation_stats(a, r, k, &o);
+            io_json_begin_object(&j);
+            cli_json_int(&j, "j", k + 1);
+            cli_json_int(&j, "defined_angles", o.n);
+            cli_json_number_or_null(&j, "min_ch_percent", o.n > 0, o.min);
+            cli_json_number_or_null(&j, "max_ch_percent", o.n > 0, o.max);
+            cli_json_number_or_null(&j, "spread_percent", o.n > 0, o.max - o.min);
+            cli_json_number_or_null(&j, "mean_ch_percent", o.n > 0, o.mean);
+            io_json_end_object(&j);
+        }
+        io_json_end_array(&j);
+        json_close(&b, &j);
+        return;
+    }
+    printf("image: %s (%s), %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
+           a->file, io_image_format_name(fmt), r->w, r->h, bit_depth(r),
+           a->bin.particles_dark ? "dark" : "bright", r->level, a->otsu ? "otsu" : "global",
+           r->solid);
+    printf("C_H of the image turned by each angle (%s mode, %d-connectivity; the largest square "
+           "inside the image at that angle):\n  %9s %9s",
+           an_ch_mode_name(r->res.mode), r->res.conn, "angle[deg]", "side[px]");
+    for (int k = 0; k < ndiv; k++)
+        printf("   j=%d [%%]", k + 1);
+    printf("\n");
+    for (int t = 0; t < a->nrot; t++) {
+        printf("  %10.4g %9d", a->rot[t], r->rot[t].div[0].crop_px);
+        for (int k = 0; k < ndiv; k++)
+            if (r->rot[t].div[k].defined)
+                printf(" %10.4f", r->rot[t].div[k].ch);
+            else
+                printf(" %10s", "undefined");
+        printf("\n");
+    }
+    printf("over the angles:\n  %3s %8s %12s %12s %12s %12s\n", "j", "defined", "min C_H[%]",
+           "max C_H[%]", "spread[%]", "mean C_H[%]");
+    for (int k = 0; k < ndiv; k++) {
+        over_angles o;
+        rotation_stats(a, r, k, &o);
+        if (o.n)
+            printf("  %3d %8d %12.4f %12.4f %12.4f %12.4f\n", k + 1, o.n, o.min, o.max,
+                   o.max - o.min, o.mean);
+        else
+            printf("  %3d %8d    undefined at every angle\n", k + 1, o.n);
+    }
+}
+
 /* A stack (multi-page TIFF): C_H per page, then per j the statistics over
  * the pages, as over the sections of a packing. */
 static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, core_error *err)
@@ -280,7 +401,13 @@ int ch_run_image(ch_args *a)
     io_image_format fmt;
     int npages = 0;
     int rc = io_image_read_pages(a->file, on_page, &pg, &fmt, &npages, &err);
-    if (!rc && pg.n == 1) {
+    if (!rc && a->nrot && pg.n > 1) {
+        rc = core_error_set(&err, CORE_EINVAL,
+                            "%s: --rotate turns one image, and this is a stack of %zu pages",
+                            a->file, pg.n);
+    } else if (!rc && a->nrot && pg.n == 1) {
+        print_rotations(a, fmt, &pg.p[0]);
+    } else if (!rc && pg.n == 1) {
         if (a->json)
             print_json(a, fmt, &pg.p[0]);
         else
@@ -294,6 +421,8 @@ int ch_run_image(ch_args *a)
         fprintf(stderr, "suffsim ch: %s\n", err.msg);
         rc = rc == CORE_ENOMEM ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
     }
+    for (size_t i = 0; i < pg.n; i++)
+        core_free(pg.p[i].rot);
     core_free(pg.p);
     return rc;
 }

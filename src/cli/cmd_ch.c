@@ -17,6 +17,7 @@
 #include "ch.h"
 #include "cli.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,7 +27,8 @@ static void help(FILE *out)
         out,
         "usage: suffsim ch IMAGE [--particles bright|dark] [--threshold T|otsu]\n"
         "                  [--max-div N] [--params LIST] [--compat matlab] [--conn 4|8]\n"
-        "                  [--min-area PX] [--fill-holes] [--json]\n\n"
+        "                  [--min-area PX] [--fill-holes] [--rotate DEG|A,B,..|FROM:TO:STEP]\n"
+        "                  [--json]\n\n"
         "Coefficient of homogeneity C_H of an image (Salehi Sadaghiani 2016, sec. 5.5,\n"
         "appendix C.3), for j x j sub-images, j = 1..N.  IMAGE: PNG, JPEG or TIFF (8 or\n"
         "16 bit, told by the file's first bytes); a multi-page TIFF is a stack of\n"
@@ -42,6 +44,9 @@ static void help(FILE *out)
         "  --conn 4|8       pixel connectivity (default 8)\n"
         "  --min-area PX    remove particles of fewer pixels (bwareaopen; C.2 used 140/400)\n"
         "  --fill-holes     fill pores enclosed by a particle (imfill 'holes')\n"
+        "  --rotate ANGLES  C_H of the image turned by each angle (degrees, counter-\n"
+        "                   clockwise; the largest square inside it at that angle), and\n"
+        "                   per j the least, greatest, spread and mean over the angles\n"
         "  --json           one JSON object (docs/analysis.md) instead of a table\n\n"
         "usage: suffsim ch --packing FILE [--scale S] [--axis x|y|z] [--px-per-dmax N | --px N]\n"
         "                  [--spacing-mm MM] [--fractions LIST] [--supersample S]\n"
@@ -183,6 +188,42 @@ static int parse_packing_opt(ch_args *a, const char *o, const char *v, int *i, i
     return 1;
 }
 
+/* --rotate's angles: "DEG", "A,B,..." or "FROM:TO:STEP" (FROM, FROM + STEP,
+ * ... up to TO, TO itself included when the steps reach it). */
+static int parse_angles(const char *v, ch_args *a)
+{
+    char *end;
+    a->nrot = 0;
+    if (strchr(v, ':')) {
+        double from = strtod(v, &end), to, step;
+        if (*end != ':')
+            return 1;
+        to = strtod(end + 1, &end);
+        if (*end != ':')
+            return 1;
+        step = strtod(end + 1, &end);
+        if (*end || !isfinite(from) || !isfinite(to) || !(step > 0) || to < from)
+            return 1;
+        double n = floor((to - from) / step + 1e-9) + 1;
+        if (n > CH_MAX_ANGLES)
+            return 1;
+        for (int k = 0; k < (int)n; k++)
+            a->rot[a->nrot++] = from + step * k;
+        return 0;
+    }
+    for (const char *p = v;;) {
+        double x = strtod(p, &end);
+        if (end == p || !isfinite(x) || a->nrot == CH_MAX_ANGLES)
+            return 1;
+        a->rot[a->nrot++] = x;
+        if (*end == '\0')
+            return 0;
+        if (*end != ',')
+            return 1;
+        p = end + 1;
+    }
+}
+
 /* What --3d takes and what only it takes. */
 static int check_3d(ch_args *a)
 {
@@ -299,6 +340,13 @@ static int parse_args(int argc, char **argv, ch_args *a)
                 return cli_usage_error("ch", "%s: a positive length in mm, not '%s'", o, v);
             *(o[2] == 'v' ? &a->voxel_mm : &a->dmax_mm) = x;
             i++;
+        } else if (strcmp(o, "--rotate") == 0) {
+            if (parse_angles(v, a))
+                return cli_usage_error("ch",
+                                       "--rotate: an angle in degrees, a list A,B,... or a sweep "
+                                       "FROM:TO:STEP (STEP > 0, at most %d angles), not '%s'",
+                                       CH_MAX_ANGLES, v);
+            i++;
         } else if (strcmp(o, "--write-tiff") == 0) {
             a->write_tiff = v;
             i++;
@@ -351,6 +399,9 @@ static int parse_args(int argc, char **argv, ch_args *a)
     if (a->file && packing_only)
         return cli_usage_error("ch", "%s is an option of --packing FILE, not of an IMAGE",
                                packing_only);
+    if (a->nrot && (a->packing || a->three_d))
+        return cli_usage_error("ch", "--rotate turns an IMAGE: not with %s",
+                               a->three_d ? "--3d" : "--packing");
     if (a->box && (a->cylinder || a->cube))
         return cli_usage_error("ch", "--box analyses the file's box: not with %s",
                                a->cylinder ? "--cylinder-mm" : "--cube");

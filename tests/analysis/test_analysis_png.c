@@ -387,3 +387,132 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     st = system(cmd);
     CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
 }
+
+/* ---- --rotate (an_image_rotate) ------------------------------------------------ */
+
+/* A w x h image of random discs (seeded), 1 = solid. */
+static void random_discs(an_image *img, int w, int h, unsigned seed)
+{
+    core_error err;
+    CHECK(an_image_create(img, w, h, &err) == 0);
+    srand(seed);
+    for (int k = 0; k < w * h / 60; k++) {
+        double cx = rand() % w, cy = rand() % h, r = 2 + rand() % 5;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++)
+                if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
+                    img->px[(size_t)y * (size_t)w + (size_t)x] = 1;
+    }
+}
+
+static int same_image(const an_image *a, const an_image *b)
+{
+    return a->w == b->w && a->h == b->h &&
+           memcmp(a->px, b->px, (size_t)a->w * (size_t)a->h) == 0;
+}
+
+TEST(image_rotate_quarter_turns_are_exact)
+{
+    core_error err;
+    an_image in, t, u;
+    random_discs(&in, 37, 37, 7);
+    /* 90 degrees counterclockwise: out(i, j) = in(x = m-1-j, y = i) */
+    CHECK(an_image_rotate(&in, 90, &t, &err) == 0);
+    CHECK_EQ_INT(t.w, 37);
+    int bad = 0;
+    for (int j = 0; j < 37; j++)
+        for (int i = 0; i < 37; i++)
+            bad += t.px[j * 37 + i] != in.px[i * 37 + (36 - j)];
+    CHECK_EQ_INT(bad, 0);
+    an_image_destroy(&t);
+    /* four quarter turns, a full turn and 0: the image itself; -90 = 270 */
+    an_image cur = in, next;
+    for (int q = 0; q < 4; q++) {
+        CHECK(an_image_rotate(&cur, 90, &next, &err) == 0);
+        if (q)
+            an_image_destroy(&cur);
+        cur = next;
+    }
+    CHECK(same_image(&cur, &in));
+    an_image_destroy(&cur);
+    CHECK(an_image_rotate(&in, 360, &t, &err) == 0);
+    CHECK(same_image(&t, &in));
+    an_image_destroy(&t);
+    CHECK(an_image_rotate(&in, -90, &t, &err) == 0);
+    CHECK(an_image_rotate(&in, 270, &u, &err) == 0);
+    CHECK(same_image(&t, &u));
+    an_image_destroy(&t);
+    an_image_destroy(&u);
+    an_image_destroy(&in);
+}
+
+TEST(image_rotate_samples_only_the_centred_square)
+{
+    /* 100 x 80, solid exactly on the centred 80 x 80 square: at every angle
+     * the turned image is all solid, of side floor(80 / (|cos| + |sin|)) */
+    core_error err;
+    an_image in, t;
+    CHECK(an_image_create(&in, 100, 80, &err) == 0);
+    for (int y = 0; y < 80; y++)
+        for (int x = 10; x < 90; x++)
+            in.px[y * 100 + x] = 1;
+    for (int deg = -30; deg <= 180; deg += 5) {
+        CHECK(an_image_rotate(&in, deg, &t, &err) == 0);
+        double a = deg * M_PI / 180.0;
+        int want = (int)floor(80.0 / (fabs(cos(a)) + fabs(sin(a))) + 1e-9);
+        CHECK_MSG(t.w == want && t.h == want, "%d degrees: side %d, want %d", deg, t.w, want);
+        CHECK_MSG(an_image_solid_fraction(&t) == 1.0, "%d degrees: a pixel from outside", deg);
+        an_image_destroy(&t);
+    }
+    CHECK(an_image_rotate(&in, NAN, &t, &err) == CORE_EINVAL);
+    an_image_destroy(&in);
+}
+
+TEST(cli_ch_rotate_sweeps_the_angles)
+{
+    an_image img;
+    core_error err;
+    random_discs(&img, 120, 120, 11);
+    char path[1200];
+    snprintf(path, sizeof path, "%s/rotate.png", th_tmp_dir());
+    for (size_t k = 0; k < (size_t)img.w * (size_t)img.h; k++)
+        img.px[k] = img.px[k] ? 255 : 0;
+    CHECK(io_png_write_gray(path, img.w, img.h, img.px, 8, 6, &err) == 0);
+    for (size_t k = 0; k < (size_t)img.w * (size_t)img.h; k++)
+        img.px[k] = img.px[k] != 0;
+    static char out[60000];
+    CHECK(run_ch(path, "--rotate 0:90:30 --max-div 4", 0, out, sizeof out) == 0);
+    CHECK_CONTAINS(out, "\"format\": \"suffsim.ch-rotate/1\"");
+    CHECK_CONTAINS(out, "\"over_angles\"");
+    /* four angles, and 0 degrees is the square image itself */
+    int n = 0;
+    for (const char *p = out; (p = strstr(p, "\"degrees\": ")); p++)
+        n++;
+    CHECK_EQ_INT(n, 4);
+    an_ch_options opt = AN_CH_OPTIONS_INIT;
+    opt.max_div = 4;
+    an_ch_result res;
+    CHECK(an_ch_compute(&img, &opt, &res, &err) == 0);
+    const char *p = strstr(out, "\"degrees\": 0");
+    for (int k = 0; p && k < 4; k++) {
+        p = strstr(p, "\"ch_percent\": ");
+        CHECK(p != NULL);
+        if (!p)
+            break;
+        p += strlen("\"ch_percent\": ");
+        CHECK_NEAR(strtod(p, NULL), res.div[k].ch, 1e-12 * fabs(res.div[k].ch) + 1e-12);
+    }
+    /* the least over the angles is at most the 0-degree value */
+    const char *q = strstr(out, "\"over_angles\"");
+    q = q ? strstr(q, "\"j\": 2") : NULL;
+    q = q ? strstr(q, "\"min_ch_percent\": ") : NULL;
+    CHECK(q != NULL);
+    if (q)
+        CHECK(strtod(q + strlen("\"min_ch_percent\": "), NULL) <= res.div[1].ch + 1e-12);
+    /* what --rotate refuses */
+    CHECK(run_ch(path, "--rotate 0:90:0", 0, out, sizeof out) == 2);
+    CHECK_CONTAINS(out, "--rotate:");
+    CHECK(run_ch(path, "--rotate 10,x", 0, out, sizeof out) == 2);
+    CHECK(run_ch(path, "--rotate 90:0:10", 0, out, sizeof out) == 2);
+    an_image_destroy(&img);
+}
