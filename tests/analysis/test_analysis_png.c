@@ -407,8 +407,7 @@ static void random_discs(an_image *img, int w, int h, unsigned seed)
 
 static int same_image(const an_image *a, const an_image *b)
 {
-    return a->w == b->w && a->h == b->h &&
-           memcmp(a->px, b->px, (size_t)a->w * (size_t)a->h) == 0;
+    return a->w == b->w && a->h == b->h && memcmp(a->px, b->px, (size_t)a->w * (size_t)a->h) == 0;
 }
 
 TEST(image_rotate_quarter_turns_are_exact)
