@@ -163,25 +163,39 @@ static void json_close(core_buf *b, io_json *j)
     core_buf_free(b);
 }
 
+/* The object of one image, up to its C_H: json_open's keys, the size, the
+ * binarisation, the solid fraction and the method. */
+static void json_image_head(core_buf *b, io_json *j, const ch_args *a, const char *format,
+                            io_image_format fmt, const page_result *r)
+{
+    json_open(b, j, a, format, fmt);
+    json_size(j, r);
+    json_binarize(j, a, r->level);
+    cli_json_number(j, "solid_fraction", r->solid);
+    json_method(j, a, &r->res);
+}
+
 static void print_json(const ch_args *a, io_image_format fmt, const page_result *r)
 {
     core_buf b;
     io_json j;
-    json_open(&b, &j, a, "suffsim.ch/1", fmt);
-    json_size(&j, r);
-    json_binarize(&j, a, r->level);
-    cli_json_number(&j, "solid_fraction", r->solid);
-    json_method(&j, a, &r->res);
+    json_image_head(&b, &j, a, "suffsim.ch/1", fmt, r);
     json_divisions(&j, a, &r->res);
     json_close(&b, &j);
 }
 
-static void print_text(const ch_args *a, io_image_format fmt, const page_result *r)
+/* The first line of the table: the image and how it was binarised. */
+static void print_image_line(const ch_args *a, io_image_format fmt, const page_result *r)
 {
     printf("image: %s (%s), %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
            a->file, io_image_format_name(fmt), r->w, r->h, bit_depth(r),
            a->bin.particles_dark ? "dark" : "bright", r->level, a->otsu ? "otsu" : "global",
            r->solid);
+}
+
+static void print_text(const ch_args *a, io_image_format fmt, const page_result *r)
+{
+    print_image_line(a, fmt, r);
     const an_ch_result *res = &r->res;
     printf("C_H (%s mode, %d-connectivity, parameters:", an_ch_mode_name(res->mode), res->conn);
     for (int p = 0; p < a->ch.nparams; p++)
@@ -227,11 +241,7 @@ static void print_rotations(const ch_args *a, io_image_format fmt, const page_re
     if (a->json) {
         core_buf b;
         io_json j;
-        json_open(&b, &j, a, "suffsim.ch-rotate/1", fmt);
-        json_size(&j, r);
-        json_binarize(&j, a, r->level);
-        cli_json_number(&j, "solid_fraction", r->solid);
-        json_method(&j, a, &r->res);
+        json_image_head(&b, &j, a, "suffsim.ch-rotate/1", fmt, r);
         io_json_key(&j, "angles");
         io_json_begin_array(&j);
         for (int t = 0; t < a->nrot; t++) {
@@ -260,10 +270,7 @@ static void print_rotations(const ch_args *a, io_image_format fmt, const page_re
         json_close(&b, &j);
         return;
     }
-    printf("image: %s (%s), %d x %d px, %d-bit; particles %s, threshold %.4g (%s); solid %.4f\n",
-           a->file, io_image_format_name(fmt), r->w, r->h, bit_depth(r),
-           a->bin.particles_dark ? "dark" : "bright", r->level, a->otsu ? "otsu" : "global",
-           r->solid);
+    print_image_line(a, fmt, r);
     printf("C_H of the image turned by each angle (%s mode, %d-connectivity; the largest square "
            "inside the image at that angle):\n  %9s %9s",
            an_ch_mode_name(r->res.mode), r->res.conn, "angle[deg]", "side[px]");
