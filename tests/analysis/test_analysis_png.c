@@ -266,6 +266,21 @@ TEST(cli_ch_handles_awkward_pngs)
     CHECK(run_ch(g_path[3], "--threshold 1.5", 0, out, sizeof out) == 2);
 }
 
+/* The first n "ch_percent" values of the JSON text from `from` on are the
+ * library's C_H of res, to 1e-12. */
+static void check_ch_percents(const char *from, const an_ch_result *res, int n)
+{
+    const char *p = from;
+    for (int k = 0; k < n; k++) {
+        p = strstr(p, "\"ch_percent\": ");
+        CHECK(p != NULL);
+        if (!p)
+            return;
+        p += strlen("\"ch_percent\": ");
+        CHECK_NEAR(strtod(p, NULL), res->div[k].ch, 1e-12 * fabs(res->div[k].ch) + 1e-12);
+    }
+}
+
 TEST(cli_ch_json_matches_the_library)
 {
     make_images();
@@ -280,15 +295,7 @@ TEST(cli_ch_json_matches_the_library)
     opt.max_div = 4;
     an_ch_result res;
     CHECK(an_ch_compute(&img, &opt, &res, &err) == 0);
-    const char *p = out;
-    for (int k = 0; k < 4; k++) {
-        p = strstr(p, "\"ch_percent\": ");
-        CHECK(p != NULL);
-        if (!p)
-            break;
-        p += strlen("\"ch_percent\": ");
-        CHECK_NEAR(strtod(p, NULL), res.div[k].ch, 1e-12 * fabs(res.div[k].ch) + 1e-12);
-    }
+    check_ch_percents(out, &res, 4);
     an_image_destroy(&img);
     an_gray_destroy(&g);
 }
@@ -492,15 +499,10 @@ TEST(cli_ch_rotate_sweeps_the_angles)
     opt.max_div = 4;
     an_ch_result res;
     CHECK(an_ch_compute(&img, &opt, &res, &err) == 0);
-    const char *p = strstr(out, "\"degrees\": 0");
-    for (int k = 0; p && k < 4; k++) {
-        p = strstr(p, "\"ch_percent\": ");
-        CHECK(p != NULL);
-        if (!p)
-            break;
-        p += strlen("\"ch_percent\": ");
-        CHECK_NEAR(strtod(p, NULL), res.div[k].ch, 1e-12 * fabs(res.div[k].ch) + 1e-12);
-    }
+    const char *at0 = strstr(out, "\"degrees\": 0");
+    CHECK(at0 != NULL);
+    if (at0)
+        check_ch_percents(at0, &res, 4);
     /* the least over the angles is at most the 0-degree value */
     const char *q = strstr(out, "\"over_angles\"");
     q = q ? strstr(q, "\"j\": 2") : NULL;
