@@ -44,6 +44,13 @@ typedef struct ch_args {
 /* `suffsim ch IMAGE`: C_H of an image, or of every page of a TIFF stack
  * (ch_image.c); an exit code. */
 int ch_run_image(ch_args *a);
+/* A page of an image binarised as a's options say (Otsu's level of the page,
+ * or the global one): img is created here, *level the threshold used
+ * (ch_image.c; also for the slices of --3d). */
+int ch_binarize(const ch_args *a, int w, int h, const uint16_t *px, unsigned maxval, an_image *img,
+                double *level, core_error *err);
+/* err's message prefixed with the file and, after the first, the page. */
+int ch_page_error(core_error *err, int rc, const char *name, int page);
 /* `suffsim ch --packing FILE`: C_H of the sections of a packing
  * (ch_packing.c); an exit code. */
 int ch_run_packing(ch_args *a);

@@ -49,8 +49,6 @@ static int on_slice(void *vctx, int page, int w, int h, const uint16_t *px, unsi
                     core_error *err)
 {
     stack *c = vctx;
-    an_gray g = {w, h, (uint16_t *)px, maxval};
-    an_binarize_options bo = c->a->bin;
     if (c->n > 0 && (w != c->w || h != c->h))
         return core_error_set(err, CORE_EINVAL,
                               "%s, page %d: %d x %d px, but the stack's slices are %d x %d",
@@ -60,20 +58,17 @@ static int on_slice(void *vctx, int page, int w, int h, const uint16_t *px, unsi
         return core_error_set(err, CORE_ENOMEM, "no memory for %d slices of %d x %d px", c->n + 1,
                               w, h);
     an_image img = {0, 0, NULL};
-    int rc = c->a->otsu ? an_otsu_level(&g, &bo.level, err) : CORE_OK;
-    if (!rc)
-        rc = an_binarize(&g, &bo, &img, err);
+    double level = 0;
+    int rc = ch_binarize(c->a, w, h, px, maxval, &img, &level, err);
     if (!rc) {
         memcpy(c->buf + c->len, img.px, layer);
         c->len += layer;
         c->w = w;
         c->h = h;
         c->n++;
-        c->level = bo.level;
+        c->level = level;
     } else {
-        char msg[sizeof err->msg];
-        snprintf(msg, sizeof msg, "%s", err->msg);
-        core_error_set(err, rc, "%s, page %d: %s", c->name, page + 1, msg);
+        ch_page_error(err, rc, c->name, page);
     }
     an_image_destroy(&img);
     return rc;

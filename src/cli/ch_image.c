@@ -30,6 +30,27 @@ typedef struct pages {
     size_t n, cap;
 } pages;
 
+int ch_binarize(const ch_args *a, int w, int h, const uint16_t *px, unsigned maxval, an_image *img,
+                double *level, core_error *err)
+{
+    an_gray g = {w, h, (uint16_t *)px, maxval};
+    an_binarize_options bo = a->bin;
+    int rc = a->otsu ? an_otsu_level(&g, &bo.level, err) : CORE_OK;
+    if (!rc)
+        rc = an_binarize(&g, &bo, img, err);
+    *level = bo.level;
+    return rc;
+}
+
+int ch_page_error(core_error *err, int rc, const char *name, int page)
+{
+    char msg[sizeof err->msg];
+    snprintf(msg, sizeof msg, "%s", err->msg);
+    if (page > 0)
+        return core_error_set(err, rc, "%s, page %d: %s", name, page + 1, msg);
+    return core_error_set(err, rc, "%s: %s", name, msg);
+}
+
 /* --rotate: C_H of img turned by each angle of a (an_image_rotate). */
 static int rotations(const ch_args *a, const an_image *img, an_ch_result **out, core_error *err)
 {
@@ -58,12 +79,9 @@ static int on_page(void *vctx, int page, int w, int h, const uint16_t *px, unsig
     if (core_grow((void **)&c->p, &c->cap, c->n + 1, sizeof *c->p))
         return core_error_set(err, CORE_ENOMEM, "out of memory for %d pages", page + 1);
     page_result *r = &c->p[c->n];
-    an_gray g = {w, h, (uint16_t *)px, maxval};
-    an_binarize_options bo = c->a->bin;
     an_image img = {0, 0, NULL};
-    int rc = c->a->otsu ? an_otsu_level(&g, &bo.level, err) : CORE_OK;
-    if (!rc)
-        rc = an_binarize(&g, &bo, &img, err);
+    double level = 0;
+    int rc = ch_binarize(c->a, w, h, px, maxval, &img, &level, err);
     if (!rc)
         rc = an_ch_compute(&img, &c->a->ch, &r->res, err);
     r->rot = NULL;
@@ -73,16 +91,11 @@ static int on_page(void *vctx, int page, int w, int h, const uint16_t *px, unsig
         r->w = w;
         r->h = h;
         r->maxval = maxval;
-        r->level = bo.level;
+        r->level = level;
         r->solid = an_image_solid_fraction(&img);
         c->n++;
     } else {
-        char msg[sizeof err->msg];
-        snprintf(msg, sizeof msg, "%s", err->msg);
-        if (page > 0)
-            core_error_set(err, rc, "%s, page %d: %s", c->a->file, page + 1, msg);
-        else
-            core_error_set(err, rc, "%s: %s", c->a->file, msg);
+        ch_page_error(err, rc, c->a->file, page);
     }
     an_image_destroy(&img);
     return rc;
