@@ -191,26 +191,19 @@ static void print_json(const ch_args *a, const ch3d_out *o)
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
-    io_json_key(&j, "format");
-    io_json_string(&j, "suffsim.ch3d/1");
-    io_json_key(&j, "suffsim_version");
-    io_json_string(&j, SUFFSIM_VERSION);
-    io_json_key(&j, "source");
-    io_json_string(&j, o->source);
-    io_json_key(&j, "input");
-    io_json_string(&j, packing ? a->packing : a->file);
-    io_json_key(&j, "input_format");
-    io_json_string(&j, o->input_format);
-    io_json_key(&j, "slices");
-    io_json_int(&j, o->slices);
+    io_json_put_string(&j, "format", "suffsim.ch3d/1");
+    io_json_put_string(&j, "suffsim_version", SUFFSIM_VERSION);
+    io_json_put_string(&j, "source", o->source);
+    io_json_put_string(&j, "input", packing ? a->packing : a->file);
+    io_json_put_string(&j, "input_format", o->input_format);
+    io_json_put_int(&j, "slices", o->slices);
     io_json_key(&j, "voxels");
     io_json_begin_array(&j);
     io_json_int(&j, o->v.nx);
     io_json_int(&j, o->v.ny);
     io_json_int(&j, o->v.nz);
     io_json_end_array(&j);
-    io_json_key(&j, "voxel_mm");
-    io_json_number(&j, o->voxel_mm);
+    io_json_put_number(&j, "voxel_mm", o->voxel_mm);
     json_num_or_null(&j, "d_max_mm", o->dmax_mm, o->dmax_mm > 0);
     io_json_key(&j, "d_max_source");
     if (o->dmax_source)
@@ -218,10 +211,11 @@ static void print_json(const ch_args *a, const ch3d_out *o)
     else
         io_json_null(&j);
     if (packing) {
-        io_json_key(&j, "spheres");
-        io_json_int(&j, (long long)o->spheres);
-        io_json_key(&j, "region_source");
-        io_json_string(&j, a->from_run ? "run" : a->cylinder ? "cylinder-mm" : "box");
+        io_json_put_int(&j, "spheres", (long long)o->spheres);
+        io_json_put_string(&j, "region_source",
+                           a->from_run   ? "run"
+                           : a->cylinder ? "cylinder-mm"
+                                         : "box");
         io_json_key(&j, "region_lo_mm");
         io_json_begin_array(&j);
         for (int k = 0; k < 3; k++)
@@ -234,18 +228,13 @@ static void print_json(const ch_args *a, const ch3d_out *o)
         else
             io_json_null(&j);
     } else {
-        io_json_key(&j, "particles");
-        io_json_string(&j, a->bin.particles_dark ? "dark" : "bright");
-        io_json_key(&j, "threshold_method");
-        io_json_string(&j, a->otsu ? "otsu" : "global");
+        io_json_put_string(&j, "particles", a->bin.particles_dark ? "dark" : "bright");
+        io_json_put_string(&j, "threshold_method", a->otsu ? "otsu" : "global");
         json_num_or_null(&j, "threshold", a->bin.level, !a->otsu);
     }
-    io_json_key(&j, "solid_fraction");
-    io_json_number(&j, an_volume_solid_fraction(&o->v));
-    io_json_key(&j, "particles_found");
-    io_json_int(&j, (long long)o->particles);
-    io_json_key(&j, "particle_source");
-    io_json_string(&j, o->res.conn ? "components" : "spheres");
+    io_json_put_number(&j, "solid_fraction", an_volume_solid_fraction(&o->v));
+    io_json_put_int(&j, "particles_found", (long long)o->particles);
+    io_json_put_string(&j, "particle_source", o->res.conn ? "components" : "spheres");
     io_json_key(&j, "connectivity");
     if (o->res.conn)
         io_json_int(&j, o->res.conn);
@@ -262,19 +251,13 @@ static void print_json(const ch_args *a, const ch3d_out *o)
         const an_ch_division *d = &o->res.div[k];
         double mm = d->side_px * o->voxel_mm;
         io_json_begin_object(&j);
-        io_json_key(&j, "j");
-        io_json_int(&j, d->j);
-        io_json_key(&j, "subvolumes");
-        io_json_int(&j, (long long)d->j * d->j * d->j);
-        io_json_key(&j, "side_vx");
-        io_json_int(&j, d->side_px);
-        io_json_key(&j, "side_mm");
-        io_json_number(&j, mm);
+        io_json_put_int(&j, "j", d->j);
+        io_json_put_int(&j, "subvolumes", (long long)d->j * d->j * d->j);
+        io_json_put_int(&j, "side_vx", d->side_px);
+        io_json_put_number(&j, "side_mm", mm);
         json_num_or_null(&j, "side_dmax", o->dmax_mm > 0 ? mm / o->dmax_mm : 0, o->dmax_mm > 0);
-        io_json_key(&j, "crop_vx");
-        io_json_int(&j, d->crop_px);
-        io_json_key(&j, "defined");
-        io_json_bool(&j, d->defined);
+        io_json_put_int(&j, "crop_vx", d->crop_px);
+        io_json_put_bool(&j, "defined", d->defined);
         json_num_or_null(&j, "ch_percent", d->ch, d->defined);
         io_json_key(&j, "undefined_because");
         if (d->defined)

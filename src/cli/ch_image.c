@@ -108,14 +108,14 @@ static void json_divisions(io_json *j, const ch_args *a, const an_ch_result *res
     for (int k = 0; k < res->ndiv; k++) {
         const an_ch_division *d = &res->div[k];
         io_json_begin_object(j);
-        cli_json_int(j, "j", d->j);
-        cli_json_int(j, "subimages", (long long)d->j * d->j);
-        cli_json_int(j, "side_px", d->side_px);
-        cli_json_int(j, "crop_px", d->crop_px);
-        cli_json_bool(j, "defined", d->defined);
-        cli_json_number_or_null(j, "ch_percent", d->defined, d->ch);
-        cli_json_string(j, "undefined_because",
-                        !d->defined ? a->ch.params[d->undefined_param] : NULL);
+        io_json_put_int(j, "j", d->j);
+        io_json_put_int(j, "subimages", (long long)d->j * d->j);
+        io_json_put_int(j, "side_px", d->side_px);
+        io_json_put_int(j, "crop_px", d->crop_px);
+        io_json_put_bool(j, "defined", d->defined);
+        io_json_put_number_or_null(j, "ch_percent", d->defined, d->ch);
+        io_json_put_string(j, "undefined_because",
+                           !d->defined ? a->ch.params[d->undefined_param] : NULL);
         io_json_end_object(j);
     }
     io_json_end_array(j);
@@ -129,9 +129,9 @@ static int bit_depth(const page_result *r)
 
 static void json_size(io_json *j, const page_result *r)
 {
-    cli_json_int(j, "width_px", r->w);
-    cli_json_int(j, "height_px", r->h);
-    cli_json_int(j, "bit_depth", bit_depth(r));
+    io_json_put_int(j, "width_px", r->w);
+    io_json_put_int(j, "height_px", r->h);
+    io_json_put_int(j, "bit_depth", bit_depth(r));
 }
 
 /* Starts the one object the command prints, in b, with the keys every image
@@ -142,25 +142,25 @@ static void json_open(core_buf *b, io_json *j, const ch_args *a, const char *for
     core_buf_init(b);
     io_json_init(j, b, 1);
     io_json_begin_object(j);
-    cli_json_string(j, "format", format);
-    cli_json_string(j, "suffsim_version", SUFFSIM_VERSION);
-    cli_json_string(j, "image", a->file);
-    cli_json_string(j, "image_format", io_image_format_name(fmt));
+    io_json_put_string(j, "format", format);
+    io_json_put_string(j, "suffsim_version", SUFFSIM_VERSION);
+    io_json_put_string(j, "image", a->file);
+    io_json_put_string(j, "image_format", io_image_format_name(fmt));
 }
 
 static void json_binarize(io_json *j, const ch_args *a, double level)
 {
-    cli_json_string(j, "particles", a->bin.particles_dark ? "dark" : "bright");
-    cli_json_number(j, "threshold", level);
-    cli_json_string(j, "threshold_method", a->otsu ? "otsu" : "global");
-    cli_json_int(j, "min_area_px", a->bin.min_area);
-    cli_json_bool(j, "fill_holes", a->bin.fill_holes);
+    io_json_put_string(j, "particles", a->bin.particles_dark ? "dark" : "bright");
+    io_json_put_number(j, "threshold", level);
+    io_json_put_string(j, "threshold_method", a->otsu ? "otsu" : "global");
+    io_json_put_int(j, "min_area_px", a->bin.min_area);
+    io_json_put_bool(j, "fill_holes", a->bin.fill_holes);
 }
 
 static void json_method(io_json *j, const ch_args *a, const an_ch_result *res)
 {
-    cli_json_string(j, "mode", an_ch_mode_name(res->mode));
-    cli_json_int(j, "connectivity", res->conn);
+    io_json_put_string(j, "mode", an_ch_mode_name(res->mode));
+    io_json_put_int(j, "connectivity", res->conn);
     io_json_key(j, "params");
     io_json_begin_array(j);
     for (int p = 0; p < a->ch.nparams; p++)
@@ -184,7 +184,7 @@ static void json_image_head(core_buf *b, io_json *j, const ch_args *a, const cha
     json_open(b, j, a, format, fmt);
     json_size(j, r);
     json_binarize(j, a, r->level);
-    cli_json_number(j, "solid_fraction", r->solid);
+    io_json_put_number(j, "solid_fraction", r->solid);
     json_method(j, a, &r->res);
 }
 
@@ -259,8 +259,8 @@ static void print_rotations(const ch_args *a, io_image_format fmt, const page_re
         io_json_begin_array(&j);
         for (int t = 0; t < a->nrot; t++) {
             io_json_begin_object(&j);
-            cli_json_number(&j, "degrees", a->rot[t]);
-            cli_json_int(&j, "side_px", r->rot[t].div[0].crop_px);
+            io_json_put_number(&j, "degrees", a->rot[t]);
+            io_json_put_int(&j, "side_px", r->rot[t].div[0].crop_px);
             json_divisions(&j, a, &r->rot[t]);
             io_json_end_object(&j);
         }
@@ -271,12 +271,12 @@ static void print_rotations(const ch_args *a, io_image_format fmt, const page_re
             over_angles o;
             rotation_stats(a, r, k, &o);
             io_json_begin_object(&j);
-            cli_json_int(&j, "j", k + 1);
-            cli_json_int(&j, "defined_angles", o.n);
-            cli_json_number_or_null(&j, "min_ch_percent", o.n > 0, o.min);
-            cli_json_number_or_null(&j, "max_ch_percent", o.n > 0, o.max);
-            cli_json_number_or_null(&j, "spread_percent", o.n > 0, o.max - o.min);
-            cli_json_number_or_null(&j, "mean_ch_percent", o.n > 0, o.mean);
+            io_json_put_int(&j, "j", k + 1);
+            io_json_put_int(&j, "defined_angles", o.n);
+            io_json_put_number_or_null(&j, "min_ch_percent", o.n > 0, o.min);
+            io_json_put_number_or_null(&j, "max_ch_percent", o.n > 0, o.max);
+            io_json_put_number_or_null(&j, "spread_percent", o.n > 0, o.max - o.min);
+            io_json_put_number_or_null(&j, "mean_ch_percent", o.n > 0, o.mean);
             io_json_end_object(&j);
         }
         io_json_end_array(&j);
@@ -377,22 +377,23 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
     core_buf b;
     io_json j;
     json_open(&b, &j, a, "suffsim.ch-stack/1", fmt);
-    cli_json_int(&j, "pages", (long long)pg->n);
+    io_json_put_int(&j, "pages", (long long)pg->n);
     json_binarize(&j, a, a->bin.level);
     json_method(&j, a, &p0->res);
     io_json_key(&j, "divisions");
     io_json_begin_array(&j);
     for (int k = 0; k < ndiv; k++) {
         io_json_begin_object(&j);
-        cli_json_int(&j, "j", k + 1);
-        cli_json_int(&j, "pages_defined", (long long)st[k].n);
-        cli_json_int(&j, "pages_undefined", (long long)st[k].undefined);
+        io_json_put_int(&j, "j", k + 1);
+        io_json_put_int(&j, "pages_defined", (long long)st[k].n);
+        io_json_put_int(&j, "pages_undefined", (long long)st[k].undefined);
         const char *keys[3] = {"mean_ch_percent", "sd_ch_percent", "cov_ch_percent"};
         double vals[3] = {st[k].mean, st[k].sd, st[k].cov};
         for (int q = 0; q < 3; q++) {
-            cli_json_number_or_null(&j, keys[q], strc[k] == CORE_OK, vals[q]);
+            io_json_put_number_or_null(&j, keys[q], strc[k] == CORE_OK, vals[q]);
         }
-        cli_json_string(&j, "quality", strc[k] == CORE_OK ? an_quality_name(st[k].quality) : NULL);
+        io_json_put_string(&j, "quality",
+                           strc[k] == CORE_OK ? an_quality_name(st[k].quality) : NULL);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -401,10 +402,10 @@ static int print_stack(const ch_args *a, io_image_format fmt, const pages *pg, c
     for (size_t i = 0; i < pg->n; i++) {
         const page_result *r = &pg->p[i];
         io_json_begin_object(&j);
-        cli_json_int(&j, "page", (long long)i + 1);
+        io_json_put_int(&j, "page", (long long)i + 1);
         json_size(&j, r);
-        cli_json_number(&j, "threshold", r->level);
-        cli_json_number(&j, "solid_fraction", r->solid);
+        io_json_put_number(&j, "threshold", r->level);
+        io_json_put_number(&j, "solid_fraction", r->solid);
         json_divisions(&j, a, &r->res);
         io_json_end_object(&j);
     }

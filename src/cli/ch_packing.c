@@ -241,13 +241,13 @@ void ch_json_fractions(io_json *j, uint64_t fractions)
 static void json_stats(io_json *j, const an_sections *ss, int k)
 {
     const an_ch_stats *st = &ss->stats[k];
-    cli_json_int(j, "sections_defined", (long long)st->n);
-    cli_json_int(j, "sections_undefined", (long long)st->undefined);
+    io_json_put_int(j, "sections_defined", (long long)st->n);
+    io_json_put_int(j, "sections_undefined", (long long)st->undefined);
     int ok = ss->stats_rc[k] == CORE_OK;
-    cli_json_number_or_null(j, "mean_ch_percent", st->n > 0, st->mean);
-    cli_json_number_or_null(j, "sd_ch_percent", ok, st->sd);
-    cli_json_number_or_null(j, "cov_ch_percent", ok, st->cov);
-    cli_json_string(j, "quality", ok ? an_quality_name(st->quality) : NULL);
+    io_json_put_number_or_null(j, "mean_ch_percent", st->n > 0, st->mean);
+    io_json_put_number_or_null(j, "sd_ch_percent", ok, st->sd);
+    io_json_put_number_or_null(j, "cov_ch_percent", ok, st->cov);
+    io_json_put_string(j, "quality", ok ? an_quality_name(st->quality) : NULL);
 }
 
 static void print_packing(const ch_args *a, const an_packing *p, const an_sections *ss,
@@ -301,13 +301,13 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
-    cli_json_string(&j, "format", "suffsim.ch-packing/1");
-    cli_json_string(&j, "suffsim_version", SUFFSIM_VERSION);
-    cli_json_string(&j, "packing", a->packing);
-    cli_json_int(&j, "spheres", (long long)p->n);
-    cli_json_number(&j, "d_max_mm", ss->dmax * mm);
-    cli_json_string(&j, "d_max_source", a->run_params ? "run" : "packing");
-    cli_json_string(&j, "run_parameters", a->run_params ? a->run_params_source : NULL);
+    io_json_put_string(&j, "format", "suffsim.ch-packing/1");
+    io_json_put_string(&j, "suffsim_version", SUFFSIM_VERSION);
+    io_json_put_string(&j, "packing", a->packing);
+    io_json_put_int(&j, "spheres", (long long)p->n);
+    io_json_put_number(&j, "d_max_mm", ss->dmax * mm);
+    io_json_put_string(&j, "d_max_source", a->run_params ? "run" : "packing");
+    io_json_put_string(&j, "run_parameters", a->run_params ? a->run_params_source : NULL);
     io_json_key(&j, "box_mm");
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++) {
@@ -326,14 +326,17 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     io_json_string(&j, !a->cylinder ? "box"
                        : a->cube    ? "cube in cylinder"
                                     : "square prism in cylinder");
-    cli_json_string(&j, "region_source", a->from_run ? "run" : a->cylinder ? "cylinder-mm" : "box");
+    io_json_put_string(&j, "region_source",
+                       a->from_run   ? "run"
+                       : a->cylinder ? "cylinder-mm"
+                                     : "box");
     if (a->from_run) {
         io_json_key(&j, "container");
         io_json_begin_object(&j);
-        cli_json_string(&j, "shape", "cylinder");
-        cli_json_number(&j, "diameter_mm", a->container_d * mm);
-        cli_json_number_or_null(&j, "bed_height_mm", a->container_h > 0, a->container_h * mm);
-        cli_json_string(&j, "file", a->region_source);
+        io_json_put_string(&j, "shape", "cylinder");
+        io_json_put_number(&j, "diameter_mm", a->container_d * mm);
+        io_json_put_number_or_null(&j, "bed_height_mm", a->container_h > 0, a->container_h * mm);
+        io_json_put_string(&j, "file", a->region_source);
         io_json_end_object(&j);
     }
     io_json_key(&j, "region_lo_mm");
@@ -344,30 +347,30 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     io_json_key(&j, "axis");
     char ax[2] = {(char)('x' + ss->axis), 0};
     io_json_string(&j, ax);
-    cli_json_number(&j, "voxel_mm", ss->grid.h * mm);
-    cli_json_number(&j, "px_per_dmax", ss->dmax / ss->grid.h);
+    io_json_put_number(&j, "voxel_mm", ss->grid.h * mm);
+    io_json_put_number(&j, "px_per_dmax", ss->dmax / ss->grid.h);
     io_json_key(&j, "grid");
     io_json_begin_array(&j);
     for (int k = 0; k < 3; k++)
         io_json_int(&j, ss->grid.n[k]);
     io_json_end_array(&j);
     ch_json_fractions(&j, a->fractions);
-    cli_json_string(&j, "mode", an_ch_mode_name(a->ch.mode));
-    cli_json_int(&j, "connectivity", a->ch.conn);
+    io_json_put_string(&j, "mode", an_ch_mode_name(a->ch.mode));
+    io_json_put_int(&j, "connectivity", a->ch.conn);
     io_json_key(&j, "params");
     io_json_begin_array(&j);
     for (int k = 0; k < a->ch.nparams; k++)
         io_json_string(&j, a->ch.params[k]);
     io_json_end_array(&j);
-    cli_json_number(&j, "mean_section_porosity", ss->mean_porosity);
+    io_json_put_number(&j, "mean_section_porosity", ss->mean_porosity);
     io_json_key(&j, "divisions");
     io_json_begin_array(&j);
     for (int k = 0; k < ss->ndiv; k++) {
         int side = ss->s[0].ch.div[k].side_px;
         io_json_begin_object(&j);
-        cli_json_int(&j, "j", k + 1);
-        cli_json_int(&j, "side_px", side);
-        cli_json_number(&j, "side_mm", side * ss->grid.h * mm);
+        io_json_put_int(&j, "j", k + 1);
+        io_json_put_int(&j, "side_px", side);
+        io_json_put_number(&j, "side_mm", side * ss->grid.h * mm);
         json_stats(&j, ss, k);
         io_json_end_object(&j);
     }
@@ -377,9 +380,9 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     for (size_t i = 0; i < ss->n; i++) {
         const an_section *s = &ss->s[i];
         io_json_begin_object(&j);
-        cli_json_int(&j, "layer", s->layer);
-        cli_json_number(&j, "coord_mm", s->coord * mm);
-        cli_json_number(&j, "porosity", 1 - s->solid_fraction);
+        io_json_put_int(&j, "layer", s->layer);
+        io_json_put_number(&j, "coord_mm", s->coord * mm);
+        io_json_put_number(&j, "porosity", 1 - s->solid_fraction);
         io_json_key(&j, "ch_percent");
         io_json_begin_array(&j);
         for (int k = 0; k < s->ch.ndiv; k++)
@@ -394,9 +397,9 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     if (cells) {
         io_json_key(&j, "laguerre_cells");
         io_json_begin_object(&j);
-        cli_json_number(&j, "mean_porosity", cells->mean_porosity);
-        cli_json_number(&j, "cov_porosity_percent", cells->cov_porosity);
-        cli_json_number(&j, "total_volume_mm3", cells->total_volume * 1e9);
+        io_json_put_number(&j, "mean_porosity", cells->mean_porosity);
+        io_json_put_number(&j, "cov_porosity_percent", cells->cov_porosity);
+        io_json_put_number(&j, "total_volume_mm3", cells->total_volume * 1e9);
         io_json_end_object(&j);
     }
     io_json_end_object(&j);

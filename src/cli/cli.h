@@ -37,16 +37,6 @@ int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format
 /* Is argv[i] "--help" or "-h"? (scans all args) */
 int cli_wants_help(int argc, char **argv);
 
-/* One member "key": value of the JSON object j is writing (io_json_key, then
- * the value). */
-struct io_json;
-void cli_json_string(struct io_json *j, const char *key, const char *s);
-void cli_json_number(struct io_json *j, const char *key, double v);
-void cli_json_int(struct io_json *j, const char *key, long long v);
-void cli_json_bool(struct io_json *j, const char *key, int v);
-/* v where defined, null where not (a NULL string writes null likewise). */
-void cli_json_number_or_null(struct io_json *j, const char *key, int defined, double v);
-
 /* The results database db opened read-only, or NULL when it cannot be (the
  * error printed to stderr; the command then exits CLI_EXIT_USAGE). */
 struct io_store;

@@ -215,7 +215,7 @@ static void json_names(io_json *j, const psd *p, const int *flags)
 
 static void json_verdict(io_json *j, psd_verdict v)
 {
-    cli_json_string(j, "verdict", psd_verdict_name(v));
+    io_json_put_string(j, "verdict", psd_verdict_name(v));
 }
 
 /* One criterion of the "criteria" object: "name": {"verdict": ..., then its
@@ -232,7 +232,7 @@ static void json_criterion(io_json *j, const char *name, psd_verdict v, const js
     io_json_begin_object(j);
     json_verdict(j, v);
     for (size_t i = 0; i < n; i++)
-        cli_json_number(j, nums[i].key, nums[i].v);
+        io_json_put_number(j, nums[i].key, nums[i].v);
     io_json_end_object(j);
 }
 #define JSON_CRITERION(j, name, v, nums)                                                           \
@@ -247,40 +247,40 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     core_buf_init(&b);
     io_json_init(&j, &b, 1);
     io_json_begin_object(&j);
-    cli_json_string(&j, "format", "suffsim.criteria/1");
-    cli_json_string(&j, "suffsim_version", SUFFSIM_VERSION);
-    cli_json_string(&j, "file", file);
-    cli_json_string(&j, "soil_file", a->extra.source_file[0] ? a->extra.source_file : file);
+    io_json_put_string(&j, "format", "suffsim.criteria/1");
+    io_json_put_string(&j, "suffsim_version", SUFFSIM_VERSION);
+    io_json_put_string(&j, "file", file);
+    io_json_put_string(&j, "soil_file", a->extra.source_file[0] ? a->extra.source_file : file);
 
     io_json_key(&j, "psd");
     io_json_begin_object(&j);
-    cli_json_string(&j, "name", p->name);
-    cli_json_number(&j, "density_kg_m3", p->density);
-    cli_json_number(&j, "d_max_mm", psd_dmax(p));
-    cli_json_number(&j, "d_min_mm", psd_dmin(p));
+    io_json_put_string(&j, "name", p->name);
+    io_json_put_number(&j, "density_kg_m3", p->density);
+    io_json_put_number(&j, "d_max_mm", psd_dmax(p));
+    io_json_put_number(&j, "d_min_mm", psd_dmin(p));
     io_json_key(&j, "truncation");
     if (p->cut_rule == PSD_CUT_NONE) {
         io_json_null(&j);
     } else {
         io_json_begin_object(&j);
-        cli_json_number(&j, "below_mm", p->cut_mm);
-        cli_json_string(&j, "rule", psd_cut_rule_name(p->cut_rule));
-        cli_json_int(&j, "fractions_removed", (long long)p->cut_count);
-        cli_json_number(&j, "mass_percent", p->cut_mass);
+        io_json_put_number(&j, "below_mm", p->cut_mm);
+        io_json_put_string(&j, "rule", psd_cut_rule_name(p->cut_rule));
+        io_json_put_int(&j, "fractions_removed", (long long)p->cut_count);
+        io_json_put_number(&j, "mass_percent", p->cut_mass);
         io_json_end_object(&j);
     }
-    cli_json_number_or_null(&j, "total_mass_kg", a->extra.total_mass_kg > 0,
-                            a->extra.total_mass_kg);
+    io_json_put_number_or_null(&j, "total_mass_kg", a->extra.total_mass_kg > 0,
+                               a->extra.total_mass_kg);
     io_json_key(&j, "fractions");
     io_json_begin_array(&j);
     for (size_t i = 0; i < p->n; i++) {
         io_json_begin_object(&j);
-        cli_json_string(&j, "name", p->f[i].name);
-        cli_json_number(&j, "d_min_mm", p->f[i].d_min);
-        cli_json_number(&j, "d_max_mm", p->f[i].d_max);
-        cli_json_number(&j, "d_rep_mm", p->f[i].d_rep);
-        cli_json_number(&j, "mass_percent", p->f[i].mass);
-        cli_json_number_or_null(&j, "expected_count", a->extra.total_mass_kg > 0, a->counts[i]);
+        io_json_put_string(&j, "name", p->f[i].name);
+        io_json_put_number(&j, "d_min_mm", p->f[i].d_min);
+        io_json_put_number(&j, "d_max_mm", p->f[i].d_max);
+        io_json_put_number(&j, "d_rep_mm", p->f[i].d_rep);
+        io_json_put_number(&j, "mass_percent", p->f[i].mass);
+        io_json_put_number_or_null(&j, "expected_count", a->extra.total_mass_kg > 0, a->counts[i]);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -289,32 +289,32 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     for (size_t i = 0; i < sizeof kPercents / sizeof *kPercents; i++) {
         char k[8];
         snprintf(k, sizeof k, "D%g", kPercents[i]);
-        cli_json_number(&j, k, psd_dx(p, kPercents[i]));
+        io_json_put_number(&j, k, psd_dx(p, kPercents[i]));
     }
     io_json_end_object(&j);
-    cli_json_number(&j, "cu", psd_cu(p));
-    cli_json_number(&j, "cc", psd_cc(p));
+    io_json_put_number(&j, "cu", psd_cu(p));
+    io_json_put_number(&j, "cc", psd_cc(p));
     io_json_end_object(&j);
 
     io_json_key(&j, "packing_model");
     io_json_begin_object(&j);
-    cli_json_number(&j, "rev_width_mm", r->width);
-    cli_json_number(&j, "rows", a->r.pm_opt.rows);
-    cli_json_number(&j, "filter_ratio", r->filter_ratio);
-    cli_json_number(&j, "sum_ra_mm2", r->sum_ra);
+    io_json_put_number(&j, "rev_width_mm", r->width);
+    io_json_put_number(&j, "rows", a->r.pm_opt.rows);
+    io_json_put_number(&j, "filter_ratio", r->filter_ratio);
+    io_json_put_number(&j, "sum_ra_mm2", r->sum_ra);
     io_json_key(&j, "fractions");
     io_json_begin_array(&j);
     for (size_t i = 0; i < p->n; i++) {
         io_json_begin_object(&j);
-        cli_json_string(&j, "name", p->f[i].name);
-        cli_json_number(&j, "d_rep_mm", p->f[i].d_rep);
-        cli_json_number(&j, "three_d_mm", r->three_d[i]);
-        cli_json_number(&j, "ra_mm2", r->ra[i]);
-        cli_json_number(&j, "f_ra_percent", r->f_ra[i]);
-        cli_json_number(&j, "pdf_percent", r->pdf[i]);
-        cli_json_number(&j, "delta_ra_percent", r->dra[i]);
-        cli_json_bool(&j, "suffusive", r->suffusive[i]);
-        cli_json_bool(&j, "mobile", r->mobile[i]);
+        io_json_put_string(&j, "name", p->f[i].name);
+        io_json_put_number(&j, "d_rep_mm", p->f[i].d_rep);
+        io_json_put_number(&j, "three_d_mm", r->three_d[i]);
+        io_json_put_number(&j, "ra_mm2", r->ra[i]);
+        io_json_put_number(&j, "f_ra_percent", r->f_ra[i]);
+        io_json_put_number(&j, "pdf_percent", r->pdf[i]);
+        io_json_put_number(&j, "delta_ra_percent", r->dra[i]);
+        io_json_put_bool(&j, "suffusive", r->suffusive[i]);
+        io_json_put_bool(&j, "mobile", r->mobile[i]);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -322,8 +322,8 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_begin_array(&j);
     for (size_t k = 0; k < r->nareas; k++) {
         io_json_begin_object(&j);
-        cli_json_string(&j, "first", p->f[r->area_first[k]].name);
-        cli_json_string(&j, "last", p->f[r->area_last[k]].name);
+        io_json_put_string(&j, "first", p->f[r->area_first[k]].name);
+        io_json_put_string(&j, "last", p->f[r->area_last[k]].name);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
@@ -331,21 +331,21 @@ static void print_json(FILE *out, const char *file, const assessment *a)
     io_json_begin_array(&j);
     for (size_t k = 0; k + 1 < r->nareas; k++) {
         io_json_begin_object(&j);
-        cli_json_string(&j, "coarse", p->f[r->area_last[r->filter_area[k]]].name);
-        cli_json_string(&j, "fine", p->f[r->area_first[k + 1]].name);
-        cli_json_number(&j, "ratio", r->ratio[k]);
-        cli_json_bool(&j, "filter_stable", r->ratio_ok[k]);
+        io_json_put_string(&j, "coarse", p->f[r->area_last[r->filter_area[k]]].name);
+        io_json_put_string(&j, "fine", p->f[r->area_first[k + 1]].name);
+        io_json_put_number(&j, "ratio", r->ratio[k]);
+        io_json_put_bool(&j, "filter_stable", r->ratio_ok[k]);
         io_json_end_object(&j);
     }
     io_json_end_array(&j);
     json_verdict(&j, r->verdict);
     io_json_key(&j, "suffusive");
     json_names(&j, p, r->suffusive);
-    cli_json_number(&j, "suffusive_mass_percent", r->suffusive_mass);
-    cli_json_number(&j, "washout_limit_percent", r->washout_limit);
+    io_json_put_number(&j, "suffusive_mass_percent", r->suffusive_mass);
+    io_json_put_number(&j, "washout_limit_percent", r->washout_limit);
     io_json_key(&j, "mobile");
     json_names(&j, p, r->mobile);
-    cli_json_number_or_null(&j, "separation_mm", r->separation_mm > 0, r->separation_mm);
+    io_json_put_number_or_null(&j, "separation_mm", r->separation_mm > 0, r->separation_mm);
     io_json_end_object(&j);
 
     io_json_key(&j, "criteria");
@@ -383,7 +383,7 @@ static void print_json(FILE *out, const char *file, const assessment *a)
                                     a->r.bu.verdict, a->r.wf.verdict, a->r.is.verdict,
                                     r->verdict};
     for (int k = 0; k < 7; k++)
-        cli_json_string(&j, columns[k], psd_verdict_letter(letters[k]));
+        io_json_put_string(&j, columns[k], psd_verdict_letter(letters[k]));
     io_json_end_object(&j);
 
     io_json_key(&j, "experimental_homogeneity");
@@ -391,11 +391,11 @@ static void print_json(FILE *out, const char *file, const assessment *a)
         io_json_null(&j);
     } else {
         io_json_begin_object(&j);
-        cli_json_number(&j, "h_max_asl", a->r.h_max_asl);
-        cli_json_number(&j, "h_max_srt", a->r.h_max_srt);
-        cli_json_number(&j, "h_field", a->r.h_field);
-        cli_json_number_or_null(&j, "ch_exp_percent", !a->r.ch_rc, 100.0 * a->r.ch_exp);
-        cli_json_string(&j, "undefined_reason", a->r.ch_rc ? a->r.ch_msg : NULL);
+        io_json_put_number(&j, "h_max_asl", a->r.h_max_asl);
+        io_json_put_number(&j, "h_max_srt", a->r.h_max_srt);
+        io_json_put_number(&j, "h_field", a->r.h_field);
+        io_json_put_number_or_null(&j, "ch_exp_percent", !a->r.ch_rc, 100.0 * a->r.ch_exp);
+        io_json_put_string(&j, "undefined_reason", a->r.ch_rc ? a->r.ch_msg : NULL);
         io_json_end_object(&j);
     }
     io_json_end_object(&j);

@@ -232,18 +232,18 @@ static int submit_slurm(const sched_plan *plan, sched_slurm_options *so, int jso
         io_json j;
         io_json_init(&j, &b, 0);
         io_json_begin_object(&j);
-        cli_json_string(&j, "study", sched_plan_study(plan));
-        cli_json_string(&j, "backend", "slurm");
+        io_json_put_string(&j, "study", sched_plan_study(plan));
+        io_json_put_string(&j, "backend", "slurm");
         const char *keys[7] = {"runs",      "done",  "skipped",  "active",
                                "submitted", "stale", "collected"};
         size_t vals[7] = {sum.total,     sum.done,  sum.skipped, sum.active,
                           sum.submitted, sum.stale, c->merged};
         for (int k = 0; k < 7; k++) {
-            cli_json_int(&j, keys[k], (long long)vals[k]);
+            io_json_put_int(&j, keys[k], (long long)vals[k]);
         }
-        cli_json_string(&j, "array_id", sum.array_id);
-        cli_json_string(&j, "collect_id", sum.collect_id);
-        cli_json_string(&j, "dir", sum.dir);
+        io_json_put_string(&j, "array_id", sum.array_id);
+        io_json_put_string(&j, "collect_id", sum.collect_id);
+        io_json_put_string(&j, "dir", sum.dir);
         io_json_end_object(&j);
         printf("%s\n", b.data ? b.data : "{}");
         core_buf_free(&b);

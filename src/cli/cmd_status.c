@@ -200,9 +200,9 @@ static int on_checkpoint(void *ctx, int ncol, const char *const *names, const io
         return 0;
     if (c->j) {
         io_json_begin_object(c->j);
-        cli_json_string(c->j, "id", v[0].s);
-        cli_json_string(c->j, "status", v[1].s ? v[1].s : "");
-        cli_json_string(c->j, "progress", progress);
+        io_json_put_string(c->j, "id", v[0].s);
+        io_json_put_string(c->j, "status", v[1].s ? v[1].s : "");
+        io_json_put_string(c->j, "progress", progress);
         io_json_end_object(c->j);
     } else {
         printf("  %s (%s) goes on from its checkpoint: %s\n", v[0].s, v[1].s ? v[1].s : "",
@@ -255,10 +255,10 @@ static int on_failure(void *vctx, int ncol, const char *const *names, const io_v
     const char *id = v[0].s ? v[0].s : "", *e = v[1].s ? v[1].s : "";
     if (f->j) {
         io_json_begin_object(f->j);
-        cli_json_string(f->j, "id", id);
-        cli_json_string(f->j, "error", e);
-        cli_json_string(f->j, "log", v[2].s);
-        cli_json_string(f->j, "status", v[3].s ? v[3].s : "failed");
+        io_json_put_string(f->j, "id", id);
+        io_json_put_string(f->j, "error", e);
+        io_json_put_string(f->j, "log", v[2].s);
+        io_json_put_string(f->j, "status", v[3].s ? v[3].s : "failed");
         io_json_end_object(f->j);
     } else {
         printf("  %s %s: %s\n", v[3].s ? v[3].s : "failed", id, e);
@@ -355,22 +355,22 @@ static int run(int argc, char **argv)
         io_json_begin_object(&j);
         io_json_key(&j, "lock");
         io_json_begin_object(&j);
-        cli_json_string(&j, "path", li.path);
-        cli_json_bool(&j, "held", li.held);
-        cli_json_string(&j, "holder", li.who[0] ? li.who : NULL);
+        io_json_put_string(&j, "path", li.path);
+        io_json_put_bool(&j, "held", li.held);
+        io_json_put_string(&j, "holder", li.who[0] ? li.who : NULL);
         io_json_key(&j, "pid");
         if (li.pid > 0)
             io_json_int(&j, li.pid);
         else
             io_json_null(&j);
-        cli_json_string(&j, "host", li.host[0] ? li.host : NULL);
+        io_json_put_string(&j, "host", li.host[0] ? li.host : NULL);
         io_json_key(&j, "pid_alive");
         if (li.same_host)
             io_json_bool(&j, li.pid_alive);
         else
             io_json_null(&j);
-        cli_json_string(&j, "since", li.exists ? since : NULL);
-        cli_json_string(&j, "study", li.study[0] ? li.study : NULL);
+        io_json_put_string(&j, "since", li.exists ? since : NULL);
+        io_json_put_string(&j, "study", li.study[0] ? li.study : NULL);
         io_json_end_object(&j);
         io_json_key(&j, "studies");
         io_json_begin_array(&j);
@@ -390,18 +390,18 @@ static int run(int argc, char **argv)
             s->orphaned = s->counts[1] - in_slurm > 0 ? s->counts[1] - in_slurm : 0;
         if (json) {
             io_json_begin_object(&j);
-            cli_json_string(&j, "study", s->name);
-            cli_json_int(&j, "runs", total);
+            io_json_put_string(&j, "study", s->name);
+            io_json_put_int(&j, "runs", total);
             io_json_key(&j, "counts");
             io_json_begin_object(&j);
             for (int q = 0; q < NSTATUS; q++) {
-                cli_json_int(&j, kStatus[q], s->counts[q]);
+                io_json_put_int(&j, kStatus[q], s->counts[q]);
             }
             io_json_end_object(&j);
-            cli_json_int(&j, "orphaned", s->orphaned);
-            cli_json_number(&j, "wall_s", s->wall);
-            cli_json_number(&j, "cpu_s", s->cpu);
-            cli_json_int(&j, "stale", s->stale);
+            io_json_put_int(&j, "orphaned", s->orphaned);
+            io_json_put_number(&j, "wall_s", s->wall);
+            io_json_put_number(&j, "cpu_s", s->cpu);
+            io_json_put_int(&j, "stale", s->stale);
             io_json_key(&j, "failures");
             io_json_begin_array(&j);
         } else {
@@ -456,11 +456,11 @@ static int run(int argc, char **argv)
             if (ss.submissions) {
                 io_json_key(&j, "slurm");
                 io_json_begin_object(&j);
-                cli_json_string(&j, "array_id", ss.last_array);
+                io_json_put_string(&j, "array_id", ss.last_array);
                 const char *keys[5] = {"submitted", "queued", "running", "ended", "uncollected"};
                 size_t vals[5] = {ss.submitted, ss.queued, ss.running, ss.ended, ss.uncollected};
                 for (int q = 0; q < 5; q++) {
-                    cli_json_int(&j, keys[q], (long long)vals[q]);
+                    io_json_put_int(&j, keys[q], (long long)vals[q]);
                 }
                 io_json_end_object(&j);
             }

@@ -50,14 +50,14 @@ static int sink(void *ctx, const dem_verify_result *r)
     }
     io_json *j = o->j;
     io_json_begin_object(j);
-    cli_json_string(j, "name", r->name);
-    cli_json_string(j, "quantity", r->quantity);
-    cli_json_number(j, "measured", r->measured);
-    cli_json_number(j, "theory", r->theory);
-    cli_json_number(j, "rel_err", r->rel_err);
-    cli_json_number(j, "tolerance", r->tolerance);
-    cli_json_bool(j, "pass", r->pass);
-    cli_json_string(j, "note", r->note);
+    io_json_put_string(j, "name", r->name);
+    io_json_put_string(j, "quantity", r->quantity);
+    io_json_put_number(j, "measured", r->measured);
+    io_json_put_number(j, "theory", r->theory);
+    io_json_put_number(j, "rel_err", r->rel_err);
+    io_json_put_number(j, "tolerance", r->tolerance);
+    io_json_put_bool(j, "pass", r->pass);
+    io_json_put_string(j, "note", r->note);
     io_json_end_object(j);
     return 0;
 }
@@ -99,9 +99,9 @@ static int run(int argc, char **argv)
     if (json) {
         io_json_init(&j, &b, 1);
         io_json_begin_object(&j);
-        cli_json_string(&j, "format", "suffsim.verify/1");
-        cli_json_string(&j, "suffsim_version", SUFFSIM_VERSION);
-        cli_json_bool(&j, "full", full);
+        io_json_put_string(&j, "format", "suffsim.verify/1");
+        io_json_put_string(&j, "suffsim_version", SUFFSIM_VERSION);
+        io_json_put_bool(&j, "full", full);
         io_json_key(&j, "results");
         io_json_begin_array(&j);
     }
@@ -116,9 +116,9 @@ static int run(int argc, char **argv)
     }
     if (json) {
         io_json_end_array(&j);
-        cli_json_int(&j, "failed", failed_total);
-        cli_json_string(&j, "error", rc ? err.msg : NULL);
-        cli_json_number(&j, "wall_seconds", core_time_wall() - t0);
+        io_json_put_int(&j, "failed", failed_total);
+        io_json_put_string(&j, "error", rc ? err.msg : NULL);
+        io_json_put_number(&j, "wall_seconds", core_time_wall() - t0);
         io_json_end_object(&j);
         core_buf_puts(&b, "\n");
         fputs(b.data, stdout);

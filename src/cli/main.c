@@ -69,39 +69,6 @@ int cli_wants_help(int argc, char **argv)
     return 0;
 }
 
-void cli_json_string(io_json *j, const char *key, const char *s)
-{
-    io_json_key(j, key);
-    io_json_string(j, s);
-}
-
-void cli_json_number(io_json *j, const char *key, double v)
-{
-    io_json_key(j, key);
-    io_json_number(j, v);
-}
-
-void cli_json_int(io_json *j, const char *key, long long v)
-{
-    io_json_key(j, key);
-    io_json_int(j, v);
-}
-
-void cli_json_bool(io_json *j, const char *key, int v)
-{
-    io_json_key(j, key);
-    io_json_bool(j, v);
-}
-
-void cli_json_number_or_null(io_json *j, const char *key, int defined, double v)
-{
-    io_json_key(j, key);
-    if (defined)
-        io_json_number(j, v);
-    else
-        io_json_null(j);
-}
-
 io_store *cli_store_open_ro(const char *db)
 {
     io_store *st = NULL;

@@ -152,6 +152,13 @@ void io_json_number(io_json *j, double v);
 void io_json_int(io_json *j, long long v);
 void io_json_bool(io_json *j, int v);
 void io_json_null(io_json *j);
+/* One member "key": value of the object being written (io_json_key, then the
+ * value); _number_or_null writes null where !defined, _string null for NULL. */
+void io_json_put_string(io_json *j, const char *key, const char *s);
+void io_json_put_number(io_json *j, const char *key, double v);
+void io_json_put_int(io_json *j, const char *key, long long v);
+void io_json_put_bool(io_json *j, const char *key, int v);
+void io_json_put_number_or_null(io_json *j, const char *key, int defined, double v);
 /* Write a YAML node as JSON (mappings become objects, in document order). */
 void io_json_node(io_json *j, const io_node *node);
 /* Canonical compact JSON of a node: keys sorted, numbers in shortest

@@ -168,6 +168,39 @@ void io_json_null(io_json *j)
     core_buf_puts(j->out, "null");
 }
 
+void io_json_put_string(io_json *j, const char *key, const char *s)
+{
+    io_json_key(j, key);
+    io_json_string(j, s);
+}
+
+void io_json_put_number(io_json *j, const char *key, double v)
+{
+    io_json_key(j, key);
+    io_json_number(j, v);
+}
+
+void io_json_put_int(io_json *j, const char *key, long long v)
+{
+    io_json_key(j, key);
+    io_json_int(j, v);
+}
+
+void io_json_put_bool(io_json *j, const char *key, int v)
+{
+    io_json_key(j, key);
+    io_json_bool(j, v);
+}
+
+void io_json_put_number_or_null(io_json *j, const char *key, int defined, double v)
+{
+    io_json_key(j, key);
+    if (defined)
+        io_json_number(j, v);
+    else
+        io_json_null(j);
+}
+
 static void node_rec(io_json *j, const io_node *n, int depth)
 {
     if (!n || depth > IO_YAML_MAX_DEPTH + 4) {
