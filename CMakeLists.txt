@@ -1,11 +1,15 @@
 # suffsim: YAML job files -> reproducible granular-packing studies.
 # One static library per module of src/, one binary `suffsim`, tests under CTest.
 cmake_minimum_required(VERSION 3.25)
-project(suffsim VERSION 0.1.0 LANGUAGES C)
+# C throughout; C++ for the one unit that wraps CGAL (src/analysis/rtri.cc).
+project(suffsim VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -22,7 +26,7 @@ option(SUFFSIM_WERROR "Treat compiler warnings as errors" ${_werror_default})
 option(SUFFSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Truncation of messages into fixed buffers is deliberate (bounded error records).
-add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter -Wno-format-truncation)
+add_compile_options(-Wall -Wextra -Wshadow $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes> -Wno-unused-parameter -Wno-format-truncation)
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 if(SUFFSIM_WERROR)
   add_compile_options(-Werror)

@@ -5,7 +5,7 @@
 # the lint tools of scripts/lint.sh)
 set -euo pipefail
 build_pkgs=(build-essential cmake pkg-config libyaml-dev libsqlite3-dev libhdf5-dev
-            libpng-dev libjpeg62-turbo-dev libtiff-dev libarchive-dev nettle-dev zlib1g-dev librandom123-dev libomp-dev)
+            libpng-dev libjpeg62-turbo-dev libtiff-dev libarchive-dev nettle-dev libcgal-dev libgmp-dev libmpfr-dev zlib1g-dev librandom123-dev libomp-dev)
 test_pkgs=(valgrind sqlite3 hdf5-tools python3-numpy python3-skimage python3-h5py python3-pil python3-tifffile voro++ voro++-dev
            chromium-headless-shell
            slurm-wlm munge

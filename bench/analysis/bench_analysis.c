@@ -3,7 +3,13 @@
  *   1. labelling + C_H (u = 5, number/porosity/diameter) of a 2048 x 2048
  *      section-like image, one core: images per second (target >= 100);
  *   2. voxelising 100k spheres into 512^3 voxels and writing every z section
- *      as a 1-bit PNG: seconds (target < 2).
+ *      as a 1-bit PNG: seconds (target < 2);
+ *   3. the pore network (issue 17) of 10^5 spheres - the regular
+ *      triangulation, every pore and constriction, D_c* of every window -
+ *      one core: seconds (target < 30).  The spheres sit on a face-centred
+ *      cubic lattice moved at random by up to a tenth of the spacing, radii
+ *      uniform over 0.5..1 of what keeps neighbours apart: no two overlap,
+ *      no four are co-spherical, solid fraction about 0.3.
  * Prints medians over repetitions.  --smoke runs tiny sizes (a CI check that
  * the code paths work, not a measurement).
  *
@@ -164,6 +170,54 @@ static int bench_voxels(size_t nsph, int nvox, int reps, const char *dir, double
     return 0;
 }
 
+static int bench_csd(int cells, int reps, double *sec)
+{
+    an_packing p;
+    core_error err;
+    core_rng rng;
+    core_rng_init(&rng, 7, 7);
+    an_packing_init(&p);
+    static const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+    double a = 1.0 / cells, jit = 0.1 * a, rmax = 0.5 * (a / sqrt(2.0) - 2 * jit);
+    for (int i = 0; i < cells; i++)
+        for (int j = 0; j < cells; j++)
+            for (int k = 0; k < cells; k++)
+                for (int b = 0; b < 4; b++) {
+                    double c[3] = {i + basis[b][0] + 0.25, j + basis[b][1] + 0.25,
+                                   k + basis[b][2] + 0.25};
+                    if (an_packing_add(&p, c[0] * a + core_rng_range(&rng, -jit, jit),
+                                       c[1] * a + core_rng_range(&rng, -jit, jit),
+                                       c[2] * a + core_rng_range(&rng, -jit, jit),
+                                       rmax * core_rng_range(&rng, 0.5, 1.0), 0, &err))
+                        return 1;
+                }
+    for (int q = 0; q < 3; q++) {
+        p.lo[q] = 0;
+        p.hi[q] = 1;
+    }
+    double *t = malloc(sizeof *t * (size_t)reps);
+    an_pore_network net;
+    memset(&net, 0, sizeof net);
+    for (int r = 0; r < reps; r++) {
+        double c0 = core_time_cpu();
+        if (an_pore_network_build(&p, NULL, &net, &err)) {
+            fprintf(stderr, "csd: %s\n", err.msg);
+            return 1;
+        }
+        t[r] = core_time_cpu() - c0;
+        if (r + 1 < reps)
+            an_pore_network_free(&net);
+    }
+    *sec = median(t, reps);
+    printf("csd: %zu spheres -> %zu tetrahedra, %zu faces (%zu in the graph), %zu windows, "
+           "bed D_c* / D_max %.4f: median %.3f s CPU\n",
+           p.n, net.ntets, net.nfaces, net.nfaces_ok, net.nwin, net.bed.dc / net.dmax, *sec);
+    an_pore_network_free(&net);
+    free(t);
+    an_packing_free(&p);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     int smoke = 0, reps = 0;
@@ -199,6 +253,9 @@ int main(int argc, char **argv)
                              : 5,
                      dir, &sec))
         return 1;
+    double csd_s;
+    if (bench_csd(smoke ? 6 : 30, reps ? reps : smoke ? 1 : 3, &csd_s)) /* 4 * 30^3 = 108,000 */
+        return 1;
     if (dir == tmp) {
         char cmd[600];
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
@@ -206,7 +263,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "could not remove %s\n", tmp);
     }
     if (!smoke)
-        printf("targets: >= 100 images/s (%s), < 2 s (%s)\n", per_s >= 100 ? "met" : "NOT met",
-               sec < 2 ? "met" : "NOT met");
+        printf("targets: >= 100 images/s (%s), < 2 s (%s), csd < 30 s (%s)\n",
+               per_s >= 100 ? "met" : "NOT met", sec < 2 ? "met" : "NOT met",
+               csd_s < 30 ? "met" : "NOT met");
     return 0;
 }

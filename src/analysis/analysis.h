@@ -453,4 +453,89 @@ void an_cells_free(an_cells *c);
  * (Voro++'s method).  Spheres must lie with their centres in the box. */
 int an_laguerre_cells(const an_packing *p, an_cells *out, core_error *err);
 
+/* ---- the pore network: pores, constrictions, D_c* ---------------------------- */
+
+/* From the regular (weighted Delaunay) triangulation of the spheres (CGAL,
+ * rtri.cc): per tetrahedron a pore, the largest sphere tangent to its four
+ * spheres; per face a constriction, the largest circle in the plane of its
+ * three sphere centres, inside their triangle, that overlaps none of the
+ * three (Fig. 6.7: the circle tangent to the three; where that circle's
+ * centre falls outside the triangle, the widest opening on an edge).  The
+ * constriction graph has a node per tetrahedron and an edge per face shared
+ * by two; D_c* of a layer is its widest path from above the layer to below
+ * it (the largest particle that can cross it, Kenney et al. 1985).
+ * docs/analysis.md, "Pore network", gives the definitions and the choices. */
+
+enum { AN_CSD_SKELETON = 0, AN_CSD_MIXED = 1, AN_CSD_FILL = 2 }; /* groups of a face */
+
+typedef struct an_csd_options {
+    int skeleton_fractions; /* spheres with fraction < it are skeleton; 0: every sphere */
+    int cylinder;           /* 1: the region is the cylinder (cx, cy, radius) */
+    double cx, cy, radius;  /* m */
+    double window;          /* D_c* window thickness, m; 0: 3 D_max */
+} an_csd_options;
+#define AN_CSD_OPTIONS_INIT                                                                        \
+    {                                                                                              \
+        0, 0, 0.0, 0.0, 0.0, 0.0                                                                   \
+    }
+
+typedef struct an_dc_window {
+    double z_lo, z_hi; /* m */
+    double dc;         /* the widest path's narrowest constriction, m (0: no path) */
+    int64_t face;      /* that constriction's face, or -1 */
+} an_dc_window;
+
+typedef struct an_pore_network {
+    size_t nspheres, nhidden; /* hidden: in no tetrahedron (overlaps) */
+    size_t ntets;
+    uint32_t *tet;    /* 4 per tetrahedron, sphere indices ascending; tets sorted */
+    double *tet_z;    /* centroid height, m */
+    double *pore_d;   /* inscribed sphere diameter, m (0: none) */
+    double *pore_c;   /* 3 per tetrahedron: its centre */
+    uint8_t *node_ok; /* inside the region: a node of the graph */
+    size_t nfaces;
+    uint32_t *face;         /* 3 per face, sphere indices ascending; faces sorted */
+    int64_t *face_tet;      /* 2 per face: the tetrahedra either side, -1 on the hull */
+    double *cons_d;         /* constriction diameter, m (0: the spheres close it) */
+    double *cons_c;         /* 3 per face: its centre */
+    uint8_t *cons_tangent3; /* 1: the circle touches all three spheres */
+    uint8_t *cons_group;    /* AN_CSD_SKELETON / _MIXED / _FILL */
+    uint8_t *face_ok;       /* between two nodes, circle inside the region: CSD and graph */
+    size_t nfaces_ok;
+    int64_t *by_width; /* the nfaces_ok faces of the graph, widest first */
+    double dmax;       /* largest sphere diameter, m */
+    double z_lo, z_hi; /* the analysed layer: floor + D_max .. bed top - D_max */
+    size_t nwin;
+    an_dc_window *win; /* windows of opt->window from z_lo up */
+    an_dc_window bed;  /* the whole layer z_lo .. z_hi */
+} an_pore_network;
+
+void an_pore_network_free(an_pore_network *net);
+/* Triangulate p, compute every pore and constriction, mark the region and
+ * find D_c* per window and for the whole layer.  An empty or too small
+ * packing (fewer than 4 spheres) is an error. */
+int an_pore_network_build(const an_packing *p, const an_csd_options *opt, an_pore_network *net,
+                          core_error *err);
+/* D_c* of the layer z_lo .. z_hi: the widest path from the graph's nodes
+ * whose centroid lies above it to those below, through nodes inside it. */
+int an_pore_network_dc(const an_pore_network *net, double z_lo, double z_hi, an_dc_window *out,
+                       core_error *err);
+
+/* The constriction of three spheres: the largest circle in their plane,
+ * inside the triangle of their centres, overlapping none; diameter *d (0
+ * when the spheres close the face), centre c; returns 1 when the circle
+ * touches all three, 0 when it touches two and lies on an edge, -1 for
+ * collinear centres. */
+int an_constriction(const double c0[3], const double c1[3], const double c2[3], const double r[3],
+                    double *d, double c[3]);
+/* The pore of four spheres: the smallest sphere tangent to all four from
+ * outside; diameter *d (0 when none exists), centre c.  Returns 0, or -1 for
+ * a flat tetrahedron. */
+int an_pore(const double c[4][3], const double r[4], double *d, double centre[3]);
+
+/* The CSD: percent of the region's constrictions of group (-1: all) finer
+ * than each of d[0..nd), by number (by_surface 0) or by their circles' area. */
+void an_csd_percent_finer(const an_pore_network *net, int group, int by_surface, const double *d,
+                          size_t nd, double *pct);
+
 #endif /* SUFFSIM_ANALYSIS_H */

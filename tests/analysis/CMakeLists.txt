@@ -42,3 +42,12 @@ set_tests_properties(analysis.ch_formats PROPERTIES SKIP_RETURN_CODE 77)
 # `suffsim ch --3d` (issue 17): the lattice, the TIFF and PNG-slice round
 # trips of a voxelised packing, the usage errors.
 suffsim_add_script_test(analysis.ch3d ${CMAKE_CURRENT_SOURCE_DIR}/ch3d.sh TIMEOUT 300)
+
+# The pore network (issue 17, items 2 and 3): constrictions, pores, the
+# regular triangulation against voro++'s neighbours, D_c* against brute force.
+# Not under valgrind (label no-valgrind, tests/valgrind/run-suite.sh): CGAL's
+# interval filters set the FPU's rounding mode, which valgrind ignores, so its
+# predicates go wrong there (the lattice case never ends); the ASan/UBSan pass
+# runs these cases.
+suffsim_add_test_file(test_analysis_csd test_analysis_csd.c LIBS suffsim_analysis suffsim_core TIMEOUT 300
+                      LABELS no-valgrind)

@@ -6,7 +6,8 @@
 # failing case and its log.  The slower cases (pours, the 1e6-particle
 # extremes, determinism runs) take hours under valgrind and are left out:
 # the script prints how many, and the ASan/UBSan pass of .ci/run covers
-# them.
+# them.  So are the cases labelled no-valgrind (the reason is where the label
+# is set).
 #   tests/valgrind/run-suite.sh BUILD_DIR [MAX_S]
 set -uo pipefail
 build=${1:?usage: run-suite.sh BUILD_DIR [MAX_S]}
@@ -32,6 +33,9 @@ for t in tests:
     if len(cmd) != 2 or '/tests/' not in cmd[0] or not cmd[0].rsplit('/', 1)[-1].startswith('test_'):
         continue
     env = [p['value'] for p in t.get('properties', []) if p['name'] == 'ENVIRONMENT']
+    labels = [l for p in t.get('properties', []) if p['name'] == 'LABELS' for l in p['value']]
+    if 'no-valgrind' in labels:  # see the label's reason where it is set
+        continue
     if cost.get(t['name'], 1e9) >= limit:
         slow += 1
         continue
