@@ -537,5 +537,10 @@ int an_pore(const double c[4][3], const double r[4], double *d, double centre[3]
  * than each of d[0..nd), by number (by_surface 0) or by their circles' area. */
 void an_csd_percent_finer(const an_pore_network *net, int group, int by_surface, const double *d,
                           size_t nd, double *pct);
+/* The CSD's sizes D_q at the percents q[0..nq) (the smallest constriction
+ * with at least q % of the group's count, or area, at or below it); *count
+ * the group's constrictions.  Sizes are 0 when the group has none. */
+int an_csd_quantiles(const an_pore_network *net, int group, int by_surface, const double *q,
+                     size_t nq, double *d, size_t *count, core_error *err);
 
 #endif /* SUFFSIM_ANALYSIS_H */

@@ -558,3 +558,41 @@ void an_csd_percent_finer(const an_pore_network *net, int group, int by_surface,
         pct[i] = total > 0.0 ? 100.0 * s / total : 0.0;
     }
 }
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+int an_csd_quantiles(const an_pore_network *net, int group, int by_surface, const double *q,
+                     size_t nq, double *d, size_t *count, core_error *err)
+{
+    size_t n = 0;
+    for (size_t f = 0; f < net->nfaces; f++)
+        n += net->face_ok[f] && (group < 0 || net->cons_group[f] == group);
+    *count = n;
+    double *w = core_malloc((n ? n : 1) * sizeof *w);
+    if (!w)
+        return core_error_set(err, CORE_ENOMEM, "out of memory for %zu constrictions", n);
+    n = 0;
+    for (size_t f = 0; f < net->nfaces; f++)
+        if (net->face_ok[f] && (group < 0 || net->cons_group[f] == group))
+            w[n++] = net->cons_d[f];
+    qsort(w, n, sizeof *w, cmp_double);
+    double total = 0.0;
+    for (size_t i = 0; i < n; i++)
+        total += by_surface ? w[i] * w[i] : 1.0;
+    for (size_t k = 0; k < nq; k++) {
+        double want = q[k] / 100.0 * total, s = 0.0;
+        d[k] = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            s += by_surface ? w[i] * w[i] : 1.0;
+            d[k] = w[i];
+            if (s >= want * (1.0 - 1e-12))
+                break;
+        }
+    }
+    core_free(w);
+    return CORE_OK;
+}

@@ -18,6 +18,8 @@ extern const cli_command cli_cmd_collect;
 extern const cli_command cli_cmd_verify;
 /* analysis, issue 5: */
 extern const cli_command cli_cmd_ch;
+/* the pore network, issue 17: */
+extern const cli_command cli_cmd_csd;
 /* campaigns, issue 7: */
 extern const cli_command cli_cmd_report;
 
@@ -39,6 +41,8 @@ const cli_command *const cli_commands[] = {
     &cli_cmd_verify,
     /* analysis, issue 5: */
     &cli_cmd_ch,
+    /* the pore network, issue 17: */
+    &cli_cmd_csd,
     /* campaigns, issue 7: */
     &cli_cmd_report,
     NULL,

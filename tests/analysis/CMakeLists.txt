@@ -51,3 +51,6 @@ suffsim_add_script_test(analysis.ch3d ${CMAKE_CURRENT_SOURCE_DIR}/ch3d.sh TIMEOU
 # runs these cases.
 suffsim_add_test_file(test_analysis_csd test_analysis_csd.c LIBS suffsim_analysis suffsim_core TIMEOUT 300
                       LABELS no-valgrind)
+
+# `suffsim csd` (issue 17): lattices, --soil, --fractions, the errors.
+suffsim_add_script_test(analysis.csd ${CMAKE_CURRENT_SOURCE_DIR}/csd.sh TIMEOUT 120)
