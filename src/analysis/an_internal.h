@@ -45,6 +45,17 @@ void an_labeller_free(an_labeller *lb);
 int an_label_window(const an_runs *runs, int x0, int y0, int w, int h, int conn, an_labeller *lb,
                     an_regions *out, core_error *err);
 
+/* The root of i's set in a union-find forest (path halving): the 2D
+ * labeller (label.c) and the 3D one (ch3d.c). */
+static inline int32_t uf_find(int32_t *parent, int32_t i)
+{
+    while (parent[i] != i) {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    return i;
+}
+
 /* C_H (eq. 5.5) of one division from its parameters' values over nsub
  * sub-images or sub-volumes, vals[p * nsub + i] (normalised in place): the
  * one implementation behind the 2D (ch.c) and 3D (ch3d.c) statistics. */

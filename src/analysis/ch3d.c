@@ -55,15 +55,6 @@ double an_volume_solid_fraction(const an_volume *v)
 
 /* ---- 3D connected components --------------------------------------------------- */
 
-static int32_t uf_find(int32_t *parent, int32_t a)
-{
-    while (parent[a] != a) {
-        parent[a] = parent[parent[a]];
-        a = parent[a];
-    }
-    return a;
-}
-
 int an_label3d(const an_volume *v, int conn, int32_t *labels, size_t *n, core_error *err)
 {
     *n = 0;

@@ -238,15 +238,6 @@ static int labeller_reserve(an_labeller *lb, size_t nruns, int h, core_error *er
     return CORE_OK;
 }
 
-static inline int32_t uf_find(int32_t *parent, int32_t i)
-{
-    while (parent[i] != i) {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    return i;
-}
-
 /* Merge the sets of a and b; 1 if they were distinct. */
 static inline int uf_union(int32_t *parent, int32_t a, int32_t b)
 {
