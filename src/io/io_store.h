@@ -171,5 +171,32 @@ int io_dump_resume(const char *path, const char *snapshot, io_dump **out, core_e
  * _image reads a file held in memory (name is used in messages). */
 int io_h5run_check(const char *path, core_error *err);
 int io_h5run_check_image(const char *name, const void *data, size_t len, core_error *err);
+/* One frame of a run file read back (h5read.c): /frames/<k>/position
+ * (n x 3), radius (n), fraction (n, optional) and the attribute time, the
+ * frames taken in the order of their names (k = 0 the first, -1 the last),
+ * with the root attribute parameters when the file has it (so that the
+ * caller need not open the file again).
+ * The file is read in a child process, as io_h5run_check reads it, so a
+ * damaged file is an error, never a crash.  Errors name the file (err.file)
+ * and the group or dataset (err.path, "/frames/000002/radius"): CORE_EIO
+ * for a file that cannot be read (missing); CORE_EINVAL for one that is no
+ * HDF5 file, is truncated, has no frames, or a dataset of the wrong type or
+ * shape; CORE_ERANGE for a frame index out of range.  out is empty on
+ * error; free it with io_h5frame_free. */
+typedef struct io_h5frame {
+    size_t n;         /* spheres */
+    double *position; /* 3n, m, x y z per sphere */
+    double *radius;   /* n, m */
+    int *fraction;    /* n, 0-based as stored; 0 when the frame has none */
+    int has_fraction; /* 1 when the frame has a fraction dataset */
+    double time;      /* the frame's attribute time (s); 0 when absent */
+    long index;       /* the frame read, 0-based */
+    long nframes;     /* frames in the file */
+    char name[96];    /* its group, "/frames/000003" */
+    char *parameters; /* the root attribute parameters (the run's JSON), or NULL */
+} io_h5frame;
+void io_h5frame_init(io_h5frame *f);
+void io_h5frame_free(io_h5frame *f);
+int io_h5run_read_frame(const char *path, long frame, io_h5frame *out, core_error *err);
 
 #endif /* SUFFSIM_IO_STORE_H */

@@ -1,7 +1,8 @@
 /*
  * test_io.c - YAML documents (positions, scalars, anchors, merge keys,
  * limits), JSON Schema validation (every error located, unknown keys,
- * alternatives, defaults) and the JSON writer.
+ * alternatives, defaults), the JSON writer and run files read back
+ * (io_h5run_read_frame).
  */
 #include "harness.h"
 #include "io.h"
@@ -351,4 +352,144 @@ TEST(allocation_failures_while_parsing_are_clean)
         CHECK(doc == NULL);
         core_errlist_free(&errs);
     }
+}
+
+/* ---- run files read back (h5read.c) -------------------------------------------- */
+
+/* A run file of two frames of n spheres (the second moved by 1 m in x), with
+ * the run's parameters; 0 when written. */
+static int write_run_file(const char *path, size_t n)
+{
+    double *pos = calloc(3 * n, sizeof *pos), *r = calloc(n, sizeof *r);
+    int *frac = calloc(n, sizeof *frac);
+    core_error e;
+    io_h5run *h = NULL;
+    int rc = pos && r && frac ? io_h5run_create(path, &h, &e) : CORE_ENOMEM;
+    for (size_t i = 0; i < n; i++) {
+        pos[3 * i] = 0.01 * (double)i;
+        pos[3 * i + 1] = 0.02;
+        pos[3 * i + 2] = 0.03 + 1e-3 * (double)i;
+        r[i] = 0.004 + 1e-4 * (double)i;
+        frac[i] = (int)(i % 3);
+    }
+    if (!rc)
+        rc = io_h5run_attr(h, "run_id", "0123456789abcdef", &e);
+    if (!rc)
+        rc = io_h5run_attr(h, "parameters", "{\"type\":\"synthetic\",\"seed\":3}", &e);
+    if (!rc)
+        rc = io_h5run_frame(h, 0.5, n, pos, r, frac, NULL, NULL, &e);
+    for (size_t i = 0; i < n; i++)
+        pos[3 * i] += 1.0;
+    if (!rc)
+        rc = io_h5run_frame(h, 1.5, n, pos, r, frac, NULL, NULL, &e);
+    if (!rc)
+        rc = io_h5run_commit(h, &e);
+    else if (h)
+        io_h5run_abort(h);
+    free(pos);
+    free(r);
+    free(frac);
+    return rc;
+}
+
+static int write_bytes(const char *path, const void *data, size_t len)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return -1;
+    size_t put = fwrite(data, 1, len, f);
+    return (fclose(f) != 0 || put != len) ? -1 : 0;
+}
+
+TEST(h5run_read_frame_reads_the_frames_the_writer_wrote)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/run.h5", th_tmp_dir());
+    CHECK(write_run_file(path, 5) == CORE_OK);
+    io_h5frame f;
+    core_error e;
+    core_error_clear(&e);
+    /* -1 is the last frame */
+    CHECK_MSG(io_h5run_read_frame(path, -1, &f, &e) == CORE_OK, "%s", e.msg);
+    CHECK(f.n == 5);
+    CHECK_EQ_INT((int)f.index, 1);
+    CHECK_EQ_INT((int)f.nframes, 2);
+    CHECK_STR(f.name, "/frames/000001");
+    CHECK(f.time == 1.5);
+    CHECK(f.has_fraction);
+    for (size_t i = 0; f.position && i < f.n; i++) {
+        CHECK(f.position[3 * i] == 0.01 * (double)i + 1.0);
+        CHECK(f.position[3 * i + 2] == 0.03 + 1e-3 * (double)i);
+        CHECK(f.radius[i] == 0.004 + 1e-4 * (double)i);
+        CHECK_EQ_INT(f.fraction[i], (int)(i % 3)); /* 0-based, as stored */
+    }
+    CHECK(f.parameters && strcmp(f.parameters, "{\"type\":\"synthetic\",\"seed\":3}") == 0);
+    io_h5frame_free(&f);
+    CHECK(f.position == NULL && f.parameters == NULL && f.n == 0);
+    CHECK_MSG(io_h5run_read_frame(path, 0, &f, &e) == CORE_OK, "%s", e.msg);
+    CHECK(f.n == 5 && f.time == 0.5 && f.position && f.position[3] == 0.01);
+    io_h5frame_free(&f);
+    /* out of range: the file and /frames named, the frames it has said */
+    CHECK_EQ_INT(io_h5run_read_frame(path, 2, &f, &e), CORE_ERANGE);
+    char buf[2048];
+    core_error_format(&e, buf, sizeof buf);
+    CHECK_CONTAINS(buf, "run.h5: /frames: frame 2 is out of range: the file has 2 frames (0..1)");
+    CHECK(f.position == NULL && f.n == 0);
+    CHECK_EQ_INT(io_h5run_read_frame(path, -2, &f, &e), CORE_ERANGE);
+}
+
+TEST(h5run_read_frame_refuses_missing_foreign_and_truncated_files)
+{
+    char path[1200], bad[1300], buf[2048];
+    snprintf(path, sizeof path, "%s/run.h5", th_tmp_dir());
+    CHECK(write_run_file(path, 40) == CORE_OK);
+    io_h5frame f;
+    core_error e;
+    core_error_clear(&e);
+    snprintf(bad, sizeof bad, "%s/missing.h5", th_tmp_dir());
+    CHECK_EQ_INT(io_h5run_read_frame(bad, -1, &f, &e), CORE_EIO);
+    CHECK_CONTAINS(core_error_format(&e, buf, sizeof buf), "missing.h5: cannot read");
+    /* not an HDF5 file */
+    snprintf(bad, sizeof bad, "%s/text.h5", th_tmp_dir());
+    CHECK(write_bytes(bad, "0 0 0 1\n", 8) == 0);
+    CHECK_EQ_INT(io_h5run_read_frame(bad, -1, &f, &e), CORE_EINVAL);
+    CHECK_CONTAINS(core_error_format(&e, buf, sizeof buf), "text.h5: not an HDF5 file");
+    /* the run file cut at every 1/16 of its length, and bytes of its body
+     * overwritten: each an error naming the file (or, where the damage
+     * missed what is read, the frame), never a crash or a leak */
+    char *data = NULL;
+    size_t len = 0;
+    CHECK(io_read_file(path, (size_t)1 << 24, &data, &len, &e) == CORE_OK);
+    snprintf(bad, sizeof bad, "%s/cut.h5", th_tmp_dir());
+    for (int k = 0; data && k < 16; k++) {
+        CHECK(write_bytes(bad, data, len * (size_t)k / 16) == 0);
+        int rc = io_h5run_read_frame(bad, -1, &f, &e);
+        CHECK_MSG(rc == CORE_EINVAL, "cut at %d/16: rc %d", k, rc);
+        core_error_format(&e, buf, sizeof buf);
+        CHECK_MSG(strncmp(buf, bad, strlen(bad)) == 0, "%s", buf); /* the file named first */
+        CHECK(f.position == NULL);
+    }
+    snprintf(bad, sizeof bad, "%s/damaged.h5", th_tmp_dir());
+    srand(7);
+    for (int k = 0; data && k < 40; k++) {
+        char *copy = malloc(len);
+        CHECK(copy != NULL);
+        if (!copy)
+            break;
+        memcpy(copy, data, len);
+        for (int b = 0; b < 8; b++)
+            copy[(size_t)rand() % len] = (char)(rand() & 0xff);
+        CHECK(write_bytes(bad, copy, len) == 0);
+        free(copy);
+        int rc = io_h5run_read_frame(bad, -1, &f, &e);
+        if (rc == CORE_OK) {
+            CHECK(f.n == 40 && f.position && f.radius && f.fraction);
+            io_h5frame_free(&f);
+        } else {
+            CHECK_MSG(rc == CORE_EINVAL || rc == CORE_ERANGE, "damage %d: rc %d", k, rc);
+            core_error_format(&e, buf, sizeof buf);
+            CHECK_MSG(strncmp(buf, bad, strlen(bad)) == 0, "%s", buf);
+        }
+    }
+    core_free(data);
 }
