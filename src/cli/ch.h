@@ -55,9 +55,18 @@ int ch_page_error(core_error *err, int rc, const char *name, int page);
  * (ch_packing.c); an exit code. */
 int ch_run_packing(ch_args *a);
 
-/* The packing of --packing FILE read, the region analysed and the section
- * options it brings (a run's dump: the run's container and parameters), as
- * ch_run_packing uses them; also for --3d. */
+/* Any packing file read into p (initialised here; empty on error): a
+ * LIGGGHTS/LAMMPS text dump (the last snapshot, its BOX BOUNDS), lines
+ * 'x y z r [F]' (F 1-based), or a run's HDF5 file (a name ending in .h5 or
+ * .hdf5, or the HDF5 signature: its last frame, io_h5run_read_frame, with
+ * the fractions as stored, 0-based), the last two in the spheres' bounding
+ * box.  Lengths are multiplied by scale (1 for SI files, run files are).
+ * Errors name the file (and the line, or the frame's group or dataset). */
+int cli_packing_read(const char *path, double scale, an_packing *p, core_error *err);
+/* The packing of --packing FILE read (cli_packing_read), the region
+ * analysed and the section options it brings (a run's dump or run file
+ * RESULTS/ID.dump, ID.h5: the run's container from ID.result and its
+ * parameters from ID.h5), as ch_run_packing uses them; also for --3d. */
 int ch_packing_open(ch_args *a, an_packing *p, double lo[3], double hi[3], an_section_options *so,
                     core_error *err);
 /* `suffsim ch --3d`: 3D C_H of a packing's voxels or of an image stack (a

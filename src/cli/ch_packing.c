@@ -1,8 +1,9 @@
 /*
  * ch_packing.c - the packing path of `suffsim ch --packing FILE`: the
- * packing read (a LIGGGHTS/LAMMPS dump or 'x y z r' lines), the region
- * analysed (the file's box, --cylinder-mm, or the container of the run that
- * wrote the dump, with that run's section parameters), C_H per section and
+ * packing read (cli_packing_read: a LIGGGHTS/LAMMPS dump, 'x y z r' lines
+ * or the last frame of a run's HDF5 file), the region analysed (the file's
+ * box, --cylinder-mm, or the container of the run that wrote the dump or the
+ * run file, with that run's section parameters), C_H per section and
  * division, the statistics over the sections, printed as a table or as the
  * "suffsim.ch-packing/1" object (docs/analysis.md).  The options are parsed
  * in cmd_ch.c.
@@ -16,6 +17,7 @@
 
 #include <errno.h>
 #include <hdf5.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -79,25 +81,46 @@ static int step_bed_height(const char *name, long *k)
     return end != name + 4 && strcmp(end, ".bed_height") == 0;
 }
 
-/* The container of the run that wrote a dump (results/STUDY/ID.dump, of
- * `output.dump: liggghts`): the dump itself records only the box, so it is
- * read from the run's result file ID.result beside it: the metrics
- * container.diameter and bed_height (m; for an SFT the last step's
- * stepK.bed_height, the step the dump's last snapshot shows).  1 when found
- * (*height 0 when the file names no bed height), 0 when there is no such
- * file or it names no cylinder. */
-static int run_container(const char *dump, double *diameter, double *height, char *src, size_t cap)
+/* The length of a run's file name without its suffix (.dump, .h5 or .hdf5:
+ * results/STUDY/ID of ID.dump, ID.h5); 0 when it has none of them. */
+static size_t run_stem(const char *path)
 {
-    size_t n = strlen(dump);
-    *diameter = *height = 0;
-    if (n < 6 || strcmp(dump + n - 5, ".dump") != 0)
+    static const char *const kSuffix[] = {".dump", ".h5", ".hdf5"};
+    size_t n = strlen(path);
+    for (size_t k = 0; k < sizeof kSuffix / sizeof kSuffix[0]; k++) {
+        size_t m = strlen(kSuffix[k]);
+        if (n > m && strcmp(path + n - m, kSuffix[k]) == 0)
+            return n - m;
+    }
+    return 0;
+}
+
+/* What the result file of the run that wrote a packing says of its
+ * container. */
+typedef struct run_result {
+    double diameter, height; /* m: a cylinder's; height 0 when the file names none */
+    double box_side;         /* m: an MFBA run's periodic cube [0, L]^3; 0 when none */
+    char path[1200];         /* the result file */
+} run_result;
+
+/* The container of the run that wrote a packing (results/STUDY/ID.dump of
+ * `output.dump: liggghts`, or its run file ID.h5): neither records it (the
+ * dump only its box, the run file none), so it is read from the run's
+ * result file ID.result beside it: the metrics container.diameter and
+ * bed_height (m; for an SFT the last step's stepK.bed_height, the step the
+ * last snapshot shows), and an MFBA run's mfba.box_side.  1 when the file
+ * names a cylinder (diameter > 0) or a box (box_side > 0), else 0. */
+static int run_result_read(const char *packing, run_result *r)
+{
+    memset(r, 0, sizeof *r);
+    size_t n = run_stem(packing);
+    if (n == 0)
         return 0;
-    char path[1200];
-    snprintf(path, sizeof path, "%.*s.result", (int)(n - 5), dump);
+    snprintf(r->path, sizeof r->path, "%.*s.result", (int)n, packing);
     char *text = NULL;
     size_t len;
     core_error e;
-    if (io_read_file(path, (size_t)64 << 20, &text, &len, &e))
+    if (io_read_file(r->path, (size_t)64 << 20, &text, &len, &e))
         return 0;
     long best = -2; /* -1: the unprefixed bed_height, which wins */
     if (strncmp(text, "suffsim.result/", 15) == 0)
@@ -110,24 +133,27 @@ static int run_container(const char *dump, double *diameter, double *height, cha
             if (metric_line(line, name, &v)) {
                 long k;
                 if (strcmp(name, "container.diameter") == 0)
-                    *diameter = v;
+                    r->diameter = v;
+                else if (strcmp(name, "mfba.box_side") == 0)
+                    r->box_side = v;
                 else if (strcmp(name, "bed_height") == 0) {
-                    *height = v;
+                    r->height = v;
                     best = -1;
                 } else if (best != -1 && step_bed_height(name, &k) && k > best) {
-                    *height = v;
+                    r->height = v;
                     best = k;
                 }
             }
             line = nl ? nl + 1 : NULL;
         }
     core_free(text);
-    if (!(*diameter > 0))
-        return 0;
-    if (!(*height > 0))
-        *height = 0;
-    snprintf(src, cap, "%s", path); /* only now: otherwise the caller's text stays */
-    return 1;
+    if (!(r->diameter > 0))
+        r->diameter = 0;
+    if (!(r->height > 0))
+        r->height = 0;
+    if (!(r->box_side > 0))
+        r->box_side = 0;
+    return r->diameter > 0 || r->box_side > 0;
 }
 
 /* The root string attribute name of an HDF5 file (variable- or fixed-length),
@@ -173,20 +199,27 @@ static char *h5_root_string(const char *path, const char *name)
     return out;
 }
 
-/* The run's own section parameters for a run's dump (results/STUDY/ID.dump):
- * from the parameters of its run file ID.h5 beside it, the PSD's D_max (the
+/* The run's own section parameters for a run's dump (results/STUDY/ID.dump)
+ * or run file (ID.h5): from the parameters of the run file (the dump's
+ * ID.h5 beside it, or the file itself), the PSD's D_max (the
  * length the run's resolution and spacing refer to, not the largest sphere
  * of the packing) and measure.sections (px_per_dmax, spacing_dmax, max_div,
- * compat, fractions), so that `ch --packing RUN.dump` reproduces the run's
- * C_H.  Options given on the command line win.  1 when read, else 0. */
-static int run_parameters(ch_args *a)
+ * compat, fractions), so that `ch --packing RUN.dump` (or RUN.h5)
+ * reproduces the run's C_H.  Options given on the command line win.  1 when
+ * read, else 0. */
+static int run_parameters(ch_args *a, int is_h5, const char *own)
 {
     size_t n = strlen(a->packing);
-    if (n < 6 || strcmp(a->packing + n - 5, ".dump") != 0)
-        return 0;
-    snprintf(a->run_params_source, sizeof a->run_params_source, "%.*s.h5", (int)(n - 5),
-             a->packing);
-    char *json = h5_root_string(a->run_params_source, "parameters");
+    char *mine = NULL; /* the dump's ID.h5, read here */
+    const char *json = own;
+    if (is_h5) {
+        /* the run file itself: its parameters came with its frame */
+        snprintf(a->run_params_source, sizeof a->run_params_source, "%s", a->packing);
+    } else if (n > 5 && strcmp(a->packing + n - 5, ".dump") == 0) {
+        snprintf(a->run_params_source, sizeof a->run_params_source, "%.*s.h5", (int)(n - 5),
+                 a->packing);
+        json = mine = h5_root_string(a->run_params_source, "parameters");
+    }
     if (!json)
         return 0;
     io_doc *doc = NULL;
@@ -219,7 +252,7 @@ static int run_parameters(ch_args *a)
     }
     io_doc_free(doc);
     core_errlist_free(&errs);
-    free(json);
+    free(mine);
     return ok;
 }
 
@@ -408,47 +441,139 @@ static void print_packing(const ch_args *a, const an_packing *p, const an_sectio
     core_buf_free(&b);
 }
 
+/* 1 when path names an HDF5 file: its name ends in .h5 or .hdf5, or it
+ * starts with the HDF5 signature. */
+static int is_h5_file(const char *path)
+{
+    static const unsigned char kSig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    size_t n = strlen(path);
+    if ((n > 3 && strcmp(path + n - 3, ".h5") == 0) ||
+        (n > 5 && strcmp(path + n - 5, ".hdf5") == 0))
+        return 1;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    unsigned char head[8];
+    size_t got = fread(head, 1, sizeof head, f);
+    (void)fclose(f); /* read only: nothing to lose */
+    return got == sizeof head && memcmp(head, kSig, sizeof kSig) == 0;
+}
+
+/* The last frame of a run's HDF5 file as a packing: its spheres (lengths
+ * times scale, fractions as stored) in the box of their bounding box; p is
+ * initialised here.  *parameters (when not NULL) receives the file's root
+ * attribute parameters (malloc'd, NULL when absent), read with the frame. */
+static int read_h5_packing(const char *path, double scale, an_packing *p, char **parameters,
+                           core_error *err)
+{
+    io_h5frame f;
+    an_packing_init(p);
+    if (parameters)
+        *parameters = NULL;
+    int rc = io_h5run_read_frame(path, -1, &f, err);
+    if (rc)
+        return rc;
+    if (f.n == 0) {
+        rc = core_error_set(err, CORE_EINVAL, "no spheres in the run file's last frame");
+        core_error_locate(err, path, 0, 0, f.name);
+    }
+    for (size_t i = 0; !rc && i < f.n; i++) {
+        const double *c = f.position + 3 * i;
+        if ((rc = an_packing_add(p, c[0] * scale, c[1] * scale, c[2] * scale, f.radius[i] * scale,
+                                 f.fraction[i], err)))
+            core_error_locate(err, path, 0, 0, f.name);
+    }
+    if (!rc && parameters) {
+        *parameters = f.parameters; /* taken over */
+        f.parameters = NULL;
+    }
+    io_h5frame_free(&f);
+    if (rc) {
+        an_packing_free(p);
+        return rc;
+    }
+    for (int a = 0; a < 3; a++) {
+        p->lo[a] = INFINITY;
+        p->hi[a] = -INFINITY;
+        p->periodic[a] = 0;
+    }
+    const double *xyz[3] = {p->x, p->y, p->z};
+    for (size_t i = 0; i < p->n; i++)
+        for (int a = 0; a < 3; a++) {
+            p->lo[a] = fmin(p->lo[a], xyz[a][i] - p->r[i]);
+            p->hi[a] = fmax(p->hi[a], xyz[a][i] + p->r[i]);
+        }
+    return CORE_OK;
+}
+
+int cli_packing_read(const char *path, double scale, an_packing *p, core_error *err)
+{
+    if (is_h5_file(path))
+        return read_h5_packing(path, scale, p, NULL, err);
+    an_packing_init(p);
+    char *text = NULL;
+    size_t len;
+    int rc = io_read_file(path, (size_t)1 << 30, &text, &len, err);
+    if (rc)
+        return rc;
+    rc = strstr(text, "ITEM:") ? an_packing_parse_dump(text, len, scale, p, err)
+                               : an_packing_parse_xyzr(text, len, scale, p, err);
+    core_free(text);
+    if (rc)
+        core_error_locate(err, path, err->line, 0, "");
+    return rc;
+}
+
 int ch_packing_open(ch_args *a, an_packing *p, double lo[3], double hi[3], an_section_options *so,
                     core_error *err)
 {
-    char *text = NULL;
-    size_t len;
-    int rc = io_read_file(a->packing, (size_t)1 << 30, &text, &len, err);
+    /* a run file's parameters come with its frame, read in a child process
+     * (io_h5run_read_frame): a damaged file is never opened here */
+    int h5 = is_h5_file(a->packing);
+    char *own = NULL;
+    int rc = h5 ? read_h5_packing(a->packing, a->scale, p, &own, err)
+                : cli_packing_read(a->packing, a->scale, p, err);
     if (rc)
         return rc;
-    rc = strstr(text, "ITEM:") ? an_packing_parse_dump(text, len, a->scale, p, err)
-                               : an_packing_parse_xyzr(text, len, a->scale, p, err);
-    core_free(text);
-    if (rc) {
-        core_error_locate(err, a->packing, err->line, 0, "");
-        return rc;
-    }
+    run_result run;
+    int have_run = run_result_read(a->packing, &run);
+    /* a run file records no box: an MFBA run's periodic cube is its container,
+     * as the periodic box of its dump (BOX BOUNDS pp) is */
+    if (h5 && have_run && run.box_side > 0 && !(run.diameter > 0))
+        for (int k = 0; k < 3; k++) {
+            p->lo[k] = 0.0;
+            p->hi[k] = run.box_side;
+            p->periodic[k] = 1;
+        }
     an_region_box(p, lo, hi);
     snprintf(a->region_source, sizeof a->region_source, "the box of %s", a->packing);
     if (a->cylinder) {
         snprintf(a->region_source, sizeof a->region_source, "--cylinder-mm");
         rc = an_region_cylinder(a->cyl[0] * 1e-3, a->cyl[1] * 1e-3, a->cyl[2] * 1e-3, p->lo[2],
                                 p->hi[2], a->cube, lo, hi, err);
-    } else if (!a->box && run_container(a->packing, &a->container_d, &a->container_h,
-                                        a->region_source, sizeof a->region_source)) {
+    } else if (!a->box && have_run && run.diameter > 0) {
         /* as the run's own sections: axis through x = y = 0, from the floor */
+        a->container_d = run.diameter;
+        a->container_h = run.height;
+        snprintf(a->region_source, sizeof a->region_source, "%s", run.path);
         a->from_run = a->cylinder = 1;
         a->cyl[2] = 0.5e3 * a->container_d;
-        a->run_params = a->axis == 2 && run_parameters(a);
+        a->run_params = a->axis == 2 && run_parameters(a, h5, own);
         rc = an_region_cylinder(0.0, 0.0, 0.5 * a->container_d, 0.0,
                                 a->container_h > 0 ? a->container_h : p->hi[2], a->cube, lo, hi,
                                 err);
     } else if (a->cube) {
         rc = core_error_set(err, CORE_EINVAL,
                             "--cube takes the largest cube inside a cylinder, and %s names none: "
-                            "give --cylinder-mm CX,CY,R (or a run's dump whose .result names its "
-                            "cylinder container)",
+                            "give --cylinder-mm CX,CY,R (or a run's dump or run file whose "
+                            ".result names its cylinder container)",
                             a->packing);
     }
     /* a periodic dump's box is its container (an MFBA cube): the run's sections too */
     if (!rc && !a->box && !a->cylinder && a->axis == 2 &&
         (p->periodic[0] || p->periodic[1] || p->periodic[2]))
-        a->run_params = run_parameters(a);
+        a->run_params = run_parameters(a, h5, own);
+    core_free(own);
     if (rc)
         return rc;
     /* after the region: a run's dump brings the run's section parameters */

@@ -6,7 +6,7 @@
  * (io_image_read_pages); a multi-page TIFF is a stack: C_H per page, then
  * mean and COV over the pages.  With --packing, the sections of a sphere
  * packing, in the region of the run's container when the file is a run's
- * dump.  The --json objects are documented in docs/analysis.md ("format":
+ * dump or run file (ID.h5).  The --json objects are documented in docs/analysis.md ("format":
  * "suffsim.ch/1", "suffsim.ch-stack/1", "suffsim.ch-packing/1"), only ever
  * extended.
  *
@@ -56,7 +56,9 @@ static void help(FILE *out)
         "D_max/2 (or --spacing-mm), C_H per section and division, mean and COV of C_H over\n"
         "the sections with the quality class of Table 5.1 (Phoon 2008).\n\n"
         "  --packing FILE   a LIGGGHTS/LAMMPS dump (ITEM: ATOMS ... x y z ... radius; the\n"
-        "                   last snapshot, BOX BOUNDS pp = periodic) or lines 'x y z r [F]'\n"
+        "                   last snapshot, BOX BOUNDS pp = periodic), lines 'x y z r [F]',\n"
+        "                   or a run's HDF5 file RESULTS/ID.h5 (a name ending in .h5 or\n"
+        "                   the HDF5 signature): its last frame (metres; fraction 0 = F1)\n"
         "  --scale S        multiply the file's lengths by S to get metres (default 1;\n"
         "                   0.001 for mm)\n"
         "  --axis A         sections perpendicular to x, y or z (default z)\n"
@@ -69,18 +71,20 @@ static void help(FILE *out)
         "                   D is created when missing\n"
         "  --cells          add the Laguerre (radical) cell porosity and its COV\n\n"
         "The region analysed (default: the run's container):\n"
-        "  a run's dump (results/STUDY/ID.dump of `output.dump: liggghts`) whose run\n"
-        "                   file ID.result names a cylinder container: the largest square\n"
-        "                   prism inside that cylinder (axis z through x = y = 0), from the\n"
-        "                   floor z = 0 to the bed height, as the run's own sections;\n"
-        "                   and its run file ID.h5 gives the run's section parameters\n"
-        "                   (D_max of its PSD, px_per_dmax, spacing_dmax, max_div, compat\n"
-        "                   and fractions of measure.sections; options given here win),\n"
-        "                   so that the C_H is the run's own (axis z)\n"
+        "  a run's dump (results/STUDY/ID.dump of `output.dump: liggghts`) or run file\n"
+        "                   (ID.h5) whose result file ID.result names a cylinder\n"
+        "                   container: the largest square prism inside that cylinder (axis\n"
+        "                   z through x = y = 0), from the floor z = 0 to the bed height, as\n"
+        "                   the run's own sections; and the run file ID.h5 gives the run's\n"
+        "                   section parameters (D_max of its PSD, px_per_dmax,\n"
+        "                   spacing_dmax, max_div, compat and fractions of\n"
+        "                   measure.sections; options given here win), so that the C_H is\n"
+        "                   the run's own (axis z)\n"
         "                   a run's periodic dump (MFBA): its box, the run's container,\n"
-        "                   with the run's section parameters of ID.h5 likewise\n"
+        "                   with the run's section parameters of ID.h5 likewise; an MFBA\n"
+        "                   run file: the periodic cube of ID.result's mfba.box_side\n"
         "                   any other file: its BOX BOUNDS (the spheres' bounding box for\n"
-        "                   'x y z r' lines)\n"
+        "                   'x y z r' lines and run files)\n"
         "  --box            the file's BOX BOUNDS even for a run's dump\n"
         "  --cylinder-mm CX,CY,R  the largest square prism inside this z-axis cylinder\n"
         "                   (centre and radius in mm, z over the packing's height)\n"

@@ -9,7 +9,9 @@
 # is an error naming what it needs, a run's dump is analysed in the run's
 # cylinder container (not the bounding box) with the run's section
 # parameters (its PSD's D_max, measure.sections from ID.h5), giving the
-# run's own C_H and COV per division, and --sections-dir is created.
+# run's own C_H and COV per division, and --sections-dir is created; the
+# run file RUN.h5 (its last frame) likewise, in the same container with its
+# own parameters (a pour, and an MFBA run's periodic cube).
 . "$(dirname "$0")/../cli/lib.sh"
 cd "$T"
 PY=/usr/bin/python3
@@ -238,6 +240,41 @@ assert len(r['divisions']) == 2 and r['d_max_source'] == 'run', r['divisions']
     cp "$dump" lone.dump
     run "$S" ch --packing lone.dump --json
     grep -q '"region_source": "box"' "$T/out" || fail "a dump without its run file: not its box"
+    # the run file itself (RUN.h5, its last frame): the same container (from
+    # RUN.result) and parameters (its own), the run's own C_H per division
+    h5=${dump%.dump}.h5
+    run "$S" ch --packing "$h5" --json
+    expect_rc 0 "ch --packing RUN.h5"
+    cp "$T/out" h5.json
+    $PY - "$h5" <<'EOF' || fail "ch --packing RUN.h5 does not analyse the run as RUN.dump does"
+import json, sys
+h, r = json.load(open('h5.json')), json.load(open('run.json'))
+assert h['packing'] == sys.argv[1] and h['run_parameters'] == sys.argv[1], h['run_parameters']
+for k in ('spheres', 'region', 'region_source', 'container', 'd_max_source', 'd_max_mm', 'grid',
+          'voxel_mm', 'region_lo_mm', 'periodic', 'fractions', 'mode'):
+    assert h[k] == r[k], (k, h[k], r[k])
+m = dict((l.split('|')[0], float(l.split('|')[1])) for l in open('run_ch.txt') if l.strip())
+assert len(h['divisions']) == 3
+for d in h['divisions']:
+    for key, name in (('mean_ch_percent', 'mean'), ('cov_ch_percent', 'cov')):
+        want, got = m['ch.j%d.%s' % (d['j'], name)], d[key]
+        assert abs(got - want) <= 1e-9 * max(1, abs(want)), (d['j'], name, got, want)
+print("ch --packing RUN.h5: the run's container and parameters; C_H and COV of j = 1..3 equal the run's metrics")
+EOF
+    run "$S" ch --packing "$h5" --cube --json
+    expect_rc 0 "ch --packing RUN.h5 --cube"
+    grep -q '"region": "cube in cylinder"' "$T/out" || fail "--cube on a run file: not the cube in the run's cylinder"
+    if [ "${SUFFSIM_NO_VALGRIND:-0}" != 1 ] && command -v valgrind >/dev/null; then
+        valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+            "$S" ch --packing "$h5" --json > vg.out 2> vg.err ||
+            fail "valgrind on ch --packing RUN.h5: $(head -c 1500 vg.err)"
+        ! grep -q "==[0-9]*==" vg.err || fail "valgrind on ch --packing RUN.h5 reports: $(head -c 1500 vg.err)"
+    fi
+    # a run file without its result file: the spheres' box, as a lone dump's
+    cp "$h5" lone.h5
+    run "$S" ch --packing lone.h5 --json
+    expect_rc 0 "ch --packing lone.h5"
+    grep -q '"region_source": "box"' "$T/out" || fail "a run file without its result file: not its box"
 fi
 # an MFBA run's periodic dump: its box is the container; the run's section
 # parameters give the run's own C_H and COV per division
@@ -273,6 +310,25 @@ for d in r['divisions']:
         want, got = m['ch.j%d.%s' % (d['j'], name)], d[key]
         assert abs(got - want) <= 1e-9 * max(1, abs(want)), (d['j'], name, got, want)
 print("ch --packing MFBA.dump: C_H and COV of j = 1..3 equal the run's metrics")
+EOF
+    # the MFBA run file: a run file records no box, so its periodic cube comes
+    # from RUN.result's mfba.box_side: the run's C_H again
+    run "$S" ch --packing "${mdump%.dump}.h5" --json
+    expect_rc 0 "ch --packing MFBA.h5"
+    cp "$T/out" mfba_h5.json
+    $PY - <<'EOF' || fail "ch --packing MFBA.h5 does not reproduce the run's C_H"
+import json
+h, r = json.load(open('mfba_h5.json')), json.load(open('mfba.json'))
+assert h['region_source'] == 'box' and all(h['periodic']) and h['d_max_source'] == 'run', h
+assert h['box_mm'][0][0] == 0 and abs(h['box_mm'][0][1] - r['box_mm'][0][1]) < 1e-6, (h['box_mm'], r['box_mm'])
+assert h['grid'] == r['grid'] and h['spheres'] == r['spheres'], (h['grid'], r['grid'])
+m = dict((l.split('|')[0], float(l.split('|')[1])) for l in open('mfba_ch.txt') if l.strip())
+assert len(h['divisions']) == 3, h['divisions']
+for d in h['divisions']:
+    for key, name in (('mean_ch_percent', 'mean'), ('cov_ch_percent', 'cov')):
+        want, got = m['ch.j%d.%s' % (d['j'], name)], d[key]
+        assert abs(got - want) <= 1e-9 * max(1, abs(want)), (d['j'], name, got, want)
+print("ch --packing MFBA.h5: C_H and COV of j = 1..3 equal the run's metrics")
 EOF
 fi
 finish

@@ -2,6 +2,7 @@
  * test_analysis_png.c - PNG reading and writing (io/png.c) and `suffsim ch`
  * on awkward images: blank, all solid, 1 x 1, non-square, 16-bit, palette,
  * grey+alpha, 1-bit, truncated, not a PNG; under valgrind when present.
+ * Packings: a lattice, and a run file (HDF5) against the same spheres as text.
  */
 #include "analysis.h"
 #include "harness.h"
@@ -393,6 +394,123 @@ TEST(cli_ch_packing_sections_a_lattice_and_writes_pngs)
     snprintf(cmd, sizeof cmd, "%s ch x.png --packing '%s' 2>/dev/null", bin, file);
     st = system(cmd);
     CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+}
+
+/* `suffsim ch --packing FILE --json EXTRA`: stdout into out, stderr into
+ * errbuf; the exit status, -1 when it did not exit (a crash). */
+static int run_packing(const char *file, const char *extra, char *out, size_t cap, char *errbuf,
+                       size_t ecap)
+{
+    char cmd[4000], outp[1300], errp[1300];
+    snprintf(outp, sizeof outp, "%s/pk_out.txt", th_tmp_dir());
+    snprintf(errp, sizeof errp, "%s/pk_err.txt", th_tmp_dir());
+    const char *bin = getenv("SUFFSIM_BINARY") ? getenv("SUFFSIM_BINARY") : SUFFSIM_BINARY;
+    snprintf(cmd, sizeof cmd, "%s ch --packing '%s' --json %s > '%s' 2> '%s'", bin, file, extra,
+             outp, errp);
+    int st = system(cmd);
+    const char *paths[2] = {outp, errp};
+    char *bufs[2] = {out, errbuf};
+    size_t caps[2] = {cap, ecap};
+    for (int k = 0; k < 2; k++) {
+        FILE *f = fopen(paths[k], "r");
+        size_t len = f ? fread(bufs[k], 1, caps[k] - 1, f) : 0;
+        bufs[k][len] = 0;
+        if (f)
+            fclose(f);
+    }
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The JSON without its line "packing": the file's name. */
+static void drop_packing_line(char *json)
+{
+    char *p = strstr(json, "\n  \"packing\": ");
+    char *nl = p ? strchr(p + 1, '\n') : NULL;
+    if (nl)
+        memmove(p, nl, strlen(nl) + 1);
+}
+
+TEST(cli_ch_packing_reads_a_run_file_as_its_spheres)
+{
+    /* 400 random spheres, D 4..10 mm in a 60 mm cube, three fractions: an
+     * 'x y z r F' file (metres, every digit) and a run file written by io's
+     * writer (the last of two frames; the first elsewhere) give the same
+     * C_H, with all fractions and with some (fractions 0-based in the run
+     * file, 1-based in the text file) */
+    enum { N = 400 };
+    static double pos[3 * N], rad[N];
+    static int frac[N];
+    srand(11);
+    for (int i = 0; i < N; i++) {
+        for (int a = 0; a < 3; a++)
+            pos[3 * i + a] = 0.06 * rand() / (double)RAND_MAX;
+        rad[i] = 0.002 + 0.003 * rand() / (double)RAND_MAX;
+        frac[i] = i % 3;
+    }
+    char txt[1200], h5[1200];
+    snprintf(txt, sizeof txt, "%s/rand.txt", th_tmp_dir());
+    snprintf(h5, sizeof h5, "%s/rand.h5", th_tmp_dir());
+    FILE *f = fopen(txt, "w");
+    CHECK(f != NULL);
+    if (!f)
+        return;
+    for (int i = 0; i < N; i++)
+        fprintf(f, "%.17g %.17g %.17g %.17g %d\n", pos[3 * i], pos[3 * i + 1], pos[3 * i + 2],
+                rad[i], frac[i] + 1);
+    CHECK(fclose(f) == 0);
+    core_error err;
+    io_h5run *h = NULL;
+    static double decoy[3 * N];
+    for (int i = 0; i < 3 * N; i++)
+        decoy[i] = pos[i] + 0.5;
+    CHECK_MSG(io_h5run_create(h5, &h, &err) == CORE_OK, "%s", err.msg);
+    if (!h)
+        return;
+    CHECK(io_h5run_attr(h, "run_id", "00000000000000aa", &err) == CORE_OK);
+    CHECK(io_h5run_attr(h, "parameters", "{\"type\":\"synthetic\"}", &err) == CORE_OK);
+    CHECK(io_h5run_frame(h, 0.0, N, decoy, rad, frac, NULL, NULL, &err) == CORE_OK);
+    CHECK(io_h5run_frame(h, 1.0, N, pos, rad, frac, NULL, NULL, &err) == CORE_OK);
+    CHECK_MSG(io_h5run_commit(h, &err) == CORE_OK, "%s", err.msg);
+    static char a[400000], b[400000];
+    char ea[4000], eb[4000];
+    const char *extras[2] = {"--max-div 4", "--fractions 2,3 --px-per-dmax 12 --cells"};
+    for (int k = 0; k < 2; k++) {
+        CHECK_MSG(run_packing(txt, extras[k], a, sizeof a, ea, sizeof ea) == 0, "%s", ea);
+        CHECK_MSG(run_packing(h5, extras[k], b, sizeof b, eb, sizeof eb) == 0, "%s", eb);
+        CHECK_CONTAINS(b, "\"spheres\": 400,");
+        CHECK_CONTAINS(b, "\"region_source\": \"box\""); /* no RUN.result beside it */
+        CHECK_CONTAINS(b, "\"mean_ch_percent\": ");
+        drop_packing_line(a);
+        drop_packing_line(b);
+        CHECK_MSG(strcmp(a, b) == 0, "%s: the run file's JSON differs from the text file's",
+                  extras[k]);
+    }
+    /* the text output names the file and its spheres too */
+    char cmd[4000];
+    const char *bin = getenv("SUFFSIM_BINARY") ? getenv("SUFFSIM_BINARY") : SUFFSIM_BINARY;
+    snprintf(cmd, sizeof cmd, "%s ch --packing '%s' | grep -q 'rand.h5, 400 spheres'", bin, h5);
+    CHECK(system(cmd) == 0);
+    /* errors: a missing run file is an I/O failure (exit 1); a text file
+     * named .h5 and the run file cut short are input errors (exit 2) that
+     * name the file, never a crash */
+    char bad[1300];
+    snprintf(bad, sizeof bad, "%s/missing.h5", th_tmp_dir());
+    CHECK_EQ_INT(run_packing(bad, "", a, sizeof a, ea, sizeof ea), 1);
+    CHECK_CONTAINS(ea, "missing.h5: cannot read the HDF5 run file");
+    snprintf(bad, sizeof bad, "%s/text.h5", th_tmp_dir());
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", txt, bad);
+    CHECK(system(cmd) == 0);
+    CHECK_EQ_INT(run_packing(bad, "", a, sizeof a, ea, sizeof ea), 2);
+    CHECK_CONTAINS(ea, "text.h5: not an HDF5 file, or truncated");
+    snprintf(bad, sizeof bad, "%s/cut.h5", th_tmp_dir());
+    for (int k = 1; k < 4; k++) {
+        snprintf(cmd, sizeof cmd, "head -c $(( $(stat -c %%s '%s') * %d / 4 )) '%s' > '%s'", h5, k,
+                 h5, bad);
+        CHECK(system(cmd) == 0);
+        CHECK_MSG(run_packing(bad, "", a, sizeof a, ea, sizeof ea) == 2, "cut at %d/4: %s", k, ea);
+        CHECK_CONTAINS(ea, "cut.h5: ");
+        CHECK(a[0] == '\0'); /* no JSON on stdout */
+    }
 }
 
 /* ---- --rotate (an_image_rotate) ------------------------------------------------ */
