@@ -17,7 +17,7 @@ run's container is read from the run's own files).
   is the skeleton of the steps made (F1..Fk); per later fraction in how many seeds
   it is finer than D_c* (could be carried through the skeleton: fill) or not.
 Per group: seeds, the bed's D_c* (mean, sd, 95 % interval of the mean, Student t),
-D_c*/D_max.  Reads the database read-only; needs scipy.
+D_c*/D_max, and the D_c* of the depth windows (3 D_max thick) over all seeds.  Reads the database read-only; needs scipy.
 """
 import argparse
 import json
@@ -82,8 +82,9 @@ def main():
         sys.exit("no finished run with a run file in the study")
     names = [f["name"] for f in next(iter(groups.values()))[0]["soil_fractions"]]
     print("| case | network | seeds | D_c* of the bed [mm]: mean ± sd (95 % CI) | D_c*/D_max |"
+          " D_c* of the windows [mm]: min / median / max (n) |"
           " seeds in which each fraction is finer than D_c* (" + " ".join(names) + ") |")
-    print("|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     most = {}
     for key, ds in sorted(groups.items()):
         dc = [d["bed"]["dc_mm"] for d in ds]
@@ -91,8 +92,11 @@ def main():
         passes = [sum(1 for d in ds if d["soil_fractions"][i]["finer_percent"] > 0)
                   for i in range(len(names))]
         most[key] = [names[i] for i in range(len(names)) if 2 * passes[i] > len(ds)]
+        win = sorted(w["dc_mm"] for d in ds for w in d["windows"])
+        wtxt = (f"{win[0]:.2f} / {win[len(win) // 2]:.2f} / {win[-1]:.2f} ({len(win)})"
+                if win else "-")
         print(f"| {key[0]} | {key[1]} | {len(ds)} | {m:.3f} ± {sd:.3f} (± {h:.3f}) |"
-              f" {m / ds[0]['dmax_mm']:.4f} | {' '.join(str(x) for x in passes)} |")
+              f" {m / ds[0]['dmax_mm']:.4f} | {wtxt} | {' '.join(str(x) for x in passes)} |")
     if not measured:
         return
     print()

@@ -211,11 +211,14 @@ static void print_table(const csd_args *a, const an_packing *p, const an_pore_ne
            net->ntets, net->nfaces, net->nfaces_ok,
            net->nfaces_ok ? 100.0 * (double)o->tangent3 / (double)net->nfaces_ok : 0.0,
            net->nhidden);
-    printf("\nCSD, constriction diameters [mm] (by number | by surface)\n  %-14s %8s", "group",
+    printf("\nCSD, constriction diameters [mm]: D by number, Ds by surface\n  %-14s %8s", "group",
            "count");
     for (int s = 0; s < 2; s++)
-        for (size_t k = 0; k < NQ; k++)
-            printf(" %6s%g", s ? "Ds" : "D", kQ[k]);
+        for (size_t k = 0; k < NQ; k++) {
+            char h[16];
+            snprintf(h, sizeof h, "%s%g", s ? "Ds" : "D", kQ[k]);
+            printf(" %7s", h);
+        }
     printf("\n");
     for (int g = 0; g < 4; g++) {
         if (g > 0 && !a->skeleton)
