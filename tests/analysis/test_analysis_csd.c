@@ -295,7 +295,11 @@ TEST(faces_are_triples_of_laguerre_neighbours_in_voro)
     char in[1024], cmd[3000], outp[1100];
     snprintf(in, sizeof in, "%s/csd.txt", th_tmp_dir());
     FILE *f = fopen(in, "w");
-    CHECK(f != NULL);
+    if (!f) {
+        CHECK_MSG(0, "cannot write %s", in);
+        an_packing_free(&p);
+        return;
+    }
     for (size_t i = 0; i < p.n; i++)
         fprintf(f, "%zu %.17g %.17g %.17g %.17g\n", i, p.x[i], p.y[i], p.z[i], p.r[i]);
     CHECK(fclose(f) == 0);
@@ -306,9 +310,15 @@ TEST(faces_are_triples_of_laguerre_neighbours_in_voro)
     /* neighbour matrix, n x n bits */
     size_t n = p.n;
     unsigned char *nb = calloc(n * n, 1);
-    CHECK(nb != NULL);
     f = fopen(outp, "r");
-    CHECK(f != NULL);
+    if (!nb || !f) {
+        CHECK_MSG(0, "no memory, or voro++ wrote no %s", outp);
+        free(nb);
+        if (f)
+            CHECK(fclose(f) == 0);
+        an_packing_free(&p);
+        return;
+    }
     char line[8192];
     while (fgets(line, sizeof line, f)) {
         char *s = line, *e;
