@@ -175,9 +175,10 @@ typedef struct csd_out {
     psd soil;
     double share[PSD_MAX_FRACTIONS];
     double passing_mass; /* % of the soil's mass finer than D_c* */
+    psd_pm_result pm;    /* the packing model's verdict on the soil, beside */
 } csd_out;
 
-static int read_soil(const char *file, psd *p, core_errlist *errs)
+static int read_soil(const char *file, psd *p, double *separation_mm, core_errlist *errs)
 {
     io_doc *doc = NULL;
     io_doc_kind kind;
@@ -196,6 +197,7 @@ static int read_soil(const char *file, psd *p, core_errlist *errs)
         rc = CORE_EINVAL;
     } else {
         rc = io_psd_read(doc, node, kind == IO_DOC_JOB ? "psd" : "", p, &extra, errs);
+        *separation_mm = extra.separation_mm;
     }
     io_doc_free(doc);
     return rc;
@@ -265,7 +267,13 @@ static void print_table(const csd_args *a, const an_packing *p, const an_pore_ne
         }
     if (o->passing_mass > 0)
         printf(" (%.1f %% of the mass finer than D_c*)", o->passing_mass);
-    printf("\n");
+    printf("\nverdict (packing model, suffsim criteria): %s; suffusive: ",
+           psd_verdict_name(o->pm.verdict));
+    any = 0;
+    for (size_t i = 0; i < o->soil.n; i++)
+        if (o->pm.suffusive[i])
+            printf("%s%s", any++ ? ", " : "", o->soil.f[i].name);
+    printf("%s\n", any ? "" : "none");
 }
 
 static void put_window(io_json *j, const an_dc_window *w, double dmax)
@@ -342,6 +350,16 @@ static void print_json(const csd_args *a, const an_packing *p, const an_pore_net
         io_json_end_array(&j);
         io_json_put_number(&j, "mass_finer_percent", o->passing_mass);
         io_json_put_string(&j, "verdict", o->passing_mass > 0 ? "unstable" : "stable");
+        io_json_key(&j, "packing_model");
+        io_json_begin_object(&j);
+        io_json_put_string(&j, "verdict", psd_verdict_name(o->pm.verdict));
+        io_json_key(&j, "suffusive");
+        io_json_begin_array(&j);
+        for (size_t i = 0; i < o->soil.n; i++)
+            if (o->pm.suffusive[i])
+                io_json_string(&j, o->soil.f[i].name);
+        io_json_end_array(&j);
+        io_json_end_object(&j);
     }
     io_json_end_object(&j);
     fputs(b.data ? b.data : "{}", stdout);
@@ -373,9 +391,21 @@ static int run(int argc, char **argv)
         core_errlist errs;
         core_errlist_init(&errs);
         psd_init(&o->soil);
-        rc = read_soil(a.soil, &o->soil, &errs);
+        double sep = 0.0;
+        rc = read_soil(a.soil, &o->soil, &sep, &errs);
+        if (!rc) {
+            /* the packing model with its defaults, as `suffsim criteria SOIL` */
+            psd_pm_options pmo = PSD_PM_OPTIONS_INIT;
+            pmo.separation_mm = sep;
+            rc = psd_packing_model(&o->soil, &pmo, &o->pm, &err);
+            if (rc)
+                core_error_locate(&err, a.soil, 0, 0, "");
+        }
         if (rc) {
-            cli_print_errors(&errs);
+            if (errs.count)
+                cli_print_errors(&errs);
+            else
+                cli_print_error(&err);
             core_errlist_free(&errs);
             an_packing_free(&p);
             free(o);

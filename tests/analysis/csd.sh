@@ -71,9 +71,14 @@ want = 100 * math.log(dc / 2) / math.log(8 / 2)  # uniform in log d over 2..8 mm
 assert abs(f['F2'] - want) < 1e-9, (f['F2'], want)
 assert abs(d['mass_finer_percent'] - (0.15 * want + 5)) < 1e-9
 assert d['verdict'] == 'unstable'
+assert d['packing_model']['verdict'] in ('stable', 'marginal', 'unstable'), d['packing_model']
 PYEOF
 run "$S" csd --packing sc.txt --scale 0.001 --soil soil.yaml
 grep -q "verdict (csd): unstable; pass: F2, F3" "$T/out" || fail "table verdict: $(tail -2 "$T/out")"
+# beside it, the packing model's verdict on the soil, as `suffsim criteria` gives it
+run "$S" csd --packing sc.txt --scale 0.001 --soil "$SUFFSIM_SOURCE_DIR/jobs/soils/psd1-st.yaml"
+grep -q "verdict (packing model, suffsim criteria): unstable; suffusive: F8, F9" "$T/out" ||
+    fail "packing model beside: $(tail -2 "$T/out")"
 
 # --fractions: the FCC spheres alone out of both lattices side by side
 $PY -c "
