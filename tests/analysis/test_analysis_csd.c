@@ -296,6 +296,10 @@ TEST(faces_are_triples_of_laguerre_neighbours_in_voro)
     snprintf(in, sizeof in, "%s/csd.txt", th_tmp_dir());
     FILE *f = fopen(in, "w");
     CHECK(f != NULL);
+    if (!f) {
+        an_packing_free(&p);
+        return;
+    }
     for (size_t i = 0; i < p.n; i++)
         fprintf(f, "%zu %.17g %.17g %.17g %.17g\n", i, p.x[i], p.y[i], p.z[i], p.r[i]);
     CHECK(fclose(f) == 0);
@@ -307,8 +311,13 @@ TEST(faces_are_triples_of_laguerre_neighbours_in_voro)
     size_t n = p.n;
     unsigned char *nb = calloc(n * n, 1);
     CHECK(nb != NULL);
-    f = fopen(outp, "r");
+    f = nb ? fopen(outp, "r") : NULL;
     CHECK(f != NULL);
+    if (!f) {
+        free(nb);
+        an_packing_free(&p);
+        return;
+    }
     char line[8192];
     while (fgets(line, sizeof line, f)) {
         char *s = line, *e;
