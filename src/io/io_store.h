@@ -18,7 +18,7 @@
  * a busy timeout.  Opened read-only nothing is created or migrated and every
  * statement that could write is refused; an older version is read through
  * TEMP views with this version's definitions. */
-#define IO_STORE_SCHEMA_VERSION 4
+#define IO_STORE_SCHEMA_VERSION 5
 typedef struct io_store io_store;
 int io_store_open(const char *path, int readonly, io_store **out, core_error *err);
 void io_store_close(io_store *st);

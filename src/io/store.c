@@ -59,6 +59,8 @@ struct io_store {
     " (SELECT s.*, CASE WHEN s.n > 1 THEN " T975("s.n - 1") " * s.sd / sqrt(s.n) END AS ci95"      \
                                                             "  FROM (" CELL_STATS_BASE ") s) c"
 #define CH_SUMMARY_WHERE "name = 'ch' OR name LIKE 'ch.%' OR name LIKE 'ch_%'"
+/* csd_summary (version 5): the pore network's metrics (measure.csd) */
+#define CSD_SUMMARY_WHERE "name LIKE 'csd.%'"
 
 /* The columns of `runs`, as versions 1 and 3 create them (3 only adds a
  * status); the statement text is what it always was. */
@@ -172,6 +174,8 @@ static const char *const kMigrations[] = {
     "DROP VIEW cell_stats;"
     "CREATE VIEW cell_stats AS " CELL_STATS_SELECT ";"
     "CREATE VIEW ch_summary AS SELECT * FROM cell_stats WHERE " CH_SUMMARY_WHERE ";",
+    /* 4 -> 5: csd_summary, the pore network's metrics over the seeds (issue 17) */
+    "CREATE VIEW csd_summary AS SELECT * FROM cell_stats WHERE " CSD_SUMMARY_WHERE ";",
 };
 // clang-format on
 
@@ -192,6 +196,9 @@ static const char *const kTempViews[] = {
     "DROP VIEW IF EXISTS temp.cell_stats;"
     "CREATE TEMP VIEW cell_stats AS " CELL_STATS_SELECT ";"
     "CREATE TEMP VIEW ch_summary AS SELECT * FROM temp.cell_stats WHERE " CH_SUMMARY_WHERE ";",
+    /* 4: no csd_summary (its cell_stats: the file's own, or the TEMP one
+     * above for an older file, which a TEMP view's name finds first) */
+    "CREATE TEMP VIEW csd_summary AS SELECT * FROM cell_stats WHERE " CSD_SUMMARY_WHERE ";",
 };
 #define N_MIGRATIONS ((int)(sizeof kMigrations / sizeof *kMigrations))
 

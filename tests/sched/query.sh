@@ -56,7 +56,7 @@ expect_eq "$(q "SELECT count(*) FROM runs")" "$before" "runs after refused write
 "$S" query "SELEC nonsense" >/dev/null 2>err.txt
 expect_eq "$?" 2 "exit status of SQL that does not compile"
 grep -q "syntax error" err.txt || { cat err.txt; fail "no message for bad SQL"; }
-expect_eq "$(q "PRAGMA user_version")" 4 "schema version"
+expect_eq "$(q "PRAGMA user_version")" 5 "schema version"
 # cell_stats.cov is in %, like every other COV (schema version 2): 100 sd / |mean|
 "$S" query --json "SELECT * FROM cell_stats WHERE name = 'mean'" >cm.json || fail "cell_stats mean"
 $PY <<'PY' || fail "cell_stats.cov is not 100 sd / |mean|"
@@ -74,7 +74,7 @@ $PY - v1.db <<'PY' || fail "making a version-1 database"
 import sqlite3, sys
 db = sqlite3.connect(sys.argv[1])
 db.executescript("""
-DROP VIEW ch_summary; DROP VIEW cell_stats;
+DROP VIEW csd_summary; DROP VIEW ch_summary; DROP VIEW cell_stats;
 CREATE VIEW cell_stats AS SELECT r.study, r.cell, m.name, m.unit, count(*) AS n, avg(m.value) AS mean,
   CASE WHEN count(*) > 1 THEN sqrt(max(0.0, (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) END AS sd,
   CASE WHEN count(*) > 1 AND avg(m.value) <> 0 THEN sqrt(max(0.0, (sum(m.value * m.value) - sum(m.value) * sum(m.value) / count(*)) / (count(*) - 1))) / abs(avg(m.value)) END AS cov,
@@ -87,12 +87,15 @@ expect_eq "$(DB=v1.db q "PRAGMA user_version")" 1 "version-1 schema version"
 expect_eq "$(DB=v1.db q "SELECT round(cov, 9) FROM cell_stats WHERE name = 'mean' ORDER BY cov LIMIT 1")" \
           "$(q "SELECT round(cov, 9) FROM cell_stats WHERE name = 'mean' ORDER BY cov LIMIT 1")" "version-1 cell_stats.cov"
 "$S" query --db v1.db --csv "SELECT count(*) FROM ch_summary" >/dev/null || fail "version-1 ch_summary"
+# ... and version 5's csd_summary (a TEMP view over the TEMP cell_stats)
+expect_eq "$(DB=v1.db q "SELECT count(*) FROM csd_summary")" 0 "version-1 csd_summary"
 # ... and with version 4's interval (its TEMP views replaced by version 3's)
 expect_eq "$(DB=v1.db q "SELECT round(ci95_hi - ci95_lo, 9) FROM cell_stats WHERE name = 'mean' ORDER BY cov LIMIT 1")" \
           "$(q "SELECT round(2 * ci95, 9) FROM cell_stats WHERE name = 'mean' ORDER BY cov LIMIT 1")" "version-1 cell_stats.ci95"
 expect_eq "$(DB=v1.db q "PRAGMA user_version")" 1 "a read-only open changed the file"
 "$S" run job.yaml -j 2 --db v1.db --progress off >/dev/null 2>&1
-expect_eq "$(DB=v1.db q "PRAGMA user_version")" 4 "migrated schema version"
+expect_eq "$(DB=v1.db q "PRAGMA user_version")" 5 "migrated schema version"
+expect_eq "$(DB=v1.db q "SELECT count(*) FROM csd_summary")" 0 "csd_summary after the migration"
 # A database of version 2 (runs.status without 'invalid'): `suffsim run`
 # rebuilds the runs table and keeps every run, metric and cell; then an
 # invalid run can be recorded.
@@ -102,7 +105,7 @@ import sqlite3, sys
 db = sqlite3.connect(sys.argv[1])
 sql = db.execute("SELECT sql FROM sqlite_master WHERE name = 'runs'").fetchone()[0]
 assert ",'invalid'" in sql, sql
-db.executescript("PRAGMA foreign_keys = OFF; PRAGMA legacy_alter_table = ON;"
+db.executescript("PRAGMA foreign_keys = OFF; PRAGMA legacy_alter_table = ON; DROP VIEW csd_summary;"
                  + sql.replace("runs", "runs_v2", 1).replace(",'invalid'", "") + ";"
                  "INSERT INTO runs_v2 SELECT * FROM runs; DROP TABLE runs;"
                  "ALTER TABLE runs_v2 RENAME TO runs;"
@@ -126,7 +129,7 @@ synthetic: {duration: 0, invalid_rate: 1}
 YAML
 "$S" run inv.yaml --db v2.db --progress off >/dev/null 2>&1
 expect_eq "$?" 1 "exit status of an invalid run"
-expect_eq "$(DB=v2.db q "PRAGMA user_version")" 4 "migrated schema version (2 to 4)"
+expect_eq "$(DB=v2.db q "PRAGMA user_version")" 5 "migrated schema version (2 to 5)"
 expect_eq "$(DB=v2.db q "SELECT count(*) FROM runs WHERE study = 'views-invalid' AND status = 'invalid'")" 1 \
           "the invalid run in a migrated database"
 expect_eq "$(DB=v2.db q "$counts")" "$(echo "$before" | awk '{print $1 + 1, $2, $3, $4}')" \
