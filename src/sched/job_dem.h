@@ -2,8 +2,8 @@
  * job_dem.h - what the DEM-based job types (pa, sft, mfba, lattice) share:
  * reading the material, engine, container and compaction blocks of a job
  * into pack options (with the stiffness scaling of stresses), sections and
- * C_H of a final packing into the sink (job_sections.c), frames and time
- * series (job_dem.c).  Private to src/sched.
+ * C_H of a final packing into the sink (job_sections.c), its pore network
+ * (job_csd.c), frames and time series (job_dem.c).  Private to src/sched.
  */
 #ifndef SUFFSIM_SCHED_JOB_DEM_H
 #define SUFFSIM_SCHED_JOB_DEM_H
@@ -22,12 +22,17 @@ int jd_read_psd(const sched_run_ctx *ctx, psd *p, double *mass_kg, core_error *e
  * the stress asked for and the one applied. */
 int jd_read_material(const io_node *root, const psd *p, int gravity, dem_material *m,
                      double *stress_factor, core_error *err);
-/* measure.sections' scalars, bound by table (jd_section_params). */
+/* measure.sections' scalars and measure.csd's members, bound by one table
+ * (jd_section_params).  measure.csd itself has no default (run ids): its
+ * members take the schema's defaults whether or not it is there, and jd_csd
+ * looks for the block. */
 typedef struct jd_sec_params {
     int enabled, every_step, images, max_div;
     double spacing_dmax, px_per_dmax;
     const char *compat;
-    int ch3d; /* optional, no default (run ids): 0 when absent */
+    int ch3d;               /* optional, no default (run ids): 0 when absent */
+    int csd_skeleton;       /* measure.csd.skeleton: F1..Fk the skeleton, 0 every sphere */
+    double csd_window_dmax; /* measure.csd.window_dmax */
 } jd_sec_params;
 int jd_section_params(const sched_run_ctx *ctx, jd_sec_params *sp, core_error *err);
 /* The parameter tables ("material", "stress", "pour", "sections", "mfba"), for tests. */
@@ -70,6 +75,15 @@ int jd_sections(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, d
 int jd_ch_at(const sched_run_ctx *ctx, const pack_spheres *s, const psd *p, double cyl_r,
              double z_top, const double *z, int nz, double *ch, int *defined, double *solid,
              core_error *err);
+/* The pore network of a final packing (measure.csd; nothing when the job
+ * has no such block; job_csd.c): region the cylinder of radius cyl_r about
+ * x = y = 0 (cyl_r > 0), or the box of the spheres; table csd (row per
+ * group: group, count, dQ_mm and dsQ_mm by number and by surface), table
+ * csd_dc (row per window, the bed last: layer, z_lo_mm, z_hi_mm, dc_mm,
+ * dc_over_dmax) and metrics csd.dc_bed_mm, csd.dc_bed_over_dmax, csd.d50_mm,
+ * csd.ds50_mm, as `suffsim csd --packing` gives them. */
+int jd_csd(const sched_run_ctx *ctx, const pack_spheres *s, double cyl_r, sched_sink *sink,
+           core_error *err);
 /* A frame of the final packing (step: the engine's steps, the dump's
  * TIMESTEP). */
 int jd_frame(sched_sink *sink, const pack_spheres *s, double time, uint64_t step);

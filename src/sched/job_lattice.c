@@ -57,6 +57,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     p.f[0] = (psd_fraction){"F1", 1e3 * d, 1e3 * d, 1e3 * d, 100.0, PSD_DRAW_RADIUS};
     long row = 0;
     rc = jd_sections(ctx, &s, &p, 0.0, 0.0, "", &row, sink, err);
+    if (!rc)
+        rc = jd_csd(ctx, &s, 0.0, sink, err);
 out:
     pack_spheres_free(&s);
     return rc;

@@ -74,6 +74,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
         goto out_r;
     long row = 0;
     rc = jd_sections(ctx, &r.final, &p, 0.0, 0.0, "", &row, sink, err);
+    if (!rc)
+        rc = jd_csd(ctx, &r.final, 0.0, sink, err);
 out_r:
     pack_mfba_result_free(&r);
 out:

@@ -30,6 +30,8 @@ static int run(const sched_run_ctx *ctx, sched_sink *sink, core_error *err)
     long row = 0;
     rc = jd_sections(ctx, &r.final, &p, 0.5 * o.container_diameter, r.bed_height, "", &row, sink,
                      err);
+    if (!rc)
+        rc = jd_csd(ctx, &r.final, 0.5 * o.container_diameter, sink, err);
 out_r:
     pack_pour_result_free(&r);
 out:

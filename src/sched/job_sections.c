@@ -17,8 +17,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The measure.sections block's scalars (defaults: the schema's; its arrays
- * fractions and sides_dmax are read where they are used). */
+/* The measure.sections block's scalars and measure.csd's members (defaults:
+ * the schema's; the arrays fractions and sides_dmax are read where they are
+ * used). */
 #define SE(f) offsetof(jd_sec_params, f)
 const jb_param jd_section_param_table[] = {
     {"measure.sections.enabled", JB_BOOL, SE(enabled), 1, 0},
@@ -29,6 +30,8 @@ const jb_param jd_section_param_table[] = {
     {"measure.sections.max_div", JB_INT, SE(max_div), 1, 0},
     {"measure.sections.compat", JB_STR, SE(compat), 1, 0},
     {"measure.sections.ch3d", JB_BOOL, SE(ch3d), 1, JB_OPTIONAL},
+    {"measure.csd.skeleton", JB_INT, SE(csd_skeleton), 1, 0},
+    {"measure.csd.window_dmax", JB_NUM, SE(csd_window_dmax), 1, 0},
 };
 const size_t jd_section_nparams = sizeof jd_section_param_table / sizeof *jd_section_param_table;
 

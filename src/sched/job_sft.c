@@ -59,6 +59,9 @@ static int on_step(void *c, const pack_sft_step *s, const pack_pour_result *pr)
                               &x->ch_row, x->sink, x->err)))
             return rc;
     }
+    /* the pore network of the final packing only (the last step's) */
+    if (s->k == x->steps && (rc = jd_csd(x->ctx, &pr->final, x->cyl_r, x->sink, x->err)))
+        return rc;
     return CORE_OK;
 }
 

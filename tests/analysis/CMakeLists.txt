@@ -54,3 +54,8 @@ suffsim_add_test_file(test_analysis_csd test_analysis_csd.c LIBS suffsim_analysi
 
 # `suffsim csd` (issue 17): lattices, --soil, --fractions, the errors.
 suffsim_add_script_test(analysis.csd ${CMAKE_CURRENT_SOURCE_DIR}/csd.sh TIMEOUT 120)
+
+# measure.csd in a job (issue 17, item 2): a lattice's and a tiny pour's pore
+# network in the database (tables csd, csd_dc, metrics csd.*, csd_summary),
+# none without the key, the report's csd figure, the schema's refusals.
+suffsim_add_script_test(analysis.csd_job ${CMAKE_CURRENT_SOURCE_DIR}/csd_job.sh TIMEOUT 300)
