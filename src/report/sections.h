@@ -11,6 +11,7 @@ REPORT_SECTION(criterion) /* fig_criterion.c: Delta R_A of the packing-model cri
 REPORT_SECTION(sft)       /* fig_sft.c: SFT height and ANNP against the step */
 REPORT_SECTION(rev_map)   /* fig_rev_map.c: skeleton over mass x diameter */
 REPORT_SECTION(ch)        /* fig_ch.c: C_H and its COV against the REV size */
+REPORT_SECTION(csd)       /* fig_csd.c: D_c* / D_max of the bed per case (measure.csd) */
 REPORT_SECTION(tradeoff)  /* fig_tradeoff.c: cost against error of the fidelity knobs */
 REPORT_SECTION(st)        /* table_st.c: suffusion tests, predicted against measured */
 REPORT_SECTION(sft_lab)   /* sft_lab.c: SFTs against laboratory data (and sft-lab.md) */

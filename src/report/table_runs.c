@@ -19,6 +19,7 @@ static const char *const kKeyMetrics[][2] = {
     {"rev.rule_satisfied", "REV rule"},
     {"ch", "C_H (%)"},
     {"ch_cov", "COV C_H (%)"},
+    {"csd.dc_bed_mm", "D_c* (mm)"},
     {"packing_model.verdict", "verdict"},
     {"packing_model.suffusive_mass", "suffusive mass (%)"},
     {"mean", "mean"},

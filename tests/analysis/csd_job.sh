@@ -5,8 +5,8 @@
 # lattice the fill group has its count (0) and no sizes; a tiny pour's
 # metrics are those of `suffsim csd --packing` of the run's dump (the
 # container's cylinder), and an SFT's and an MFBA's are there too; the view
-# csd_summary shows them; a bad value is refused by the schema.  Only
-# /usr/bin/python3's standard library is used.
+# csd_summary and the report's csd figure show them; a bad value is refused
+# by the schema.  Only /usr/bin/python3's standard library is used.
 . "$(dirname "$0")/../cli/lib.sh"
 cd "$T"
 PY=/usr/bin/python3
@@ -119,6 +119,36 @@ for j in sft mfba; do
     run "$S" query --db db.sqlite --csv "SELECT count(*) FROM cells c JOIN runs r ON r.id = c.run_id WHERE r.study = '${j}csd' AND c.tbl = 'csd' AND c.col = 'group'"
     [ "$(sed -n 2p "$T/out")" = 4 ] || fail "$j: not the four groups of skeleton: 2: $(cat "$T/out")"
 done
+
+# the report: the pore network's figure and D_c* in the runs table
+run "$S" report latcsd-csd --db db.sqlite -o rep
+expect_rc 0 "suffsim report latcsd-csd"
+ls rep/fig*-csd.svg >/dev/null 2>&1 || fail "the report has no csd figure: $(ls rep)"
+grep -q "Pore network" rep/index.html || fail "the report has no Pore network section"
+grep -q "D_c\* (mm)" rep/index.html || fail "the runs table lacks D_c*"
+# a case per cell, the mean over its seeds: sc (sqrt 2 - 1) and fcc (2 / sqrt 3 - 1)
+cat >sweep.yaml <<'EOF'
+study: latcsd-sweep
+type: lattice
+lattice: {diameter: 10, cells: [5, 5, 8]}
+measure:
+  sections: {enabled: false}
+  csd: {}
+sweep:
+  parameters:
+    lattice.kind: [sc, fcc]
+    seed: [1, 2]
+EOF
+run "$S" run sweep.yaml -j 2 --progress off --db db.sqlite --results res
+expect_rc 0 "suffsim run sweep.yaml"
+run "$S" report latcsd-sweep --db db.sqlite -o reps
+expect_rc 0 "suffsim report latcsd-sweep"
+grep -q "kind=sc</td><td>2</td><td>0.4142</td>" reps/index.html &&
+    grep -q "kind=fcc</td><td>2</td><td>0.1547</td>" reps/index.html ||
+    fail "the csd table lacks the cases' means over two seeds: $(grep -o '<td>[0-9]: [^/]*' reps/index.html)"
+run "$S" report latcsd-absent --db db.sqlite -o rep0
+expect_rc 0 "suffsim report latcsd-absent"
+! ls rep0/fig*-csd.svg >/dev/null 2>&1 || fail "a csd figure for a study without measure.csd"
 
 # the schema: window_dmax > 0, skeleton an integer >= 0, no other member
 for bad in "{window_dmax: 0}" "{skeleton: -1}" "{skeleton: 1.5}" "{fractions: [1]}" "true"; do
