@@ -111,7 +111,8 @@ typedef enum dem_wall_motion {
 /* Wall types (the registry of wall.c):
  *   "plane"     a plane through point with unit normal into the particles; with
  *               radius > 0 a disc (a plate) that touches only spheres whose centre
- *               projects inside it;
+ *               projects inside it, from either side (a thin plate: a sphere
+ *               behind it touches its back face);
  *   "cylinder"  the inside of a vertical cylinder (axis through point, radius);
  *   "tube"      a thin two-sided vertical tube: the shell of radius `radius` from
  *               point[2] up to point[2] + length, touched from inside and outside

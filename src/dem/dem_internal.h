@@ -303,7 +303,7 @@ static inline int dem_wall_contact(const dem_wall *wl, const double x[3], double
     if (wl->type == 0) {
         double d[3] = {x[0] - wl->p[0], x[1] - wl->p[1], x[2] - wl->p[2]};
         double h = d[0] * wl->n[0] + d[1] * wl->n[1] + d[2] * wl->n[2];
-        if (h >= r)
+        if (h >= r || (wl->spec.radius > 0.0 && h <= -r)) /* a disc is two-sided */
             return 0;
     } else if (wl->type == 1) {
         double dx = x[0] - wl->p[0], dy = x[1] - wl->p[1], R = wl->spec.radius - r;

@@ -26,21 +26,27 @@ static int plane_check(const dem_wall_spec *s, core_error *err)
 }
 
 /* Signed distance from the plane along n; a disc (radius > 0) touches only
- * spheres whose centre projects inside it. */
+ * spheres whose centre projects inside it, and from both sides: it is a
+ * thin plate, as LIGGGHTS's mesh plates are, so that a grain above a
+ * compaction plate rests on it (a one-sided disc pushed it through with an
+ * overlap of its whole distance).  A sphere whose centre is behind a disc
+ * touches its back face (the side flips only at an overlap of r). */
 static int plane_overlap(const dem_wall *wl, const double x[3], double r, double *delta,
                          double n[3])
 {
     double d[3] = {x[0] - wl->p[0], x[1] - wl->p[1], x[2] - wl->p[2]};
-    double h = dem_dot(d, wl->n);
+    double h = dem_dot(d, wl->n), side = 1.0;
     if (wl->spec.radius > 0.0) {
         double q[3] = {d[0] - h * wl->n[0], d[1] - h * wl->n[1], d[2] - h * wl->n[2]};
         if (dem_dot(q, q) > wl->spec.radius * wl->spec.radius)
             return 0;
+        if (h < 0.0)
+            side = -1.0;
     }
-    *delta = r - h;
-    n[0] = wl->n[0];
-    n[1] = wl->n[1];
-    n[2] = wl->n[2];
+    *delta = r - side * h;
+    n[0] = side * wl->n[0];
+    n[1] = side * wl->n[1];
+    n[2] = side * wl->n[2];
     return 1;
 }
 

@@ -308,7 +308,7 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
             goto out;
         res->placements++;
         if (i == s.npl - 1) {
-            res->pour.bed_height_poured = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+            res->pour.bed_height_poured = pack_bed_height(w, R, dmax);
             res->pour.porosity_poured =
                 1.0 - dem_world_solid_volume(w) / (area * res->pour.bed_height_poured);
         }
@@ -319,7 +319,7 @@ int pack_layered(const psd *p, double total_mass_kg, const pack_layered_options 
             res->compactions++;
         }
         if (pl->layer >= 0 && pl->compact)
-            res->layer[pl->layer].z_top_placed = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+            res->layer[pl->layer].z_top_placed = pack_bed_height(w, R, dmax);
         steps += st;
         res->pour.particle_steps += (double)st * (double)(a.n + m);
         sim_time += dem_world_get_time(w);

@@ -408,7 +408,9 @@ typedef struct pack_pour_result {
 void pack_pour_result_free(pack_pour_result *r);
 /* Pour the PSD's particles for total_mass_kg into the cylinder, settle, and
  * compact when compaction_stress > 0.  Bed height is dem_world_bed_height
- * with cells of side D_max (dem-benchmarks.md). */
+ * with cells of side D_max (dem-benchmarks.md) over the bed's grains: those
+ * touching another grain or the floor (a grain in flight or rolling round
+ * the wall is left out). */
 int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
               pack_pour_result *res, core_error *err);
 

@@ -19,8 +19,13 @@ int pack_stop_requested(const pack_monitor *m);
 /* Install m's frame callback as the world's observer (every frame_every s
  * of simulated time; nothing without one).  m must outlive the run. */
 int pack_watch(dem_world *w, const pack_monitor *m, core_error *err);
-/* The highest z + r of the world's particles (0 without any). */
+/* The highest z + r of the bed's grains: those touching another grain or
+ * the floor, so that a grain in flight or rolling round the wall is left
+ * out (all grains when none touches; 0 without any). */
 double pack_top_of_bed(const dem_world *w);
+/* The bed height (dem_world_bed_height: the mean over cells of side `cell`
+ * inside the container of the highest z + r) of the same grains. */
+double pack_bed_height(const dem_world *w, double R, double cell);
 /* Copy the world's particles into s (fraction = group, box = bounds). */
 int pack_spheres_of_world(const dem_world *w, pack_spheres *s, core_error *err);
 /* A world for the pour options: their engine settings, one material of the

@@ -201,15 +201,71 @@ const char *pack_unsettled_why(const dem_world *w, double settle_speed, char *bu
     return buf;
 }
 
+/* The grains of the bed: those that touch another grain or the floor.  A
+ * grain in flight, or one rolling round the container wall (with no
+ * rolling resistance a grain thrown against the wall at a few m/s stays up
+ * there, held by friction, for seconds), is not part of the bed; counted,
+ * it set the plate's start and a cell of the bed height half a metre up.
+ * in[i] = 1 for a bed grain; when no grain qualifies every grain counts.
+ * NULL when out of memory. */
+static unsigned char *bed_grains(const dem_world *w, const dem_particles *p)
+{
+    unsigned char *in = core_malloc(p->n ? p->n : 1);
+    int *c = core_malloc((p->n ? p->n : 1) * sizeof *c);
+    core_error e;
+    core_error_clear(&e);
+    if (!in || !c || dem_world_count_neighbours(w, 0.0, c, NULL, &e)) {
+        core_free(in);
+        core_free(c);
+        return NULL;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < p->n; i++) {
+        in[i] = c[i] > 0 || p->x[i][2] - p->radius[i] <= 0.0; /* the floor: z = 0 */
+        k += in[i];
+    }
+    if (k == 0)
+        memset(in, 1, p->n);
+    core_free(c);
+    return in;
+}
+
 double pack_top_of_bed(const dem_world *w)
 {
     dem_particles p;
     dem_world_get_particles(w, &p);
+    unsigned char *in = bed_grains(w, &p);
     double top = 0;
     for (size_t i = 0; i < p.n; i++)
-        if (p.x[i][2] + p.radius[i] > top)
+        if ((!in || in[i]) && p.x[i][2] + p.radius[i] > top)
             top = p.x[i][2] + p.radius[i];
+    core_free(in);
     return top;
+}
+
+typedef struct bed_set {
+    dem_particles p;
+    const unsigned char *in;
+} bed_set;
+
+static int bed_sphere_top(const void *ctx, size_t i, double *x, double *y, double *top)
+{
+    const bed_set *b = ctx;
+    *x = b->p.x[i][0];
+    *y = b->p.x[i][1];
+    *top = b->p.x[i][2] + b->p.radius[i];
+    return !b->in || b->in[i];
+}
+
+double pack_bed_height(const dem_world *w, double R, double cell)
+{
+    bed_set b;
+    dem_world_get_particles(w, &b.p);
+    unsigned char *in = bed_grains(w, &b.p);
+    b.in = in;
+    double h = dem_bed_height_of(b.p.n, bed_sphere_top, &b, 0.0, 0.0, R, cell);
+    core_free(in);
+    return h;
 }
 
 int pack_spheres_of_world(const dem_world *w, pack_spheres *s, core_error *err)
@@ -432,7 +488,7 @@ int pack_pour_measure(dem_world *w, const psd *p, const pack_pour_options *o, pa
     const double R = 0.5 * o->container_diameter, area = M_PI * R * R;
     double dmax = 1e-3 * psd_dmax(p);
     res->sim_time = dem_world_get_time(w);
-    res->bed_height = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+    res->bed_height = pack_bed_height(w, R, dmax);
     res->porosity = 1.0 - dem_world_solid_volume(w) / (area * res->bed_height);
     res->layers = o->layers;
     double sf[PACK_MAX_LAYERS];
@@ -568,7 +624,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
                                .stats = stats};
         if ((rc = pack_deposit_run(&dc, err)))
             goto out;
-        f->d[0] = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+        f->d[0] = pack_bed_height(w, R, dmax);
         f->d[1] = 1.0 - dem_world_solid_volume(w) / (M_PI * R * R * f->d[0]);
         f->i[0] = -1;
         f->phase = POUR_DEPOSITED;
@@ -591,7 +647,7 @@ int pack_pour(const psd *p, double total_mass_kg, const pack_pour_options *opt,
              * poured bed, rho_b g H = rho_s (1 - n) g H */
             double sw = p->density * (1.0 - f->d[1]) * 9.81 * f->d[0];
             f->d[4] = sw > 0 ? f->d[2] / sw : 0.0;
-            f->d[5] = dem_world_bed_height(w, 0.0, 0.0, R, dmax);
+            f->d[5] = pack_bed_height(w, R, dmax);
         }
         f->phase = POUR_COMPACTED;
     }

@@ -306,6 +306,37 @@ TEST(insertion_reports_a_full_region)
 
 /* ---- walls --------------------------------------------------------------- */
 
+/* A disc plate is a thin plate, touched from both sides (LIGGGHTS's mesh
+ * plates are): a grain that lands on the back of a compaction plate rests
+ * there.  One-sided, the grain above had an overlap of its whole height
+ * above the plate and the run stopped on the overlap guard. */
+TEST(a_disc_plate_holds_a_grain_that_lands_on_its_back)
+{
+    dem_world *w = world(NULL, NULL);
+    core_error e;
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT, pl = DEM_WALL_SPEC_INIT;
+    pl.point[2] = 0.02;
+    pl.normal[2] = -1; /* into the bed below it */
+    pl.radius = 0.01;
+    CHECK(dem_world_add_wall(w, &fl, NULL, &e) == 0);
+    CHECK(dem_world_add_wall(w, &pl, NULL, &e) == 0);
+    double above[3] = {0.002, 0, 0.025}, below[3] = {-0.002, 0, 0.01};
+    CHECK(dem_world_add_particle(w, above, 0.001, 0, 0, NULL, &e) == 0);
+    CHECK(dem_world_add_particle(w, below, 0.001, 0, 0, NULL, &e) == 0);
+    int rc = CORE_OK;
+    while (rc == CORE_OK && dem_world_get_time(w) < 0.5)
+        rc = dem_world_step(w, 1000, &e);
+    CHECK_EQ_INT(rc, CORE_OK);
+    dem_particles p;
+    dem_world_get_particles(w, &p);
+    for (size_t i = 0; i < p.n; i++) {
+        double want = p.x[i][0] > 0 ? 0.021 : 0.001; /* on the plate's back; on the floor */
+        CHECK_NEAR(p.x[i][2], want, 2e-5);
+        CHECK(fabs(p.v[i][2]) < 1e-3);
+    }
+    dem_world_destroy(w);
+}
+
 TEST(servo_plate_holds_its_target_force)
 {
     dem_options o = DEM_OPTIONS_INIT;

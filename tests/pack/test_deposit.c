@@ -308,3 +308,38 @@ TEST(settling_leaves_out_a_bead_that_rolls_for_ever)
     CHECK_NEAR(pack_veq(w, 0.002), 0.0, 1e-15);
     dem_world_destroy(w);
 }
+
+/* The bed is the grains that touch another grain or the floor: a grain in
+ * flight, or one rolling round the wall above the bed (seen in an SFT step:
+ * a 5 mm grain at 0.65 m going round at 3 m/s), neither sets the plate's
+ * start nor adds a cell half a metre high to the bed height.  Without a
+ * single grain touching, every grain counts. */
+TEST(the_bed_leaves_out_a_grain_in_flight)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    dem_world *w;
+    core_error e;
+    core_error_clear(&e);
+    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_OK);
+    dem_material m = DEM_MATERIAL_INIT;
+    int mid;
+    CHECK_EQ_INT(dem_world_add_material(w, &m, &mid, &e), CORE_OK);
+    dem_wall_spec fl = DEM_WALL_SPEC_INIT;
+    CHECK_EQ_INT(dem_world_add_wall(w, &fl, NULL, &e), CORE_OK);
+    const double r = 0.002, R = 0.02, cell = 0.008;
+    double flyer[3] = {0.0, 0.0, 0.5};
+    CHECK_EQ_INT(dem_world_add_particle(w, flyer, r, mid, 0, NULL, &e), CORE_OK);
+    CHECK_NEAR(pack_top_of_bed(w), 0.5 + r, 1e-12); /* alone: it is the bed */
+    for (int k = 0; k < 64; k++) {                  /* a layer on the floor, 8 x 8 */
+        double x[3] = {-0.014 + 0.004 * (k % 8), -0.014 + 0.004 * (k / 8), r - 1e-6};
+        CHECK_EQ_INT(dem_world_add_particle(w, x, r, mid, 0, NULL, &e), CORE_OK);
+    }
+    double on_top[3] = {0.002, 0.002, 3.0 * r - 2e-6}; /* resting on the layer */
+    CHECK_EQ_INT(dem_world_add_particle(w, on_top, r, mid, 0, NULL, &e), CORE_OK);
+    CHECK_EQ_INT(dem_world_step(w, 1, &e), CORE_OK);
+    CHECK_NEAR(pack_top_of_bed(w), 4.0 * r, 1e-5);
+    double h = pack_bed_height(w, R, cell), all = dem_world_bed_height(w, 0.0, 0.0, R, cell);
+    CHECK(all > h + 0.02); /* the old definition: the flyer's cell half a metre up */
+    CHECK(h > 2.0 * r - 1e-5 && h < 2.5 * r);
+    dem_world_destroy(w);
+}
