@@ -542,5 +542,12 @@ void an_csd_percent_finer(const an_pore_network *net, int group, int by_surface,
  * the group's constrictions.  Sizes are 0 when the group has none. */
 int an_csd_quantiles(const an_pore_network *net, int group, int by_surface, const double *q,
                      size_t nq, double *d, size_t *count, core_error *err);
+/* The percents at which suffsim reports a CSD (suffsim csd, the job's csd
+ * table): 5, 15, 35, 50, 85 and 95. */
+#define AN_CSD_NQ 6
+extern const double an_csd_report_q[AN_CSD_NQ];
+/* A group's name as reported: -1 "all", then "skeleton", "skeleton+fill",
+ * "fill" (AN_CSD_SKELETON ... AN_CSD_FILL); NULL for any other. */
+const char *an_csd_group_name(int group);
 
 #endif /* SUFFSIM_ANALYSIS_H */

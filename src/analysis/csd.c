@@ -565,6 +565,14 @@ static int cmp_double(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+const double an_csd_report_q[AN_CSD_NQ] = {5, 15, 35, 50, 85, 95};
+
+const char *an_csd_group_name(int group)
+{
+    static const char *const names[] = {"all", "skeleton", "skeleton+fill", "fill"};
+    return group >= -1 && group <= AN_CSD_FILL ? names[group + 1] : NULL;
+}
+
 int an_csd_quantiles(const an_pore_network *net, int group, int by_surface, const double *q,
                      size_t nq, double *d, size_t *count, core_error *err)
 {

@@ -58,17 +58,7 @@ static int assess(const char *file, double separation, double washout, assessmen
     if (rc)
         return rc;
     io_node *root = io_doc_root(doc);
-    const io_node *psd_node = kind == IO_DOC_JOB ? io_map_get(root, "psd") : root;
-    if (!psd_node) {
-        core_error e;
-        core_error_clear(&e);
-        core_error_set(&e, CORE_EINVAL, "this job has no psd block: nothing to assess");
-        io_error_at(&e, doc, root, "");
-        core_errlist_push(errs, &e);
-        io_doc_free(doc);
-        return CORE_EINVAL;
-    }
-    rc = io_psd_read(doc, psd_node, kind == IO_DOC_JOB ? "psd" : "", &a->p, &a->extra, errs);
+    rc = io_doc_psd_read(doc, kind, "nothing to assess", &a->p, &a->extra, errs);
     if (rc)
         goto out;
     psd_assess_options opt;

@@ -20,10 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const double kQ[] = {5, 15, 35, 50, 85, 95}; /* the CSD's reported percents */
-#define NQ (sizeof kQ / sizeof kQ[0])
-static const char *const kGroups[] = {"all", "skeleton", "skeleton+fill", "fill"};
-
 typedef struct csd_args {
     ch_args ch; /* --packing, --scale, --cylinder-mm, --box, --fractions: as `ch` */
     int skeleton;
@@ -169,7 +165,7 @@ static double share_finer(const psd_fraction *f, double d_mm)
 }
 
 typedef struct csd_out {
-    double q[4][2][NQ]; /* group, by number / by surface, percent */
+    double q[4][2][AN_CSD_NQ]; /* group, by number / by surface, percent */
     size_t count[4];
     size_t tangent3;
     psd soil;
@@ -185,20 +181,10 @@ static int read_soil(const char *file, psd *p, double *separation_mm, core_errli
     int rc = io_load_document(file, &doc, &kind, errs);
     if (rc)
         return rc;
-    io_node *root = io_doc_root(doc);
-    const io_node *node = kind == IO_DOC_JOB ? io_map_get(root, "psd") : root;
     io_psd_extra extra;
-    if (!node) {
-        core_error e;
-        core_error_clear(&e);
-        core_error_set(&e, CORE_EINVAL, "this job has no psd block: --soil needs a soil");
-        io_error_at(&e, doc, root, "");
-        core_errlist_push(errs, &e);
-        rc = CORE_EINVAL;
-    } else {
-        rc = io_psd_read(doc, node, kind == IO_DOC_JOB ? "psd" : "", p, &extra, errs);
+    rc = io_doc_psd_read(doc, kind, "--soil needs a soil", p, &extra, errs);
+    if (!rc)
         *separation_mm = extra.separation_mm;
-    }
     io_doc_free(doc);
     return rc;
 }
@@ -216,18 +202,18 @@ static void print_table(const csd_args *a, const an_packing *p, const an_pore_ne
     printf("\nCSD, constriction diameters [mm]: D by number, Ds by surface\n  %-14s %8s", "group",
            "count");
     for (int s = 0; s < 2; s++)
-        for (size_t k = 0; k < NQ; k++) {
+        for (size_t k = 0; k < AN_CSD_NQ; k++) {
             char h[16];
-            snprintf(h, sizeof h, "%s%g", s ? "Ds" : "D", kQ[k]);
+            snprintf(h, sizeof h, "%s%g", s ? "Ds" : "D", an_csd_report_q[k]);
             printf(" %7s", h);
         }
     printf("\n");
     for (int g = 0; g < 4; g++) {
         if (g > 0 && !a->skeleton)
             break;
-        printf("  %-14s %8zu", kGroups[g], o->count[g]);
+        printf("  %-14s %8zu", an_csd_group_name(g - 1), o->count[g]);
         for (int s = 0; s < 2; s++)
-            for (size_t k = 0; k < NQ; k++)
+            for (size_t k = 0; k < AN_CSD_NQ; k++)
                 printf(" %7.3f", o->q[g][s][k] * 1e3);
         printf("\n");
     }
@@ -313,14 +299,14 @@ static void print_json(const csd_args *a, const an_packing *p, const an_pore_net
     io_json_begin_array(&j);
     for (int g = 0; g < (a->skeleton ? 4 : 1); g++) {
         io_json_begin_object(&j);
-        io_json_put_string(&j, "group", kGroups[g]);
+        io_json_put_string(&j, "group", an_csd_group_name(g - 1));
         io_json_put_int(&j, "count", (long long)o->count[g]);
         for (int s = 0; s < 2; s++) {
             io_json_key(&j, s ? "by_surface_mm" : "by_number_mm");
             io_json_begin_object(&j);
-            for (size_t k = 0; k < NQ; k++) {
+            for (size_t k = 0; k < AN_CSD_NQ; k++) {
                 char key[16];
-                snprintf(key, sizeof key, "D%g", kQ[k]);
+                snprintf(key, sizeof key, "D%g", an_csd_report_q[k]);
                 io_json_put_number(&j, key, o->q[g][s][k] * 1e3);
             }
             io_json_end_object(&j);
@@ -426,7 +412,8 @@ static int run(int argc, char **argv)
         rc = an_pore_network_build(&p, &opt, &net, &err);
     for (int g = 0; !rc && g < 4; g++)
         for (int s = 0; !rc && s < 2; s++)
-            rc = an_csd_quantiles(&net, g - 1, s, kQ, NQ, o->q[g][s], &o->count[g], &err);
+            rc = an_csd_quantiles(&net, g - 1, s, an_csd_report_q, AN_CSD_NQ, o->q[g][s],
+                                  &o->count[g], &err);
     if (!rc) {
         for (size_t f = 0; f < net.nfaces; f++)
             o->tangent3 += net.face_ok[f] && net.cons_tangent3[f];

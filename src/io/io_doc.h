@@ -192,6 +192,11 @@ typedef struct io_psd_extra {
 } io_psd_extra;
 int io_psd_read(const io_doc *doc, const io_node *node, const char *path, psd *out,
                 io_psd_extra *extra, core_errlist *errs);
+/* The PSD of a loaded document of either kind: a soil's root or a job's
+ * `psd` block, by io_psd_read.  A job without one is an error located at
+ * its root: "this job has no psd block: <why>". */
+int io_doc_psd_read(const io_doc *doc, io_doc_kind kind, const char *why, psd *out,
+                    io_psd_extra *extra, core_errlist *errs);
 /* The assessment options of a job (criteria.packing_model and
  * experimental_homogeneity under root: a job document's root or a run's
  * parameters; a soil document has neither) over PSD_ASSESS_OPTIONS_INIT,

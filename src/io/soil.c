@@ -404,3 +404,19 @@ fail:
     io_doc_free(doc);
     return rc;
 }
+
+int io_doc_psd_read(const io_doc *doc, io_doc_kind kind, const char *why, psd *out,
+                    io_psd_extra *extra, core_errlist *errs)
+{
+    const io_node *root = io_doc_root(doc);
+    const io_node *node = kind == IO_DOC_JOB ? io_map_get(root, "psd") : root;
+    if (!node) {
+        core_error e;
+        core_error_clear(&e);
+        core_error_set(&e, CORE_EINVAL, "this job has no psd block: %s", why);
+        io_error_at(&e, doc, root, "");
+        core_errlist_push(errs, &e);
+        return CORE_EINVAL;
+    }
+    return io_psd_read(doc, node, kind == IO_DOC_JOB ? "psd" : "", out, extra, errs);
+}

@@ -16,10 +16,6 @@
 #include <stdio.h>
 #include <string.h>
 
-static const double kQ[] = {5, 15, 35, 50, 85, 95}; /* as suffsim csd reports them */
-#define NQ (sizeof kQ / sizeof kQ[0])
-static const char *const kGroups[] = {"all", "skeleton", "skeleton+fill", "fill"};
-
 /* A window (or the bed) of the D_c* table csd_dc. */
 static void dc_row(sched_sink *sink, long row, const char *layer, const an_dc_window *w,
                    double dmax)
@@ -38,21 +34,21 @@ static void dc_row(sched_sink *sink, long row, const char *layer, const an_dc_wi
 static int csd_rows(const an_pore_network *net, int skeleton, sched_sink *sink, core_error *err)
 {
     for (int g = 0; g < (skeleton ? 4 : 1); g++) {
-        double q[2][NQ];
+        double q[2][AN_CSD_NQ];
         size_t count = 0;
         for (int s = 0; s < 2; s++) {
-            int rc = an_csd_quantiles(net, g - 1, s, kQ, NQ, q[s], &count, err);
+            int rc = an_csd_quantiles(net, g - 1, s, an_csd_report_q, AN_CSD_NQ, q[s], &count, err);
             if (rc)
                 return rc;
         }
-        sched_sink_cell(sink, "csd", g, "group", 0, kGroups[g]);
+        sched_sink_cell(sink, "csd", g, "group", 0, an_csd_group_name(g - 1));
         sched_sink_cell(sink, "csd", g, "count", (double)count, NULL);
         if (!count)
             continue; /* no sizes: absent, never 0 */
         for (int s = 0; s < 2; s++)
-            for (size_t k = 0; k < NQ; k++) {
+            for (size_t k = 0; k < AN_CSD_NQ; k++) {
                 char col[16];
-                snprintf(col, sizeof col, "%s%g_mm", s ? "ds" : "d", kQ[k]);
+                snprintf(col, sizeof col, "%s%g_mm", s ? "ds" : "d", an_csd_report_q[k]);
                 sched_sink_cell(sink, "csd", g, col, q[s][k] * 1e3, NULL);
             }
         if (g == 0) {

@@ -115,4 +115,9 @@ expect_rc 2 "criteria on an invalid job"
 [ ! -s "$T/out" ] || fail "criteria printed results for an invalid job"
 run "$S" criteria --separation -1 "$SRC/jobs/soils/psd1.yaml"
 expect_rc 2 "bad --separation"
+# A job without a psd block (a lattice) is an error located at the job's root.
+run "$S" criteria "$SRC/jobs/lattice-ch.yaml"
+expect_rc 2 "criteria on a job without psd"
+grep -q 'lattice-ch.yaml:[0-9]*:[0-9]*: this job has no psd block: nothing to assess' "$T/err" ||
+    fail "no psd block: $(cat "$T/err")"
 finish
