@@ -16,7 +16,6 @@
 #include "suffsim_version.h"
 
 #include <errno.h>
-#include <hdf5.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -156,46 +155,21 @@ static int run_result_read(const char *packing, run_result *r)
     return r->diameter > 0 || r->box_side > 0;
 }
 
-/* The root string attribute name of an HDF5 file (variable- or fixed-length),
- * malloc'd; NULL when the file, the attribute or memory is missing. */
-static char *h5_root_string(const char *path, const char *name)
+/* The root attribute parameters of a run file, malloc'd (core_free); NULL
+ * when the file, the attribute or memory is missing.  Read in a child
+ * process (io_h5run_read_frame), so that a damaged file cannot crash this
+ * one. */
+static char *run_file_parameters(const char *path)
 {
-    H5E_auto2_t fn;
-    void *fd;
-    H5Eget_auto2(H5E_DEFAULT, &fn, &fd);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* an absent run file is no error here */
+    io_h5frame f;
+    core_error e;
+    core_error_clear(&e);
     char *out = NULL;
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    hid_t at = f >= 0 ? H5Aopen(f, name, H5P_DEFAULT) : -1;
-    hid_t ty = at >= 0 ? H5Aget_type(at) : -1;
-    if (ty >= 0 && H5Tget_class(ty) == H5T_STRING) {
-        hid_t mt = H5Tcopy(H5T_C_S1);
-        if (H5Tis_variable_str(ty) > 0) {
-            char *v = NULL;
-            H5Tset_size(mt, H5T_VARIABLE);
-            H5Tset_cset(mt, H5Tget_cset(ty));
-            if (H5Aread(at, mt, &v) >= 0 && v) {
-                out = strdup(v);
-                H5free_memory(v);
-            }
-        } else {
-            size_t n = H5Tget_size(ty);
-            H5Tset_size(mt, n + 1);
-            out = calloc(1, n + 2);
-            if (out && H5Aread(at, mt, out) < 0) {
-                free(out);
-                out = NULL;
-            }
-        }
-        H5Tclose(mt);
+    if (io_h5run_read_frame(path, IO_H5RUN_NO_FRAME, &f, &e) == CORE_OK) {
+        out = f.parameters;
+        f.parameters = NULL;
     }
-    if (ty >= 0)
-        H5Tclose(ty);
-    if (at >= 0)
-        H5Aclose(at);
-    if (f >= 0)
-        H5Fclose(f);
-    H5Eset_auto2(H5E_DEFAULT, fn, fd);
+    io_h5frame_free(&f);
     return out;
 }
 
@@ -218,7 +192,7 @@ static int run_parameters(ch_args *a, int is_h5, const char *own)
     } else if (n > 5 && strcmp(a->packing + n - 5, ".dump") == 0) {
         snprintf(a->run_params_source, sizeof a->run_params_source, "%.*s.h5", (int)(n - 5),
                  a->packing);
-        json = mine = h5_root_string(a->run_params_source, "parameters");
+        json = mine = run_file_parameters(a->run_params_source);
     }
     if (!json)
         return 0;
@@ -252,7 +226,7 @@ static int run_parameters(ch_args *a, int is_h5, const char *own)
     }
     io_doc_free(doc);
     core_errlist_free(&errs);
-    free(mine);
+    core_free(mine);
     return ok;
 }
 

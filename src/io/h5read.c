@@ -277,7 +277,7 @@ static int read_frame_here(const char *path, long frame, io_h5frame *out, core_e
     hid_t file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (file < 0)
         return fail(err, CORE_EINVAL, path, "", "%s", "not an HDF5 file, or truncated");
-    int rc = read_group(&r, file, frame, out);
+    int rc = frame == IO_H5RUN_NO_FRAME ? CORE_OK : read_group(&r, file, frame, out);
     if (!rc)
         out->parameters = read_root_string(file, "parameters", r.file_size);
     H5Fclose(file);

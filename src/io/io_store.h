@@ -7,6 +7,7 @@
 
 #include "core.h"
 
+#include <limits.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -197,6 +198,9 @@ typedef struct io_h5frame {
 } io_h5frame;
 void io_h5frame_init(io_h5frame *f);
 void io_h5frame_free(io_h5frame *f);
+/* frame IO_H5RUN_NO_FRAME reads no frame, only the parameters (n = 0; a file
+ * without frames is no error then, and parameters is NULL without them). */
+#define IO_H5RUN_NO_FRAME LONG_MIN
 int io_h5run_read_frame(const char *path, long frame, io_h5frame *out, core_error *err);
 
 #endif /* SUFFSIM_IO_STORE_H */
