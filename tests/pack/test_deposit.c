@@ -282,20 +282,29 @@ TEST(a_bed_that_does_not_settle_says_what_moves_and_which_knobs_help)
     CHECK_CONTAINS(e.msg, "raise dem.max_time");
 }
 
+/* A world of default options with one default material (its id in *mid). */
+static dem_world *one_material_world(int *mid)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    dem_world *w = NULL;
+    core_error e;
+    core_error_clear(&e);
+    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_OK);
+    dem_material m = DEM_MATERIAL_INIT;
+    CHECK_EQ_INT(dem_world_add_material(w, &m, mid, &e), CORE_OK);
+    return w;
+}
+
 TEST(settling_leaves_out_a_bead_that_rolls_for_ever)
 {
     /* 1000 equal grains at rest and one rolling at 0.5 m/s: v_eq over every
      * grain is sqrt(0.25 / 1000) = 15.8 mm/s, far above the 1 mm/s test, yet
      * the bed is at rest; leaving out 0.2 % of the mass leaves out the bead,
      * 0.05 % (less than one grain) leaves it in */
-    dem_options o = DEM_OPTIONS_INIT;
-    dem_world *w;
     core_error e;
     core_error_clear(&e);
-    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_OK);
-    dem_material m = DEM_MATERIAL_INIT;
     int mid;
-    CHECK_EQ_INT(dem_world_add_material(w, &m, &mid, &e), CORE_OK);
+    dem_world *w = one_material_world(&mid);
     uint64_t id = 0;
     for (int k = 0; k < 1000; k++) {
         double x[3] = {0.01 * (k % 10), 0.01 * ((k / 10) % 10), 0.01 * (k / 100)};
@@ -316,14 +325,10 @@ TEST(settling_leaves_out_a_bead_that_rolls_for_ever)
  * single grain touching, every grain counts. */
 TEST(the_bed_leaves_out_a_grain_in_flight)
 {
-    dem_options o = DEM_OPTIONS_INIT;
-    dem_world *w;
     core_error e;
     core_error_clear(&e);
-    CHECK_EQ_INT(dem_world_create(&w, &o, &e), CORE_OK);
-    dem_material m = DEM_MATERIAL_INIT;
     int mid;
-    CHECK_EQ_INT(dem_world_add_material(w, &m, &mid, &e), CORE_OK);
+    dem_world *w = one_material_world(&mid);
     dem_wall_spec fl = DEM_WALL_SPEC_INIT;
     CHECK_EQ_INT(dem_world_add_wall(w, &fl, NULL, &e), CORE_OK);
     const double r = 0.002, R = 0.02, cell = 0.008;
