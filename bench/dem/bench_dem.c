@@ -256,10 +256,14 @@ static int scale_run(size_t n, uint64_t steps, int threads)
     double loop = core_time_wall() - t0, cpu = core_time_cpu() - c0;
     dem_contact_stats cs;
     dem_world_get_contact_stats(w, &cs);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
     printf("scale particles=%zu steps=%llu seconds=%.3f pps=%.6g cpu_seconds=%.3f cpu_pps=%.6g "
-           "box=%.4g contacts=%zu insert_seconds=%.3f threads=%d\n",
+           "box=%.4g contacts=%zu pairs=%zu maxrss_kb=%ld bytes_per_particle=%.0f "
+           "insert_seconds=%.3f threads=%d\n",
            n, (unsigned long long)steps, loop, (double)n * steps / loop, cpu,
-           (double)n * steps / cpu, L, cs.contacts, t_ins, threads);
+           (double)n * steps / cpu, L, cs.contacts, cs.pairs, ru.ru_maxrss,
+           ru.ru_maxrss * 1024.0 / (double)n, t_ins, threads);
     free(r);
     dem_world_destroy(w);
     return 0;

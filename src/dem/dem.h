@@ -305,6 +305,7 @@ typedef struct dem_contact_stats {
     size_t rattlers;        /* particles with fewer than 2 contacts */
     double coordination;    /* 2 contacts / particles */
     double coordination_nr; /* over particles with >= 2 contacts */
+    size_t pairs;           /* neighbour-list pairs (contacts and near misses) */
 } dem_contact_stats;
 void dem_world_get_contact_stats(const dem_world *w, dem_contact_stats *s);
 /* Per particle (current order) count of particle contacts, and of neighbours

@@ -120,9 +120,9 @@ typedef struct dem_grid {
     size_t cap;                     /* particles allocated */
     int32_t *tbuf[DEM_MAX_THREADS]; /* per-thread partner buffers of the build */
     size_t tcap[DEM_MAX_THREADS];
-    uint64_t *sort_key; /* spatial sort scratch */
-    size_t *perm;
-    void *scratch;      /* permutation scratch, 3 doubles per particle */
+    size_t *perm;       /* the spatial sort's permutation */
+    void *scratch;      /* the sort's items, then the permutation's scratch:
+                           3 doubles per particle and wall slot */
     size_t scratch_cap; /* doubles in scratch */
     size_t *at;         /* id -> index */
     size_t atcap;
@@ -133,10 +133,15 @@ typedef struct dem_grid {
  * array holds sizeof *field bytes per particle, times the wall-history
  * stride for DEM_PF_WALLS.  DEM_PF_DERIVED: recomputed from the others on
  * load (set_mass), not saved; DEM_PF_NOSORT: not permuted by the sort (reset
- * at every list build). */
+ * at every list build); DEM_PF_ROLL: held only while some material pair has
+ * rolling friction (w->rolling), NULL otherwise - 24 B per particle and
+ * wall slot, 48 B per pair that a bed without rolling resistance (the B.1
+ * scripts' material) never reads. */
 #define DEM_PF_WALLS 1u
 #define DEM_PF_DERIVED 2u
 #define DEM_PF_NOSORT 4u
+#define DEM_PF_ROLL 8u
+#define DEM_PF_HELD(w, flags) (!((flags)&DEM_PF_ROLL) || (w)->rolling)
 #define DEM_PARTICLE_FIELDS(X)                                                                     \
     X(x, 0)                                                                                        \
     X(v, 0)                                                                                        \
@@ -153,7 +158,7 @@ typedef struct dem_grid {
     X(group, 0)                                                                                    \
     X(id, 0)                                                                                       \
     X(whist, DEM_PF_WALLS)                                                                         \
-    X(wrhist, DEM_PF_WALLS)
+    X(wrhist, DEM_PF_WALLS | DEM_PF_ROLL)
 
 /* The per-pair arrays, likewise (grid.c's growth; save and load).
  * DEM_PF_DERIVED here: scratch of one force evaluation or the partner index,
@@ -162,10 +167,10 @@ typedef struct dem_grid {
     X(pi, 0)                                                                                       \
     X(pj, 0)                                                                                       \
     X(hist, 0)                                                                                     \
-    X(rhist, 0)                                                                                    \
+    X(rhist, DEM_PF_ROLL)                                                                          \
     X(pf, 0)                                                                                       \
     X(pta, DEM_PF_DERIVED)                                                                         \
-    X(ptr, DEM_PF_DERIVED)                                                                         \
+    X(ptr, DEM_PF_DERIVED | DEM_PF_ROLL)                                                           \
     X(pfn, 0)                                                                                      \
     X(pcontact, 0)                                                                                 \
     X(rev, DEM_PF_DERIVED)
@@ -242,7 +247,9 @@ struct dem_world {
 int dem_world_reserve(dem_world *w, size_t n, core_error *err);
 /* Make room for `slots` walls' history per particle. */
 int dem_world_wall_slots(dem_world *w, int slots, core_error *err);
-void dem_pair_props_update(dem_world *w);
+/* The mixed pair properties from the materials; allocates (zeroed) or frees
+ * the DEM_PF_ROLL arrays when rolling friction comes in or goes out. */
+int dem_pair_props_update(dem_world *w, core_error *err);
 /* Particle i's mass, inverse mass and inverse inertia from its radius and
  * material (world.c; world_save.c on load). */
 void dem_world_set_mass_at(dem_world *w, size_t i);

@@ -30,6 +30,9 @@ static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
 
 #define DEM_CAT2(a, b) a##b
 #define DEM_CAT(a, b) DEM_CAT2(a, b)
+/* A pair's rolling torque: its slot, or without rolling friction (no slots
+ * held) the +0.0 that the law's out.t_roll is then - the same additions. */
+#define DEM_PTR(w, p, k, rolling) ((rolling) ? (w)->ptr[p][k] : 0.0)
 
 /* One pair: 1 and its force when in contact; a pair that has separated
  * loses its history. */
@@ -46,7 +49,8 @@ static inline __attribute__((always_inline)) int DEM_CAT(DEM_FORCES_NAME,
         if (w->pcontact[p]) {
             w->pcontact[p] = 0;
             w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
-            w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
+            if (rolling)
+                w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
             w->pfn[p] = 0.0;
         }
         return 0;
@@ -122,10 +126,11 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
             double delta;
             if (!DEM_CAT(DEM_FORCES_NAME, _pair)(w, p, rolling, &out, &delta))
                 continue;
-            for (int k = 0; k < 3; k++) {
+            for (int k = 0; k < 3; k++)
                 w->pta[p][k] = out.t_arm[k];
-                w->ptr[p][k] = out.t_roll[k];
-            }
+            if (rolling)
+                for (int k = 0; k < 3; k++)
+                    w->ptr[p][k] = out.t_roll[k];
             const double ratio = delta / fmin(w->r[w->pi[p]], w->r[w->pj[p]]);
             if (ratio > omax)
                 omax = ratio;
@@ -183,7 +188,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                             continue;
                         for (int k = 0; k < 3; k++) {
                             F[k] += w->pf[p][k];
-                            T[k] += -ri * w->pta[p][k] + w->ptr[p][k];
+                            T[k] += -ri * w->pta[p][k] + DEM_PTR(w, p, k, rolling);
                         }
                     } else {
                         size_t p = w->rev[q++];
@@ -191,7 +196,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                             continue;
                         for (int k = 0; k < 3; k++) {
                             F[k] -= w->pf[p][k];
-                            T[k] += -ri * w->pta[p][k] - w->ptr[p][k];
+                            T[k] += -ri * w->pta[p][k] - DEM_PTR(w, p, k, rolling);
                         }
                     }
                 }
@@ -199,7 +204,7 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
             for (int k = 0; k < nw; k++) {
                 const dem_wall *wl = &w->walls[k];
                 double *h = w->whist[i * (size_t)w->wstride + k];
-                double *rh = w->wrhist[i * (size_t)w->wstride + k];
+                double *rh = rolling ? w->wrhist[i * (size_t)w->wstride + k] : NULL;
                 dem_contact_in in;
                 if (!dem_wall_contact(wl, w->x[i], ri, &in.delta, in.n)) {
                     /* no contact: the history is cleared (written only when set) */

@@ -38,7 +38,6 @@ void dem_grid_free(dem_grid *g)
     core_free(g->next);
     core_free(g->keys);
     core_free(g->heads);
-    core_free(g->sort_key);
     core_free(g->perm);
     core_free(g->scratch);
     core_free(g->at);
@@ -81,12 +80,12 @@ int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err)
     while (cap < np)
         cap *= 2;
 #define GROWP(field, flags)                                                                        \
-    do {                                                                                           \
+    if (DEM_PF_HELD(w, flags)) {                                                                   \
         void *p_ = core_realloc(w->field, cap * sizeof *w->field);                                 \
         if (!p_)                                                                                   \
             return core_error_set(err, CORE_ENOMEM, "out of memory for %zu neighbour pairs", np);  \
         w->field = p_;                                                                             \
-    } while (0);
+    }
     DEM_PAIR_FIELDS(GROWP)
 #undef GROWP
     w->pcap = cap;
@@ -134,6 +133,7 @@ typedef struct sort_item {
     uint64_t key;
     size_t idx;
 } sort_item;
+_Static_assert(sizeof(sort_item) <= 3 * sizeof(double), "sort items live in the scratch");
 
 static int cmp_item(const void *a, const void *b)
 {
@@ -145,7 +145,7 @@ static int cmp_item(const void *a, const void *b)
 
 /* Reorder one per-particle array by perm through the scratch buffer. */
 #define PERMUTE(field, flags)                                                                      \
-    if (!((flags)&DEM_PF_NOSORT)) {                                                                \
+    if (!((flags)&DEM_PF_NOSORT) && DEM_PF_HELD(w, flags)) {                                       \
         size_t b_ = sizeof *w->field * ((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1);            \
         unsigned char *tmp_ = g->scratch, *src_ = (unsigned char *)w->field;                       \
         for (size_t k_ = 0; k_ < n; k_++)                                                          \
@@ -153,7 +153,7 @@ static int cmp_item(const void *a, const void *b)
         memcpy(src_, tmp_, n *b_);                                                                 \
     }
 
-static int spatial_sort(dem_world *w, double cell, core_error *err)
+static void spatial_sort(dem_world *w, double cell)
 {
     dem_grid *g = &w->grid;
     size_t n = w->n;
@@ -162,9 +162,10 @@ static int spatial_sort(dem_world *w, double cell, core_error *err)
         for (int k = 0; k < 3; k++)
             if (w->x[i][k] < lo[k])
                 lo[k] = w->x[i][k];
-    sort_item *items = core_malloc(n * sizeof *items);
-    if (!items)
-        return core_error_set(err, CORE_ENOMEM, "out of memory sorting particles");
+    /* the items live in the permutation scratch (at least 3 doubles per
+     * particle), which is free until the permutation: no 16 B per particle
+     * more at every build's peak */
+    sort_item *items = g->scratch;
     for (size_t i = 0; i < n; i++) {
         uint64_t c[3];
         for (int k = 0; k < 3; k++) {
@@ -182,18 +183,16 @@ static int spatial_sort(dem_world *w, double cell, core_error *err)
         if (perm[i] != i)
             identity = 0;
     }
-    core_free(items);
     if (identity)
-        return CORE_OK;
+        return;
     DEM_PARTICLE_FIELDS(PERMUTE)
-    return CORE_OK;
 }
 
 /* ---- build -------------------------------------------------------------- */
 
 typedef struct old_contact {
     uint64_t a, b;
-    double h[3], rh[3];
+    double h[3];
 } old_contact;
 
 static int grid_alloc(dem_world *w, core_error *err)
@@ -205,16 +204,14 @@ static int grid_alloc(dem_world *w, core_error *err)
         size_t cap = n + n / 2 + 16;
         core_free(g->level);
         core_free(g->next);
-        core_free(g->sort_key);
         core_free(g->perm);
         core_free(g->scratch);
         g->level = core_malloc(cap * sizeof *g->level);
         g->next = core_malloc(cap * sizeof *g->next);
-        g->sort_key = core_malloc(cap * sizeof *g->sort_key);
         g->perm = core_malloc(cap * sizeof *g->perm);
         g->scratch = core_malloc(sneed * sizeof(double));
         g->scratch_cap = sneed;
-        if (!g->level || !g->next || !g->sort_key || !g->perm || !g->scratch) {
+        if (!g->level || !g->next || !g->perm || !g->scratch) {
             g->cap = 0;
             return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");
         }
@@ -443,9 +440,14 @@ int dem_neighbours_build(dem_world *w, core_error *err)
     for (size_t p = 0; p < w->npairs; p++)
         if (w->pcontact[p])
             nold++;
+    /* the rolling histories apart, held only with rolling friction */
     old_contact *old = nold ? core_malloc(nold * sizeof *old) : NULL;
-    if (nold && !old)
+    double(*orh)[3] = nold && w->rolling ? core_malloc(nold * sizeof *orh) : NULL;
+    if (nold && (!old || (w->rolling && !orh))) {
+        core_free(old);
+        core_free(orh);
         return core_error_set(err, CORE_ENOMEM, "out of memory rebuilding the neighbour list");
+    }
     nold = 0;
     for (size_t p = 0; p < w->npairs; p++)
         if (w->pcontact[p]) {
@@ -453,15 +455,14 @@ int dem_neighbours_build(dem_world *w, core_error *err)
             o->a = w->id[w->pi[p]];
             o->b = w->id[w->pj[p]];
             memcpy(o->h, w->hist[p], sizeof o->h);
-            memcpy(o->rh, w->rhist[p], sizeof o->rh);
+            if (orh)
+                memcpy(orh[nold - 1], w->rhist[p], sizeof orh[0]);
         }
 
     /* 2. skins, levels, spatial sort, cells */
     skins_assign(w);
     levels_assign(w);
-    rc = spatial_sort(w, 2.0 * g->rmax[0], err);
-    if (rc)
-        goto out;
+    spatial_sort(w, 2.0 * g->rmax[0]);
     levels_assign(w); /* the level array follows the new order */
     grid_fill(w);
 
@@ -514,7 +515,8 @@ int dem_neighbours_build(dem_world *w, core_error *err)
         for (size_t p = w->row[i]; p < w->row[i + 1]; p++) {
             w->pi[p] = (int32_t)i;
             w->hist[p][0] = w->hist[p][1] = w->hist[p][2] = 0.0;
-            w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
+            if (w->rolling)
+                w->rhist[p][0] = w->rhist[p][1] = w->rhist[p][2] = 0.0;
             w->pcontact[p] = 0;
             w->pfn[p] = 0.0;
         }
@@ -548,7 +550,8 @@ int dem_neighbours_build(dem_world *w, core_error *err)
             continue; /* cannot happen for a pair in contact: it is within the cut-off */
         for (int k = 0; k < 3; k++) {
             w->hist[p][k] = s * old[c].h[k];
-            w->rhist[p][k] = s * old[c].rh[k];
+            if (orh)
+                w->rhist[p][k] = s * orh[c][k];
         }
         w->pcontact[p] = 1;
     }
@@ -559,5 +562,6 @@ int dem_neighbours_build(dem_world *w, core_error *err)
     w->rebuilds++;
 out:
     core_free(old);
+    core_free(orh);
     return rc;
 }

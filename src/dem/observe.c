@@ -64,6 +64,7 @@ void dem_world_get_energy(const dem_world *w, dem_energy *e)
 void dem_world_get_contact_stats(const dem_world *w, dem_contact_stats *s)
 {
     memset(s, 0, sizeof *s);
+    s->pairs = w->npairs;
     int *c = core_calloc(w->n ? w->n : 1, sizeof *c);
     if (!c)
         return;

@@ -280,13 +280,16 @@ int dem_world_remove_wall(dem_world *w, int id, core_error *err)
     /* every particle's wall histories move down with their walls */
     const size_t ws = (size_t)w->wstride;
     for (size_t i = 0; i < w->n; i++) {
-        double(*h)[3] = &w->whist[i * ws], (*rh)[3] = &w->wrhist[i * ws];
-        for (int k = id; k < w->nwalls; k++) {
+        double(*h)[3] = &w->whist[i * ws];
+        for (int k = id; k < w->nwalls; k++)
             memcpy(h[k], h[k + 1], sizeof h[k]);
-            memcpy(rh[k], rh[k + 1], sizeof rh[k]);
-        }
         memset(h[w->nwalls], 0, sizeof h[w->nwalls]);
-        memset(rh[w->nwalls], 0, sizeof rh[w->nwalls]);
+        if (w->wrhist) {
+            double(*rh)[3] = &w->wrhist[i * ws];
+            for (int k = id; k < w->nwalls; k++)
+                memcpy(rh[k], rh[k + 1], sizeof rh[k]);
+            memset(rh[w->nwalls], 0, sizeof rh[w->nwalls]);
+        }
     }
     w->forces_valid = 0;
     w->ts_dirty = 1;

@@ -84,7 +84,33 @@ static double beta_of(double e)
     return le / sqrt(le * le + M_PI * M_PI);
 }
 
-void dem_pair_props_update(dem_world *w)
+/* Allocate (zeroed) or free the arrays only rolling friction reads, to match
+ * w->rolling, at the particle and pair capacities now held. */
+static int rolling_arrays(dem_world *w, core_error *err)
+{
+    const size_t ws = (size_t)(w->wstride > 0 ? w->wstride : 1);
+#define ROLLA(field, cap, flags)                                                                   \
+    if ((flags)&DEM_PF_ROLL) {                                                                     \
+        if (!w->rolling) {                                                                         \
+            core_free(w->field);                                                                   \
+            w->field = NULL;                                                                       \
+        } else if (!w->field && (cap) > 0) {                                                       \
+            w->field = core_calloc((cap) * ((flags)&DEM_PF_WALLS ? ws : 1), sizeof *w->field);     \
+            if (!w->field)                                                                         \
+                return core_error_set(err, CORE_ENOMEM, "out of memory for rolling histories");    \
+        }                                                                                          \
+    }
+#define ROLLP(field, flags) ROLLA(field, w->cap, flags)
+#define ROLLQ(field, flags) ROLLA(field, w->pcap, flags)
+    DEM_PARTICLE_FIELDS(ROLLP)
+    DEM_PAIR_FIELDS(ROLLQ)
+#undef ROLLP
+#undef ROLLQ
+#undef ROLLA
+    return CORE_OK;
+}
+
+int dem_pair_props_update(dem_world *w, core_error *err)
 {
     w->rolling = 0;
     for (int a = 0; a < w->nmat; a++)
@@ -107,6 +133,7 @@ void dem_pair_props_update(dem_world *w)
             if (p->mu_r > 0.0)
                 w->rolling = 1;
         }
+    return rolling_arrays(w, err);
 }
 
 static int material_check(const dem_material *m, core_error *err)
@@ -141,9 +168,13 @@ int dem_world_add_material(dem_world *w, const dem_material *m, int *id, core_er
     if (id)
         *id = w->nmat;
     w->nmat++;
-    dem_pair_props_update(w);
     w->ts_dirty = 1;
-    return CORE_OK;
+    if ((rc = dem_pair_props_update(w, err))) {
+        core_error ignored;
+        w->nmat--; /* as it was: its arrays are held already */
+        dem_pair_props_update(w, &ignored);
+    }
+    return rc;
 }
 
 int dem_world_set_pair(dem_world *w, int a, int b, double e, double mu, double mu_r,
@@ -154,6 +185,8 @@ int dem_world_set_pair(dem_world *w, int a, int b, double e, double mu, double m
     if (!(e > 0.0 && e <= 1.0) || !(mu >= 0.0) || !(mu_r >= 0.0))
         return core_error_set(err, CORE_EINVAL,
                               "pair (%d, %d): need 0 < e <= 1, mu >= 0, mu_r >= 0", a, b);
+    const dem_pair_props old_ab = w->pp[a][b], old_ba = w->pp[b][a];
+    const int set_ab = w->pair_set[a][b], set_ba = w->pair_set[b][a];
     for (int s = 0; s < 2; s++) {
         int p = s ? b : a, q = s ? a : b;
         w->pair_set[p][q] = 1;
@@ -161,8 +194,16 @@ int dem_world_set_pair(dem_world *w, int a, int b, double e, double mu, double m
         w->pp[p][q].mu = mu;
         w->pp[p][q].mu_r = mu_r;
     }
-    dem_pair_props_update(w);
-    return CORE_OK;
+    int rc = dem_pair_props_update(w, err);
+    if (rc) {
+        core_error ignored;
+        w->pp[a][b] = old_ab; /* as it was: its arrays are held already */
+        w->pp[b][a] = old_ba;
+        w->pair_set[a][b] = set_ab;
+        w->pair_set[b][a] = set_ba;
+        dem_pair_props_update(w, &ignored);
+    }
+    return rc;
 }
 
 /* ---- particles ---------------------------------------------------------- */
@@ -181,7 +222,9 @@ int dem_world_reserve(dem_world *w, size_t n, core_error *err)
             return core_error_set(err, CORE_ENOMEM, "out of memory for %zu particles", n);         \
         w->field = p_;                                                                             \
     } while (0);
-#define GROW(field, flags) GROW_N(field, cap *((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1))
+#define GROW(field, flags)                                                                         \
+    if (DEM_PF_HELD(w, flags))                                                                     \
+    GROW_N(field, cap *((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1))
     if (w->wstride < 1)
         w->wstride = w->nwalls > 0 ? w->nwalls : 1;
     DEM_PARTICLE_FIELDS(GROW)
@@ -235,7 +278,8 @@ int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int
     w->id[i] = w->next_id++;
     dem_world_set_mass_at(w, i);
     memset(&w->whist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->whist);
-    memset(&w->wrhist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->wrhist);
+    if (w->wrhist)
+        memset(&w->wrhist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->wrhist);
     if (id)
         *id = w->id[i];
     w->need_rebuild = 1;
@@ -322,8 +366,8 @@ int dem_world_wall_slots(dem_world *w, int slots, core_error *err)
     /* re-lay the wall histories with the wider stride */
     size_t cap = w->cap, os = (size_t)w->wstride, ns = (size_t)slots;
     double(*h)[3] = core_calloc(cap * ns, sizeof *h);
-    double(*rh)[3] = core_calloc(cap * ns, sizeof *rh);
-    if (!h || !rh) {
+    double(*rh)[3] = w->wrhist ? core_calloc(cap * ns, sizeof *rh) : NULL;
+    if (!h || (w->wrhist && !rh)) {
         core_free(h);
         core_free(rh);
         return core_error_set(err, CORE_ENOMEM, "out of memory for wall contact history");
@@ -332,7 +376,8 @@ int dem_world_wall_slots(dem_world *w, int slots, core_error *err)
         for (size_t k = 0; k < os; k++)
             for (int c = 0; c < 3; c++) {
                 h[i * ns + k][c] = w->whist[i * os + k][c];
-                rh[i * ns + k][c] = w->wrhist[i * os + k][c];
+                if (rh)
+                    rh[i * ns + k][c] = w->wrhist[i * os + k][c];
             }
     core_free(w->whist);
     core_free(w->wrhist);

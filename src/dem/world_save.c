@@ -20,11 +20,13 @@
  * the contact law's name, and every array of DEM_PARTICLE_FIELDS and
  * DEM_PAIR_FIELDS that is not derived, by its field name.  A reader refuses
  * a record of another element size (another build's struct layout) and a
- * missing or truncated record with a message naming it.
+ * missing or truncated record with a message naming it.  Version 3: the
+ * DEM_PF_ROLL arrays' records are empty (0 elements) when the world has no
+ * rolling friction, as the arrays themselves are not held then.
  */
 
 #define DEM_SAVE_MAGIC "SUFFDEM2"
-#define DEM_SAVE_VERSION 2u
+#define DEM_SAVE_VERSION 3u
 #define DEM_SAVE_BOM 0x01020304u
 
 static void put_record(core_buf *b, const char *name, const void *data, uint32_t elem,
@@ -104,10 +106,11 @@ int dem_world_save(const dem_world *w, void **buf, size_t *len, core_error *err)
 #define SAVEP(field, flags)                                                                        \
     if (!((flags)&DEM_PF_DERIVED))                                                                 \
         put_record(&b, #field, w->field, (uint32_t)sizeof *w->field,                               \
-                   (uint64_t)(n * ((flags)&DEM_PF_WALLS ? ws : 1)));
+                   DEM_PF_HELD(w, flags) ? (uint64_t)(n * ((flags)&DEM_PF_WALLS ? ws : 1)) : 0);
 #define SAVEQ(field, flags)                                                                        \
     if (!((flags)&DEM_PF_DERIVED))                                                                 \
-        put_record(&b, "pair." #field, w->field, (uint32_t)sizeof *w->field, (uint64_t)np);
+        put_record(&b, "pair." #field, w->field, (uint32_t)sizeof *w->field,                       \
+                   DEM_PF_HELD(w, flags) ? (uint64_t)np : 0);
     DEM_PARTICLE_FIELDS(SAVEP)
     DEM_PAIR_FIELDS(SAVEQ)
 #undef SAVEP
@@ -226,7 +229,8 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
     do {                                                                                           \
         if ((rc = get_record(&b, name, (uint32_t)(elem), (int64_t)(count), &d, NULL, err)))        \
             goto fail;                                                                             \
-        memcpy(dst, d, (size_t)(elem) * (size_t)(count));                                          \
+        if (count)                                                                                 \
+            memcpy(dst, d, (size_t)(elem) * (size_t)(count));                                      \
     } while (0)
     TAKE("options", &w->opt, sizeof w->opt, 1);
     TAKE("materials", w->mat, sizeof *w->mat, sc.nmat);
@@ -254,10 +258,11 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
     const size_t ws = (size_t)w->wstride;
 #define LOADP(field, flags)                                                                        \
     if (!((flags)&DEM_PF_DERIVED))                                                                 \
-        TAKE(#field, w->field, sizeof *w->field, n *((flags)&DEM_PF_WALLS ? ws : 1));
+        TAKE(#field, w->field, sizeof *w->field,                                                   \
+             DEM_PF_HELD(w, flags) ? n *((flags)&DEM_PF_WALLS ? ws : 1) : 0);
 #define LOADQ(field, flags)                                                                        \
     if (!((flags)&DEM_PF_DERIVED))                                                                 \
-        TAKE("pair." #field, w->field, sizeof *w->field, np);
+        TAKE("pair." #field, w->field, sizeof *w->field, DEM_PF_HELD(w, flags) ? np : 0);
     DEM_PARTICLE_FIELDS(LOADP)
     DEM_PAIR_FIELDS(LOADQ)
 #undef LOADP

@@ -511,15 +511,16 @@ TEST(contact_stress_of_a_compressed_pair)
 
 /* ---- determinism --------------------------------------------------------- */
 
-/* A pour big enough (> DEM_PAR_MIN particles) for the loops to go parallel. */
-static dem_world *pour_world(int threads)
+/* A pour big enough (> DEM_PAR_MIN particles) for the loops to go parallel,
+ * with rolling friction mu_r. */
+static dem_world *pour_world_mu(int threads, double mu_r)
 {
     dem_options o = DEM_OPTIONS_INIT;
     o.threads = threads;
     o.periodic[0] = o.periodic[1] = 1;
     o.box_hi[0] = o.box_hi[1] = 0.06;
     dem_material m = DEM_MATERIAL_INIT;
-    m.rolling_friction = 0.05;
+    m.rolling_friction = mu_r;
     dem_world *w = world(&o, &m);
     core_error e;
     dem_wall_spec fl = DEM_WALL_SPEC_INIT;
@@ -534,6 +535,11 @@ static dem_world *pour_world(int threads)
     CHECK(dem_world_insert(w, &ins, n, r, NULL, NULL, NULL, &e) == 0);
     free(r);
     return w;
+}
+
+static dem_world *pour_world(int threads)
+{
+    return pour_world_mu(threads, 0.05);
 }
 
 TEST(one_and_two_threads_are_bit_identical)
@@ -598,6 +604,70 @@ TEST(restart_from_saved_state_continues_bit_for_bit)
     CHECK_CONTAINS(e.msg, "another build");
     core_free(bad);
     core_free(buf);
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+}
+
+/* Without rolling friction the rolling histories and torques are not held
+ * (48 B per pair): one and two threads, and a save and load, still give the
+ * same bits, and the saved state is smaller by what is not held. */
+TEST(without_rolling_friction_no_rolling_arrays_and_the_same_bits)
+{
+    core_error e;
+    dem_world *a = pour_world_mu(1, 0.0), *b = pour_world_mu(2, 0.0);
+    dem_world *ra = pour_world_mu(2, 0.05);
+    CHECK(dem_world_step(a, 1200, &e) == 0);
+    CHECK(dem_world_step(b, 1200, &e) == 0);
+    CHECK(dem_world_step(ra, 1200, &e) == 0);
+    char h1[65], h2[65], h3[65];
+    dem_world_state_hash(a, h1);
+    dem_world_state_hash(b, h2);
+    CHECK_STR(h1, h2);
+    void *buf, *rbuf;
+    size_t len, rlen;
+    CHECK(dem_world_save(b, &buf, &len, &e) == 0);
+    CHECK(dem_world_save(ra, &rbuf, &rlen, &e) == 0);
+    dem_contact_stats cs, rcs;
+    dem_world_get_contact_stats(b, &cs);
+    dem_world_get_contact_stats(ra, &rcs);
+    CHECK(cs.contacts > 500 && cs.pairs >= cs.contacts);
+    /* a pair saves 65 B (ids 4 + 4, history 24, force 24 + 8, flag 1), and
+     * with rolling friction 24 B more (its rolling history), as a particle
+     * and wall slot does (3000 particles, 1 wall each) */
+    CHECK_EQ_INT((long long)rlen - (long long)len,
+                 89LL * (long long)rcs.pairs - 65LL * (long long)cs.pairs + 24LL * 3000);
+    dem_world *c = NULL;
+    CHECK(dem_world_load(&c, buf, len, &e) == 0);
+    CHECK(dem_world_step(b, 500, &e) == 0);
+    CHECK(dem_world_step(c, 500, &e) == 0);
+    dem_world_state_hash(b, h2);
+    dem_world_state_hash(c, h3);
+    CHECK_STR(h2, h3);
+    core_free(buf);
+    core_free(rbuf);
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+    dem_world_destroy(c);
+    dem_world_destroy(ra);
+}
+
+/* Rolling friction switched on after the grains are in: the arrays it needs
+ * come in then, zeroed, and the run is the one that had it from the start. */
+TEST(rolling_friction_switched_on_late_gives_the_same_bits)
+{
+    core_error e;
+    dem_world *a = pour_world_mu(2, 0.05), *b = pour_world_mu(2, 0.0);
+    dem_material m = DEM_MATERIAL_INIT;
+    CHECK(dem_world_set_pair(b, 0, 0, m.restitution, m.friction, 0.05, &e) == 0);
+    CHECK(dem_world_step(a, 1500, &e) == 0);
+    CHECK(dem_world_step(b, 1500, &e) == 0);
+    char h1[65], h2[65];
+    dem_world_state_hash(a, h1);
+    dem_world_state_hash(b, h2);
+    CHECK_STR(h1, h2);
+    /* and off again, mid-run: no rolling torque, no crash (ASan, valgrind) */
+    CHECK(dem_world_set_pair(b, 0, 0, m.restitution, m.friction, 0.0, &e) == 0);
+    CHECK(dem_world_step(b, 200, &e) == 0);
     dem_world_destroy(a);
     dem_world_destroy(b);
 }
