@@ -542,6 +542,19 @@ static dem_world *pour_world(int threads)
     return pour_world_mu(threads, 0.05);
 }
 
+/* Step both worlds the same number of steps; their states must be the same
+ * bits. */
+static void step_both_same_bits(dem_world *a, dem_world *b, uint64_t steps)
+{
+    core_error e;
+    char h1[65], h2[65];
+    CHECK(dem_world_step(a, steps, &e) == 0);
+    CHECK(dem_world_step(b, steps, &e) == 0);
+    dem_world_state_hash(a, h1);
+    dem_world_state_hash(b, h2);
+    CHECK_STR(h1, h2);
+}
+
 TEST(one_and_two_threads_are_bit_identical)
 {
     core_error e;
@@ -573,12 +586,7 @@ TEST(restart_from_saved_state_continues_bit_for_bit)
     CHECK(dem_world_save(a, &buf, &len, &e) == 0);
     dem_world *b = NULL;
     CHECK(dem_world_load(&b, buf, len, &e) == 0);
-    CHECK(dem_world_step(a, 500, &e) == 0);
-    CHECK(dem_world_step(b, 500, &e) == 0);
-    char h1[65], h2[65];
-    dem_world_state_hash(a, h1);
-    dem_world_state_hash(b, h2);
-    CHECK_STR(h1, h2);
+    step_both_same_bits(a, b, 500);
     CHECK_EQ_INT(dem_world_get_step(b), 1700);
     /* a corrupt buffer is refused, naming what is wrong */
     dem_world *c = NULL;
@@ -616,13 +624,8 @@ TEST(without_rolling_friction_no_rolling_arrays_and_the_same_bits)
     core_error e;
     dem_world *a = pour_world_mu(1, 0.0), *b = pour_world_mu(2, 0.0);
     dem_world *ra = pour_world_mu(2, 0.05);
-    CHECK(dem_world_step(a, 1200, &e) == 0);
-    CHECK(dem_world_step(b, 1200, &e) == 0);
+    step_both_same_bits(a, b, 1200);
     CHECK(dem_world_step(ra, 1200, &e) == 0);
-    char h1[65], h2[65], h3[65];
-    dem_world_state_hash(a, h1);
-    dem_world_state_hash(b, h2);
-    CHECK_STR(h1, h2);
     void *buf, *rbuf;
     size_t len, rlen;
     CHECK(dem_world_save(b, &buf, &len, &e) == 0);
@@ -638,11 +641,7 @@ TEST(without_rolling_friction_no_rolling_arrays_and_the_same_bits)
                  89LL * (long long)rcs.pairs - 65LL * (long long)cs.pairs + 24LL * 3000);
     dem_world *c = NULL;
     CHECK(dem_world_load(&c, buf, len, &e) == 0);
-    CHECK(dem_world_step(b, 500, &e) == 0);
-    CHECK(dem_world_step(c, 500, &e) == 0);
-    dem_world_state_hash(b, h2);
-    dem_world_state_hash(c, h3);
-    CHECK_STR(h2, h3);
+    step_both_same_bits(b, c, 500);
     core_free(buf);
     core_free(rbuf);
     dem_world_destroy(a);
@@ -659,12 +658,7 @@ TEST(rolling_friction_switched_on_late_gives_the_same_bits)
     dem_world *a = pour_world_mu(2, 0.05), *b = pour_world_mu(2, 0.0);
     dem_material m = DEM_MATERIAL_INIT;
     CHECK(dem_world_set_pair(b, 0, 0, m.restitution, m.friction, 0.05, &e) == 0);
-    CHECK(dem_world_step(a, 1500, &e) == 0);
-    CHECK(dem_world_step(b, 1500, &e) == 0);
-    char h1[65], h2[65];
-    dem_world_state_hash(a, h1);
-    dem_world_state_hash(b, h2);
-    CHECK_STR(h1, h2);
+    step_both_same_bits(a, b, 1500);
     /* and off again, mid-run: no rolling torque, no crash (ASan, valgrind) */
     CHECK(dem_world_set_pair(b, 0, 0, m.restitution, m.friction, 0.0, &e) == 0);
     CHECK(dem_world_step(b, 200, &e) == 0);
