@@ -107,24 +107,24 @@ const dem_wall_type *dem_wall_type_find(const char *name, int *index);
 const dem_wall_type *dem_wall_type_get(int index);
 
 /* The multilevel grid (grid.c). */
+typedef struct dem_cell_slot {
+    uint32_t key; /* level and coordinates (grid.c's cell_key) */
+    int32_t head; /* first particle of the cell; -1: the slot is empty */
+} dem_cell_slot;
 typedef struct dem_grid {
     int nlevels;
     double cell[DEM_MAX_LEVELS][3]; /* cell side per level and axis */
     int ncell[DEM_MAX_LEVELS][3];   /* periodic axes: cells across the box */
     double rmax[DEM_MAX_LEVELS];    /* largest enlarged radius in the level */
-    int *level;                     /* per particle */
-    int32_t *next;                  /* linked list within a cell */
-    uint64_t *keys;                 /* hash table keys (UINT64_MAX = empty) */
-    int32_t *heads;                 /* first particle of the cell */
+    uint8_t *level;                 /* per particle (< DEM_MAX_LEVELS) */
+    int32_t *next;                  /* linked list within a cell; the spatial
+                                       sort's permutation until grid_fill */
+    dem_cell_slot *slots;           /* hash table of the cells */
     size_t hcap;                    /* power of two */
     size_t cap;                     /* particles allocated */
     int32_t *tbuf[DEM_MAX_THREADS]; /* per-thread partner buffers of the build */
     size_t tcap[DEM_MAX_THREADS];
-    size_t *perm;       /* the spatial sort's permutation */
-    void *scratch;      /* the sort's items, then the permutation's scratch:
-                           3 doubles per particle and wall slot */
-    size_t scratch_cap; /* doubles in scratch */
-    size_t *at;         /* id -> index */
+    uint32_t *at; /* id -> index */
     size_t atcap;
 } dem_grid;
 
@@ -161,8 +161,7 @@ typedef struct dem_grid {
     X(wrhist, DEM_PF_WALLS | DEM_PF_ROLL)
 
 /* The per-pair arrays, likewise (grid.c's growth; save and load).
- * DEM_PF_DERIVED here: scratch of one force evaluation or the partner index,
- * rebuilt after load. */
+ * DEM_PF_DERIVED here: scratch of one force evaluation, not saved. */
 #define DEM_PAIR_FIELDS(X)                                                                         \
     X(pi, 0)                                                                                       \
     X(pj, 0)                                                                                       \
@@ -172,8 +171,7 @@ typedef struct dem_grid {
     X(pta, DEM_PF_DERIVED)                                                                         \
     X(ptr, DEM_PF_DERIVED | DEM_PF_ROLL)                                                           \
     X(pfn, 0)                                                                                      \
-    X(pcontact, 0)                                                                                 \
-    X(rev, DEM_PF_DERIVED)
+    X(pcontact, 0)
 
 struct dem_world {
     dem_options opt;
@@ -212,9 +210,13 @@ struct dem_world {
     double *pfn;                           /* normal force */
     unsigned char *pcontact;               /* in contact this step */
     size_t *row;                           /* n + 1 */
-    size_t *rev_start;                     /* n + 1 */
-    size_t *rev;                           /* pair indices by partner */
-    size_t rcap;
+    /* the threaded merge's index (dem_neighbours_merge_index): the pairs by
+     * partner; built on the first threaded force evaluation after a list
+     * build or load, never held by a one-thread run */
+    size_t *rev_start; /* n + 1 */
+    size_t *rev;       /* pair indices by partner */
+    size_t rs_cap, rcap;
+    int merge_valid;
 
     dem_grid grid;
     double *wblk; /* per block x wall: force, power */
@@ -259,8 +261,11 @@ int dem_world_ensure_timestep(dem_world *w, core_error *err);
 void dem_grid_free(dem_grid *g);
 int dem_neighbours_build(dem_world *w, core_error *err);
 int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err);
-/* Rebuild row / rev from pi, pj (pairs grouped by owner in owner order). */
-int dem_neighbours_index(dem_world *w);
+/* Rebuild row from pi (pairs grouped by owner in owner order). */
+void dem_neighbours_index(dem_world *w);
+/* The pairs by partner (rev_start, rev), for the threaded merge of the
+ * force evaluation; a no-op while valid. */
+int dem_neighbours_merge_index(dem_world *w, core_error *err);
 
 /* Threads for a parallel region. */
 #ifdef _OPENMP

@@ -93,6 +93,11 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     const int serial = nt == 1 || n <= DEM_PAR_MIN;
     size_t bad_pair = SIZE_MAX;
     double omax = 0.0; /* the largest overlap / smaller radius of this step */
+    if (!serial) {
+        int rc0 = dem_neighbours_merge_index(w, err);
+        if (rc0)
+            return rc0;
+    }
 
     /* 1. pair forces */
     if (serial) {

@@ -30,44 +30,47 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define EMPTY_KEY UINT64_MAX
-
 void dem_grid_free(dem_grid *g)
 {
     core_free(g->level);
     core_free(g->next);
-    core_free(g->keys);
-    core_free(g->heads);
-    core_free(g->perm);
-    core_free(g->scratch);
+    core_free(g->slots);
     core_free(g->at);
     for (int t = 0; t < DEM_MAX_THREADS; t++)
         core_free(g->tbuf[t]);
     memset(g, 0, sizeof *g);
 }
 
-static inline uint64_t cell_key(int level, int64_t ix, int64_t iy, int64_t iz)
+/* A cell's key: level (4 bits) and its coordinates modulo 2^9, 2^9 and
+ * 2^10.  Cells that far apart alias into one list, which costs only
+ * candidate pairs (the distance test rejects them), never a miss; and never
+ * a pair found twice, since a search visits at most 3 consecutive cells per
+ * axis and no two of them alias (levels_assign keeps a periodic axis's
+ * cell count off the two counts where its wrap-around would). */
+#define KEY_BITS_X 9
+#define KEY_BITS_Z 10
+_Static_assert(DEM_MAX_LEVELS <= 16, "the level takes 4 bits of the key");
+static inline uint32_t cell_key(int level, int64_t ix, int64_t iy, int64_t iz)
 {
-    /* 20 bits per coordinate: cells 2^20 apart alias, which costs only
-     * candidate pairs (the distance test rejects them), never a miss. */
-    return ((uint64_t)level << 60) | (((uint64_t)ix & 0xFFFFF) << 40) |
-           (((uint64_t)iy & 0xFFFFF) << 20) | ((uint64_t)iz & 0xFFFFF);
+    const uint64_t mx = (1u << KEY_BITS_X) - 1, mz = (1u << KEY_BITS_Z) - 1;
+    return ((uint32_t)level << 28) | (uint32_t)(((uint64_t)ix & mx) << (KEY_BITS_X + KEY_BITS_Z)) |
+           (uint32_t)(((uint64_t)iy & mx) << KEY_BITS_Z) | (uint32_t)((uint64_t)iz & mz);
 }
 
-static inline size_t hash_slot(uint64_t key, size_t mask)
+static inline size_t hash_slot(uint32_t key, size_t mask)
 {
-    return (size_t)((key * 0x9E3779B97F4A7C15ULL) >> 21) & mask;
+    return (size_t)(((uint64_t)key * 0x9E3779B97F4A7C15ULL) >> 21) & mask;
 }
 
-static inline int32_t cell_head(const dem_grid *g, uint64_t key)
+static inline int32_t cell_head(const dem_grid *g, uint32_t key)
 {
     size_t mask = g->hcap - 1, s = hash_slot(key, mask);
     for (;;) {
-        uint64_t k = g->keys[s];
-        if (k == key)
-            return g->heads[s];
-        if (k == EMPTY_KEY)
+        const dem_cell_slot c = g->slots[s];
+        if (c.head < 0)
             return -1;
+        if (c.key == key)
+            return c.head;
         s = (s + 1) & mask;
     }
 }
@@ -92,27 +95,55 @@ int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err)
     return CORE_OK;
 }
 
-int dem_neighbours_index(dem_world *w)
+void dem_neighbours_index(dem_world *w)
 {
     size_t n = w->n, np = w->npairs;
     for (size_t i = 0; i <= n; i++)
-        w->row[i] = w->rev_start[i] = 0;
-    for (size_t p = 0; p < np; p++) {
-        w->row[w->pi[p] + 1]++;
-        w->rev_start[w->pj[p] + 1]++;
-    }
-    for (size_t i = 0; i < n; i++) {
-        w->row[i + 1] += w->row[i];
-        w->rev_start[i + 1] += w->rev_start[i];
-    }
-    /* counting sort of the pairs by partner, in pair order (stable) */
-    size_t *fill = core_malloc((n + 1) * sizeof *fill);
-    if (!fill)
-        return CORE_ENOMEM;
-    memcpy(fill, w->rev_start, (n + 1) * sizeof *fill);
+        w->row[i] = 0;
     for (size_t p = 0; p < np; p++)
-        w->rev[fill[w->pj[p]]++] = p;
-    core_free(fill);
+        w->row[w->pi[p] + 1]++;
+    for (size_t i = 0; i < n; i++)
+        w->row[i + 1] += w->row[i];
+    w->merge_valid = 0;
+}
+
+int dem_neighbours_merge_index(dem_world *w, core_error *err)
+{
+    if (w->merge_valid)
+        return CORE_OK;
+    size_t n = w->n, np = w->npairs;
+    if (n + 1 > w->rs_cap) {
+        size_t cap = w->cap + 1 > n + 1 ? w->cap + 1 : n + 1;
+        size_t *q = core_realloc(w->rev_start, cap * sizeof *q);
+        if (!q)
+            return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
+        w->rev_start = q;
+        w->rs_cap = cap;
+    }
+    if (np > w->rcap || !w->rev) {
+        size_t cap = w->pcap > np ? w->pcap : np;
+        size_t *q = core_realloc(w->rev, (cap ? cap : 1) * sizeof *q);
+        if (!q)
+            return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
+        w->rev = q;
+        w->rcap = cap;
+    }
+    /* counting sort of the pairs by partner, in pair order (stable): count
+     * into rev_start[j + 1], place with rev_start[j] as the cursor (it ends
+     * at j's end, which is j + 1's start), then shift back by one */
+    size_t *rs = w->rev_start;
+    for (size_t i = 0; i <= n; i++)
+        rs[i] = 0;
+    for (size_t p = 0; p < np; p++)
+        rs[w->pj[p] + 1]++;
+    for (size_t i = 0; i < n; i++)
+        rs[i + 1] += rs[i];
+    for (size_t p = 0; p < np; p++)
+        w->rev[rs[w->pj[p]]++] = p;
+    for (size_t i = n; i > 0; i--)
+        rs[i] = rs[i - 1];
+    rs[0] = 0;
+    w->merge_valid = 1;
     return CORE_OK;
 }
 
@@ -133,7 +164,10 @@ typedef struct sort_item {
     uint64_t key;
     size_t idx;
 } sort_item;
-_Static_assert(sizeof(sort_item) <= 3 * sizeof(double), "sort items live in the scratch");
+/* The sort's items, and then each array's permutation, live in xref: it is
+ * not sorted (DEM_PF_NOSORT) and the build resets it after the sort, so it
+ * is free from the sort on.  No scratch is held for them. */
+_Static_assert(sizeof(sort_item) <= sizeof *((dem_world *)0)->xref, "sort items live in xref");
 
 static int cmp_item(const void *a, const void *b)
 {
@@ -143,16 +177,32 @@ static int cmp_item(const void *a, const void *b)
     return x->idx < y->idx ? -1 : (x->idx > y->idx);
 }
 
-/* Reorder one per-particle array by perm through the scratch buffer. */
+/* Reorder an array of n rows of `slots` elements of `elem` bytes by perm,
+ * one slot at a time through tmp (n elements of at most 24 B): row k takes
+ * row perm[k]. */
+static void permute_rows(void *base, size_t elem, size_t slots, const int32_t *perm, size_t n,
+                         unsigned char *tmp)
+{
+    unsigned char *a = base;
+    for (size_t s = 0; s < slots; s++) {
+        for (size_t k = 0; k < n; k++)
+            memcpy(tmp + k * elem, a + ((size_t)perm[k] * slots + s) * elem, elem);
+        for (size_t k = 0; k < n; k++)
+            memcpy(a + (k * slots + s) * elem, tmp + k * elem, elem);
+    }
+}
+
 #define PERMUTE(field, flags)                                                                      \
     if (!((flags)&DEM_PF_NOSORT) && DEM_PF_HELD(w, flags)) {                                       \
-        size_t b_ = sizeof *w->field * ((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1);            \
-        unsigned char *tmp_ = g->scratch, *src_ = (unsigned char *)w->field;                       \
-        for (size_t k_ = 0; k_ < n; k_++)                                                          \
-            memcpy(tmp_ + k_ * b_, src_ + perm[k_] * b_, b_);                                      \
-        memcpy(src_, tmp_, n *b_);                                                                 \
+        _Static_assert(sizeof *((dem_world *)0)->field <= sizeof *((dem_world *)0)->xref,          \
+                       "an element fits the permutation's scratch");                               \
+        permute_rows(w->field, sizeof *w->field, (flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1,    \
+                     perm, n, (unsigned char *)w->xref);                                           \
     }
 
+/* Sort the particles along a Morton curve of cells of side `cell`.  Leaves
+ * xref overwritten (the build resets it) and the grid's next array holding
+ * the permutation (grid_fill rewrites it). */
 static void spatial_sort(dem_world *w, double cell)
 {
     dem_grid *g = &w->grid;
@@ -162,10 +212,7 @@ static void spatial_sort(dem_world *w, double cell)
         for (int k = 0; k < 3; k++)
             if (w->x[i][k] < lo[k])
                 lo[k] = w->x[i][k];
-    /* the items live in the permutation scratch (at least 3 doubles per
-     * particle), which is free until the permutation: no 16 B per particle
-     * more at every build's peak */
-    sort_item *items = g->scratch;
+    sort_item *items = (sort_item *)(void *)w->xref;
     for (size_t i = 0; i < n; i++) {
         uint64_t c[3];
         for (int k = 0; k < 3; k++) {
@@ -176,11 +223,11 @@ static void spatial_sort(dem_world *w, double cell)
         items[i].idx = i;
     }
     qsort(items, n, sizeof *items, cmp_item);
-    size_t *perm = g->perm;
+    int32_t *perm = g->next;
     int identity = 1;
     for (size_t i = 0; i < n; i++) {
-        perm[i] = items[i].idx;
-        if (perm[i] != i)
+        perm[i] = (int32_t)items[i].idx;
+        if (items[i].idx != i)
             identity = 0;
     }
     if (identity)
@@ -199,19 +246,13 @@ static int grid_alloc(dem_world *w, core_error *err)
 {
     dem_grid *g = &w->grid;
     size_t n = w->n;
-    size_t sneed = (n + n / 2 + 16) * 3 * (size_t)(w->wstride > 1 ? w->wstride : 1);
-    if (n > g->cap || g->scratch_cap < n * 3 * (size_t)(w->wstride > 1 ? w->wstride : 1)) {
+    if (n > g->cap) {
         size_t cap = n + n / 2 + 16;
         core_free(g->level);
         core_free(g->next);
-        core_free(g->perm);
-        core_free(g->scratch);
         g->level = core_malloc(cap * sizeof *g->level);
         g->next = core_malloc(cap * sizeof *g->next);
-        g->perm = core_malloc(cap * sizeof *g->perm);
-        g->scratch = core_malloc(sneed * sizeof(double));
-        g->scratch_cap = sneed;
-        if (!g->level || !g->next || !g->perm || !g->scratch) {
+        if (!g->level || !g->next) {
             g->cap = 0;
             return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");
         }
@@ -221,11 +262,9 @@ static int grid_alloc(dem_world *w, core_error *err)
     while (hcap < 2 * n)
         hcap *= 2;
     if (hcap != g->hcap) {
-        core_free(g->keys);
-        core_free(g->heads);
-        g->keys = core_malloc(hcap * sizeof *g->keys);
-        g->heads = core_malloc(hcap * sizeof *g->heads);
-        if (!g->keys || !g->heads) {
+        core_free(g->slots);
+        g->slots = core_malloc(hcap * sizeof *g->slots);
+        if (!g->slots) {
             g->hcap = 0;
             return core_error_set(err, CORE_ENOMEM, "out of memory for the contact grid");
         }
@@ -304,7 +343,7 @@ static void levels_assign(dem_world *w)
     for (size_t i = 0; i < n; i++) {
         double re = w->r[i] + 0.5 * w->sk[i];
         int l = dem_grid_level(re / remin, DEM_MAX_LEVELS);
-        g->level[i] = l;
+        g->level[i] = (uint8_t)l;
         if (l + 1 > g->nlevels)
             g->nlevels = l + 1;
         if (re > g->rmax[l])
@@ -319,6 +358,11 @@ static void levels_assign(dem_world *w)
                 int nc = (int)floor(w->box_len[k] / s);
                 if (nc < 1)
                     nc = 1;
+                /* cells nc - 1 and 0, or nc - 2 and 0, are one window of a
+                 * wrapped search: they must not alias in cell_key */
+                const int kb = k == 2 ? KEY_BITS_Z : KEY_BITS_X;
+                while (nc > (1 << kb) && (nc % (1 << kb) == 1 || nc % (1 << kb) == 2))
+                    nc--;
                 g->ncell[l][k] = nc;
                 g->cell[l][k] = w->box_len[k] / nc;
             } else {
@@ -334,22 +378,22 @@ static void grid_fill(dem_world *w)
     dem_grid *g = &w->grid;
     size_t mask = g->hcap - 1;
     for (size_t s = 0; s < g->hcap; s++)
-        g->keys[s] = EMPTY_KEY;
+        g->slots[s].head = -1;
     /* push in reverse index order so each cell lists its particles ascending */
     for (size_t ii = w->n; ii-- > 0;) {
         int l = g->level[ii];
-        uint64_t key = cell_key(l, cell_coord(w, l, 0, w->x[ii][0]),
+        uint32_t key = cell_key(l, cell_coord(w, l, 0, w->x[ii][0]),
                                 cell_coord(w, l, 1, w->x[ii][1]), cell_coord(w, l, 2, w->x[ii][2]));
         size_t s = hash_slot(key, mask);
-        while (g->keys[s] != EMPTY_KEY && g->keys[s] != key)
+        while (g->slots[s].head >= 0 && g->slots[s].key != key)
             s = (s + 1) & mask;
-        if (g->keys[s] == EMPTY_KEY) {
-            g->keys[s] = key;
+        if (g->slots[s].head < 0) {
+            g->slots[s].key = key;
             g->next[ii] = -1;
         } else {
-            g->next[ii] = g->heads[s];
+            g->next[ii] = g->slots[s].head;
         }
-        g->heads[s] = (int32_t)ii;
+        g->slots[s].head = (int32_t)ii;
     }
 }
 
@@ -400,7 +444,7 @@ static size_t search_one(const dem_world *w, size_t i, int32_t **buf, size_t *le
         for (int64_t cx = a[0]; cx <= b[0]; cx++)
             for (int64_t cy = a[1]; cy <= b[1]; cy++)
                 for (int64_t cz = a[2]; cz <= b[2]; cz++) {
-                    uint64_t key =
+                    uint32_t key =
                         cell_key(m, wrap(w, m, 0, cx), wrap(w, m, 1, cy), wrap(w, m, 2, cz));
                     for (int32_t j = cell_head(g, key); j >= 0; j = g->next[j]) {
                         if (m == li && (size_t)j <= i)
@@ -472,7 +516,11 @@ int dem_neighbours_build(dem_world *w, core_error *err)
         nt = DEM_MAX_THREADS;
     size_t tlen[DEM_MAX_THREADS] = {0};
     int oom = 0;
-#pragma omp parallel num_threads(n > DEM_PAR_MIN ? nt : 1)
+    /* one thread writes the partners straight into pj (the old list's are
+     * no longer read): no thread buffer of 4 B per pair beside it */
+    const int direct = !(n > DEM_PAR_MIN && nt > 1);
+    size_t pj_cap = w->pcap;
+#pragma omp parallel num_threads(direct ? 1 : nt)
     {
 #ifdef _OPENMP
         int tid = omp_get_thread_num(), tn = omp_get_num_threads();
@@ -482,8 +530,10 @@ int dem_neighbours_build(dem_world *w, core_error *err)
         size_t lo = n * (size_t)tid / (size_t)tn, hi = n * (size_t)(tid + 1) / (size_t)tn;
         size_t len = 0;
         int my_oom = 0;
+        int32_t **buf = direct ? &w->pj : &g->tbuf[tid];
+        size_t *cap = direct ? &pj_cap : &g->tcap[tid];
         for (size_t i = lo; i < hi && !my_oom; i++)
-            w->row[i + 1] = search_one(w, i, &g->tbuf[tid], &len, &g->tcap[tid], &my_oom);
+            w->row[i + 1] = search_one(w, i, buf, &len, cap, &my_oom);
         tlen[tid] = len;
         if (my_oom) {
 #pragma omp atomic write
@@ -501,7 +551,7 @@ int dem_neighbours_build(dem_world *w, core_error *err)
     rc = dem_neighbours_alloc_pairs(w, np, err);
     if (rc)
         goto out;
-    {
+    if (!direct) {
         size_t at = 0;
         for (int t = 0; t < nt; t++) {
             if (tlen[t])
@@ -520,15 +570,12 @@ int dem_neighbours_build(dem_world *w, core_error *err)
             w->pcontact[p] = 0;
             w->pfn[p] = 0.0;
         }
-    if (dem_neighbours_index(w)) {
-        rc = core_error_set(err, CORE_ENOMEM, "out of memory indexing the neighbour list");
-        goto out;
-    }
+    w->merge_valid = 0; /* the search has set row */
 
     /* 4. carry the history over: xi is the displacement of i relative to j,
      * so it changes sign when the pair's roles swap */
     for (size_t i = 0; i < n; i++)
-        g->at[w->id[i]] = i;
+        g->at[w->id[i]] = (uint32_t)i;
     for (size_t c = 0; c < nold; c++) {
         size_t a = g->at[old[c].a], b = g->at[old[c].b];
         double s = 1.0;
@@ -561,6 +608,19 @@ int dem_neighbours_build(dem_world *w, core_error *err)
     w->need_rebuild = 0;
     w->rebuilds++;
 out:
+    if (rc) {
+        /* the sort has used xref as its scratch and the search may have
+         * written pj: a failed build leaves a world with no list that
+         * rebuilds at its next step, never stale references */
+        for (size_t i = 0; i < n; i++)
+            for (int k = 0; k < 3; k++)
+                w->xref[i][k] = w->x[i][k];
+        w->need_rebuild = 1;
+        w->npairs = 0; /* its partners may be half overwritten: no list */
+        for (size_t i = 0; i <= n; i++)
+            w->row[i] = 0;
+        w->merge_valid = 0;
+    }
     core_free(old);
     core_free(orh);
     return rc;

@@ -63,6 +63,7 @@ static void free_arrays(dem_world *w)
 #undef FREE
     core_free(w->row);
     core_free(w->rev_start);
+    core_free(w->rev);
     core_free(w->wblk);
 }
 
@@ -88,7 +89,7 @@ static double beta_of(double e)
  * w->rolling, at the particle and pair capacities now held. */
 static int rolling_arrays(dem_world *w, core_error *err)
 {
-    const size_t ws = (size_t)(w->wstride > 0 ? w->wstride : 1);
+    const size_t ws = (size_t)w->wstride;
 #define ROLLA(field, cap, flags)                                                                   \
     if ((flags)&DEM_PF_ROLL) {                                                                     \
         if (!w->rolling) {                                                                         \
@@ -225,11 +226,10 @@ int dem_world_reserve(dem_world *w, size_t n, core_error *err)
 #define GROW(field, flags)                                                                         \
     if (DEM_PF_HELD(w, flags))                                                                     \
     GROW_N(field, cap *((flags)&DEM_PF_WALLS ? (size_t)w->wstride : 1))
-    if (w->wstride < 1)
-        w->wstride = w->nwalls > 0 ? w->nwalls : 1;
+    /* a world without walls holds no wall history: wstride 0 until the
+     * first wall (dem_world_wall_slots) */
     DEM_PARTICLE_FIELDS(GROW)
     GROW_N(row, cap + 1)
-    GROW_N(rev_start, cap + 1)
 #undef GROW
 #undef GROW_N
     w->cap = cap;
@@ -277,8 +277,9 @@ int dem_world_add_particle(dem_world *w, const double pos[3], double radius, int
     w->group[i] = group;
     w->id[i] = w->next_id++;
     dem_world_set_mass_at(w, i);
-    memset(&w->whist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->whist);
-    if (w->wrhist)
+    if (w->wstride > 0)
+        memset(&w->whist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->whist);
+    if (w->wrhist && w->wstride > 0)
         memset(&w->wrhist[i * (size_t)w->wstride], 0, (size_t)w->wstride * sizeof *w->wrhist);
     if (id)
         *id = w->id[i];

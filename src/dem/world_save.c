@@ -309,10 +309,7 @@ int dem_world_load(dem_world **out, const void *buf, size_t len, core_error *err
             rc = core_error_set(err, CORE_EINVAL, "DEM state is corrupt (pairs)");
             goto fail;
         }
-    if (dem_neighbours_index(w)) {
-        rc = core_error_set(err, CORE_ENOMEM, "out of memory loading the DEM state");
-        goto fail;
-    }
+    dem_neighbours_index(w);
     *out = w;
     return CORE_OK;
 fail:

@@ -666,6 +666,121 @@ TEST(rolling_friction_switched_on_late_gives_the_same_bits)
     dem_world_destroy(b);
 }
 
+/* Pairs within the Verlet cut-off, by brute force, and whether the list
+ * holds each exactly once. */
+static size_t brute_pairs(const dem_world *w)
+{
+    size_t c = 0;
+    for (size_t i = 0; i < w->n; i++)
+        for (size_t j = i + 1; j < w->n; j++) {
+            double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1],
+                           w->x[i][2] - w->x[j][2]};
+            dem_min_image(w, d);
+            double cut = w->r[i] + w->r[j] + 0.5 * (w->sk[i] + w->sk[j]);
+            c += d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut;
+        }
+    return c;
+}
+static int list_has_a_pair_twice(const dem_world *w)
+{
+    for (size_t p = 0; p < w->npairs; p++)
+        for (size_t q = p + 1; q < w->npairs; q++) {
+            int32_t a = w->pi[p], b = w->pj[p], c = w->pi[q], d = w->pj[q];
+            if ((a == c && b == d) || (a == d && b == c))
+                return 1;
+        }
+    return 0;
+}
+
+/* The grid's cell keys hold the coordinates modulo 2^9 (x, y) and 2^10 (z):
+ * cells that far apart share a list.  That must cost only candidates: in a
+ * periodic axis of 513, 514 (where the wrap-around window would hold two
+ * cells of one key) and 600 cells, and along 1100 cells of an open axis,
+ * the list is every pair within the cut-off, once. */
+TEST(grid_keys_alias_far_cells_but_never_miss_or_double_a_pair)
+{
+    const double r = 0.001, cell = 3 * r; /* skin r: enlarged radius 1.5 r */
+    const double counts[] = {513.5, 514.5, 600.5, 0.0};
+    for (int c = 0; counts[c] > 0.0; c++) {
+        dem_options o = DEM_OPTIONS_INIT;
+        o.gravity[2] = 0.0;
+        o.periodic[0] = 1;
+        o.box_hi[0] = counts[c] * cell;
+        dem_world *w = world(&o, NULL);
+        core_error e;
+        const double L = o.box_hi[0];
+        /* a chain of touching grains across the wrap */
+        for (int k = 0; k < 40; k++) {
+            double x[3] = {fmod(L - 20 * 1.9 * r + k * 1.9 * r, L), 0.0, 0.0};
+            CHECK(dem_world_add_particle(w, x, r, 0, 0, NULL, &e) == 0);
+        }
+        /* grains 512 cells apart along x (one key), and 1024 along z */
+        for (int k = 0; k < 5; k++) {
+            double a[3] = {(37 + 60 * k) * cell + 0.5 * r, 0.05, 0.0};
+            double b[3] = {a[0] + 512 * cell, 0.05, 0.0};
+            double t[3] = {a[0], 0.05 + 1.9 * r, 0.0};
+            double z[3] = {a[0], 0.05, 1024 * cell};
+            double z2[3] = {a[0] + 1.9 * r, 0.05, 1024 * cell};
+            CHECK(dem_world_add_particle(w, a, r, 0, 0, NULL, &e) == 0);
+            CHECK(dem_world_add_particle(w, b, r, 0, 0, NULL, &e) == 0);
+            CHECK(dem_world_add_particle(w, t, r, 0, 0, NULL, &e) == 0);
+            CHECK(dem_world_add_particle(w, z, r, 0, 0, NULL, &e) == 0);
+            CHECK(dem_world_add_particle(w, z2, r, 0, 0, NULL, &e) == 0);
+        }
+        CHECK(dem_world_step(w, 1, &e) == 0);
+        CHECK(dem_neighbours_build(w, &e) == 0);
+        CHECK_EQ_INT((long long)w->npairs, (long long)brute_pairs(w));
+        CHECK_EQ_INT((long long)w->npairs, 39 + 5 + 5);
+        CHECK(!list_has_a_pair_twice(w));
+        dem_world_destroy(w);
+    }
+}
+
+/* What a one-thread world without walls or rolling friction holds: no wall
+ * history, no threaded-merge index, no thread buffer; and a second thread
+ * brings the merge index in and gives the same bits. */
+TEST(a_one_thread_world_without_walls_holds_no_merge_index_or_wall_history)
+{
+    dem_options o = DEM_OPTIONS_INIT;
+    o.gravity[2] = 0.0;
+    o.threads = 1;
+    for (int k = 0; k < 3; k++) {
+        o.periodic[k] = 1;
+        o.box_hi[k] = 0.035;
+    }
+    dem_world *a = world(&o, NULL), *b = NULL;
+    core_error e;
+    double rr[5000];
+    for (int i = 0; i < 5000; i++)
+        rr[i] = 0.0006 + 0.0004 * (double)(i % 7) / 6.0;
+    dem_insert_spec ins = {DEM_REGION_BOX, {0, 0, 0}, {0.035, 0.035, 0.035}, {0, 0}, 0, 7, 2,
+                           100000};
+    CHECK(dem_world_insert(a, &ins, 5000, rr, NULL, NULL, NULL, &e) == 0);
+    for (uint64_t id = 0; id < 5000; id++) {
+        double v[3] = {0.1 * (double)(id % 3) - 0.1, 0.05, -0.05 * (double)(id % 2)};
+        CHECK(dem_world_set_velocity(a, id, v, NULL, &e) == 0);
+    }
+    CHECK(dem_world_step(a, 300, &e) == 0);
+    CHECK_EQ_INT(a->wstride, 0);
+    CHECK(a->rev == NULL && a->rev_start == NULL && !a->merge_valid);
+    for (int t = 0; t < DEM_MAX_THREADS; t++)
+        CHECK(a->grid.tbuf[t] == NULL);
+    void *buf;
+    size_t len;
+    CHECK(dem_world_save(a, &buf, &len, &e) == 0);
+    CHECK(dem_world_load(&b, buf, len, &e) == 0);
+    core_free(buf);
+    dem_world_set_threads(b, 2);
+    step_both_same_bits(a, b, 300);
+    CHECK(a->rev == NULL);
+    CHECK(b->rev != NULL && b->merge_valid);
+    dem_contact_stats cs;
+    dem_world_get_contact_stats(a, &cs);
+    CHECK(cs.contacts > 20); /* a gas at solid fraction 0.25: the histories matter */
+    dem_world_destroy(a);
+    dem_world_destroy(b);
+}
+
 TEST(instability_stops_with_step_particle_and_dt)
 {
     dem_options o = DEM_OPTIONS_INIT;
