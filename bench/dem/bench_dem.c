@@ -25,6 +25,9 @@
  * --scale: the linear-scaling measurement: N spheres of the B soil (PSD2
  * after F4) placed at random at solid fraction 0.30 in a periodic cube (as
  * problem D), no gravity, random velocities of 0.1 m/s, S steps (200).
+ * Memory: maxrss_kb is the process's peak; world_bytes_per_particle is the
+ * peak above the process's before the first per-particle array, per
+ * particle (bytes_per_particle: the whole peak per particle).
  */
 #include "dem.h"
 
@@ -196,6 +199,10 @@ static void die(const char *what, const core_error *e)
 
 static int scale_run(size_t n, uint64_t steps, int threads)
 {
+    /* the process's peak before any per-particle array (the C library, the
+     * loader): what the world costs per particle is the peak above it */
+    struct rusage ru0;
+    getrusage(RUSAGE_SELF, &ru0);
     bcase c;
     make_case("B", 0, &c);
     c.mass = 1e9; /* shares only */
@@ -240,6 +247,8 @@ static int scale_run(size_t n, uint64_t steps, int threads)
     if (dem_world_insert(w, &ins, n, r, NULL, NULL, NULL, &e))
         die("insert", &e);
     double t_ins = core_time_wall() - t0;
+    free(r); /* the input radii: the world holds its own */
+    r = NULL;
     for (uint64_t id = 0; id < n; id++) {
         double v[3];
         for (int k = 0; k < 3; k++)
@@ -259,12 +268,12 @@ static int scale_run(size_t n, uint64_t steps, int threads)
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     printf("scale particles=%zu steps=%llu seconds=%.3f pps=%.6g cpu_seconds=%.3f cpu_pps=%.6g "
-           "box=%.4g contacts=%zu pairs=%zu maxrss_kb=%ld bytes_per_particle=%.0f "
-           "insert_seconds=%.3f threads=%d\n",
+           "box=%.4g contacts=%zu pairs=%zu maxrss_kb=%ld base_rss_kb=%ld bytes_per_particle=%.0f "
+           "world_bytes_per_particle=%.0f insert_seconds=%.3f threads=%d\n",
            n, (unsigned long long)steps, loop, (double)n * steps / loop, cpu,
-           (double)n * steps / cpu, L, cs.contacts, cs.pairs, ru.ru_maxrss,
-           ru.ru_maxrss * 1024.0 / (double)n, t_ins, threads);
-    free(r);
+           (double)n * steps / cpu, L, cs.contacts, cs.pairs, ru.ru_maxrss, ru0.ru_maxrss,
+           ru.ru_maxrss * 1024.0 / (double)n, (ru.ru_maxrss - ru0.ru_maxrss) * 1024.0 / (double)n,
+           t_ins, threads);
     dem_world_destroy(w);
     return 0;
 }
