@@ -666,32 +666,6 @@ TEST(rolling_friction_switched_on_late_gives_the_same_bits)
     dem_world_destroy(b);
 }
 
-/* Pairs within the Verlet cut-off, by brute force, and whether the list
- * holds each exactly once. */
-static size_t brute_pairs(const dem_world *w)
-{
-    size_t c = 0;
-    for (size_t i = 0; i < w->n; i++)
-        for (size_t j = i + 1; j < w->n; j++) {
-            double d[3] = {w->x[i][0] - w->x[j][0], w->x[i][1] - w->x[j][1],
-                           w->x[i][2] - w->x[j][2]};
-            dem_min_image(w, d);
-            double cut = w->r[i] + w->r[j] + 0.5 * (w->sk[i] + w->sk[j]);
-            c += d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut;
-        }
-    return c;
-}
-static int list_has_a_pair_twice(const dem_world *w)
-{
-    for (size_t p = 0; p < w->npairs; p++)
-        for (size_t q = p + 1; q < w->npairs; q++) {
-            int32_t a = w->pi[p], b = w->pj[p], c = w->pi[q], d = w->pj[q];
-            if ((a == c && b == d) || (a == d && b == c))
-                return 1;
-        }
-    return 0;
-}
-
 /* The grid's cell keys hold the coordinates modulo 2^9 (x, y) and 2^10 (z):
  * cells that far apart share a list.  That must cost only candidates: in a
  * periodic axis of 513, 514 (where the wrap-around window would hold two
@@ -729,9 +703,9 @@ TEST(grid_keys_alias_far_cells_but_never_miss_or_double_a_pair)
         }
         CHECK(dem_world_step(w, 1, &e) == 0);
         CHECK(dem_neighbours_build(w, &e) == 0);
-        CHECK_EQ_INT((long long)w->npairs, (long long)brute_pairs(w));
+        /* periodic worlds have one skin: brute_force_check's w->skin */
+        brute_force_check(w);
         CHECK_EQ_INT((long long)w->npairs, 39 + 5 + 5);
-        CHECK(!list_has_a_pair_twice(w));
         dem_world_destroy(w);
     }
 }
