@@ -4,10 +4,10 @@
  * DEM_FORCES_NAME and includes this, so the law is inlined into the loops.
  *
  * Determinism: the pair loop writes each pair's force into the pair's own
- * slot; each particle then sums its pairs in list order (owned pairs, then
- * the pairs where it is the partner).  The wall reactions are summed per
- * fixed block of DEM_BLOCK particles and the blocks in order.  No atomics on
- * floating point, so any thread count gives the same bits.
+ * slot; each particle then sums its pairs in pair order, as the one-thread
+ * loop adds them.  The wall reactions are summed per fixed block of
+ * DEM_BLOCK particles and the blocks in order.  No atomics on floating
+ * point, so any thread count gives the same bits.
  */
 #include <string.h>
 
@@ -33,6 +33,19 @@ static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
 /* A pair's rolling torque: its slot, or without rolling friction (no slots
  * held) the +0.0 that the law's out.t_roll is then - the same additions. */
 #define DEM_PTR(w, p, k, rolling) ((rolling) ? (w)->ptr[p][k] : 0.0)
+
+/* The threaded merge: the force and torque on a particle of radius ri from
+ * the pair p it is the partner of. */
+static inline void merge_partner(const dem_world *w, size_t p, double ri, int rolling, double F[3],
+                                 double T[3])
+{
+    if (!w->pcontact[p])
+        return;
+    for (int k = 0; k < 3; k++) {
+        F[k] -= w->pf[p][k];
+        T[k] += -ri * w->pta[p][k] - DEM_PTR(w, p, k, rolling);
+    }
+}
 
 /* One pair: 1 and its force when in contact; a pair that has separated
  * loses its history. */
@@ -159,7 +172,40 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                               delta / fmin(w->r[i], w->r[j]), lim, dt, w->dt_limit);
     }
 
-    /* 2. per particle: pair sums, walls, gravity */
+    /* 2a. threaded: each particle's pair sums, the threads sharing the
+     * particles evenly (2b's blocks are too few for that in a small world) */
+    if (!serial) {
+#pragma omp parallel for num_threads(nt) schedule(static)
+        for (size_t i = 0; i < n; i++) {
+            double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+            const double ri = w->r[i];
+            /* i's pairs in pair order, as the one-thread loop adds
+             * them: the pairs it owns are the range [row[i], row[i+1]),
+             * and every pair it is the partner of lies outside it, so
+             * the order is those below the range, its own, those above */
+            const size_t a0 = w->row[i], a1 = w->row[i + 1];
+            size_t q = w->rev_start[i];
+            const size_t qe = w->rev_start[i + 1];
+            for (; q < qe && w->rev[q] < a0; q++)
+                merge_partner(w, w->rev[q], ri, rolling, F, T);
+            for (size_t p = a0; p < a1; p++) {
+                if (!w->pcontact[p])
+                    continue;
+                for (int k = 0; k < 3; k++) {
+                    F[k] += w->pf[p][k];
+                    T[k] += -ri * w->pta[p][k] + DEM_PTR(w, p, k, rolling);
+                }
+            }
+            for (; q < qe; q++)
+                merge_partner(w, w->rev[q], ri, rolling, F, T);
+            for (int k = 0; k < 3; k++) {
+                w->f[i][k] = F[k];
+                w->t[i][k] = T[k];
+            }
+        }
+    }
+
+    /* 2b. per particle: the pair sums, walls, gravity */
     const size_t nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK;
     const int nw = w->nwalls;
     const size_t stride = (size_t)(nw + 1) * DEM_WACC;
@@ -176,36 +222,9 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
         memset(acc, 0, stride * sizeof *acc);
         size_t i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
         for (size_t i = b * DEM_BLOCK; i < i1; i++) {
-            double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+            double F[3] = {w->f[i][0], w->f[i][1], w->f[i][2]};
+            double T[3] = {w->t[i][0], w->t[i][1], w->t[i][2]};
             const double ri = w->r[i];
-            if (serial) {
-                for (int k = 0; k < 3; k++) {
-                    F[k] = w->f[i][k];
-                    T[k] = w->t[i][k];
-                }
-            } else {
-                size_t a = w->row[i], ae = w->row[i + 1];
-                size_t q = w->rev_start[i], qe = w->rev_start[i + 1];
-                while (a < ae || q < qe) {
-                    if (q >= qe || (a < ae && a < w->rev[q])) {
-                        size_t p = a++;
-                        if (!w->pcontact[p])
-                            continue;
-                        for (int k = 0; k < 3; k++) {
-                            F[k] += w->pf[p][k];
-                            T[k] += -ri * w->pta[p][k] + DEM_PTR(w, p, k, rolling);
-                        }
-                    } else {
-                        size_t p = w->rev[q++];
-                        if (!w->pcontact[p])
-                            continue;
-                        for (int k = 0; k < 3; k++) {
-                            F[k] -= w->pf[p][k];
-                            T[k] += -ri * w->pta[p][k] - DEM_PTR(w, p, k, rolling);
-                        }
-                    }
-                }
-            }
             for (int k = 0; k < nw; k++) {
                 const dem_wall *wl = &w->walls[k];
                 double *h = w->whist[i * (size_t)w->wstride + k];
