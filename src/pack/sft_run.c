@@ -11,8 +11,13 @@
 #include <string.h>
 
 /* For progress reports only: each step's share of the SFT's work, by its
- * particle count (the same draw its pour makes); equal shares where a count
- * cannot be had (the step's pour then reports the error itself). */
+ * particle count (the same draw its pour makes) over its time step, which
+ * the smallest grain sets (dt_fraction of its Rayleigh time, proportional to
+ * its radius; a fixed dem.dt: the count alone).  It assumes steps of like
+ * simulated time: PSD2's SFT at 1/5 M ran 1.0-2.4 s per step and did 0.55 G
+ * particle-steps in step 4 against 11.1 G in step 5; this gives step 4 0.051
+ * of step 5, the count alone 0.15.  Equal shares where a count cannot be had
+ * (the step's pour then reports the error itself). */
 static void sft_weights(const psd *p, double total_mass_kg, size_t nsteps,
                         const pack_pour_options *opt, pack_cursor *cur)
 {
@@ -30,10 +35,16 @@ static void sft_weights(const psd *p, double total_mass_kg, size_t nsteps,
             pack_psd_particles(&step_psd, tot, opt->seed, core_rng_substream(opt->stream, k), &r,
                                &fr, &n, &e))
             n = 0;
+        double rmin = INFINITY;
+        for (size_t i = 0; i < n; i++)
+            rmin = r[i] < rmin ? r[i] : rmin;
         core_free(r);
         core_free(fr);
-        cur->sft_weight[k - 1] = (double)n;
-        sum += (double)n;
+        double wk = (double)n;
+        if (n > 0 && opt->dt <= 0.0 && rmin > 0.0)
+            wk /= rmin;
+        cur->sft_weight[k - 1] = wk;
+        sum += wk;
     }
     for (size_t k = 0; k < nsteps; k++)
         cur->sft_weight[k] = sum > 0 ? cur->sft_weight[k] / sum : 1.0 / (double)nsteps;
