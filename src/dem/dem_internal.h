@@ -25,6 +25,8 @@
 #define DEM_MAX_LEVELS 16
 #define DEM_MAX_THREADS 64
 #define DEM_BLOCK 2048
+/* dem_world.shared: a particle whose pairs lie in several thread ranges */
+#define DEM_SHARED 0xFE
 #define DEM_PAR_MIN                                                                                \
     2048 /* loops shorter than this run on one thread */ /* particles per block of the fixed-order \
                                                             reductions */
@@ -161,15 +163,13 @@ typedef struct dem_grid {
     X(wrhist, DEM_PF_WALLS | DEM_PF_ROLL)
 
 /* The per-pair arrays, likewise (grid.c's growth; save and load).
- * DEM_PF_DERIVED here: scratch of one force evaluation, not saved. */
+ * (The threaded force merge's scratch is not among them: dem_world.sta.) */
 #define DEM_PAIR_FIELDS(X)                                                                         \
     X(pi, 0)                                                                                       \
     X(pj, 0)                                                                                       \
     X(hist, 0)                                                                                     \
     X(rhist, DEM_PF_ROLL)                                                                          \
     X(pf, 0)                                                                                       \
-    X(pta, DEM_PF_DERIVED)                                                                         \
-    X(ptr, DEM_PF_DERIVED | DEM_PF_ROLL)                                                           \
     X(pfn, 0)                                                                                      \
     X(pcontact, 0)
 
@@ -206,17 +206,45 @@ struct dem_world {
     size_t npairs, pcap;
     int32_t *pi, *pj;
     double (*hist)[3], (*rhist)[3];
-    double (*pf)[3], (*pta)[3], (*ptr)[3]; /* per-pair outputs */
-    double *pfn;                           /* normal force */
-    unsigned char *pcontact;               /* in contact this step */
-    size_t *row;                           /* n + 1 */
-    /* the threaded merge's index (dem_neighbours_merge_index): the pairs by
-     * partner; built on the first threaded force evaluation after a list
-     * build or load, never held by a one-thread run */
-    size_t *rev_start; /* n + 1 */
-    size_t *rev;       /* pair indices by partner */
-    size_t rs_cap, rcap;
+    double (*pf)[3];         /* per-pair force */
+    double *pfn;             /* normal force */
+    unsigned char *pcontact; /* in contact this step */
+    size_t *row;             /* n + 1 */
+    /* the threaded merge's index (dem_neighbours_merge_index), built on
+     * the first threaded force evaluation after a list build or load, never
+     * held by a one-thread run.  The pair list is cut into merge_nt ranges,
+     * range t = pairs [pcut[t], pcut[t + 1]); shared[i] is the one range
+     * that holds all of particle i's pairs (0xFF: it has none) or
+     * DEM_SHARED where they lie in several.  Only the nshared shared
+     * particles (`shared_list`, in order) are merged after the pair loop:
+     * for the k-th, the pairs it is the partner of are
+     * srev[srev_start[k] .. srev_start[k + 1]), in pair order.  The pairs
+     * of shared particles keep their torque arms (and rolling torques) for
+     * the merge in slots, numbered in pair order: range t's first is
+     * slot_start[t], the k-th shared particle's own pairs are the slots
+     * from own_slot[k] on, and srev_slot[q] is srev[q]'s. */
+    unsigned char *shared; /* sh_cap */
+    int32_t *shared_list;  /* sh_cap */
+    size_t sh_cap, nshared;
+    size_t *srev_start; /* nshared + 1 */
+    size_t *srev, *srev_slot;
+    size_t srs_cap, srev_cap;
+    size_t *own_slot; /* srs_cap */
+    size_t slot_start[DEM_MAX_THREADS + 1];
+    double (*sta)[3], (*str)[3]; /* the slots: torque arm, rolling torque */
+    size_t sta_cap, str_cap, nslots;
+    int merge_nt;
     int merge_valid;
+    /* the threads' load balance: where the pair list's ranges (pcut) and
+     * the wall loop's runs of blocks (forces_impl.h) are cut, as fractions
+     * (cut_pair, cut_blk), moved towards equal measured times at each merge
+     * index (time_pair, time_blk: seconds per range since).  Where a loop
+     * is cut changes no result, only its speed. */
+    double cut_pair[DEM_MAX_THREADS + 1], cut_blk[DEM_MAX_THREADS + 1];
+    double time_pair[DEM_MAX_THREADS], time_blk[DEM_MAX_THREADS];
+    size_t pcut[DEM_MAX_THREADS + 1];
+    int cut_nt;         /* the thread count the cuts are for, 0: none yet */
+    unsigned bal_steps; /* threaded force evaluations since the merge index */
 
     dem_grid grid;
     double *wblk; /* per block x wall: force, power */
@@ -263,17 +291,23 @@ int dem_neighbours_build(dem_world *w, core_error *err);
 int dem_neighbours_alloc_pairs(dem_world *w, size_t np, core_error *err);
 /* Rebuild row from pi (pairs grouped by owner in owner order). */
 void dem_neighbours_index(dem_world *w);
-/* The pairs by partner (rev_start, rev), for the threaded merge of the
- * force evaluation; a no-op while valid. */
-int dem_neighbours_merge_index(dem_world *w, core_error *err);
+/* The particles shared between nt thread ranges of the pair list and the
+ * pairs they are the partner of, for the threaded force evaluation; a no-op
+ * while valid for nt. */
+int dem_neighbours_merge_index(dem_world *w, int nt, core_error *err);
 
 /* Threads for a parallel region. */
 #ifdef _OPENMP
 #include <omp.h>
 #define DEM_NT(w) ((w)->nthreads > 0 ? (w)->nthreads : omp_get_max_threads())
+#define DEM_WTIME() omp_get_wtime()
 #else
 #define DEM_NT(w) 1
+#define DEM_WTIME() 0.0
 #endif
+/* Threaded force evaluations between two load-balance updates (the merge
+ * index is also rebuilt with every neighbour list). */
+#define DEM_BALANCE_EVERY 200u
 /* Minimum image of a separation vector on the periodic axes. */
 static inline void dem_min_image(const dem_world *w, double d[3])
 {

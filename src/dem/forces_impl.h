@@ -3,11 +3,16 @@
  * law's file defines DEM_EVAL (its static evaluation function) and
  * DEM_FORCES_NAME and includes this, so the law is inlined into the loops.
  *
- * Determinism: the pair loop writes each pair's force into the pair's own
- * slot; each particle then sums its pairs in pair order, as the one-thread
- * loop adds them.  The wall reactions are summed per fixed block of
- * DEM_BLOCK particles and the blocks in order.  No atomics on floating
- * point, so any thread count gives the same bits.
+ * Determinism: every particle sums its pairs in pair order, as the
+ * one-thread loop adds them.  With nt threads the pair list is cut into nt
+ * ranges of consecutive pairs, one thread's each.  A particle whose pairs
+ * all lie in one range (about 98 % of them on two threads: the list is in
+ * the particles' spatial order) is summed directly by that range's thread,
+ * in its order; a particle shared between ranges has its pairs' forces
+ * written to their slots and sums them after the loop, in pair order.  The
+ * wall reactions are summed per fixed block of DEM_BLOCK particles and the
+ * blocks in order.  No atomics on floating point, so any thread count gives
+ * the same bits.
  */
 #include <string.h>
 
@@ -30,20 +35,21 @@ static int dem_wblk_reserve(dem_world *w, size_t nblk, core_error *err)
 
 #define DEM_CAT2(a, b) a##b
 #define DEM_CAT(a, b) DEM_CAT2(a, b)
-/* A pair's rolling torque: its slot, or without rolling friction (no slots
- * held) the +0.0 that the law's out.t_roll is then - the same additions. */
-#define DEM_PTR(w, p, k, rolling) ((rolling) ? (w)->ptr[p][k] : 0.0)
+/* A pair's rolling torque from its slot s, or without rolling friction (no
+ * slots held) the +0.0 that the law's out.t_roll is then - the same
+ * additions. */
+#define DEM_STR(w, s, k, rolling) ((rolling) ? (w)->str[s][k] : 0.0)
 
 /* The threaded merge: the force and torque on a particle of radius ri from
- * the pair p it is the partner of. */
-static inline void merge_partner(const dem_world *w, size_t p, double ri, int rolling, double F[3],
-                                 double T[3])
+ * the pair p (slot s) it is the partner of. */
+static inline void merge_partner(const dem_world *w, size_t p, size_t s, double ri, int rolling,
+                                 double F[3], double T[3])
 {
     if (!w->pcontact[p])
         return;
     for (int k = 0; k < 3; k++) {
         F[k] -= w->pf[p][k];
-        T[k] += -ri * w->pta[p][k] - DEM_PTR(w, p, k, rolling);
+        T[k] += -ri * w->sta[s][k] - DEM_STR(w, s, k, rolling);
     }
 }
 
@@ -96,7 +102,7 @@ static inline __attribute__((always_inline)) int DEM_CAT(DEM_FORCES_NAME,
 static int DEM_FORCES_NAME(dem_world *w, core_error *err)
 {
     const size_t n = w->n, np = w->npairs;
-    const int nt = DEM_NT(w);
+    const int nt = DEM_NT(w) < DEM_MAX_THREADS ? DEM_NT(w) : DEM_MAX_THREADS;
     const double dt = w->dt;
     const double lim = w->opt.overlap_limit;
     const int rolling = w->rolling;
@@ -107,7 +113,11 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     size_t bad_pair = SIZE_MAX;
     double omax = 0.0; /* the largest overlap / smaller radius of this step */
     if (!serial) {
-        int rc0 = dem_neighbours_merge_index(w, err);
+        if (++w->bal_steps >= DEM_BALANCE_EVERY)
+            w->merge_valid = 0; /* time to move the cuts */
+        if (rolling && w->str_cap < w->nslots)
+            w->merge_valid = 0; /* rolling friction came in: its slots */
+        int rc0 = dem_neighbours_merge_index(w, nt, err);
         if (rc0)
             return rc0;
     }
@@ -136,24 +146,56 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                 bad_pair = p;
         }
     } else {
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min                            \
-                                                                    : bad_pair) reduction(max      \
-                                                                                          : omax)
-        for (size_t p = 0; p < np; p++) {
-            dem_contact_out out;
-            double delta;
-            if (!DEM_CAT(DEM_FORCES_NAME, _pair)(w, p, rolling, &out, &delta))
-                continue;
-            for (int k = 0; k < 3; k++)
-                w->pta[p][k] = out.t_arm[k];
-            if (rolling)
+        /* range t: pairs [pcut[t], pcut[t + 1]), as
+         * dem_neighbours_merge_index cut them; a team smaller than nt takes
+         * several ranges, which changes nothing */
+        const unsigned char *shared = w->shared;
+#pragma omp parallel num_threads(nt)
+        {
+#pragma omp for schedule(static)
+            for (size_t i = 0; i < n; i++)
                 for (int k = 0; k < 3; k++)
-                    w->ptr[p][k] = out.t_roll[k];
-            const double ratio = delta / fmin(w->r[w->pi[p]], w->r[w->pj[p]]);
-            if (ratio > omax)
-                omax = ratio;
-            if (ratio > lim && p < bad_pair)
-                bad_pair = p;
+                    w->f[i][k] = w->t[i][k] = 0.0;
+#pragma omp for schedule(static, 1) reduction(min : bad_pair) reduction(max : omax)
+            for (int t = 0; t < nt; t++) {
+                const size_t p0 = w->pcut[t], p1 = w->pcut[t + 1];
+                size_t slot = w->slot_start[t]; /* the next pair touching a shared particle */
+                const double t0 = DEM_WTIME();
+                for (size_t p = p0; p < p1; p++) {
+                    const int32_t i = w->pi[p], j = w->pj[p];
+                    const int si = shared[i] == DEM_SHARED, sj = shared[j] == DEM_SHARED;
+                    const size_t s = slot;
+                    slot += (size_t)(si | sj);
+                    dem_contact_out out;
+                    double delta;
+                    if (!DEM_CAT(DEM_FORCES_NAME, _pair)(w, p, rolling, &out, &delta))
+                        continue;
+                    const double ri = w->r[i], rj = w->r[j];
+                    if (si | sj) {
+                        for (int k = 0; k < 3; k++)
+                            w->sta[s][k] = out.t_arm[k];
+                        if (rolling)
+                            for (int k = 0; k < 3; k++)
+                                w->str[s][k] = out.t_roll[k];
+                    }
+                    if (!si)
+                        for (int k = 0; k < 3; k++) {
+                            w->f[i][k] += out.f[k];
+                            w->t[i][k] += -ri * out.t_arm[k] + out.t_roll[k];
+                        }
+                    if (!sj)
+                        for (int k = 0; k < 3; k++) {
+                            w->f[j][k] -= out.f[k];
+                            w->t[j][k] += -rj * out.t_arm[k] - out.t_roll[k];
+                        }
+                    const double ratio = delta / fmin(ri, rj);
+                    if (ratio > omax)
+                        omax = ratio;
+                    if (ratio > lim && p < bad_pair)
+                        bad_pair = p;
+                }
+                w->time_pair[t] += DEM_WTIME() - t0;
+            }
         }
     }
     if (omax > w->overlap_max)
@@ -172,11 +214,14 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
                               delta / fmin(w->r[i], w->r[j]), lim, dt, w->dt_limit);
     }
 
-    /* 2a. threaded: each particle's pair sums, the threads sharing the
-     * particles evenly (2b's blocks are too few for that in a small world) */
+    /* 2a. threaded: the shared particles' pair sums */
     if (!serial) {
-#pragma omp parallel for num_threads(nt) schedule(static)
-        for (size_t i = 0; i < n; i++) {
+        const size_t ns = w->nshared;
+#pragma omp parallel for num_threads(nt) schedule(static) if (ns > 64)
+        for (size_t s = 0; s < ns; s++) {
+            const size_t i = (size_t)w->shared_list[s];
+            size_t q = w->srev_start[s];
+            const size_t qe = w->srev_start[s + 1];
             double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
             const double ri = w->r[i];
             /* i's pairs in pair order, as the one-thread loop adds
@@ -184,20 +229,18 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
              * and every pair it is the partner of lies outside it, so
              * the order is those below the range, its own, those above */
             const size_t a0 = w->row[i], a1 = w->row[i + 1];
-            size_t q = w->rev_start[i];
-            const size_t qe = w->rev_start[i + 1];
-            for (; q < qe && w->rev[q] < a0; q++)
-                merge_partner(w, w->rev[q], ri, rolling, F, T);
-            for (size_t p = a0; p < a1; p++) {
+            for (; q < qe && w->srev[q] < a0; q++)
+                merge_partner(w, w->srev[q], w->srev_slot[q], ri, rolling, F, T);
+            for (size_t p = a0, so = w->own_slot[s]; p < a1; p++, so++) {
                 if (!w->pcontact[p])
                     continue;
                 for (int k = 0; k < 3; k++) {
                     F[k] += w->pf[p][k];
-                    T[k] += -ri * w->pta[p][k] + DEM_PTR(w, p, k, rolling);
+                    T[k] += -ri * w->sta[so][k] + DEM_STR(w, so, k, rolling);
                 }
             }
             for (; q < qe; q++)
-                merge_partner(w, w->rev[q], ri, rolling, F, T);
+                merge_partner(w, w->srev[q], w->srev_slot[q], ri, rolling, F, T);
             for (int k = 0; k < 3; k++) {
                 w->f[i][k] = F[k];
                 w->t[i][k] = T[k];
@@ -213,63 +256,79 @@ static int DEM_FORCES_NAME(dem_world *w, core_error *err)
     if (rc)
         return rc;
     size_t bad_wall = SIZE_MAX;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(min                            \
-                                                                    : bad_wall)                    \
+    /* thread t takes blocks [bcut[t], bcut[t + 1]) (one thread: all) */
+    const int ntw = serial || nblk < 2 ? 1 : nt;
+    size_t bcut[DEM_MAX_THREADS + 1];
+    bcut[0] = 0;
+    bcut[1] = nblk;
+    if (ntw > 1)
+        for (int t = 1; t <= ntw; t++) {
+            size_t c = t == ntw ? nblk : (size_t)(w->cut_blk[t] * (double)nblk + 0.5);
+            c = c > nblk ? nblk : c;
+            bcut[t] = c < bcut[t - 1] ? bcut[t - 1] : c;
+        }
+#pragma omp parallel for num_threads(ntw) schedule(static, 1) reduction(min                        \
+                                                                        : bad_wall)                \
     reduction(max                                                                                  \
-              : omax) if (!serial && nblk > 1)
-    for (size_t b = 0; b < nblk; b++) {
-        double *acc = &w->wblk[b * stride];
-        memset(acc, 0, stride * sizeof *acc);
-        size_t i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
-        for (size_t i = b * DEM_BLOCK; i < i1; i++) {
-            double F[3] = {w->f[i][0], w->f[i][1], w->f[i][2]};
-            double T[3] = {w->t[i][0], w->t[i][1], w->t[i][2]};
-            const double ri = w->r[i];
-            for (int k = 0; k < nw; k++) {
-                const dem_wall *wl = &w->walls[k];
-                double *h = w->whist[i * (size_t)w->wstride + k];
-                double *rh = rolling ? w->wrhist[i * (size_t)w->wstride + k] : NULL;
-                dem_contact_in in;
-                if (!dem_wall_contact(wl, w->x[i], ri, &in.delta, in.n)) {
-                    /* no contact: the history is cleared (written only when set) */
-                    if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0)
-                        h[0] = h[1] = h[2] = 0.0;
-                    if (rolling)
-                        rh[0] = rh[1] = rh[2] = 0.0;
-                    continue;
+              : omax) if (ntw > 1)
+    for (int t = 0; t < ntw; t++) {
+        const double t0 = DEM_WTIME();
+        for (size_t b = bcut[t]; b < bcut[t + 1]; b++) {
+            double *acc = &w->wblk[b * stride];
+            memset(acc, 0, stride * sizeof *acc);
+            size_t i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
+            for (size_t i = b * DEM_BLOCK; i < i1; i++) {
+                double F[3] = {w->f[i][0], w->f[i][1], w->f[i][2]};
+                double T[3] = {w->t[i][0], w->t[i][1], w->t[i][2]};
+                const double ri = w->r[i];
+                for (int k = 0; k < nw; k++) {
+                    const dem_wall *wl = &w->walls[k];
+                    double *h = w->whist[i * (size_t)w->wstride + k];
+                    double *rh = rolling ? w->wrhist[i * (size_t)w->wstride + k] : NULL;
+                    dem_contact_in in;
+                    if (!dem_wall_contact(wl, w->x[i], ri, &in.delta, in.n)) {
+                        /* no contact: the history is cleared (written only when set) */
+                        if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0)
+                            h[0] = h[1] = h[2] = 0.0;
+                        if (rolling)
+                            rh[0] = rh[1] = rh[2] = 0.0;
+                        continue;
+                    }
+                    for (int c = 0; c < 3; c++) {
+                        in.vr[c] = w->v[i][c] - wl->v[c];
+                        in.wr[c] = ri * w->w[i][c];
+                        in.wroll[c] = w->w[i][c];
+                    }
+                    in.reff = ri;
+                    in.meff = w->m[i];
+                    in.ri = ri;
+                    in.rj = 0.0;
+                    in.pp = &w->pp[w->mat_of[i]][wl->spec.material];
+                    in.dt = dt;
+                    dem_contact_out out;
+                    DEM_EVAL(&in, h, rolling ? rh : NULL, &out);
+                    for (int c = 0; c < 3; c++) {
+                        F[c] += out.f[c];
+                        T[c] += -ri * out.t_arm[c] + out.t_roll[c];
+                        acc[k * DEM_WACC + c] -= out.f[c];
+                    }
+                    acc[k * DEM_WACC + 3] += dem_dot(out.f, wl->v); /* power on the particles */
+                    acc[k * DEM_WACC + 4] += out.stiff;             /* for the servo's gain */
+                    acc[k * DEM_WACC + 5] += out.damp;
+                    if (in.delta > omax * ri)
+                        omax = in.delta / ri;
+                    if (in.delta > lim * ri && i < bad_wall)
+                        bad_wall = i;
                 }
-                for (int c = 0; c < 3; c++) {
-                    in.vr[c] = w->v[i][c] - wl->v[c];
-                    in.wr[c] = ri * w->w[i][c];
-                    in.wroll[c] = w->w[i][c];
+                const double mi = w->m[i];
+                for (int k = 0; k < 3; k++) {
+                    w->f[i][k] = F[k] + mi * w->opt.gravity[k];
+                    w->t[i][k] = T[k];
                 }
-                in.reff = ri;
-                in.meff = w->m[i];
-                in.ri = ri;
-                in.rj = 0.0;
-                in.pp = &w->pp[w->mat_of[i]][wl->spec.material];
-                in.dt = dt;
-                dem_contact_out out;
-                DEM_EVAL(&in, h, rolling ? rh : NULL, &out);
-                for (int c = 0; c < 3; c++) {
-                    F[c] += out.f[c];
-                    T[c] += -ri * out.t_arm[c] + out.t_roll[c];
-                    acc[k * DEM_WACC + c] -= out.f[c];
-                }
-                acc[k * DEM_WACC + 3] += dem_dot(out.f, wl->v); /* power on the particles */
-                acc[k * DEM_WACC + 4] += out.stiff;             /* for the servo's gain */
-                acc[k * DEM_WACC + 5] += out.damp;
-                if (in.delta > omax * ri)
-                    omax = in.delta / ri;
-                if (in.delta > lim * ri && i < bad_wall)
-                    bad_wall = i;
-            }
-            const double mi = w->m[i];
-            for (int k = 0; k < 3; k++) {
-                w->f[i][k] = F[k] + mi * w->opt.gravity[k];
-                w->t[i][k] = T[k];
             }
         }
+        if (ntw > 1)
+            w->time_blk[t] += DEM_WTIME() - t0;
     }
     if (omax > w->overlap_max)
         w->overlap_max = omax;

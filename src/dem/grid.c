@@ -107,42 +107,169 @@ void dem_neighbours_index(dem_world *w)
     w->merge_valid = 0;
 }
 
-int dem_neighbours_merge_index(dem_world *w, core_error *err)
+/* The index of particle i in the sorted list l of n, or n. */
+static size_t find_in(const int32_t *l, size_t n, int32_t i)
 {
-    if (w->merge_valid)
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (l[mid] < i)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < n && l[lo] == i ? lo : n;
+}
+
+/* Grow *p to hold `need` items of `size` bytes (capacity *cap, at least
+ * `want`). */
+static int grow(void **p, size_t *cap, size_t need, size_t want, size_t size)
+{
+    if (need <= *cap && *p)
+        return 0;
+    size_t c = want > need ? want : need;
+    void *q = core_realloc(*p, (c ? c : 1) * size);
+    if (!q)
+        return -1;
+    *p = q;
+    *cap = c;
+    return 0;
+}
+
+/* Move nt cuts (fractions, cut[0] = 0, cut[nt] = 1) halfway towards those
+ * that would have given each range the same share of the measured times
+ * (the time spread evenly over its range); clears the times. */
+static void rebalance(double *cut, double *time, int nt)
+{
+    double tot = 0.0;
+    for (int t = 0; t < nt; t++)
+        tot += time[t];
+    if (tot > 0.0) {
+        double nc[DEM_MAX_THREADS + 1];
+        nc[0] = 0.0;
+        nc[nt] = 1.0;
+        int t = 0;
+        double acc = 0.0;
+        for (int k = 1; k < nt; k++) {
+            double target = tot * (double)k / (double)nt;
+            while (t < nt - 1 && acc + time[t] < target)
+                acc += time[t++];
+            double f = time[t] > 0.0 ? (target - acc) / time[t] : 0.5;
+            f = f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
+            nc[k] = cut[t] + f * (cut[t + 1] - cut[t]);
+        }
+        for (int k = 1; k < nt; k++)
+            cut[k] = 0.5 * (cut[k] + nc[k]);
+    }
+    for (int t = 0; t < nt; t++)
+        time[t] = 0.0;
+}
+
+/* The cuts as indices into count items, non-decreasing, 0 and count at the
+ * ends. */
+static void cut_index(const double *cut, int nt, size_t count, size_t *out)
+{
+    out[0] = 0;
+    for (int t = 1; t < nt; t++) {
+        size_t c = (size_t)(cut[t] * (double)count + 0.5);
+        c = c > count ? count : c;
+        out[t] = c < out[t - 1] ? out[t - 1] : c;
+    }
+    out[nt] = count;
+}
+
+int dem_neighbours_merge_index(dem_world *w, int nt, core_error *err)
+{
+    if (w->merge_valid && w->merge_nt == nt)
         return CORE_OK;
     size_t n = w->n, np = w->npairs;
-    if (n + 1 > w->rs_cap) {
-        size_t cap = w->cap + 1 > n + 1 ? w->cap + 1 : n + 1;
-        size_t *q = core_realloc(w->rev_start, cap * sizeof *q);
-        if (!q)
-            return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
-        w->rev_start = q;
-        w->rs_cap = cap;
+    /* the load balance: even cuts for a new thread count, else moved
+     * towards the times measured since the last index */
+    if (w->cut_nt != nt) {
+        for (int t = 0; t <= nt; t++)
+            w->cut_pair[t] = w->cut_blk[t] = (double)t / (double)nt;
+        for (int t = 0; t < nt; t++)
+            w->time_pair[t] = w->time_blk[t] = 0.0;
+        w->cut_nt = nt;
+    } else {
+        rebalance(w->cut_pair, w->time_pair, nt);
+        rebalance(w->cut_blk, w->time_blk, nt);
     }
-    if (np > w->rcap || !w->rev) {
-        size_t cap = w->pcap > np ? w->pcap : np;
-        size_t *q = core_realloc(w->rev, (cap ? cap : 1) * sizeof *q);
-        if (!q)
-            return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
-        w->rev = q;
-        w->rcap = cap;
-    }
-    /* counting sort of the pairs by partner, in pair order (stable): count
-     * into rev_start[j + 1], place with rev_start[j] as the cursor (it ends
-     * at j's end, which is j + 1's start), then shift back by one */
-    size_t *rs = w->rev_start;
-    for (size_t i = 0; i <= n; i++)
-        rs[i] = 0;
-    for (size_t p = 0; p < np; p++)
-        rs[w->pj[p] + 1]++;
+    cut_index(w->cut_pair, nt, np, w->pcut);
+    w->bal_steps = 0;
+    size_t cap = w->sh_cap, cap2 = w->sh_cap;
+    if (grow((void **)&w->shared, &cap, n, w->cap, 1) ||
+        grow((void **)&w->shared_list, &cap2, n, w->cap, sizeof *w->shared_list))
+        return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
+    w->sh_cap = cap < cap2 ? cap : cap2;
+    /* each particle: the range of its pairs, or shared between ranges */
+    unsigned char *sh = w->shared;
+    memset(sh, 0xFF, n);
+    for (int t = 0; t < nt; t++)
+        for (size_t p = w->pcut[t]; p < w->pcut[t + 1]; p++) {
+            int32_t ij[2] = {w->pi[p], w->pj[p]};
+            for (int k = 0; k < 2; k++) {
+                unsigned char *c = &sh[ij[k]];
+                if (*c == 0xFF)
+                    *c = (unsigned char)t;
+                else if (*c != (unsigned char)t)
+                    *c = DEM_SHARED;
+            }
+        }
+    w->nshared = 0;
     for (size_t i = 0; i < n; i++)
-        rs[i + 1] += rs[i];
+        if (sh[i] == DEM_SHARED)
+            w->shared_list[w->nshared++] = (int32_t)i;
+    /* the shared particles' partner pairs, by particle, in pair order
+     * (stable counting sort: count into srev_start[k + 1], place with
+     * srev_start[k] as the cursor, then shift back by one), and the slots
+     * of the pairs that touch a shared particle, in pair order */
+    const size_t ns = w->nshared;
+    size_t scap = w->srs_cap, scap2 = w->srs_cap;
+    if (grow((void **)&w->srev_start, &scap, ns + 1, 0, sizeof *w->srev_start) ||
+        grow((void **)&w->own_slot, &scap2, ns + 1, 0, sizeof *w->own_slot))
+        return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
+    w->srs_cap = scap < scap2 ? scap : scap2;
+    size_t *rs = w->srev_start;
+    for (size_t k = 0; k <= ns; k++)
+        rs[k] = 0;
     for (size_t p = 0; p < np; p++)
-        w->rev[rs[w->pj[p]]++] = p;
-    for (size_t i = n; i > 0; i--)
-        rs[i] = rs[i - 1];
+        if (sh[w->pj[p]] == DEM_SHARED)
+            rs[find_in(w->shared_list, ns, w->pj[p]) + 1]++;
+    for (size_t k = 0; k < ns; k++)
+        rs[k + 1] += rs[k];
+    size_t rcap = w->srev_cap, rcap2 = w->srev_cap;
+    if (grow((void **)&w->srev, &rcap, rs[ns], rs[ns] + rs[ns] / 2, sizeof *w->srev) ||
+        grow((void **)&w->srev_slot, &rcap2, rs[ns], rs[ns] + rs[ns] / 2, sizeof *w->srev_slot))
+        return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
+    w->srev_cap = rcap < rcap2 ? rcap : rcap2;
+    size_t slot = 0;
+    int t = 0;
+    for (size_t p = 0; p < np; p++) {
+        while (t < nt && p >= w->pcut[t]) /* ranges may be empty */
+            w->slot_start[t++] = slot;
+        const int32_t i = w->pi[p], j = w->pj[p];
+        if (sh[i] != DEM_SHARED && sh[j] != DEM_SHARED)
+            continue;
+        if (sh[i] == DEM_SHARED && p == w->row[i])
+            w->own_slot[find_in(w->shared_list, ns, i)] = slot;
+        if (sh[j] == DEM_SHARED) {
+            size_t q = rs[find_in(w->shared_list, ns, j)]++;
+            w->srev[q] = p;
+            w->srev_slot[q] = slot;
+        }
+        slot++;
+    }
+    while (t <= nt)
+        w->slot_start[t++] = slot;
+    for (size_t k = ns; k > 0; k--)
+        rs[k] = rs[k - 1];
     rs[0] = 0;
+    if (grow((void **)&w->sta, &w->sta_cap, slot, slot + slot / 2, sizeof *w->sta) ||
+        (w->rolling && grow((void **)&w->str, &w->str_cap, slot, slot + slot / 2, sizeof *w->str)))
+        return core_error_set(err, CORE_ENOMEM, "out of memory for the threaded force merge");
+    w->nslots = slot;
+    w->merge_nt = nt;
     w->merge_valid = 1;
     return CORE_OK;
 }
@@ -517,7 +644,9 @@ int dem_neighbours_build(dem_world *w, core_error *err)
     size_t tlen[DEM_MAX_THREADS] = {0};
     int oom = 0;
     /* one thread writes the partners straight into pj (the old list's are
-     * no longer read): no thread buffer of 4 B per pair beside it */
+     * no longer read): no thread buffer of 4 B per pair beside it; with
+     * several, the first does (its owners come first) and the others into
+     * buffers, copied in after it */
     const int direct = !(n > DEM_PAR_MIN && nt > 1);
     size_t pj_cap = w->pcap;
 #pragma omp parallel num_threads(direct ? 1 : nt)
@@ -530,8 +659,8 @@ int dem_neighbours_build(dem_world *w, core_error *err)
         size_t lo = n * (size_t)tid / (size_t)tn, hi = n * (size_t)(tid + 1) / (size_t)tn;
         size_t len = 0;
         int my_oom = 0;
-        int32_t **buf = direct ? &w->pj : &g->tbuf[tid];
-        size_t *cap = direct ? &pj_cap : &g->tcap[tid];
+        int32_t **buf = tid == 0 ? &w->pj : &g->tbuf[tid];
+        size_t *cap = tid == 0 ? &pj_cap : &g->tcap[tid];
         for (size_t i = lo; i < hi && !my_oom; i++)
             w->row[i + 1] = search_one(w, i, buf, &len, cap, &my_oom);
         tlen[tid] = len;
@@ -552,8 +681,8 @@ int dem_neighbours_build(dem_world *w, core_error *err)
     if (rc)
         goto out;
     if (!direct) {
-        size_t at = 0;
-        for (int t = 0; t < nt; t++) {
+        size_t at = tlen[0];
+        for (int t = 1; t < nt; t++) {
             if (tlen[t])
                 memcpy(w->pj + at, g->tbuf[t], tlen[t] * sizeof *w->pj);
             at += tlen[t];

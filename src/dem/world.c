@@ -62,8 +62,14 @@ static void free_arrays(dem_world *w)
     DEM_PAIR_FIELDS(FREE)
 #undef FREE
     core_free(w->row);
-    core_free(w->rev_start);
-    core_free(w->rev);
+    core_free(w->shared);
+    core_free(w->shared_list);
+    core_free(w->srev_start);
+    core_free(w->srev);
+    core_free(w->srev_slot);
+    core_free(w->own_slot);
+    core_free(w->sta);
+    core_free(w->str);
     core_free(w->wblk);
 }
 

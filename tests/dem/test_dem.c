@@ -555,25 +555,36 @@ static void step_both_same_bits(dem_world *a, dem_world *b, uint64_t steps)
     CHECK_STR(h1, h2);
 }
 
-TEST(one_and_two_threads_are_bit_identical)
+/* Two and three threads cut the pair list into ranges: most particles are
+ * summed in their range's loop, those shared between ranges after it; both
+ * ways must give the one-thread bits. */
+TEST(one_two_and_three_threads_are_bit_identical)
 {
     core_error e;
-    char h1[65], h2[65], h3[65];
-    dem_world *a = pour_world(1), *b = pour_world(2), *c = pour_world(2);
+    char h1[65], h2[65], h3[65], h4[65];
+    dem_world *a = pour_world(1), *b = pour_world(2), *c = pour_world(2), *d = pour_world(3);
     CHECK(dem_world_step(a, 2000, &e) == 0);
     CHECK(dem_world_step(b, 2000, &e) == 0);
     CHECK(dem_world_step(c, 2000, &e) == 0);
+    CHECK(dem_world_step(d, 2000, &e) == 0);
     dem_world_state_hash(a, h1);
     dem_world_state_hash(b, h2);
     dem_world_state_hash(c, h3);
+    dem_world_state_hash(d, h4);
     CHECK_STR(h1, h2);
     CHECK_STR(h2, h3);
+    CHECK_STR(h1, h4);
     dem_contact_stats cs;
     dem_world_get_contact_stats(a, &cs);
     CHECK(cs.contacts > 500); /* the bed is landing: contacts and history matter */
+    /* both ways were taken: some particles shared between the ranges, most not */
+    CHECK(b->merge_nt == 2 && d->merge_nt == 3);
+    CHECK(b->nshared > 0 && b->nshared < b->n / 4);
+    CHECK(d->nshared > b->nshared && d->nshared < d->n / 2);
     dem_world_destroy(a);
     dem_world_destroy(b);
     dem_world_destroy(c);
+    dem_world_destroy(d);
 }
 
 TEST(restart_from_saved_state_continues_bit_for_bit)
@@ -736,7 +747,7 @@ TEST(a_one_thread_world_without_walls_holds_no_merge_index_or_wall_history)
     }
     CHECK(dem_world_step(a, 300, &e) == 0);
     CHECK_EQ_INT(a->wstride, 0);
-    CHECK(a->rev == NULL && a->rev_start == NULL && !a->merge_valid);
+    CHECK(a->shared == NULL && a->srev == NULL && !a->merge_valid);
     for (int t = 0; t < DEM_MAX_THREADS; t++)
         CHECK(a->grid.tbuf[t] == NULL);
     void *buf;
@@ -746,8 +757,10 @@ TEST(a_one_thread_world_without_walls_holds_no_merge_index_or_wall_history)
     core_free(buf);
     dem_world_set_threads(b, 2);
     step_both_same_bits(a, b, 300);
-    CHECK(a->rev == NULL);
-    CHECK(b->rev != NULL && b->merge_valid);
+    CHECK(a->shared == NULL);
+    CHECK(b->shared != NULL && b->merge_valid);
+    /* the first thread's partners go straight into the list */
+    CHECK(b->grid.tbuf[0] == NULL && b->grid.tbuf[1] != NULL);
     dem_contact_stats cs;
     dem_world_get_contact_stats(a, &cs);
     CHECK(cs.contacts > 20); /* a gas at solid fraction 0.25: the histories matter */
