@@ -8,11 +8,13 @@
  * ranges of consecutive pairs, one thread's each.  A particle whose pairs
  * all lie in one range (about 98 % of them on two threads: the list is in
  * the particles' spatial order) is summed directly by that range's thread,
- * in its order; a particle shared between ranges has its pairs' forces
- * written to their slots and sums them after the loop, in pair order.  The
- * wall reactions are summed per fixed block of DEM_BLOCK particles and the
- * blocks in order.  No atomics on floating point, so any thread count gives
- * the same bits.
+ * in its order; a particle shared between ranges is summed after the loop,
+ * in pair order, from its pairs' forces (every pair keeps its force in pf,
+ * which the stress tensor reads too) and their torque parts, which the
+ * loop writes to compact slots (sta, str) for the pairs that touch a
+ * shared particle.  The wall reactions are summed per fixed block of
+ * DEM_BLOCK particles and the blocks in order.  No atomics on floating
+ * point, so any thread count gives the same bits.
  */
 #include <string.h>
 
